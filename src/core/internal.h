@@ -1,0 +1,44 @@
+/* Internal helpers shared by every DMGL layer. Not installed. */
+#ifndef DMGL_INTERNAL_H
+#define DMGL_INTERNAL_H
+
+#include "dmgl/core.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+
+#if defined(__GNUC__)
+#define DGI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define DGI_PRINTF(a, b)
+#endif
+
+/* Record an error (message + code) for this thread, send it to the log and
+ * return the code, so call sites read: return dgi_fail(DG_ERR_..., "...");  */
+dg_result dgi_fail(dg_result code, const char *fmt, ...) DGI_PRINTF(2, 3);
+/* Log without raising an error. */
+void dgi_log(dg_log_level level, const char *fmt, ...) DGI_PRINTF(2, 3);
+
+/* Argument checks that raise DG_ERR_INVALID_ARGUMENT naming the function. */
+#define DGI_CHECK_ARG(cond, fn, what)                                          \
+    do {                                                                       \
+        if (!(cond))                                                           \
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s", fn, what);      \
+    } while (0)
+
+/* Allocation that never returns uninitialised memory. */
+static inline void *dgi_calloc(size_t count, size_t size) {
+    if (count == 0 || size == 0) return NULL;
+    return calloc(count, size);
+}
+
+/* count * size without overflow; returns 0 on overflow. */
+static inline size_t dgi_mul_size(size_t a, size_t b) {
+    if (a != 0 && b > (size_t)-1 / a) return 0;
+    return a * b;
+}
+
+/* A float that is neither NaN nor infinite. */
+static inline int dgi_finite(float x) { return x == x && x - x == 0.0f; }
+
+#endif

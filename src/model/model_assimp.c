@@ -1,0 +1,2 @@
+/* model loading via assimp: see include/dmgl/model.h */
+typedef int dgi_model_placeholder;

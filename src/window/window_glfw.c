@@ -1,0 +1,2 @@
+/* GLFW window contexts */
+typedef int dgi_window_placeholder;

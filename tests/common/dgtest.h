@@ -1,0 +1,58 @@
+/* Minimal test harness: checks that count, a context per profile, image
+ * comparison that writes actual/expected/diff PNGs on failure.
+ *
+ *   int main(int argc, char **argv) {
+ *       dgt_begin(argc, argv);          // parses --profile es1|es2|es3
+ *       DGT_CHECK(1 + 1 == 2);
+ *       return dgt_end();               // prints "N passed, N failed"
+ *   }
+ */
+#ifndef DMGL_DGTEST_H
+#define DMGL_DGTEST_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "dmgl/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+void dgt_begin(int argc, char **argv);
+int dgt_end(void);
+/* The profile named on the command line ("es1", "es2", "es3") or NULL. */
+const char *dgt_profile_name(void);
+void dgt_record(int ok, const char *file, int line, const char *fmt, ...);
+/* Directory for test output (DMGL_TEST_OUT, default "test-out"). */
+const char *dgt_out_dir(void);
+/* Path of a file in ../shared (DMGL_SHARED_DIR), in a static buffer. */
+const char *dgt_shared_path(const char *relative);
+/* Path of a reference image (DMGL_REFERENCE_DIR), in a static buffer. */
+const char *dgt_reference_path(const char *relative);
+
+#define DGT_CHECK(cond) dgt_record(!!(cond), __FILE__, __LINE__, "%s", #cond)
+#define DGT_CHECK_MSG(cond, ...) dgt_record(!!(cond), __FILE__, __LINE__, __VA_ARGS__)
+#define DGT_CHECK_NEAR(a, b, tol)                                                          \
+    do {                                                                                   \
+        double dgt_a_ = (double)(a), dgt_b_ = (double)(b), dgt_t_ = (double)(tol);         \
+        dgt_record(fabs(dgt_a_ - dgt_b_) <= dgt_t_, __FILE__, __LINE__,                    \
+                   "%s = %.6g vs %s = %.6g (tol %.3g)", #a, dgt_a_, #b, dgt_b_, dgt_t_);   \
+    } while (0)
+#define DGT_CHECK_OK(expr)                                                                 \
+    do {                                                                                   \
+        dg_result dgt_r_ = (expr);                                                         \
+        dgt_record(dgt_r_ == DG_OK, __FILE__, __LINE__, "%s -> %s (%s)", #expr,            \
+                   dg_result_string(dgt_r_), dg_last_error());                             \
+    } while (0)
+#define DGT_CHECK_ERR(expr, code)                                                          \
+    do {                                                                                   \
+        dg_result dgt_r_ = (expr);                                                         \
+        dgt_record(dgt_r_ == (code), __FILE__, __LINE__, "%s -> %s, expected %s", #expr,   \
+                   dg_result_string(dgt_r_), dg_result_string(code));                      \
+    } while (0)
+
+#ifdef __cplusplus
+}
+#endif
+#endif

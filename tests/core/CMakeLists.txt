@@ -1,0 +1,1 @@
+dmgl_test(test_math SOURCES test_math.c)
