@@ -1,0 +1,144 @@
+/* DMGL contexts, capabilities and backend choice.
+ *
+ * A dg_context wraps one OpenGL ES context (created by DMGL through EGL or
+ * GLFW, or adopted from the application) together with what it can do
+ * (dg_caps) and the backend DMGL drives it with:
+ *   - DG_BACKEND_FIXED:  OpenGL ES 1.1 fixed-function pipeline
+ *   - DG_BACKEND_SHADER: OpenGL ES 2.0+ programmable pipeline, using ES 3.x
+ *                        features only where the context has them.
+ * The backend follows from the context; the caller's code is the same.
+ */
+#ifndef DMGL_CONTEXT_H
+#define DMGL_CONTEXT_H
+
+#include "dmgl/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct dg_context dg_context;
+
+/** Which OpenGL ES version to ask for (or to restrict an adopted context to). */
+typedef enum dg_profile {
+    DG_PROFILE_DEFAULT = 0, /**< best available: ES 3.x, then 2.0, then 1.1   */
+    DG_PROFILE_ES1,         /**< ES 1.1, fixed-function backend                */
+    DG_PROFILE_ES2,         /**< ES 2.0 profile: every ES 3 feature refused,   */
+                            /**< even on a 3.x driver                          */
+    DG_PROFILE_ES3          /**< ES 3.0 or later                               */
+} dg_profile;
+
+typedef enum dg_backend {
+    DG_BACKEND_NONE = 0,
+    DG_BACKEND_FIXED,
+    DG_BACKEND_SHADER
+} dg_backend;
+
+/** How DMGL obtains the context. */
+typedef enum dg_platform {
+    DG_PLATFORM_AUTO = 0,      /**< headless: surfaceless, then EGL device, then pbuffer */
+    DG_PLATFORM_SURFACELESS,   /**< EGL_MESA_platform_surfaceless                        */
+    DG_PLATFORM_DEVICE,        /**< EGL_EXT_platform_device (headless NVIDIA)            */
+    DG_PLATFORM_PBUFFER,       /**< pbuffer on the default EGL display                   */
+    DG_PLATFORM_WINDOW         /**< a GLFW window (needs DMGL built with GLFW)           */
+} dg_platform;
+
+typedef struct dg_context_desc {
+    dg_profile profile;   /**< default: DG_PROFILE_DEFAULT                          */
+    dg_platform platform; /**< default: DG_PLATFORM_AUTO (headless)                 */
+    int width, height;    /**< default framebuffer / window size, default 256x256   */
+    const char *title;    /**< window title (DG_PLATFORM_WINDOW), default "DMGL"    */
+    bool visible;         /**< show the window (DG_PLATFORM_WINDOW)                 */
+    bool debug_gl;        /**< check glGetError after each operation (always in Debug builds) */
+} dg_context_desc;
+
+/** What the context can do. Filled once at creation; ES 2.0 profile
+ *  contexts report every ES 3 feature as absent. */
+typedef struct dg_caps {
+    int gl_major, gl_minor;          /**< ES version actually used (profile-capped) */
+    int driver_major, driver_minor;  /**< ES version the driver reports             */
+    char version[128];
+    char renderer[128];
+    char vendor[128];
+    bool es3;                        /**< ES 3.0 features usable                   */
+    bool es31, es32;
+    bool npot;                       /**< full NPOT (mipmaps, repeat)              */
+    bool cube_map;                   /**< cube map textures                         */
+    bool cube_map_texgen;            /**< ES 1.1 OES_texture_cube_map reflection texgen */
+    bool texture_combine;            /**< ES 1.1 GL_COMBINE texture env (core 1.1)  */
+    bool texture_dot3;               /**< DOT3_RGB combine                          */
+    bool fbo;                        /**< framebuffer objects                        */
+    bool fbo_depth24;                /**< GL_DEPTH_COMPONENT24 renderbuffer          */
+    bool fbo_packed_depth_stencil;   /**< GL_DEPTH24_STENCIL8                        */
+    bool fbo_separate_depth_stencil; /**< depth24 + stencil8 renderbuffers together  */
+    bool depth_texture;
+    bool float_texture;              /**< RGBA32F sampling                           */
+    bool half_float_texture;         /**< RGBA16F sampling                           */
+    bool float_linear;               /**< linear filtering of 32F textures           */
+    bool half_float_linear;          /**< linear filtering of 16F textures           */
+    bool float_render;               /**< RGBA32F colour attachment                  */
+    bool half_float_render;          /**< RGBA16F colour attachment                  */
+    bool texture_3d;                 /**< 3D textures                                */
+    bool instancing;                 /**< instanced draws                            */
+    bool vertex_array_object;
+    bool uint_index;                 /**< 32-bit indices                             */
+    bool highp_fragment;             /**< highp float in fragment shaders            */
+    bool multiple_render_targets;
+    int max_texture_size;
+    int max_cube_map_size;
+    int max_3d_texture_size;
+    int max_texture_units;           /**< fixed: texture units; shader: fragment image units */
+    int max_renderbuffer_size;
+    int stencil_bits;                /**< of the default framebuffer                 */
+    int depth_bits;
+} dg_caps;
+
+/** Create a context as desc says (desc may be NULL for the defaults). */
+DG_API dg_result dg_context_create(const dg_context_desc *desc, dg_context **out);
+/** Adopt the application's current OpenGL ES context (Android, iOS, SDL, a
+ *  browser). profile may cap it (DG_PROFILE_ES2 on a 3.x context). DMGL never
+ *  destroys or unbinds an adopted context. */
+DG_API dg_result dg_context_create_from_current(dg_profile profile, dg_context **out);
+/** Destroy everything the context owns. NULL is ignored. */
+DG_API void dg_context_destroy(dg_context *ctx);
+/** Make the context current on this thread. */
+DG_API dg_result dg_context_make_current(dg_context *ctx);
+
+DG_API const dg_caps *dg_context_caps(const dg_context *ctx);
+DG_API dg_backend dg_context_backend(const dg_context *ctx);
+DG_API dg_profile dg_context_profile(const dg_context *ctx);
+/** "es1", "es2" or "es3". */
+DG_API const char *dg_profile_name(dg_profile profile);
+/** Parse "es1", "es2", "es3" (or "default"); false if unknown. */
+DG_API bool dg_profile_parse(const char *name, dg_profile *out);
+DG_API const char *dg_backend_name(dg_backend backend);
+/** Which EGL platform served the context ("surfaceless", "device", "pbuffer", "window", "adopted"). */
+DG_API const char *dg_context_platform_name(const dg_context *ctx);
+/** Size of the default framebuffer. */
+DG_API void dg_context_size(const dg_context *ctx, int *width, int *height);
+
+/** Bind the default framebuffer (or window) and set its viewport. */
+DG_API dg_result dg_context_bind_default(dg_context *ctx);
+/** Present the window's back buffer (no-op headless). */
+DG_API dg_result dg_context_swap(dg_context *ctx);
+/** True when a window context was asked to close. */
+DG_API bool dg_context_should_close(const dg_context *ctx);
+/** Native window (GLFWwindow *) of a window context, NULL otherwise. */
+DG_API void *dg_context_native_window(const dg_context *ctx);
+
+/** Wait for the GPU (glFinish) and return the seconds since the last call
+ *  (or since creation), so frame times include the GPU's work. */
+DG_API double dg_context_finish_frame(dg_context *ctx);
+/** Monotonic time in seconds. */
+DG_API double dg_time_seconds(void);
+
+/** Clear colour, depth and stencil of whatever framebuffer is bound. */
+DG_API void dg_clear(dg_context *ctx, float r, float g, float b, float a);
+
+/** Check the GL error flag and report it under operation's name. */
+DG_API dg_result dg_context_check_gl(dg_context *ctx, const char *operation);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
