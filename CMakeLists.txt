@@ -32,6 +32,7 @@ if(DMGL_SANITIZE)
 endif()
 
 # Warnings as errors for our own code only.
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
 set(DMGL_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-unused-parameter)
 
 find_package(PkgConfig REQUIRED)
@@ -70,6 +71,11 @@ set(DMGL_SOURCES ${DMGL_CORE_SOURCES} ${DMGL_SHADER_SOURCES} ${DMGL_EFFECT_SOURC
     ${DMGL_FLUID_SOURCES} ${DMGL_VOLUME_SOURCES})
 if(DMGL_WITH_FIXED)
   list(APPEND DMGL_SOURCES ${DMGL_FIXED_SOURCES})
+endif()
+# Developer aid: leave out sources matching a regex (e.g. a layer in progress).
+set(DMGL_DEV_EXCLUDE "" CACHE STRING "Regex of library sources to leave out (development only)")
+if(DMGL_DEV_EXCLUDE)
+  list(FILTER DMGL_SOURCES EXCLUDE REGEX "${DMGL_DEV_EXCLUDE}")
 endif()
 if(DMGL_WITH_MODELS)
   list(APPEND DMGL_SOURCES src/model/model_assimp.c)

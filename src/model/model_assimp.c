@@ -1,2 +1,127 @@
-/* model loading via assimp: see include/dmgl/model.h */
-typedef int dgi_model_placeholder;
+/* Model loading through assimp (optional module). */
+#include "core/internal.h"
+#include "dmgl/model.h"
+
+#include <assimp/cimport.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+bool dg_model_loading_available(void) { return true; }
+
+/* Merge every mesh under node (with its accumulated transform). */
+static void count_node(const struct aiScene *s, const struct aiNode *node, size_t *nv, size_t *ni) {
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+        const struct aiMesh *m = s->mMeshes[node->mMeshes[i]];
+        if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        *nv += m->mNumVertices;
+        for (unsigned f = 0; f < m->mNumFaces; ++f)
+            if (m->mFaces[f].mNumIndices == 3) *ni += 3;
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) count_node(s, node->mChildren[c], nv, ni);
+}
+
+static dg_mat4 ai_to_mat4(const struct aiMatrix4x4 *a) {
+    dg_mat4 m; /* assimp is row-major */
+    m.m[0] = a->a1; m.m[4] = a->a2; m.m[8] = a->a3; m.m[12] = a->a4;
+    m.m[1] = a->b1; m.m[5] = a->b2; m.m[9] = a->b3; m.m[13] = a->b4;
+    m.m[2] = a->c1; m.m[6] = a->c2; m.m[10] = a->c3; m.m[14] = a->c4;
+    m.m[3] = a->d1; m.m[7] = a->d2; m.m[11] = a->d3; m.m[15] = a->d4;
+    return m;
+}
+
+static void fill_node(const struct aiScene *s, const struct aiNode *node, dg_mat4 parent, dg_mesh_data *out,
+                      size_t *vbase, size_t *ibase, bool *has_uv) {
+    dg_mat4 xf = dg_mat4_mul(parent, ai_to_mat4(&node->mTransformation));
+    dg_mat3 nm = dg_mat3_normal_matrix(xf);
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+        const struct aiMesh *m = s->mMeshes[node->mMeshes[i]];
+        if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        if (m->mTextureCoords[0]) *has_uv = true;
+        for (unsigned v = 0; v < m->mNumVertices; ++v) {
+            dg_vertex *dv = &out->vertices[*vbase + v];
+            dg_vec3 p = dg_mat4_transform_point(xf, dg_v3(m->mVertices[v].x, m->mVertices[v].y, m->mVertices[v].z));
+            dv->position[0] = p.x; dv->position[1] = p.y; dv->position[2] = p.z;
+            if (m->mNormals) {
+                dg_vec3 n = dg_vec3_normalize(dg_mat3_mul_vec3(nm, dg_v3(m->mNormals[v].x, m->mNormals[v].y, m->mNormals[v].z)));
+                dv->normal[0] = n.x; dv->normal[1] = n.y; dv->normal[2] = n.z;
+            }
+            if (m->mTextureCoords[0]) {
+                dv->uv[0] = m->mTextureCoords[0][v].x;
+                dv->uv[1] = m->mTextureCoords[0][v].y;
+            }
+        }
+        for (unsigned f = 0; f < m->mNumFaces; ++f) {
+            const struct aiFace *face = &m->mFaces[f];
+            if (face->mNumIndices != 3) continue;
+            for (int k = 0; k < 3; ++k) out->indices[(*ibase)++] = (uint32_t)(*vbase + face->mIndices[k]);
+        }
+        *vbase += m->mNumVertices;
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) fill_node(s, node->mChildren[c], xf, out, vbase, ibase, has_uv);
+}
+
+dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out) {
+    DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_ARG(path, "dg_model_load", "path is NULL");
+    dg_model_load_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    FILE *f = fopen(path, "rb");
+    if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
+    fclose(f);
+    unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                     aiProcess_ValidateDataStructure | aiProcess_FindInvalidData;
+    const struct aiScene *scene = aiImportFile(path, flags);
+    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+        dg_result r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\": %s", path, aiGetErrorString());
+        if (scene) aiReleaseImport(scene);
+        return r;
+    }
+    size_t nv = 0, ni = 0;
+    count_node(scene, scene->mRootNode, &nv, &ni);
+    if (nv == 0 || ni == 0 || nv > 0xFFFFFFF0u || ni > 0xFFFFFFF0u) {
+        aiReleaseImport(scene);
+        return dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" has no triangles", path);
+    }
+    out->vertices = dgi_calloc(nv, sizeof *out->vertices);
+    out->indices = dgi_calloc(ni, sizeof *out->indices);
+    if (!out->vertices || !out->indices) {
+        aiReleaseImport(scene);
+        dg_mesh_data_free(out);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_model_load: out of memory");
+    }
+    out->vertex_count = (uint32_t)nv;
+    out->index_count = (uint32_t)ni;
+    size_t vb = 0, ib = 0;
+    bool has_uv = false;
+    fill_node(scene, scene->mRootNode, dg_mat4_identity(), out, &vb, &ib, &has_uv);
+    aiReleaseImport(scene);
+    out->index_count = (uint32_t)ib;
+
+    dg_result r = DG_OK;
+    for (uint32_t i = 0; i < out->vertex_count; ++i)
+        for (int k = 0; k < 3; ++k)
+            if (!isfinite(out->vertices[i].position[k])) r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" has NaN positions", path);
+    if (r == DG_OK && d.center_and_scale) {
+        dg_vec3 mn, mx;
+        dg_mesh_data_bounds(out, &mn, &mx);
+        dg_vec3 c = dg_vec3_scale(dg_vec3_add(mn, mx), 0.5f);
+        float radius = 0;
+        for (uint32_t i = 0; i < out->vertex_count; ++i) {
+            const float *p = out->vertices[i].position;
+            float l = dg_vec3_length(dg_vec3_sub(dg_v3(p[0], p[1], p[2]), c));
+            if (l > radius) radius = l;
+        }
+        float s = radius > 0 ? 1.0f / radius : 1.0f;
+        r = dg_mesh_data_transform(out, dg_mat4_mul(dg_mat4_scale(dg_v3(s, s, s)), dg_mat4_translate(dg_vec3_scale(c, -1))));
+    }
+    if (r == DG_OK && !d.keep_normals) r = dg_mesh_data_compute_normals(out);
+    if (r == DG_OK && !has_uv) r = dg_mesh_data_spherical_uvs(out);
+    if (r == DG_OK) r = dg_mesh_data_compute_tangents(out);
+    if (r != DG_OK) dg_mesh_data_free(out);
+    return r;
+}

@@ -1,5 +1,7 @@
 #include "dgtest.h"
 
+#include "core/gl.h"
+
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,3 +59,102 @@ static const char *join(const char *env, const char *fallback, const char *rel) 
 
 const char *dgt_shared_path(const char *rel) { return join("DMGL_SHARED_DIR", "../shared", rel); }
 const char *dgt_reference_path(const char *rel) { return join("DMGL_REFERENCE_DIR", "tests/reference", rel); }
+
+/* ---- GL helpers ---------------------------------------------------------- */
+
+dg_profile dgt_profile(void) {
+    dg_profile p = DG_PROFILE_ES3;
+    if (g_profile && !dg_profile_parse(g_profile, &p)) p = DG_PROFILE_ES3;
+    return p;
+}
+
+dg_context *dgt_context(int w, int h) {
+    dg_context_desc d;
+    memset(&d, 0, sizeof d);
+    d.profile = dgt_profile();
+    d.width = w;
+    d.height = h;
+    d.debug_gl = true;
+    dg_context *ctx = NULL;
+    dg_result r = dg_context_create(&d, &ctx);
+    DGT_CHECK_MSG(r == DG_OK, "no %s context: %s", dg_profile_name(d.profile), dg_last_error());
+    if (ctx) dg_context_bind_default(ctx);
+    return ctx;
+}
+
+dg_image dgt_read(dg_context *ctx) {
+    dg_image img;
+    memset(&img, 0, sizeof img);
+    GLint vp[4] = {0, 0, 0, 0};
+    dg_context_make_current(ctx);
+    glGetIntegerv(GL_VIEWPORT, vp); /* the bound target's size */
+    dg_result r = dg_read_pixels(ctx, 0, 0, vp[2], vp[3], &img);
+    DGT_CHECK_MSG(r == DG_OK, "read pixels: %s", dg_last_error());
+    return img;
+}
+
+void dgt_pixel(const dg_image *img, int x, int y, float rgba[4]) {
+    rgba[0] = rgba[1] = rgba[2] = rgba[3] = -1.0f;
+    if (!img->pixels || x < 0 || y < 0 || x >= img->width || y >= img->height) return;
+    const uint8_t *p = dg_image_at(img, x, y);
+    for (int k = 0; k < 4; ++k) rgba[k] = k < img->channels ? p[k] / 255.0f : 1.0f;
+}
+
+static void out_path(char *buf, size_t n, const char *name, const char *suffix) {
+    snprintf(buf, n, "%s/%s%s%s%s.png", dgt_out_dir(), name, g_profile ? "." : "", g_profile ? g_profile : "", suffix);
+}
+
+void dgt_save(const dg_image *img, const char *name) {
+    char path[4096];
+    out_path(path, sizeof path, name, "");
+    dg_image_save_png(img, path);
+}
+
+static int compare_and_report(const dg_image *a, const dg_image *b, const char *name, const char *sa, const char *sb,
+                              int tol, double max_fraction) {
+    dg_image_diff diff;
+    dg_image dimg;
+    memset(&dimg, 0, sizeof dimg);
+    int ok = dg_image_compare(a, b, tol, &diff, &dimg) == DG_OK &&
+             (diff.max_abs <= tol || diff.fraction_over <= max_fraction);
+    if (!ok) {
+        char path[4096];
+        out_path(path, sizeof path, name, sa);
+        dg_image_save_png(a, path);
+        out_path(path, sizeof path, name, sb);
+        dg_image_save_png(b, path);
+        if (dimg.pixels) {
+            out_path(path, sizeof path, name, ".diff");
+            dg_image_save_png(&dimg, path);
+        }
+        fprintf(stderr, "  %s: max diff %d, %.4f%% pixels over %d (allowed %.4f%%), RMSE %.5f\n", name, diff.max_abs,
+                diff.fraction_over * 100, tol, max_fraction * 100, diff.rmse);
+    }
+    dg_image_free(&dimg);
+    return ok;
+}
+
+void dgt_check_reference(const dg_image *img, const char *name, int tol, double max_fraction) {
+    char ref[4096];
+    snprintf(ref, sizeof ref, "%s", dgt_reference_path(""));
+    size_t l = strlen(ref);
+    snprintf(ref + l, sizeof ref - l, "%s%s%s.png", name, g_profile ? "." : "", g_profile ? g_profile : "");
+    const char *update = getenv("DMGL_UPDATE_REFERENCES");
+    if (update && *update == '1') {
+        DGT_CHECK_MSG(dg_image_save_png(img, ref) == DG_OK, "cannot write reference %s", ref);
+        return;
+    }
+    dg_image expected;
+    if (dg_image_load(ref, img->channels, &expected) != DG_OK) {
+        dgt_save(img, name);
+        DGT_CHECK_MSG(0, "reference image %s missing (run with DMGL_UPDATE_REFERENCES=1 and review it)", ref);
+        return;
+    }
+    DGT_CHECK_MSG(compare_and_report(img, &expected, name, ".actual", ".expected", tol, max_fraction),
+                  "image %s differs from its reference", name);
+    dg_image_free(&expected);
+}
+
+void dgt_check_similar(const dg_image *a, const dg_image *b, const char *name, int tol, double max_fraction) {
+    DGT_CHECK_MSG(compare_and_report(a, b, name, ".a", ".b", tol, max_fraction), "images %s differ", name);
+}

@@ -56,3 +56,34 @@ const char *dgt_reference_path(const char *relative);
 }
 #endif
 #endif
+
+#ifndef DMGL_DGTEST_GL_H
+#define DMGL_DGTEST_GL_H
+#include "dmgl/context.h"
+#include "dmgl/image.h"
+#include "dmgl/math.h"
+#include "dmgl/mesh.h"
+#include "dmgl/model.h"
+#include "dmgl/render.h"
+#include "dmgl/texture.h"
+#include "dmgl/effects.h"
+/* A headless context of the profile named by --profile (default es3) with a
+ * w x h default framebuffer. Fails the test (and returns NULL) if none. */
+dg_context *dgt_context(int width, int height);
+dg_profile dgt_profile(void);
+/* Read the whole bound framebuffer. */
+dg_image dgt_read(dg_context *ctx);
+/* RGBA of pixel (x, y) of an image, y from the TOP. */
+void dgt_pixel(const dg_image *img, int x, int y, float rgba[4]);
+/* Compare img with the reviewed reference tests/reference/<name>.png.
+ * Passes when max channel difference <= max_abs or (fraction of pixels off
+ * by more than tol) <= max_fraction. On failure (or with no reference)
+ * writes <out>/<name>.actual.png, .expected.png and .diff.png.
+ * DMGL_UPDATE_REFERENCES=1 rewrites the reference instead. */
+void dgt_check_reference(const dg_image *img, const char *name, int tol, double max_fraction);
+/* Compare two images (e.g. two backends) with the same rule, writing
+ * <name>.a.png / .b.png / .diff.png on failure. */
+void dgt_check_similar(const dg_image *a, const dg_image *b, const char *name, int tol, double max_fraction);
+/* Save an image into the test output directory as <name>.png. */
+void dgt_save(const dg_image *img, const char *name);
+#endif

@@ -1,0 +1,5 @@
+/* DMGL billboard effect (to be written) */
+#ifndef DMGL_EFFECT_BILLBOARD_H
+#define DMGL_EFFECT_BILLBOARD_H
+#include "dmgl/render.h"
+#endif

@@ -1,0 +1,723 @@
+/* Context creation (EGL surfaceless / device / pbuffer, GLFW window, or
+ * adoption of the application's context), capabilities and backend choice. */
+#include "core/context_internal.h"
+#include "core/window.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+/* ---- EGL displays are shared and reference counted: eglTerminate would
+ * otherwise destroy every other context on the same display. ------------- */
+
+#define DGI_MAX_DISPLAYS 8
+static struct {
+    EGLDisplay display;
+    int refs;
+} g_displays[DGI_MAX_DISPLAYS];
+static pthread_mutex_t g_display_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static bool display_acquire(EGLDisplay dpy) {
+    bool ok = true;
+    pthread_mutex_lock(&g_display_lock);
+    int free_slot = -1;
+    for (int i = 0; i < DGI_MAX_DISPLAYS; ++i) {
+        if (g_displays[i].refs > 0 && g_displays[i].display == dpy) {
+            g_displays[i].refs++;
+            pthread_mutex_unlock(&g_display_lock);
+            return true;
+        }
+        if (g_displays[i].refs == 0 && free_slot < 0) free_slot = i;
+    }
+    EGLint major = 0, minor = 0;
+    if (free_slot < 0 || !eglInitialize(dpy, &major, &minor)) {
+        ok = false;
+    } else {
+        g_displays[free_slot].display = dpy;
+        g_displays[free_slot].refs = 1;
+    }
+    pthread_mutex_unlock(&g_display_lock);
+    return ok;
+}
+
+static void display_release(EGLDisplay dpy) {
+    pthread_mutex_lock(&g_display_lock);
+    for (int i = 0; i < DGI_MAX_DISPLAYS; ++i) {
+        if (g_displays[i].refs > 0 && g_displays[i].display == dpy) {
+            if (--g_displays[i].refs == 0) {
+                eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+                eglTerminate(dpy);
+            }
+            break;
+        }
+    }
+    pthread_mutex_unlock(&g_display_lock);
+}
+
+bool dgi_has_extension(const char *exts, const char *name) {
+    if (!exts || !name) return false;
+    size_t n = strlen(name);
+    for (const char *p = exts; (p = strstr(p, name)) != NULL; p += n) {
+        bool start_ok = p == exts || p[-1] == ' ';
+        bool end_ok = p[n] == ' ' || p[n] == '\0';
+        if (start_ok && end_ok) return true;
+    }
+    return false;
+}
+
+double dg_time_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+const char *dg_profile_name(dg_profile p) {
+    switch (p) {
+    case DG_PROFILE_ES1: return "es1";
+    case DG_PROFILE_ES2: return "es2";
+    case DG_PROFILE_ES3: return "es3";
+    default: return "default";
+    }
+}
+
+bool dg_profile_parse(const char *name, dg_profile *out) {
+    if (!name || !out) return false;
+    if (!strcmp(name, "es1")) *out = DG_PROFILE_ES1;
+    else if (!strcmp(name, "es2")) *out = DG_PROFILE_ES2;
+    else if (!strcmp(name, "es3")) *out = DG_PROFILE_ES3;
+    else if (!strcmp(name, "default")) *out = DG_PROFILE_DEFAULT;
+    else return false;
+    return true;
+}
+
+const char *dg_backend_name(dg_backend b) {
+    switch (b) {
+    case DG_BACKEND_FIXED: return "fixed";
+    case DG_BACKEND_SHADER: return "shader";
+    default: return "none";
+    }
+}
+
+/* ---- EGL helpers ------------------------------------------------------ */
+
+static const char *egl_error_name(EGLint e) {
+    switch (e) {
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    default: return "EGL error";
+    }
+}
+
+static EGLDisplay platform_display(EGLenum platform, void *native) {
+    PFNEGLGETPLATFORMDISPLAYEXTPROC get =
+        (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
+    if (!get) return EGL_NO_DISPLAY;
+    return get(platform, native, NULL);
+}
+
+static EGLDisplay device_display(void) {
+    PFNEGLQUERYDEVICESEXTPROC query = (PFNEGLQUERYDEVICESEXTPROC)eglGetProcAddress("eglQueryDevicesEXT");
+    if (!query) return EGL_NO_DISPLAY;
+    EGLDeviceEXT devices[8];
+    EGLint count = 0;
+    if (!query(8, devices, &count) || count <= 0) return EGL_NO_DISPLAY;
+    /* Prefer a hardware device: Mesa lists its software device too. */
+    PFNEGLQUERYDEVICESTRINGEXTPROC qstr =
+        (PFNEGLQUERYDEVICESTRINGEXTPROC)eglGetProcAddress("eglQueryDeviceStringEXT");
+    int pick = 0;
+    for (int i = 0; i < count && qstr; ++i) {
+        const char *ext = qstr(devices[i], EGL_EXTENSIONS);
+        if (!dgi_has_extension(ext, "EGL_MESA_device_software")) {
+            pick = i;
+            break;
+        }
+    }
+    return platform_display(EGL_PLATFORM_DEVICE_EXT, devices[pick]);
+}
+
+/* Create an EGL context of the requested ES major version on dpy. */
+static dg_result egl_create(dg_context *ctx, EGLDisplay dpy, bool pbuffer, int es_major) {
+    if (!display_acquire(dpy))
+        return dgi_fail(DG_ERR_NO_CONTEXT, "eglInitialize failed (%s)", egl_error_name(eglGetError()));
+    ctx->display = dpy;
+    EGLint renderable = es_major == 1 ? EGL_OPENGL_ES_BIT : es_major == 2 ? EGL_OPENGL_ES2_BIT : 0x40 /* ES3 */;
+    EGLint attribs[] = {EGL_RENDERABLE_TYPE, renderable,
+                        EGL_SURFACE_TYPE, pbuffer ? EGL_PBUFFER_BIT : EGL_DONT_CARE,
+                        EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+                        EGL_DEPTH_SIZE, pbuffer ? 24 : 0, EGL_STENCIL_SIZE, pbuffer ? 8 : 0,
+                        EGL_NONE};
+    EGLConfig config;
+    EGLint n = 0;
+    if (!eglChooseConfig(dpy, attribs, &config, 1, &n) || n < 1)
+        return dgi_fail(DG_ERR_NO_CONTEXT, "no EGL config for OpenGL ES %d", es_major);
+    if (!eglBindAPI(EGL_OPENGL_ES_API)) return dgi_fail(DG_ERR_NO_CONTEXT, "eglBindAPI(EGL_OPENGL_ES_API) failed");
+    EGLint cattribs[] = {EGL_CONTEXT_CLIENT_VERSION, es_major, EGL_NONE};
+    ctx->egl_context = eglCreateContext(dpy, config, EGL_NO_CONTEXT, cattribs);
+    if (ctx->egl_context == EGL_NO_CONTEXT)
+        return dgi_fail(DG_ERR_NO_CONTEXT, "eglCreateContext(ES %d) failed (%s)", es_major,
+                        egl_error_name(eglGetError()));
+    ctx->surface = EGL_NO_SURFACE;
+    if (pbuffer) {
+        EGLint sattribs[] = {EGL_WIDTH, ctx->width, EGL_HEIGHT, ctx->height, EGL_NONE};
+        ctx->surface = eglCreatePbufferSurface(dpy, config, sattribs);
+        if (ctx->surface == EGL_NO_SURFACE)
+            return dgi_fail(DG_ERR_NO_CONTEXT, "eglCreatePbufferSurface failed (%s)", egl_error_name(eglGetError()));
+    }
+    if (!eglMakeCurrent(dpy, ctx->surface, ctx->surface, ctx->egl_context))
+        return dgi_fail(DG_ERR_NO_CONTEXT, "eglMakeCurrent failed (%s)", egl_error_name(eglGetError()));
+    return DG_OK;
+}
+
+static void egl_destroy(dg_context *ctx) {
+    if (ctx->display == EGL_NO_DISPLAY || ctx->display == NULL) return;
+    eglMakeCurrent(ctx->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (ctx->surface != EGL_NO_SURFACE) eglDestroySurface(ctx->display, ctx->surface);
+    if (ctx->egl_context != EGL_NO_CONTEXT) eglDestroyContext(ctx->display, ctx->egl_context);
+    ctx->surface = EGL_NO_SURFACE;
+    ctx->egl_context = EGL_NO_CONTEXT;
+    display_release(ctx->display);
+    ctx->display = EGL_NO_DISPLAY;
+}
+
+/* ---- FBO entry points: core on ES 2/3, OES on ES 1.1 ------------------ */
+
+static void load_fbo_api(dg_context *ctx) {
+    dgi_fbo_api *f = &ctx->fbo;
+    if (ctx->backend == DG_BACKEND_SHADER) {
+        f->gen_framebuffers = glGenFramebuffers;
+        f->delete_framebuffers = glDeleteFramebuffers;
+        f->bind_framebuffer = glBindFramebuffer;
+        f->framebuffer_texture_2d = glFramebufferTexture2D;
+        f->framebuffer_renderbuffer = glFramebufferRenderbuffer;
+        f->check_framebuffer_status = glCheckFramebufferStatus;
+        f->gen_renderbuffers = glGenRenderbuffers;
+        f->delete_renderbuffers = glDeleteRenderbuffers;
+        f->bind_renderbuffer = glBindRenderbuffer;
+        f->renderbuffer_storage = glRenderbufferStorage;
+        f->generate_mipmap = glGenerateMipmap;
+        return;
+    }
+    f->gen_framebuffers = (void (*)(GLsizei, GLuint *))eglGetProcAddress("glGenFramebuffersOES");
+    f->delete_framebuffers = (void (*)(GLsizei, const GLuint *))eglGetProcAddress("glDeleteFramebuffersOES");
+    f->bind_framebuffer = (void (*)(GLenum, GLuint))eglGetProcAddress("glBindFramebufferOES");
+    f->framebuffer_texture_2d =
+        (void (*)(GLenum, GLenum, GLenum, GLuint, GLint))eglGetProcAddress("glFramebufferTexture2DOES");
+    f->framebuffer_renderbuffer =
+        (void (*)(GLenum, GLenum, GLenum, GLuint))eglGetProcAddress("glFramebufferRenderbufferOES");
+    f->check_framebuffer_status = (GLenum(*)(GLenum))eglGetProcAddress("glCheckFramebufferStatusOES");
+    f->gen_renderbuffers = (void (*)(GLsizei, GLuint *))eglGetProcAddress("glGenRenderbuffersOES");
+    f->delete_renderbuffers = (void (*)(GLsizei, const GLuint *))eglGetProcAddress("glDeleteRenderbuffersOES");
+    f->bind_renderbuffer = (void (*)(GLenum, GLuint))eglGetProcAddress("glBindRenderbufferOES");
+    f->renderbuffer_storage = (void (*)(GLenum, GLenum, GLsizei, GLsizei))eglGetProcAddress("glRenderbufferStorageOES");
+    f->generate_mipmap = (void (*)(GLenum))eglGetProcAddress("glGenerateMipmapOES");
+}
+
+/* Try a framebuffer with separate depth24 and stencil8 renderbuffers: some
+ * drivers (this Mesa on ES 1.1) report the combination incomplete. */
+static bool probe_separate_depth_stencil(dg_context *ctx) {
+    dgi_fbo_api *f = &ctx->fbo;
+    if (!f->gen_framebuffers || !f->gen_renderbuffers) return false;
+    GLuint fb = 0, rb[3] = {0, 0, 0};
+    f->gen_framebuffers(1, &fb);
+    f->gen_renderbuffers(3, rb);
+    f->bind_framebuffer(GL_FRAMEBUFFER, fb);
+    f->bind_renderbuffer(GL_RENDERBUFFER, rb[0]);
+    f->renderbuffer_storage(GL_RENDERBUFFER, GL_RGBA4, 4, 4);
+    f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+    f->bind_renderbuffer(GL_RENDERBUFFER, rb[1]);
+    f->renderbuffer_storage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24_OES, 4, 4);
+    f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+    f->bind_renderbuffer(GL_RENDERBUFFER, rb[2]);
+    f->renderbuffer_storage(GL_RENDERBUFFER, GL_STENCIL_INDEX8_OES, 4, 4);
+    f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rb[2]);
+    bool ok = f->check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    f->bind_framebuffer(GL_FRAMEBUFFER, 0);
+    f->delete_renderbuffers(3, rb);
+    f->delete_framebuffers(1, &fb);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    return ok;
+}
+
+/* Can a texture of this format be a complete colour attachment? */
+static bool probe_color_renderable(dg_context *ctx, GLint internal, GLenum format, GLenum type) {
+    dgi_fbo_api *f = &ctx->fbo;
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    GLuint tex = 0, fb = 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal, 4, 4, 0, format, type, NULL);
+    bool ok = glGetError() == GL_NO_ERROR;
+    if (ok) {
+        f->gen_framebuffers(1, &fb);
+        f->bind_framebuffer(GL_FRAMEBUFFER, fb);
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+        ok = f->check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+        f->bind_framebuffer(GL_FRAMEBUFFER, 0);
+        f->delete_framebuffers(1, &fb);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glDeleteTextures(1, &tex);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    return ok;
+}
+
+static void copy_gl_string(char *dst, size_t n, GLenum name) {
+    const char *s = (const char *)glGetString(name);
+    snprintf(dst, n, "%s", s ? s : "");
+}
+
+/* Fill ctx->caps from the current GL context, capped by the profile. */
+static dg_result read_caps(dg_context *ctx) {
+    dg_caps *c = &ctx->caps;
+    memset(c, 0, sizeof *c);
+    copy_gl_string(c->version, sizeof c->version, GL_VERSION);
+    copy_gl_string(c->renderer, sizeof c->renderer, GL_RENDERER);
+    copy_gl_string(c->vendor, sizeof c->vendor, GL_VENDOR);
+    const char *exts = (const char *)glGetString(GL_EXTENSIONS);
+    if (!exts) exts = "";
+
+    const char *v = c->version;
+    const char *num = strpbrk(v, "0123456789");
+    int maj = 0, min = 0;
+    if (!num || sscanf(num, "%d.%d", &maj, &min) != 2)
+        return dgi_fail(DG_ERR_NO_CONTEXT, "unrecognised GL_VERSION \"%s\"", v);
+    bool is_cm = strstr(v, "ES-CM") != NULL || strstr(v, "ES-CL") != NULL || maj == 1;
+    c->driver_major = maj;
+    c->driver_minor = min;
+
+    if (ctx->profile == DG_PROFILE_ES1 && !is_cm)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "asked for OpenGL ES 1.1 but the context is \"%s\"", v);
+    if (ctx->profile != DG_PROFILE_ES1 && is_cm) {
+        if (ctx->profile == DG_PROFILE_DEFAULT) ctx->profile = DG_PROFILE_ES1;
+        else return dgi_fail(DG_ERR_UNSUPPORTED, "asked for %s but the context is \"%s\"",
+                             dg_profile_name(ctx->profile), v);
+    }
+    if (ctx->profile == DG_PROFILE_ES3 && maj < 3)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "asked for OpenGL ES 3 but the context is \"%s\"", v);
+    if (ctx->profile == DG_PROFILE_DEFAULT) ctx->profile = maj >= 3 ? DG_PROFILE_ES3 : DG_PROFILE_ES2;
+
+    ctx->backend = ctx->profile == DG_PROFILE_ES1 ? DG_BACKEND_FIXED : DG_BACKEND_SHADER;
+#if !defined(DMGL_HAVE_FIXED)
+    if (ctx->backend == DG_BACKEND_FIXED)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "DMGL was built without the fixed-function (ES 1.1) backend");
+#endif
+    bool es3 = ctx->profile == DG_PROFILE_ES3;
+    bool es2 = ctx->profile == DG_PROFILE_ES2;
+    bool es1 = ctx->profile == DG_PROFILE_ES1;
+    c->gl_major = es1 ? 1 : es2 ? 2 : maj;
+    c->gl_minor = es1 ? 1 : es2 ? 0 : min;
+    c->es3 = es3;
+    c->es31 = es3 && (maj > 3 || min >= 1);
+    c->es32 = es3 && (maj > 3 || min >= 2);
+
+    load_fbo_api(ctx);
+    if (!ctx->fbo.gen_framebuffers && !es1) return dgi_fail(DG_ERR_NO_CONTEXT, "no framebuffer entry points");
+
+    c->npot = es3 || dgi_has_extension(exts, "GL_OES_texture_npot") || dgi_has_extension(exts, "GL_ARB_texture_non_power_of_two");
+    c->cube_map = !es1 || dgi_has_extension(exts, "GL_OES_texture_cube_map");
+    c->cube_map_texgen = es1 && dgi_has_extension(exts, "GL_OES_texture_cube_map");
+    c->texture_combine = es1;
+    c->texture_dot3 = es1;
+    c->fbo = !es1 || (dgi_has_extension(exts, "GL_OES_framebuffer_object") && ctx->fbo.gen_framebuffers);
+    c->fbo_depth24 = es3 || dgi_has_extension(exts, "GL_OES_depth24");
+    c->fbo_packed_depth_stencil = es3 || dgi_has_extension(exts, "GL_OES_packed_depth_stencil");
+    c->depth_texture = es3 || dgi_has_extension(exts, "GL_OES_depth_texture");
+    if (es1) c->depth_texture = false; /* the fixed pipeline cannot compare depth */
+    c->float_texture = es3 || dgi_has_extension(exts, "GL_OES_texture_float");
+    c->half_float_texture = es3 || dgi_has_extension(exts, "GL_OES_texture_half_float");
+    if (es1) c->float_texture = c->half_float_texture = false;
+    c->float_linear = c->float_texture && dgi_has_extension(exts, "GL_OES_texture_float_linear");
+    c->half_float_linear = c->half_float_texture && (es3 || dgi_has_extension(exts, "GL_OES_texture_half_float_linear"));
+    c->texture_3d = es3;
+    c->instancing = es3;
+    c->vertex_array_object = es3;
+    c->multiple_render_targets = es3;
+    c->uint_index = es3 || dgi_has_extension(exts, "GL_OES_element_index_uint");
+
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &c->max_texture_size);
+    if (c->cube_map) glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &c->max_cube_map_size);
+    if (es3) glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &c->max_3d_texture_size);
+#if defined(DMGL_HAVE_FIXED)
+    if (es1) glGetIntegerv(GL_MAX_TEXTURE_UNITS, &c->max_texture_units);
+    else
+#endif
+        glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &c->max_texture_units);
+    if (c->fbo) glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &c->max_renderbuffer_size);
+    if (!es1) {
+        GLint range[2] = {0, 0}, precision = 0;
+        glGetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &precision);
+        c->highp_fragment = precision > 0;
+    }
+    while (glGetError() != GL_NO_ERROR) {
+    }
+
+    if (c->fbo) {
+        c->fbo_separate_depth_stencil =
+            c->fbo_depth24 && (es3 || dgi_has_extension(exts, "GL_OES_stencil8")) && probe_separate_depth_stencil(ctx);
+        /* Probe float render targets by completeness: the extension strings
+         * of a capped ES 2 profile cannot be trusted to mean ES 2 behaviour. */
+        if (es3) {
+            c->float_render = dgi_has_extension(exts, "GL_EXT_color_buffer_float") &&
+                              probe_color_renderable(ctx, GL_RGBA32F, GL_RGBA, GL_FLOAT);
+            c->half_float_render = (dgi_has_extension(exts, "GL_EXT_color_buffer_float") ||
+                                    dgi_has_extension(exts, "GL_EXT_color_buffer_half_float")) &&
+                                   probe_color_renderable(ctx, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT);
+        } else if (es2) {
+            /* ES 2: only the ES 2 extensions count (EXT_color_buffer_float is ES 3). */
+            c->half_float_render = c->half_float_texture &&
+                                   dgi_has_extension(exts, "GL_EXT_color_buffer_half_float") &&
+                                   probe_color_renderable(ctx, GL_RGBA, GL_RGBA, GL_HALF_FLOAT_OES);
+            c->float_render = false;
+        }
+    }
+    return DG_OK;
+}
+
+/* ---- the headless default framebuffer --------------------------------- */
+
+static dg_result create_default_fbo(dg_context *ctx) {
+    dgi_fbo_api *f = &ctx->fbo;
+    if (!ctx->caps.fbo)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "headless context without framebuffer objects (GL_OES_framebuffer_object missing)");
+    GLuint rb[2];
+    f->gen_framebuffers(1, &ctx->default_fbo);
+    f->gen_renderbuffers(2, rb);
+    ctx->default_color_rb = rb[0];
+    ctx->default_depth_rb = rb[1];
+    f->bind_framebuffer(GL_FRAMEBUFFER, ctx->default_fbo);
+    f->bind_renderbuffer(GL_RENDERBUFFER, rb[0]);
+    f->renderbuffer_storage(GL_RENDERBUFFER, ctx->backend == DG_BACKEND_FIXED ? GL_RGBA8_OES : GL_RGBA8, ctx->width, ctx->height);
+    f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+    f->bind_renderbuffer(GL_RENDERBUFFER, rb[1]);
+    if (ctx->caps.fbo_packed_depth_stencil) {
+        f->renderbuffer_storage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8_OES, ctx->width, ctx->height);
+        f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+        f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+        ctx->caps.stencil_bits = 8;
+        ctx->caps.depth_bits = 24;
+    } else {
+        f->renderbuffer_storage(GL_RENDERBUFFER, ctx->caps.fbo_depth24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16,
+                                ctx->width, ctx->height);
+        f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+        ctx->caps.stencil_bits = 0;
+        ctx->caps.depth_bits = ctx->caps.fbo_depth24 ? 24 : 16;
+        dgi_log(DG_LOG_WARN, "no packed depth-stencil: the default framebuffer has no stencil (planar shadows unavailable)");
+    }
+    GLenum status = f->check_framebuffer_status(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "default framebuffer incomplete (status 0x%04x)", status);
+    return dgi_gl_check_always(ctx, "create default framebuffer");
+}
+
+static dg_result finish_setup(dg_context *ctx) {
+    dg_result r = read_caps(ctx);
+    if (r != DG_OK) return r;
+    if (ctx->surface == EGL_NO_SURFACE && !ctx->window && !ctx->adopted) {
+        r = create_default_fbo(ctx);
+        if (r != DG_OK) return r;
+    } else {
+        GLint bits = 0;
+        glGetIntegerv(GL_STENCIL_BITS, &bits);
+        ctx->caps.stencil_bits = bits;
+        glGetIntegerv(GL_DEPTH_BITS, &bits);
+        ctx->caps.depth_bits = bits;
+        while (glGetError() != GL_NO_ERROR) {
+        }
+    }
+    dgi_bind_framebuffer(ctx, 0, ctx->width, ctx->height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    ctx->render.view = dg_mat4_identity();
+    ctx->render.proj = dg_mat4_identity();
+    ctx->last_finish = dg_time_seconds();
+    dgi_log(DG_LOG_INFO, "context: %s on %s via %s (%s backend)", ctx->caps.version, ctx->caps.renderer,
+            ctx->platform_name, dg_backend_name(ctx->backend));
+    return DG_OK;
+}
+
+static dg_result try_platform(dg_context *ctx, dg_platform platform, int es_major) {
+    EGLDisplay dpy = EGL_NO_DISPLAY;
+    const char *client_exts = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    bool pbuffer = false;
+    switch (platform) {
+    case DG_PLATFORM_SURFACELESS:
+        if (!dgi_has_extension(client_exts, "EGL_MESA_platform_surfaceless"))
+            return dgi_fail(DG_ERR_NO_CONTEXT, "EGL_MESA_platform_surfaceless not available");
+        dpy = platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY);
+        ctx->platform_name = "surfaceless";
+        break;
+    case DG_PLATFORM_DEVICE:
+        if (!dgi_has_extension(client_exts, "EGL_EXT_platform_device"))
+            return dgi_fail(DG_ERR_NO_CONTEXT, "EGL_EXT_platform_device not available");
+        dpy = device_display();
+        ctx->platform_name = "device";
+        break;
+    default:
+        dpy = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+        pbuffer = true;
+        ctx->platform_name = "pbuffer";
+        break;
+    }
+    if (dpy == EGL_NO_DISPLAY) return dgi_fail(DG_ERR_NO_CONTEXT, "no EGL display for platform %s", ctx->platform_name);
+    ctx->platform = platform;
+    dg_result r = egl_create(ctx, dpy, pbuffer, es_major);
+    if (r != DG_OK) egl_destroy(ctx);
+    return r;
+}
+
+static void context_free(dg_context *ctx) {
+    if (!ctx) return;
+    if (ctx->display != EGL_NO_DISPLAY && ctx->display != NULL && ctx->egl_context != EGL_NO_CONTEXT)
+        eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context);
+    if (ctx->adopted || ctx->egl_context != EGL_NO_CONTEXT || ctx->window) {
+        dgi_shader_backend_destroy(ctx);
+        dgi_fixed_backend_destroy(ctx);
+        if (ctx->default_fbo && ctx->fbo.delete_framebuffers) {
+            GLuint rb[2] = {ctx->default_color_rb, ctx->default_depth_rb};
+            ctx->fbo.delete_framebuffers(1, &ctx->default_fbo);
+            ctx->fbo.delete_renderbuffers(2, rb);
+        }
+    }
+    if (ctx->window) dgi_window_destroy(ctx);
+    else if (!ctx->adopted) egl_destroy(ctx);
+    free(ctx);
+}
+
+dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
+    DGI_CHECK_ARG(out, "dg_context_create", "out is NULL");
+    *out = NULL;
+    dg_context_desc desc;
+    memset(&desc, 0, sizeof desc);
+    if (desc_in) desc = *desc_in;
+    if (desc.width == 0) desc.width = 256;
+    if (desc.height == 0) desc.height = 256;
+    if (desc.width < 0 || desc.height < 0 || desc.width > 16384 || desc.height > 16384)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create: size %dx%d out of range 1..16384",
+                        desc.width, desc.height);
+    if ((unsigned)desc.profile > DG_PROFILE_ES3 || (unsigned)desc.platform > DG_PLATFORM_WINDOW)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create: unknown profile or platform");
+
+    dg_context *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create: out of memory");
+    ctx->profile = desc.profile;
+    ctx->width = desc.width;
+    ctx->height = desc.height;
+    ctx->display = EGL_NO_DISPLAY;
+    ctx->egl_context = EGL_NO_CONTEXT;
+    ctx->surface = EGL_NO_SURFACE;
+#if defined(DMGL_GL_CHECKS)
+    ctx->gl_checks = true;
+#else
+    ctx->gl_checks = desc.debug_gl;
+#endif
+
+    /* ES versions to try in order. */
+    int versions[3], nversions = 0;
+    switch (desc.profile) {
+    case DG_PROFILE_ES1: versions[nversions++] = 1; break;
+    case DG_PROFILE_ES2: versions[nversions++] = 2; break;
+    case DG_PROFILE_ES3: versions[nversions++] = 3; break;
+    default: versions[0] = 3; versions[1] = 2; versions[2] = 1; nversions = 3; break;
+    }
+
+    dg_result r = DG_ERR_NO_CONTEXT;
+    if (desc.platform == DG_PLATFORM_WINDOW) {
+        ctx->platform = DG_PLATFORM_WINDOW;
+        ctx->platform_name = "window";
+        for (int v = 0; v < nversions && r != DG_OK; ++v)
+            r = dgi_window_create(ctx, &desc, versions[v]);
+    } else {
+        dg_platform order[3];
+        int n = 0;
+        if (desc.platform == DG_PLATFORM_AUTO) {
+            order[n++] = DG_PLATFORM_SURFACELESS;
+            order[n++] = DG_PLATFORM_DEVICE;
+            order[n++] = DG_PLATFORM_PBUFFER;
+        } else {
+            order[n++] = desc.platform;
+        }
+        char first_error[256] = "";
+        for (int v = 0; v < nversions && r != DG_OK; ++v)
+            for (int i = 0; i < n && r != DG_OK; ++i) {
+                r = try_platform(ctx, order[i], versions[v]);
+                if (r != DG_OK && !first_error[0]) snprintf(first_error, sizeof first_error, "%s", dg_last_error());
+            }
+        if (r != DG_OK) {
+            context_free(ctx);
+            return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_create: no OpenGL ES %s context could be created (%s)",
+                            dg_profile_name(desc.profile), first_error);
+        }
+    }
+    if (r == DG_OK) r = finish_setup(ctx);
+    if (r != DG_OK) {
+        char msg[1024];
+        snprintf(msg, sizeof msg, "%s", dg_last_error());
+        dg_result code = r;
+        context_free(ctx);
+        return dgi_fail(code, "dg_context_create: %s", msg);
+    }
+    *out = ctx;
+    return DG_OK;
+}
+
+dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
+    DGI_CHECK_ARG(out, "dg_context_create_from_current", "out is NULL");
+    *out = NULL;
+    if ((unsigned)profile > DG_PROFILE_ES3)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create_from_current: unknown profile");
+    if (!glGetString(GL_VERSION))
+        return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_create_from_current: no OpenGL ES context is current");
+    dg_context *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create_from_current: out of memory");
+    ctx->adopted = true;
+    ctx->profile = profile;
+    ctx->platform_name = "adopted";
+    ctx->display = eglGetCurrentDisplay();
+    ctx->egl_context = eglGetCurrentContext();
+    ctx->surface = eglGetCurrentSurface(EGL_DRAW);
+    GLint vp[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_VIEWPORT, vp);
+    ctx->width = vp[2] > 0 ? vp[2] : 1;
+    ctx->height = vp[3] > 0 ? vp[3] : 1;
+#if defined(DMGL_GL_CHECKS)
+    ctx->gl_checks = true;
+#endif
+    dg_result r = finish_setup(ctx);
+    if (r != DG_OK) {
+        ctx->display = EGL_NO_DISPLAY;
+        free(ctx);
+        return r;
+    }
+    *out = ctx;
+    return DG_OK;
+}
+
+void dg_context_destroy(dg_context *ctx) { context_free(ctx); }
+
+void dgi_ensure_current(dg_context *ctx) {
+    if (!ctx || ctx->window) {
+        if (ctx && ctx->window) dgi_window_make_current(ctx);
+        return;
+    }
+    if (ctx->egl_context != EGL_NO_CONTEXT && eglGetCurrentContext() != ctx->egl_context)
+        eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context);
+}
+
+dg_result dg_context_make_current(dg_context *ctx) {
+    DGI_CHECK_CTX(ctx, "dg_context_make_current");
+    if (ctx->window) return dgi_window_make_current(ctx);
+    if (ctx->egl_context == EGL_NO_CONTEXT) return DG_OK;
+    if (!eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context))
+        return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_make_current: eglMakeCurrent failed (%s)",
+                        egl_error_name(eglGetError()));
+    return DG_OK;
+}
+
+const dg_caps *dg_context_caps(const dg_context *ctx) { return ctx ? &ctx->caps : NULL; }
+dg_backend dg_context_backend(const dg_context *ctx) { return ctx ? ctx->backend : DG_BACKEND_NONE; }
+dg_profile dg_context_profile(const dg_context *ctx) { return ctx ? ctx->profile : DG_PROFILE_DEFAULT; }
+const char *dg_context_platform_name(const dg_context *ctx) { return ctx ? ctx->platform_name : ""; }
+
+void dg_context_size(const dg_context *ctx, int *w, int *h) {
+    if (w) *w = ctx ? ctx->width : 0;
+    if (h) *h = ctx ? ctx->height : 0;
+}
+
+void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
+    GLuint target = fbo ? fbo : ctx->default_fbo;
+    if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
+    ctx->bound_fbo = fbo;
+    if (!fbo) ctx->bound_format = DG_FORMAT_RGBA8;
+    ctx->viewport[0] = 0;
+    ctx->viewport[1] = 0;
+    ctx->viewport[2] = width;
+    ctx->viewport[3] = height;
+    glViewport(0, 0, width, height);
+}
+
+dg_result dg_context_bind_default(dg_context *ctx) {
+    DGI_CHECK_CTX(ctx, "dg_context_bind_default");
+    dgi_ensure_current(ctx);
+    if (ctx->window) dgi_window_update_size(ctx);
+    dgi_bind_framebuffer(ctx, 0, ctx->width, ctx->height);
+    return dgi_gl_check(ctx, "dg_context_bind_default");
+}
+
+dg_result dg_context_swap(dg_context *ctx) {
+    DGI_CHECK_CTX(ctx, "dg_context_swap");
+    if (ctx->window) return dgi_window_swap(ctx);
+    return DG_OK;
+}
+
+bool dg_context_should_close(const dg_context *ctx) { return ctx && ctx->window && dgi_window_should_close(ctx); }
+void *dg_context_native_window(const dg_context *ctx) { return ctx ? ctx->window : NULL; }
+
+double dg_context_finish_frame(dg_context *ctx) {
+    if (!ctx) return 0.0;
+    dgi_ensure_current(ctx);
+    glFinish();
+    double now = dg_time_seconds();
+    double dt = now - ctx->last_finish;
+    ctx->last_finish = now;
+    return dt;
+}
+
+void dg_clear(dg_context *ctx, float r, float g, float b, float a) {
+    if (!ctx) return;
+    dgi_ensure_current(ctx);
+    glClearColor(r, g, b, a);
+    glClearDepthf(1.0f);
+    glClearStencil(0);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glStencilMask(0xFF);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+}
+
+static const char *gl_error_name(GLenum e) {
+    switch (e) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    default: return "GL error";
+    }
+}
+
+dg_result dgi_gl_check_always(dg_context *ctx, const char *op) {
+    (void)ctx;
+    GLenum first = glGetError();
+    if (first == GL_NO_ERROR) return DG_OK;
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    return dgi_fail(first == GL_OUT_OF_MEMORY ? DG_ERR_OUT_OF_MEMORY : DG_ERR_GL, "%s: %s (0x%04x)", op,
+                    gl_error_name(first), first);
+}
+
+dg_result dgi_gl_check(dg_context *ctx, const char *op) {
+    if (!ctx || !ctx->gl_checks) return DG_OK;
+    return dgi_gl_check_always(ctx, op);
+}
+
+dg_result dg_context_check_gl(dg_context *ctx, const char *operation) {
+    DGI_CHECK_CTX(ctx, "dg_context_check_gl");
+    dgi_ensure_current(ctx);
+    return dgi_gl_check_always(ctx, operation ? operation : "GL");
+}

@@ -1,0 +1,93 @@
+/* The dg_context structure and helpers every layer uses. Not installed. */
+#ifndef DMGL_CONTEXT_INTERNAL_H
+#define DMGL_CONTEXT_INTERNAL_H
+
+#include "core/gl.h"
+#include "core/internal.h"
+#include "dmgl/context.h"
+#include "dmgl/render.h"
+#include "dmgl/effect_fog.h"
+
+/* Framebuffer-object entry points: core on ES 2/3, OES extension on ES 1.1
+ * (looked up through eglGetProcAddress), so core code calls one table. */
+typedef struct dgi_fbo_api {
+    void (*gen_framebuffers)(GLsizei, GLuint *);
+    void (*delete_framebuffers)(GLsizei, const GLuint *);
+    void (*bind_framebuffer)(GLenum, GLuint);
+    void (*framebuffer_texture_2d)(GLenum, GLenum, GLenum, GLuint, GLint);
+    void (*framebuffer_renderbuffer)(GLenum, GLenum, GLenum, GLuint);
+    GLenum (*check_framebuffer_status)(GLenum);
+    void (*gen_renderbuffers)(GLsizei, GLuint *);
+    void (*delete_renderbuffers)(GLsizei, const GLuint *);
+    void (*bind_renderbuffer)(GLenum, GLuint);
+    void (*renderbuffer_storage)(GLenum, GLenum, GLsizei, GLsizei);
+    void (*generate_mipmap)(GLenum);
+} dgi_fbo_api;
+
+/* Per-context state of the rendering API (camera, light, fog...). */
+typedef struct dgi_render_state {
+    dg_mat4 view, proj;
+    dg_vec3 eye;          /* camera position in world space */
+    dg_light light;
+    bool light_set;
+    dg_fog fog;
+    bool fog_enabled;
+} dgi_render_state;
+
+struct dgi_shader_backend;
+struct dgi_fixed_backend;
+
+struct dg_context {
+    dg_profile profile;
+    dg_backend backend;
+    dg_caps caps;
+    dg_platform platform;
+    const char *platform_name;
+    bool adopted;
+    bool gl_checks;
+
+    EGLDisplay display;
+    EGLContext egl_context;
+    EGLSurface surface;
+    void *window; /* GLFWwindow */
+
+    int width, height;
+    /* Headless contexts draw into this FBO as their default framebuffer. */
+    GLuint default_fbo, default_color_rb, default_depth_rb;
+    GLuint bound_fbo;
+    int bound_format; /* dg_format of the bound target's colour (RGBA8 for the default) */
+    int viewport[4];
+
+    dgi_fbo_api fbo;
+    double last_finish;
+
+    dgi_render_state render;
+    struct dgi_shader_backend *shader;
+    struct dgi_fixed_backend *fixed;
+};
+
+/* Make ctx current if it is not (cheap: compares EGL's current context). */
+void dgi_ensure_current(dg_context *ctx);
+/* Report a pending GL error under `op` when checks are on; DG_OK otherwise. */
+dg_result dgi_gl_check(dg_context *ctx, const char *op);
+/* Drain the GL error flag and report the first error, checks on or not. */
+dg_result dgi_gl_check_always(dg_context *ctx, const char *op);
+/* Bind a framebuffer object and remember it (0 = the context's default). */
+void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height);
+/* Is the extension in the context's extension string? */
+bool dgi_has_extension(const char *extensions, const char *name);
+static inline bool dgi_is_fixed(const dg_context *ctx) { return ctx->backend == DG_BACKEND_FIXED; }
+static inline bool dgi_is_shader(const dg_context *ctx) { return ctx->backend == DG_BACKEND_SHADER; }
+/* The ES 3 API may be used (driver is 3.x and the profile is not ES 2). */
+static inline bool dgi_es3(const dg_context *ctx) { return ctx->caps.es3; }
+
+/* Backends release their caches at context destruction. */
+void dgi_shader_backend_destroy(dg_context *ctx);
+void dgi_fixed_backend_destroy(dg_context *ctx);
+
+#define DGI_CHECK_CTX(ctx, fn)                                                          \
+    do {                                                                                \
+        if (!(ctx)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: context is NULL", fn); \
+    } while (0)
+
+#endif

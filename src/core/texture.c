@@ -1,0 +1,576 @@
+/* 2D and cube textures, offscreen render targets, read-back. */
+#include "core/texture_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static bool is_pot(int v) { return v > 0 && (v & (v - 1)) == 0; }
+static bool is_float_format(dg_format f) { return f == DG_FORMAT_RGBA16F || f == DG_FORMAT_RGBA32F; }
+static int format_channels(dg_format f) {
+    switch (f) {
+    case DG_FORMAT_RGB8: return 3;
+    case DG_FORMAT_R8: return 1;
+    default: return 4;
+    }
+}
+
+uint16_t dgi_float_to_half(float f) {
+    uint32_t x;
+    memcpy(&x, &f, 4);
+    uint32_t sign = (x >> 16) & 0x8000u;
+    uint32_t mant = x & 0x7FFFFFu;
+    int exp = (int)((x >> 23) & 0xFF);
+    if (exp == 0xFF) return (uint16_t)(sign | 0x7C00u | (mant ? 0x200u : 0)); /* inf / nan */
+    int e = exp - 127 + 15;
+    if (e >= 31) return (uint16_t)(sign | 0x7C00u);                          /* overflow: inf */
+    if (e <= 0) {                                                            /* subnormal or zero */
+        if (e < -10) return (uint16_t)sign;
+        mant |= 0x800000u;
+        int shift = 14 - e;
+        uint32_t half = mant >> shift;
+        uint32_t rem = mant & ((1u << shift) - 1), mid = 1u << (shift - 1);
+        if (rem > mid || (rem == mid && (half & 1))) half++;
+        return (uint16_t)(sign | half);
+    }
+    uint32_t half = sign | ((uint32_t)e << 10) | (mant >> 13);
+    uint32_t rem = mant & 0x1FFFu;
+    if (rem > 0x1000u || (rem == 0x1000u && (half & 1))) half++; /* may carry into the exponent: correct */
+    return (uint16_t)half;
+}
+
+float dgi_half_to_float(uint16_t h) {
+    uint32_t sign = (uint32_t)(h & 0x8000u) << 16;
+    int exp = (h >> 10) & 0x1F;
+    uint32_t mant = h & 0x3FFu;
+    uint32_t x;
+    if (exp == 0) {
+        if (mant == 0) x = sign;
+        else {
+            float f = ldexpf((float)mant, -24);
+            return (h & 0x8000u) ? -f : f;
+        }
+    } else if (exp == 31) {
+        x = sign | 0x7F800000u | (mant << 13);
+    } else {
+        x = sign | ((uint32_t)(exp - 15 + 127) << 23) | (mant << 13);
+    }
+    float f;
+    memcpy(&f, &x, 4);
+    return f;
+}
+
+dg_result dgi_texture_gl_format(const dg_context *ctx, dg_format format, GLint *internal, GLenum *fmt, GLenum *type) {
+    bool es3 = ctx->caps.es3;
+    switch (format) {
+    case DG_FORMAT_RGBA8: *internal = GL_RGBA; *fmt = GL_RGBA; *type = GL_UNSIGNED_BYTE; return DG_OK;
+    case DG_FORMAT_RGB8: *internal = GL_RGB; *fmt = GL_RGB; *type = GL_UNSIGNED_BYTE; return DG_OK;
+    case DG_FORMAT_R8:
+        if (es3) { *internal = GL_R8; *fmt = GL_RED; }
+        else { *internal = GL_LUMINANCE; *fmt = GL_LUMINANCE; }
+        *type = GL_UNSIGNED_BYTE;
+        return DG_OK;
+    case DG_FORMAT_RGBA16F:
+        if (!ctx->caps.half_float_texture)
+            return dgi_fail(DG_ERR_UNSUPPORTED, "RGBA16F textures need %s", es3 ? "ES 3" : "GL_OES_texture_half_float");
+        if (es3) { *internal = GL_RGBA16F; *fmt = GL_RGBA; *type = GL_HALF_FLOAT; }
+        else { *internal = GL_RGBA; *fmt = GL_RGBA; *type = GL_HALF_FLOAT_OES; }
+        return DG_OK;
+    case DG_FORMAT_RGBA32F:
+        if (!ctx->caps.float_texture)
+            return dgi_fail(DG_ERR_UNSUPPORTED, "RGBA32F textures need %s", es3 ? "ES 3" : "GL_OES_texture_float");
+        *internal = es3 ? GL_RGBA32F : GL_RGBA;
+        *fmt = GL_RGBA;
+        *type = GL_FLOAT;
+        return DG_OK;
+    }
+    return dgi_fail(DG_ERR_INVALID_ARGUMENT, "unknown texture format %d", (int)format);
+}
+
+/* Upload one level-0 image; float data is converted to halves where the
+ * upload type is half float. */
+static dg_result upload(dg_texture *t, GLenum target, const void *data) {
+    size_t count = (size_t)t->width * t->height * (size_t)format_channels(t->format);
+    uint16_t *halves = NULL;
+    const void *src = data;
+    if (data && (t->gl_type == GL_HALF_FLOAT || t->gl_type == GL_HALF_FLOAT_OES)) {
+        halves = malloc(count * sizeof *halves);
+        if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture upload: out of memory");
+        const float *f = data;
+        for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(f[i]);
+        src = halves;
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(target, 0, t->internal_format, t->width, t->height, 0, t->gl_format, t->gl_type, src);
+    free(halves);
+    return dgi_gl_check_always(t->ctx, "glTexImage2D");
+}
+
+static GLint gl_wrap(dg_wrap w) {
+    switch (w) {
+    case DG_WRAP_CLAMP: return GL_CLAMP_TO_EDGE;
+    case DG_WRAP_MIRROR: return GL_MIRRORED_REPEAT;
+    default: return GL_REPEAT;
+    }
+}
+
+dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_texture **out) {
+    DGI_CHECK_ARG(out, "dg_texture_create", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_texture_create");
+    DGI_CHECK_ARG(desc, "dg_texture_create", "desc is NULL");
+    dgi_ensure_current(ctx);
+    const dg_caps *caps = &ctx->caps;
+    dg_texture_desc d = *desc;
+    if ((unsigned)d.type > DG_TEXTURE_CUBE || (unsigned)d.format > DG_FORMAT_RGBA32F ||
+        (unsigned)d.filter > DG_FILTER_NEAREST || (unsigned)d.wrap > DG_WRAP_MIRROR)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_create: unknown type, format, filter or wrap");
+    int max = d.type == DG_TEXTURE_CUBE ? caps->max_cube_map_size : caps->max_texture_size;
+    if (d.width <= 0 || d.height <= 0 || d.width > max || d.height > max)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_create: size %dx%d out of range 1..%d", d.width, d.height, max);
+    if (d.type == DG_TEXTURE_CUBE) {
+        if (!caps->cube_map) return dgi_fail(DG_ERR_UNSUPPORTED, "dg_texture_create: cube maps need GL_OES_texture_cube_map");
+        if (d.width != d.height)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_create: cube faces must be square (%dx%d)", d.width, d.height);
+    }
+    bool pot = is_pot(d.width) && is_pot(d.height);
+    if (!pot && !caps->npot && (d.mipmaps || d.wrap != DG_WRAP_CLAMP)) {
+        if (dgi_is_fixed(ctx) && !pot)
+            return dgi_fail(DG_ERR_UNSUPPORTED, "dg_texture_create: %dx%d is not a power of two (ES 1.1 without NPOT)", d.width, d.height);
+        dgi_log(DG_LOG_WARN, "texture %dx%d is not a power of two: using clamp and no mipmaps (no full NPOT support)",
+                d.width, d.height);
+        d.mipmaps = false;
+        d.wrap = DG_WRAP_CLAMP;
+    }
+    if (dgi_is_fixed(ctx) && d.wrap == DG_WRAP_MIRROR) {
+        dgi_log(DG_LOG_WARN, "ES 1.1 has no mirrored repeat: using repeat");
+        d.wrap = DG_WRAP_REPEAT;
+    }
+    if (is_float_format(d.format) && d.mipmaps) {
+        dgi_log(DG_LOG_WARN, "float textures are not mipmapped");
+        d.mipmaps = false;
+    }
+    bool linear_ok = !is_float_format(d.format) ||
+                     (d.format == DG_FORMAT_RGBA32F ? caps->float_linear : caps->half_float_linear);
+    if (d.filter == DG_FILTER_LINEAR && !linear_ok) {
+        dgi_log(DG_LOG_WARN, "linear filtering of %s textures unsupported here: using nearest",
+                d.format == DG_FORMAT_RGBA32F ? "RGBA32F" : "RGBA16F");
+        d.filter = DG_FILTER_NEAREST;
+    }
+
+    dg_texture *t = calloc(1, sizeof *t);
+    if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_create: out of memory");
+    t->ctx = ctx;
+    t->type = d.type;
+    t->target = d.type == DG_TEXTURE_CUBE ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
+    t->format = d.format;
+    t->width = d.width;
+    t->height = d.height;
+    t->mipmaps = d.mipmaps;
+    dg_result r = dgi_texture_gl_format(ctx, d.format, &t->internal_format, &t->gl_format, &t->gl_type);
+    if (r != DG_OK) {
+        free(t);
+        return r;
+    }
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glGenTextures(1, &t->name);
+    glBindTexture(t->target, t->name);
+    GLint minf = d.filter == DG_FILTER_NEAREST ? (d.mipmaps ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST)
+                                               : (d.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTexParameteri(t->target, GL_TEXTURE_MIN_FILTER, minf);
+    glTexParameteri(t->target, GL_TEXTURE_MAG_FILTER, d.filter == DG_FILTER_NEAREST ? GL_NEAREST : GL_LINEAR);
+    GLint wrap = d.type == DG_TEXTURE_CUBE ? GL_CLAMP_TO_EDGE : gl_wrap(d.wrap);
+    glTexParameteri(t->target, GL_TEXTURE_WRAP_S, wrap);
+    glTexParameteri(t->target, GL_TEXTURE_WRAP_T, wrap);
+#if defined(DMGL_HAVE_FIXED)
+    if (dgi_is_fixed(ctx) && d.mipmaps) glTexParameteri(t->target, GL_GENERATE_MIPMAP, GL_TRUE);
+#endif
+    int faces = d.type == DG_TEXTURE_CUBE ? 6 : 1;
+    for (int f = 0; f < faces && r == DG_OK; ++f) {
+        GLenum target = d.type == DG_TEXTURE_CUBE ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f) : GL_TEXTURE_2D;
+        r = upload(t, target, d.data[f]);
+    }
+    if (r == DG_OK && d.mipmaps && !dgi_is_fixed(ctx)) {
+        glGenerateMipmap(t->target);
+        r = dgi_gl_check_always(ctx, "glGenerateMipmap");
+    }
+    glBindTexture(t->target, 0);
+    if (r != DG_OK) {
+        dg_texture_destroy(t);
+        return r;
+    }
+    *out = t;
+    return DG_OK;
+}
+
+void dg_texture_destroy(dg_texture *t) {
+    if (!t) return;
+    if (t->name) {
+        dgi_ensure_current(t->ctx);
+        glDeleteTextures(1, &t->name);
+    }
+    free(t);
+}
+
+dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
+    DGI_CHECK_ARG(t, "dg_texture_update", "texture is NULL");
+    DGI_CHECK_ARG(data, "dg_texture_update", "data is NULL");
+    int faces = t->type == DG_TEXTURE_CUBE ? 6 : 1;
+    if (face < 0 || face >= faces)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_update: face %d out of range 0..%d", face, faces - 1);
+    dgi_ensure_current(t->ctx);
+    glBindTexture(t->target, t->name);
+    GLenum target = t->type == DG_TEXTURE_CUBE ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face) : GL_TEXTURE_2D;
+    size_t count = (size_t)t->width * t->height * (size_t)format_channels(t->format);
+    uint16_t *halves = NULL;
+    const void *src = data;
+    if (t->gl_type == GL_HALF_FLOAT || t->gl_type == GL_HALF_FLOAT_OES) {
+        halves = malloc(count * sizeof *halves);
+        if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_update: out of memory");
+        for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(((const float *)data)[i]);
+        src = halves;
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexSubImage2D(target, 0, 0, 0, t->width, t->height, t->gl_format, t->gl_type, src);
+    free(halves);
+    if (t->mipmaps && !dgi_is_fixed(t->ctx)) glGenerateMipmap(t->target);
+    glBindTexture(t->target, 0);
+    return dgi_gl_check_always(t->ctx, "dg_texture_update");
+}
+
+void dg_texture_size(const dg_texture *t, int *w, int *h) {
+    if (w) *w = t ? t->width : 0;
+    if (h) *h = t ? t->height : 0;
+}
+dg_format dg_texture_format(const dg_texture *t) { return t ? t->format : DG_FORMAT_RGBA8; }
+dg_texture_type dg_texture_get_type(const dg_texture *t) { return t ? t->type : DG_TEXTURE_2D; }
+unsigned dg_texture_gl_name(const dg_texture *t) { return t ? t->name : 0; }
+
+/* Image rows top-to-bottom -> GL rows bottom-to-top, channels matched. */
+static dg_result image_to_gl(const dg_image *img, int channels, uint8_t **out) {
+    size_t w = (size_t)img->width, h = (size_t)img->height;
+    uint8_t *buf = malloc(w * h * (size_t)channels);
+    if (!buf) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture from image: out of memory");
+    for (size_t y = 0; y < h; ++y) {
+        const uint8_t *src = img->pixels + (h - 1 - y) * w * (size_t)img->channels;
+        uint8_t *dst = buf + y * w * (size_t)channels;
+        for (size_t x = 0; x < w; ++x) {
+            const uint8_t *s = src + x * (size_t)img->channels;
+            uint8_t px[4];
+            if (img->channels == 1) px[0] = px[1] = px[2] = s[0], px[3] = 255;
+            else if (img->channels == 3) px[0] = s[0], px[1] = s[1], px[2] = s[2], px[3] = 255;
+            else memcpy(px, s, 4);
+            if (channels == 1) dst[x] = img->channels == 1 ? s[0] : (uint8_t)((px[0] * 77 + px[1] * 150 + px[2] * 29) >> 8);
+            else memcpy(dst + x * (size_t)channels, px, (size_t)channels);
+        }
+    }
+    *out = buf;
+    return DG_OK;
+}
+
+static bool image_ok(const dg_image *img) {
+    return img && img->pixels && img->width > 0 && img->height > 0 &&
+           (img->channels == 1 || img->channels == 3 || img->channels == 4);
+}
+
+dg_result dg_texture_from_image(dg_context *ctx, const dg_image *img, const dg_texture_desc *desc, dg_texture **out) {
+    DGI_CHECK_ARG(out, "dg_texture_from_image", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_texture_from_image");
+    DGI_CHECK_ARG(image_ok(img), "dg_texture_from_image", "image is NULL or empty");
+    dg_texture_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if (is_float_format(d.format))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_from_image: 8-bit images make 8-bit textures");
+    d.type = DG_TEXTURE_2D;
+    d.width = img->width;
+    d.height = img->height;
+    uint8_t *buf = NULL;
+    dg_result r = image_to_gl(img, format_channels(d.format), &buf);
+    if (r != DG_OK) return r;
+    d.data[0] = buf;
+    r = dg_texture_create(ctx, &d, out);
+    free(buf);
+    return r;
+}
+
+dg_result dg_texture_load(dg_context *ctx, const char *path, const dg_texture_desc *desc, dg_texture **out) {
+    DGI_CHECK_ARG(out, "dg_texture_load", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_texture_load");
+    dg_image img;
+    dg_result r = dg_image_load(path, 4, &img);
+    if (r != DG_OK) return r;
+    dg_texture_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    else d.mipmaps = true;
+    r = dg_texture_from_image(ctx, &img, &d, out);
+    dg_image_free(&img);
+    return r;
+}
+
+dg_result dg_texture_cube_from_images(dg_context *ctx, const dg_image faces[6], const dg_texture_desc *desc, dg_texture **out) {
+    DGI_CHECK_ARG(out, "dg_texture_cube_from_images", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_texture_cube_from_images");
+    DGI_CHECK_ARG(faces, "dg_texture_cube_from_images", "faces is NULL");
+    for (int f = 0; f < 6; ++f) {
+        if (!image_ok(&faces[f]))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_cube_from_images: face %d is NULL or empty", f);
+        if (faces[f].width != faces[0].width || faces[f].height != faces[0].width)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_cube_from_images: faces must be square and equal (face %d is %dx%d)",
+                            f, faces[f].width, faces[f].height);
+    }
+    dg_texture_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if (is_float_format(d.format))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_cube_from_images: 8-bit images make 8-bit textures");
+    d.type = DG_TEXTURE_CUBE;
+    d.width = d.height = faces[0].width;
+    uint8_t *bufs[6] = {0};
+    dg_result r = DG_OK;
+    int c = format_channels(d.format);
+    for (int f = 0; f < 6 && r == DG_OK; ++f) {
+        /* Cube faces are addressed with t growing downwards in the image
+         * (the RenderMan convention GL adopted), so rows go in unflipped. */
+        size_t n = (size_t)faces[f].width * faces[f].height;
+        bufs[f] = malloc(n * (size_t)c);
+        if (!bufs[f]) { r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_cube_from_images: out of memory"); break; }
+        for (size_t i = 0; i < n; ++i) {
+            const uint8_t *s = faces[f].pixels + i * (size_t)faces[f].channels;
+            for (int k = 0; k < c; ++k) {
+                uint8_t v = faces[f].channels == 1 ? s[0] : k < 3 ? s[k] : (faces[f].channels == 4 ? s[3] : 255);
+                bufs[f][i * (size_t)c + (size_t)k] = v;
+            }
+        }
+        d.data[f] = bufs[f];
+    }
+    if (r == DG_OK) r = dg_texture_create(ctx, &d, out);
+    for (int f = 0; f < 6; ++f) free(bufs[f]);
+    return r;
+}
+
+/* ---- render targets --------------------------------------------------- */
+
+dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
+    DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_render_target_create");
+    DGI_CHECK_ARG(desc, "dg_render_target_create", "desc is NULL");
+    dgi_ensure_current(ctx);
+    const dg_caps *caps = &ctx->caps;
+    if (!caps->fbo) return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: no framebuffer objects on this context");
+    dg_render_target_desc d = *desc;
+    if (d.cube) {
+        if (d.cube->type != DG_TEXTURE_CUBE)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: desc.cube is not a cube texture");
+        d.width = d.cube->width;
+        d.height = d.cube->height;
+        d.color_format = d.cube->format;
+    }
+    int max = caps->max_renderbuffer_size > 0 ? caps->max_renderbuffer_size : caps->max_texture_size;
+    if (max > caps->max_texture_size) max = caps->max_texture_size;
+    if (d.width <= 0 || d.height <= 0 || d.width > max || d.height > max)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: size %dx%d out of range 1..%d", d.width, d.height, max);
+    if ((unsigned)d.color_format > DG_FORMAT_RGBA32F)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: unknown colour format");
+    if (d.color_format == DG_FORMAT_RGBA32F && !caps->float_render)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA32F is not colour-renderable here (%s)",
+                        caps->es3 ? "needs GL_EXT_color_buffer_float" : "ES 2 has no float render targets");
+    if (d.color_format == DG_FORMAT_RGBA16F && !caps->half_float_render)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA16F is not colour-renderable here (%s)",
+                        caps->es3 ? "needs GL_EXT_color_buffer_(half_)float" : "needs GL_EXT_color_buffer_half_float");
+    bool want_depth = !d.no_depth;
+    if (d.stencil && !caps->fbo_packed_depth_stencil && !caps->fbo_separate_depth_stencil)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "dg_render_target_create: stencil needs packed depth-stencil (GL_OES_packed_depth_stencil) on this context");
+
+    dg_render_target *rt = calloc(1, sizeof *rt);
+    if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
+    rt->ctx = ctx;
+    rt->width = d.width;
+    rt->height = d.height;
+    rt->cube = d.cube;
+    dg_result r = DG_OK;
+    if (!d.cube) {
+        dg_texture_desc td;
+        memset(&td, 0, sizeof td);
+        td.width = d.width;
+        td.height = d.height;
+        td.format = d.color_format;
+        td.filter = d.filter;
+        td.wrap = d.wrap == DG_WRAP_REPEAT ? DG_WRAP_CLAMP : d.wrap; /* zero means clamp here */
+        td.render_target = true;
+        r = dg_texture_create(ctx, &td, &rt->color);
+        if (r != DG_OK) {
+            free(rt);
+            return r;
+        }
+    }
+    dgi_fbo_api *f = &ctx->fbo;
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    f->gen_framebuffers(1, &rt->fbo);
+    f->bind_framebuffer(GL_FRAMEBUFFER, rt->fbo);
+    if (rt->color)
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, rt->color->name, 0);
+    else
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X, d.cube->name, 0);
+    if (want_depth || d.stencil) {
+        f->gen_renderbuffers(1, &rt->depth_rb);
+        f->bind_renderbuffer(GL_RENDERBUFFER, rt->depth_rb);
+        if (d.stencil && caps->fbo_packed_depth_stencil) {
+            f->renderbuffer_storage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8_OES, d.width, d.height);
+            f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rt->depth_rb);
+            f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rt->depth_rb);
+            rt->has_stencil = true;
+        } else {
+            f->renderbuffer_storage(GL_RENDERBUFFER, caps->fbo_depth24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16,
+                                    d.width, d.height);
+            f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rt->depth_rb);
+            if (d.stencil) {
+                f->gen_renderbuffers(1, &rt->stencil_rb);
+                f->bind_renderbuffer(GL_RENDERBUFFER, rt->stencil_rb);
+                f->renderbuffer_storage(GL_RENDERBUFFER, GL_STENCIL_INDEX8_OES, d.width, d.height);
+                f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rt->stencil_rb);
+                rt->has_stencil = true;
+            }
+        }
+    }
+    GLenum status = f->check_framebuffer_status(GL_FRAMEBUFFER);
+    r = dgi_gl_check_always(ctx, "dg_render_target_create");
+    if (r == DG_OK && status != GL_FRAMEBUFFER_COMPLETE)
+        r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: framebuffer incomplete (status 0x%04x) for %dx%d format %d",
+                     status, d.width, d.height, (int)d.color_format);
+    dgi_bind_framebuffer(ctx, ctx->bound_fbo, ctx->viewport[2], ctx->viewport[3]);
+    if (r != DG_OK) {
+        dg_render_target_destroy(rt);
+        return r;
+    }
+    *out = rt;
+    return DG_OK;
+}
+
+void dg_render_target_destroy(dg_render_target *rt) {
+    if (!rt) return;
+    dg_context *ctx = rt->ctx;
+    dgi_ensure_current(ctx);
+    if (ctx->bound_fbo == rt->fbo && rt->fbo) dgi_bind_framebuffer(ctx, 0, ctx->width, ctx->height);
+    if (rt->fbo) ctx->fbo.delete_framebuffers(1, &rt->fbo);
+    if (rt->depth_rb) ctx->fbo.delete_renderbuffers(1, &rt->depth_rb);
+    if (rt->stencil_rb) ctx->fbo.delete_renderbuffers(1, &rt->stencil_rb);
+    dg_texture_destroy(rt->color);
+    free(rt);
+}
+
+dg_result dg_render_target_bind(dg_render_target *rt) {
+    DGI_CHECK_ARG(rt, "dg_render_target_bind", "render target is NULL");
+    dgi_ensure_current(rt->ctx);
+    dgi_bind_framebuffer(rt->ctx, rt->fbo, rt->width, rt->height);
+    rt->ctx->bound_format = rt->color ? (int)rt->color->format : (int)rt->cube->format;
+    return dgi_gl_check(rt->ctx, "dg_render_target_bind");
+}
+
+dg_result dg_render_target_set_face(dg_render_target *rt, dg_cube_face face) {
+    DGI_CHECK_ARG(rt, "dg_render_target_set_face", "render target is NULL");
+    if (!rt->cube) return dgi_fail(DG_ERR_STATE, "dg_render_target_set_face: not a cube-map target");
+    if ((unsigned)face > DG_CUBE_NEG_Z) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_set_face: face %d", (int)face);
+    dgi_ensure_current(rt->ctx);
+    dgi_bind_framebuffer(rt->ctx, rt->fbo, rt->width, rt->height);
+    rt->ctx->fbo.framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)face,
+                                        rt->cube->name, 0);
+    rt->ctx->bound_format = (int)rt->cube->format;
+    return dgi_gl_check(rt->ctx, "dg_render_target_set_face");
+}
+
+dg_texture *dg_render_target_texture(dg_render_target *rt) { return rt ? rt->color : NULL; }
+
+void dg_render_target_size(const dg_render_target *rt, int *w, int *h) {
+    if (w) *w = rt ? rt->width : 0;
+    if (h) *h = rt ? rt->height : 0;
+}
+
+/* ---- read-back --------------------------------------------------------- */
+
+static dg_result check_rect(dg_context *ctx, const char *fn, int x, int y, int w, int h) {
+    int vw = ctx->viewport[2], vh = ctx->viewport[3];
+    if (w <= 0 || h <= 0 || x < 0 || y < 0 || x + w > vw || y + h > vh)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: rectangle %d,%d %dx%d outside the %dx%d framebuffer", fn, x, y, w, h, vw, vh);
+    return DG_OK;
+}
+
+dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *out) {
+    DGI_CHECK_ARG(out, "dg_read_pixels", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_CTX(ctx, "dg_read_pixels");
+    dgi_ensure_current(ctx);
+    dg_result r = check_rect(ctx, "dg_read_pixels", x, y, w, h);
+    if (r != DG_OK) return r;
+    r = dg_image_alloc(w, h, 4, out);
+    if (r != DG_OK) return r;
+    uint8_t *tmp = malloc((size_t)w * h * 4);
+    if (!tmp) {
+        dg_image_free(out);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels: out of memory");
+    }
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
+    for (int row = 0; row < h; ++row) memcpy(out->pixels + (size_t)row * w * 4, tmp + (size_t)(h - 1 - row) * w * 4, (size_t)w * 4);
+    free(tmp);
+    r = dgi_gl_check_always(ctx, "dg_read_pixels");
+    if (r != DG_OK) dg_image_free(out);
+    return r;
+}
+
+dg_result dg_read_pixels_float(dg_context *ctx, int x, int y, int w, int h, float *out) {
+    DGI_CHECK_CTX(ctx, "dg_read_pixels_float");
+    DGI_CHECK_ARG(out, "dg_read_pixels_float", "out is NULL");
+    dgi_ensure_current(ctx);
+    dg_result r = check_rect(ctx, "dg_read_pixels_float", x, y, w, h);
+    if (r != DG_OK) return r;
+    size_t n = (size_t)w * h * 4;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    bool is_float = ctx->bound_fbo && (ctx->bound_format == DG_FORMAT_RGBA32F || ctx->bound_format == DG_FORMAT_RGBA16F);
+    if (is_float) {
+        if (ctx->caps.es3) {
+            glReadPixels(x, y, w, h, GL_RGBA, GL_FLOAT, out);
+            return dgi_gl_check_always(ctx, "dg_read_pixels_float");
+        }
+        GLint fmt = 0, type = 0;
+        glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &fmt);
+        glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+        if (fmt == GL_RGBA && type == GL_FLOAT) {
+            glReadPixels(x, y, w, h, GL_RGBA, GL_FLOAT, out);
+            return dgi_gl_check_always(ctx, "dg_read_pixels_float");
+        }
+        if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
+            uint16_t *tmp = malloc(n * sizeof *tmp);
+            if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
+            glReadPixels(x, y, w, h, GL_RGBA, (GLenum)type, tmp);
+            for (size_t i = 0; i < n; ++i) out[i] = dgi_half_to_float(tmp[i]);
+            free(tmp);
+            return dgi_gl_check_always(ctx, "dg_read_pixels_float");
+        }
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_read_pixels_float: float read-back unsupported on this context");
+    }
+    uint8_t *tmp = malloc(n);
+    if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
+    glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
+    for (size_t i = 0; i < n; ++i) out[i] = tmp[i] / 255.0f;
+    free(tmp);
+    return dgi_gl_check_always(ctx, "dg_read_pixels_float");
+}
+
+dg_result dg_save_framebuffer_png(dg_context *ctx, const char *path) {
+    DGI_CHECK_CTX(ctx, "dg_save_framebuffer_png");
+    DGI_CHECK_ARG(path, "dg_save_framebuffer_png", "path is NULL");
+    dg_image img;
+    dg_result r = dg_read_pixels(ctx, 0, 0, ctx->viewport[2], ctx->viewport[3], &img);
+    if (r != DG_OK) return r;
+    r = dg_image_save_png(&img, path);
+    dg_image_free(&img);
+    return r;
+}

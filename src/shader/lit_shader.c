@@ -1,0 +1,323 @@
+/* The lit shader of the shader backend: per-pixel Blinn-Phong with the
+ * effect features spliced in at fixed hooks, one cached program per
+ * combination of enabled features and their variants. */
+#include "shader/shader_backend.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Features in hook order. Each effect defines its feature in src/effects/. */
+extern const dgi_shader_feature dgi_shader_feature_bump;
+extern const dgi_shader_feature dgi_shader_feature_shadowmap;
+extern const dgi_shader_feature dgi_shader_feature_envmap;
+extern const dgi_shader_feature dgi_shader_feature_projector;
+extern const dgi_shader_feature dgi_shader_feature_fog;
+
+const dgi_shader_feature *const dgi_shader_features[] = {
+    &dgi_shader_feature_bump, &dgi_shader_feature_shadowmap, &dgi_shader_feature_envmap,
+    &dgi_shader_feature_projector, &dgi_shader_feature_fog,
+};
+const int dgi_shader_feature_count = (int)(sizeof dgi_shader_features / sizeof dgi_shader_features[0]);
+
+static const char *k_vs_head =
+    "attribute vec3 a_position;\n"
+    "attribute vec3 a_normal;\n"
+    "attribute vec2 a_uv;\n"
+    "attribute vec4 a_tangent;\n"
+    "uniform mat4 u_model;\n"
+    "uniform mat4 u_view;\n"
+    "uniform mat4 u_proj;\n"
+    "uniform mat3 u_normal_matrix;\n"
+    "varying vec3 v_world_pos;\n"
+    "varying vec3 v_world_normal;\n"
+    "varying vec3 v_eye_pos;\n"
+    "varying vec2 v_uv;\n";
+
+static const char *k_vs_main_head =
+    "void main() {\n"
+    "    vec4 obj_pos = vec4(a_position, 1.0);\n"
+    "    vec4 world_pos = u_model * obj_pos;\n"
+    "    vec4 eye_pos = u_view * world_pos;\n"
+    "    vec3 world_normal = normalize(u_normal_matrix * a_normal);\n"
+    "    v_world_pos = world_pos.xyz;\n"
+    "    v_world_normal = world_normal;\n"
+    "    v_eye_pos = eye_pos.xyz;\n"
+    "    v_uv = a_uv;\n"
+    "    gl_Position = u_proj * eye_pos;\n";
+
+static const char *k_fs_head =
+    "uniform vec4 u_kd;\n"
+    "uniform vec3 u_ks;\n"
+    "uniform vec3 u_ke;\n"
+    "uniform float u_shininess;\n"
+    "uniform vec3 u_eye;\n"
+    "uniform vec3 u_light_color;\n"
+    "uniform vec3 u_light_ambient;\n"
+    "uniform vec3 u_light_vector;  /* to the light (directional) or its position (point) */\n"
+    "uniform vec3 u_light_attenuation;\n"
+    "uniform float u_light_is_point;\n"
+    "#ifdef DG_BASE_TEXTURE\n"
+    "uniform sampler2D u_base_texture;\n"
+    "#endif\n"
+    "varying vec3 v_world_pos;\n"
+    "varying vec3 v_world_normal;\n"
+    "varying vec3 v_eye_pos;\n"
+    "varying vec2 v_uv;\n";
+
+static const char *k_fs_main_head =
+    "void main() {\n"
+    "    vec3 n = normalize(v_world_normal);\n"
+    "    vec3 view_dir = normalize(u_eye - v_world_pos);\n"
+    "    vec4 base = vec4(1.0);\n"
+    "#ifdef DG_BASE_TEXTURE\n"
+    "    base = texture2D(u_base_texture, v_uv);\n"
+    "#endif\n";
+
+static const char *k_fs_lighting =
+    "    float shadow = 1.0;\n"
+    "#ifdef DG_LIT\n"
+    "    vec3 to_light = u_light_vector - v_world_pos * u_light_is_point;\n"
+    "    float dist = length(to_light);\n"
+    "    vec3 l = to_light / max(dist, 1e-6);\n"
+    "    float att = 1.0;\n"
+    "    if (u_light_is_point > 0.5)\n"
+    "        att = 1.0 / max(u_light_attenuation.x + dist * (u_light_attenuation.y + dist * u_light_attenuation.z), 1e-6);\n"
+    "    float ndl = dot(n, l);\n"
+    "#endif\n";
+
+static const char *k_fs_lighting_tail =
+    "#ifdef DG_LIT\n"
+    "    vec3 h = normalize(l + view_dir);\n"
+    "    float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), u_shininess) : 0.0;\n"
+    "    vec3 lit = u_ke + att * (u_light_ambient * u_kd.rgb\n"
+    "             + shadow * u_light_color * (u_kd.rgb * max(ndl, 0.0) + u_ks * spec));\n"
+    "    lit = clamp(lit, 0.0, 1.0);\n"
+    "#else\n"
+    "    vec3 lit = clamp(u_kd.rgb + u_ke, 0.0, 1.0);\n"
+    "#endif\n"
+    "    vec4 color = vec4(lit, u_kd.a) * base;\n";
+
+#define DGI_SRC_MAX 32768
+
+static void append(char *dst, size_t *len, const char *s) {
+    if (!s) return;
+    size_t n = strlen(s);
+    if (*len + n + 1 >= DGI_SRC_MAX) return; /* sources are far smaller; the compiler reports truncation */
+    memcpy(dst + *len, s, n + 1);
+    *len += n;
+}
+
+static void upper_name(char *dst, size_t n, const char *name) {
+    size_t i = 0;
+    for (; name[i] && i + 1 < n; ++i) dst[i] = (char)((name[i] >= 'a' && name[i] <= 'z') ? name[i] - 32 : name[i]);
+    dst[i] = '\0';
+}
+
+static dg_result build_lit(dg_context *ctx, uint64_t key, bool base_texture, bool lit, const dgi_draw_state *st,
+                           dgi_program *out) {
+    (void)st;
+    char *vs = malloc(DGI_SRC_MAX), *fs = malloc(DGI_SRC_MAX);
+    char defines[2048];
+    if (!vs || !fs) {
+        free(vs);
+        free(fs);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "lit shader: out of memory");
+    }
+    size_t vl = 0, fl = 0, dl = 0;
+    vs[0] = fs[0] = defines[0] = '\0';
+    dl += (size_t)snprintf(defines + dl, sizeof defines - dl, "%s%s", base_texture ? "#define DG_BASE_TEXTURE 1\n" : "",
+                           lit ? "#define DG_LIT 1\n" : "");
+    for (int i = 0; i < dgi_shader_feature_count; ++i) {
+        if (!(key & (1ull << i))) continue;
+        char up[64];
+        upper_name(up, sizeof up, dgi_shader_features[i]->name);
+        unsigned variant = (unsigned)((key >> (16 + 6 * i)) & 63u);
+        dl += (size_t)snprintf(defines + dl, sizeof defines - dl, "#define DG_FEATURE_%s 1\n#define DG_%s_VARIANT %u\n", up,
+                               up, variant);
+    }
+    append(vs, &vl, k_vs_head);
+    append(fs, &fl, k_fs_head);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if (key & (1ull << i)) {
+            append(vs, &vl, dgi_shader_features[i]->vs_decl);
+            append(fs, &fl, dgi_shader_features[i]->fs_decl);
+        }
+    append(vs, &vl, k_vs_main_head);
+    append(fs, &fl, k_fs_main_head);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if (key & (1ull << i)) {
+            append(vs, &vl, dgi_shader_features[i]->vs_main);
+            append(fs, &fl, dgi_shader_features[i]->fs_normal);
+        }
+    append(vs, &vl, "}\n");
+    append(fs, &fl, k_fs_lighting);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_shadow);
+    append(fs, &fl, k_fs_lighting_tail);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_color);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_final);
+    append(fs, &fl, "    gl_FragColor = color;\n}\n");
+    dg_result r = dgi_program_build(ctx, "lit shader", vs, fs, defines, out);
+    free(vs);
+    free(fs);
+    return r;
+}
+
+struct dgi_shader_backend *dgi_shader_backend_get(dg_context *ctx) {
+    if (!ctx || !dgi_is_shader(ctx)) return NULL;
+    if (!ctx->shader) ctx->shader = calloc(1, sizeof *ctx->shader);
+    return ctx->shader;
+}
+
+void dgi_shader_backend_destroy(dg_context *ctx) {
+    struct dgi_shader_backend *b = ctx->shader;
+    if (!b) return;
+    for (int i = 0; i < b->lit_count; ++i) dgi_program_destroy(&b->lit[i].prog);
+    dgi_program_destroy(&b->textured_quad);
+    if (b->fullscreen_vbo) glDeleteBuffers(1, &b->fullscreen_vbo);
+    if (b->quad_vbo) glDeleteBuffers(1, &b->quad_vbo);
+    free(b);
+    ctx->shader = NULL;
+}
+
+void dgi_shader_bind_mesh_attributes(const dg_mesh *m) {
+    glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->ibo);
+    glEnableVertexAttribArray(DGI_ATTR_POSITION);
+    glEnableVertexAttribArray(DGI_ATTR_NORMAL);
+    glEnableVertexAttribArray(DGI_ATTR_UV);
+    glEnableVertexAttribArray(DGI_ATTR_TANGENT);
+    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
+    glVertexAttribPointer(DGI_ATTR_NORMAL, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_NORMAL);
+    glVertexAttribPointer(DGI_ATTR_UV, 2, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_UV);
+    glVertexAttribPointer(DGI_ATTR_TANGENT, 4, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_TANGENT);
+}
+
+void dgi_shader_unbind_mesh_attributes(void) {
+    glDisableVertexAttribArray(DGI_ATTR_POSITION);
+    glDisableVertexAttribArray(DGI_ATTR_NORMAL);
+    glDisableVertexAttribArray(DGI_ATTR_UV);
+    glDisableVertexAttribArray(DGI_ATTR_TANGENT);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+}
+
+dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
+    struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
+    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: out of memory");
+    bool base_texture = st->material.texture != NULL;
+    uint64_t key = 0;
+    for (int i = 0; i < dgi_shader_feature_count; ++i) {
+        const dgi_shader_feature *f = dgi_shader_features[i];
+        if (!f->enabled || !f->enabled(ctx, st)) continue;
+        if (f->check) {
+            dg_result r = f->check(ctx, st);
+            if (r != DG_OK) return r;
+        }
+        unsigned variant = f->variant ? f->variant(ctx, st) & 63u : 0u;
+        key |= (1ull << i) | ((uint64_t)variant << (16 + 6 * i));
+    }
+    key |= (base_texture ? 1ull << 8 : 0) | (st->lit ? 1ull << 9 : 0);
+    dgi_program *prog = NULL;
+    for (int i = 0; i < b->lit_count; ++i)
+        if (b->lit[i].key == key) prog = &b->lit[i].prog;
+    if (!prog) {
+        if (b->lit_count == DGI_MAX_LIT_PROGRAMS) { /* evict the oldest */
+            dgi_program_destroy(&b->lit[0].prog);
+            memmove(&b->lit[0], &b->lit[1], sizeof b->lit[0] * (DGI_MAX_LIT_PROGRAMS - 1));
+            b->lit_count--;
+        }
+        dgi_lit_program *slot = &b->lit[b->lit_count];
+        dg_result r = build_lit(ctx, key, base_texture, st->lit, st, &slot->prog);
+        if (r != DG_OK) return r;
+        slot->key = key;
+        prog = &slot->prog;
+        b->lit_count++;
+    }
+    dgi_program_use(prog);
+    dgi_set_mat4(prog, "u_model", &st->model);
+    dgi_set_mat4(prog, "u_view", &st->view);
+    dgi_set_mat4(prog, "u_proj", &st->proj);
+    dgi_set_mat3(prog, "u_normal_matrix", &st->normal_matrix);
+    const dg_material *m = &st->material;
+    dgi_set_vec4(prog, "u_kd", m->diffuse);
+    dgi_set_vec3(prog, "u_ks", m->specular);
+    dgi_set_vec3(prog, "u_ke", m->emission);
+    dgi_set_float(prog, "u_shininess", m->shininess);
+    dgi_set_vec3(prog, "u_eye", st->render->eye);
+    if (st->lit) {
+        const dg_light *l = &st->render->light;
+        bool point = l->type == DG_LIGHT_POINT;
+        dgi_set_vec3(prog, "u_light_color", l->color);
+        dgi_set_vec3(prog, "u_light_ambient", l->ambient);
+        dgi_set_vec3(prog, "u_light_vector", point ? l->position : dgi_light_direction_to_light(l));
+        dgi_set_vec3(prog, "u_light_attenuation",
+                     dg_v3(l->constant_attenuation, l->linear_attenuation, l->quadratic_attenuation));
+        dgi_set_float(prog, "u_light_is_point", point ? 1.0f : 0.0f);
+    }
+    int unit = 0;
+    if (base_texture) dgi_set_texture(prog, "u_base_texture", m->texture, unit++);
+    for (int i = 0; i < dgi_shader_feature_count; ++i)
+        if ((key & (1ull << i)) && dgi_shader_features[i]->bind) dgi_shader_features[i]->bind(ctx, prog, st, &unit);
+
+    const dg_draw_desc *d = st->desc;
+    if (d->no_depth_test) glDisable(GL_DEPTH_TEST);
+    else glEnable(GL_DEPTH_TEST);
+    glDepthMask(d->no_depth_write ? GL_FALSE : GL_TRUE);
+    if (d->cull_back) glEnable(GL_CULL_FACE);
+    else glDisable(GL_CULL_FACE);
+    dgi_apply_blend(d->blend);
+    dgi_shader_bind_mesh_attributes(st->mesh);
+    glDrawElements(GL_TRIANGLES, st->mesh->index_count, st->mesh->index_type, 0);
+    dgi_shader_unbind_mesh_attributes();
+    for (int u = unit - 1; u >= 0; --u) {
+        glActiveTexture(GL_TEXTURE0 + (GLenum)u);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_DEPTH_TEST);
+    glUseProgram(0);
+    return dgi_gl_check(ctx, "dg_draw");
+}
+
+static const char *k_quad_vs =
+    "attribute vec2 a_position;\n"
+    "attribute vec2 a_uv;\n"
+    "varying vec2 v_uv;\n"
+    "void main() { v_uv = a_uv; gl_Position = vec4(a_position, 0.0, 1.0); }\n";
+static const char *k_quad_fs =
+    "uniform sampler2D u_texture;\n"
+    "uniform vec4 u_tint;\n"
+    "varying vec2 v_uv;\n"
+    "void main() { gl_FragColor = texture2D(u_texture, v_uv) * u_tint; }\n";
+
+dg_result dgi_shader_draw_texture_rect(dg_context *ctx, const dg_texture *tex, const float rect[4], const float rgba[4],
+                                       dg_blend blend) {
+    struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
+    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_texture_rect: out of memory");
+    if (!b->textured_quad_ready) {
+        dg_result r = dgi_program_build(ctx, "textured quad", k_quad_vs, k_quad_fs, NULL, &b->textured_quad);
+        if (r != DG_OK) return r;
+        b->textured_quad_ready = true;
+    }
+    dgi_program *p = &b->textured_quad;
+    dgi_program_use(p);
+    dgi_set_texture(p, "u_texture", tex, 0);
+    dgi_set_vec4(p, "u_tint", dg_v4(rgba[0], rgba[1], rgba[2], rgba[3]));
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    dgi_apply_blend(blend);
+    dgi_draw_quad(ctx, rect[0], rect[1], rect[2], rect[3]);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glUseProgram(0);
+    return dgi_gl_check(ctx, "dg_draw_texture_rect");
+}

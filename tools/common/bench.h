@@ -1,0 +1,48 @@
+/* dmgl-bench framework: suites add rows (suite,case,backend,metric,value,unit). */
+#ifndef DMGL_TOOLS_BENCH_H
+#define DMGL_TOOLS_BENCH_H
+
+#include "dmgl/dmgl.h"
+
+typedef struct dgb_bench dgb_bench;
+
+/* Options of this run. */
+bool dgb_quick(const dgb_bench *b);        /* --quick: fewer frames/sizes */
+int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm-up) */
+int dgb_warmup(const dgb_bench *b);
+const char *dgb_shared_dir(const dgb_bench *b);
+const char *dgb_out_dir(const dgb_bench *b);   /* where plots go (default out/bench) */
+
+/* Add one result row. backend: "es1", "es2", "es3" or "cpu". */
+void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char *backend,
+             const char *metric, double value, const char *unit);
+/* Progress line on stderr. */
+void dgb_progress(dgb_bench *b, const char *fmt, ...);
+
+/* Context for a profile, created once per run and reused (NULL if the
+ * profile is unavailable on this machine; the reason is logged). */
+dg_context *dgb_context(dgb_bench *b, dg_profile profile);
+
+/* Median of n samples (sorts in place). */
+double dgb_median(double *samples, int n);
+
+/* A simple PNG plot: lines (x,y) per series, log axes optional, or bars. */
+typedef struct dgb_series {
+    const char *label;
+    const double *x, *y;
+    int count;
+} dgb_series;
+typedef struct dgb_plot_desc {
+    const char *title, *x_label, *y_label;
+    bool log_x, log_y;
+    bool bars;               /* bar chart: x ignored, one bar group per index, labels below */
+    const char *const *bar_labels;
+    int width, height;       /* default 800x500 */
+} dgb_plot_desc;
+dg_result dgb_plot_png(const char *path, const dgb_plot_desc *desc, const dgb_series *series, int series_count);
+
+/* Suites: each file tools/bench/suite_<name>.c defines one function listed in
+ * tools/bench/suites.c. */
+typedef void (*dgb_suite_fn)(dgb_bench *b);
+
+#endif

@@ -1,0 +1,59 @@
+/* Scenes shared by dmgl-gallery, dmgl-bench and the viewer.
+ *
+ * A scene renders one frame into whatever framebuffer is bound (the tools
+ * bind an offscreen target of params->width x params->height first). Each
+ * area registers its scenes in tools/scenes/<area>.c through
+ * dgs_register_<area>() (listed in tools/common/scene_registry.c).
+ */
+#ifndef DMGL_TOOLS_SCENE_H
+#define DMGL_TOOLS_SCENE_H
+
+#include "dmgl/dmgl.h"
+
+#define DGS_ES1 (1u << 0)
+#define DGS_ES2 (1u << 1)
+#define DGS_ES3 (1u << 2)
+#define DGS_ALL (DGS_ES1 | DGS_ES2 | DGS_ES3)
+#define DGS_SHADER (DGS_ES2 | DGS_ES3)
+
+typedef struct dgs_params {
+    int width, height;   /* output size                                   */
+    int frame;           /* frame index, 0-based                           */
+    int frame_count;     /* frames the caller will render                  */
+    float time;          /* seconds of scene time at this frame            */
+    float dt;            /* scene seconds per frame (1/30 by default)      */
+    const char *shared_dir; /* ../shared, for models                      */
+    const char *arg;     /* optional case argument (bench variants), may be NULL */
+} dgs_params;
+
+typedef struct dgs_scene {
+    const char *name;    /* file-name safe id, e.g. "lit_suzanne"          */
+    const char *title;   /* caption for the contact sheet                  */
+    const char *group;   /* "core", "effects", "fluid2d", "volume"...      */
+    unsigned profiles;   /* DGS_* mask of profiles the scene runs on       */
+    int gallery_frames;  /* frames the gallery renders (1: a still)        */
+    int gallery_save_every; /* save every Nth frame (0/1: each); last always saved */
+    bool animate;        /* gallery also writes an animated PNG of the saved frames */
+    bool bench;          /* part of the bench suite named by group         */
+    size_t state_size;   /* bytes of zeroed state handed to the callbacks  */
+    dg_result (*init)(dg_context *ctx, void *state, const dgs_params *p);
+    dg_result (*frame)(dg_context *ctx, void *state, const dgs_params *p);
+    void (*destroy)(dg_context *ctx, void *state);
+} dgs_scene;
+
+void dgs_register(const dgs_scene *scene);
+int dgs_count(void);
+const dgs_scene *dgs_get(int index);
+const dgs_scene *dgs_find(const char *name);
+/* Calls every area's dgs_register_<area>() once. */
+void dgs_register_all(void);
+unsigned dgs_profile_bit(dg_profile profile);
+
+/* Helpers most scenes need. */
+/* Suzanne from shared/models (suzanne.obj), centred, unit radius; falls back
+ * to a sphere (with a warning) when models are unavailable. */
+dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out);
+/* A standard orbit camera looking at the origin. */
+void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pitch, float distance);
+
+#endif
