@@ -1,0 +1,307 @@
+/* DMGL volume rendering: shear-warp (Lacroute & Levoy 1994) on the CPU and on
+ * the ES 1.1 fixed pipeline, GPU ray marching on the shader backend.
+ *
+ * A dg_volume is a plain host volume: dense float grids of density and,
+ * optionally, temperature, nx x ny x nz voxels, x fastest, then y, then z.
+ * It occupies the box of size (nx*sx, ny*sy, nz*sz) centred on the origin of
+ * its object space; voxel (i,j,k) is the cell [i,i+1]x[j,j+1]x[k,k+1] in
+ * voxel units, its value sits at the cell centre. Every renderer sees the
+ * same field: the trilinear interpolation of the voxel values, clamped to the
+ * edge inside the box and zero outside it.
+ *
+ * Rendering model (emission-absorption, no scattering): along a ray
+ *   C = integral T(s) (sigma(s) c(s) + e(s)) ds,   T(s) = exp(-integral sigma),
+ *   A = 1 - T(end)
+ * where the transfer function gives the extinction sigma and colour c from the
+ * density and the emitted radiance e from the temperature (fire). Images are
+ * premultiplied RGBA: draw them with "over" (src + dst * (1 - A)).
+ * A uniform volume of extinction sigma thus has transmittance exp(-sigma L)
+ * along a path of length L (object units), whatever the renderer.
+ */
+#ifndef DMGL_VOLUME_H
+#define DMGL_VOLUME_H
+
+#include "dmgl/context.h"
+#include "dmgl/image.h"
+#include "dmgl/math.h"
+#include "dmgl/texture.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Host volume                                                               */
+/* ------------------------------------------------------------------------ */
+
+/** Largest number of voxels along one axis of a dg_volume. GL renderers
+ *  refuse volumes beyond their context's texture limits. */
+#define DG_VOLUME_MAX_DIM 1024
+
+typedef struct dg_volume dg_volume;
+
+typedef struct dg_volume_desc {
+    int nx, ny, nz;     /**< voxels per axis, 1..DG_VOLUME_MAX_DIM                   */
+    float spacing[3];   /**< voxel size in object units; all zero: 1/max(nx,ny,nz)  */
+                        /**< on every axis (the longest side of the box is 1)        */
+    bool temperature;   /**< also hold a temperature field (fire)                    */
+} dg_volume_desc;
+
+DG_API dg_result dg_volume_create(const dg_volume_desc *desc, dg_volume **out);
+DG_API void dg_volume_destroy(dg_volume *vol);
+/** Copy nx*ny*nz densities (x fastest). Values must be finite; negative
+ *  values are allowed and read as zero. Marks the volume changed. */
+DG_API dg_result dg_volume_set_density(dg_volume *vol, const float *density);
+/** Copy nx*ny*nz temperatures; needs a volume created with temperature. */
+DG_API dg_result dg_volume_set_temperature(dg_volume *vol, const float *temperature);
+/** Write access to the fields for solvers that fill them in place; call
+ *  dg_volume_touch afterwards. The renderers check the values (NaN/Inf are
+ *  refused at render time). Temperature is NULL without a temperature field. */
+DG_API float *dg_volume_density(dg_volume *vol);
+DG_API float *dg_volume_temperature(dg_volume *vol);
+/** Mark the fields changed (after writing through the pointers above). */
+DG_API dg_result dg_volume_touch(dg_volume *vol);
+DG_API void dg_volume_dims(const dg_volume *vol, int *nx, int *ny, int *nz);
+/** Voxel size in object units. */
+DG_API dg_vec3 dg_volume_spacing(const dg_volume *vol);
+/** Size of the volume's box in object units (dims * spacing). */
+DG_API dg_vec3 dg_volume_extent(const dg_volume *vol);
+DG_API bool dg_volume_has_temperature(const dg_volume *vol);
+/** Incremented by every change; GL renderers re-upload when it moves. */
+DG_API uint64_t dg_volume_version(const dg_volume *vol);
+
+/* ------------------------------------------------------------------------ */
+/* Transfer function                                                         */
+/* ------------------------------------------------------------------------ */
+
+#define DG_TF_MAX_POINTS 16
+
+/** A control point of the density curve (piecewise linear between points). */
+typedef struct dg_tf_point {
+    float density;      /**< position in [0,1] of the density range               */
+    float r, g, b;      /**< colour of the medium at this density (0..1)          */
+    float opacity;      /**< extinction relative to desc.extinction, >= 0         */
+} dg_tf_point;
+
+/** A control point of the emission curve over temperature. */
+typedef struct dg_tf_emission_point {
+    float temperature;  /**< position in [0,1] of the temperature range           */
+    float r, g, b;      /**< emitted radiance, relative to desc.emission          */
+} dg_tf_emission_point;
+
+typedef struct dg_transfer_function_desc {
+    float density_max;  /**< density mapped to 1 (default 1); larger ones clamp   */
+    /** Extinction coefficient sigma, per object unit, at opacity 1 (default
+     *  10). The opacity of a sample taken over a step of length d is
+     *  1 - exp(-sigma d): that is the opacity correction for sample spacing,
+     *  so images do not depend on how finely a renderer samples. */
+    float extinction;
+    int point_count;    /**< 0: white, opacity = density (linear ramp)            */
+    dg_tf_point points[DG_TF_MAX_POINTS]; /**< sorted by density                 */
+    float temperature_min, temperature_max; /**< range mapped to [0,1] (0..1)    */
+    float emission;     /**< radiance scale per object unit; 0: no emission      */
+    int emission_count; /**< 0 with emission > 0: black-body-like ramp            */
+    dg_tf_emission_point emission_points[DG_TF_MAX_POINTS];
+} dg_transfer_function_desc;
+
+/** Grey smoke: opacity proportional to density, extinction sigma per unit. */
+DG_API dg_transfer_function_desc dg_transfer_function_smoke(float extinction);
+/** Fire: dark soot whose opacity follows density, plus black-body-like
+ *  emission (red, orange, yellow, white) from temperature in [t_min, t_max]. */
+DG_API dg_transfer_function_desc dg_transfer_function_fire(float extinction, float emission,
+                                                           float t_min, float t_max);
+
+typedef struct dg_transfer_function dg_transfer_function;
+
+DG_API dg_result dg_transfer_function_create(const dg_transfer_function_desc *desc,
+                                             dg_transfer_function **out);
+DG_API void dg_transfer_function_destroy(dg_transfer_function *tf);
+/** Replace the curves (validated like create; on error tf is unchanged). */
+DG_API dg_result dg_transfer_function_set(dg_transfer_function *tf, const dg_transfer_function_desc *desc);
+DG_API dg_transfer_function_desc dg_transfer_function_get(const dg_transfer_function *tf);
+/** Incremented by every dg_transfer_function_set. */
+DG_API uint64_t dg_transfer_function_version(const dg_transfer_function *tf);
+DG_API bool dg_transfer_function_has_emission(const dg_transfer_function *tf);
+
+/** The transfer function at one point, evaluated exactly (no tables). */
+typedef struct dg_tf_sample {
+    float extinction;   /**< sigma per object unit                                */
+    float r, g, b;      /**< colour                                                */
+    float er, eg, eb;   /**< emitted radiance per object unit                      */
+} dg_tf_sample;
+DG_API dg_tf_sample dg_transfer_function_eval(const dg_transfer_function *tf, float density,
+                                              float temperature);
+/** Opacity of a sample of this density taken over a step (object units):
+ *  1 - exp(-sigma(density) * step). */
+DG_API float dg_transfer_function_alpha(const dg_transfer_function *tf, float density, float step);
+/** Correct an opacity defined for a reference step to another step:
+ *  1 - (1 - alpha)^(step / ref_step). */
+DG_API float dg_opacity_correct(float alpha, float ref_step, float step);
+
+/* ------------------------------------------------------------------------ */
+/* View and float images                                                     */
+/* ------------------------------------------------------------------------ */
+
+/** Where the volume is and how it is seen. Parallel or perspective follows
+ *  from the projection. A matrix of all zeros means: identity for model; for
+ *  view and projection, the context's camera (GL renderers) or identity
+ *  (CPU renderers). */
+typedef struct dg_volume_view {
+    dg_mat4 model;       /**< volume object space to world                        */
+    dg_mat4 view;        /**< world to eye                                        */
+    dg_mat4 projection;  /**< eye to clip                                         */
+} dg_volume_view;
+
+/** Float image, premultiplied RGBA, rows bottom to top (as GL). */
+typedef struct dg_volume_image {
+    int width, height;
+    float *rgba;
+} dg_volume_image;
+
+DG_API dg_result dg_volume_image_alloc(int width, int height, dg_volume_image *out);
+DG_API void dg_volume_image_free(dg_volume_image *img);
+/** Composite over an opaque background (NULL: black) into an 8-bit RGBA image
+ *  (rows top to bottom) for saving. */
+DG_API dg_result dg_volume_image_to_image(const dg_volume_image *img, const float background[3],
+                                          dg_image *out);
+/** Root mean square difference over all four channels (0..1 scale). */
+DG_API dg_result dg_volume_image_rmse(const dg_volume_image *a, const dg_volume_image *b, double *out);
+
+/* ------------------------------------------------------------------------ */
+/* CPU shear-warp                                                            */
+/* ------------------------------------------------------------------------ */
+
+/** Shear-warp renderer state; buffers are kept between frames. One thread. */
+typedef struct dg_shear_warp dg_shear_warp;
+
+typedef struct dg_shear_warp_desc {
+    /** Early ray termination: a ray stops once its opacity reaches this
+     *  (default 0.995; 1 disables termination). */
+    float termination;
+    /** Intermediate pixels per voxel along the slice axes (default 1, as in
+     *  the paper; up to 4 for small volumes shown large). */
+    float intermediate_scale;
+    bool no_empty_skip;  /**< composite every voxel (for measurements)          */
+} dg_shear_warp_desc;
+
+/** What the last render did. */
+typedef struct dg_shear_warp_info {
+    int principal_axis;          /**< 0 = x, 1 = y, 2 = z of the volume           */
+    int slice_step;              /**< +1: slices composited in increasing order   */
+    bool perspective;
+    int slice_count;
+    int intermediate_width, intermediate_height;
+    /** Warp: intermediate pixel (u, v, 1) to output pixel (x, y, 1), both
+     *  with pixel centres at +0.5 and y up; 3x3, column-major. */
+    float warp[9];
+    double samples;              /**< samples resampled and composited           */
+    double samples_possible;     /**< slices x their footprint                    */
+    double encode_ms, composite_ms, warp_ms; /**< time in each stage              */
+} dg_shear_warp_info;
+
+DG_API dg_result dg_shear_warp_create(const dg_shear_warp_desc *desc, dg_shear_warp **out);
+DG_API void dg_shear_warp_destroy(dg_shear_warp *sw);
+/** Render into out (its size is the output size): classify and encode the
+ *  volume, composite the sheared slices front to back into the intermediate
+ *  image, warp that into out. Floating-point opacity throughout. */
+DG_API dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol,
+                                          const dg_transfer_function *tf,
+                                          const dg_volume_view *view, dg_volume_image *out);
+DG_API dg_result dg_shear_warp_get_info(const dg_shear_warp *sw, dg_shear_warp_info *out);
+/** Copy the last intermediate (sheared) image, the "after shear" stage, into
+ *  a newly allocated image (free with dg_volume_image_free). */
+DG_API dg_result dg_shear_warp_copy_intermediate(const dg_shear_warp *sw, dg_volume_image *out);
+
+/* ------------------------------------------------------------------------ */
+/* CPU ray caster (reference)                                                */
+/* ------------------------------------------------------------------------ */
+
+typedef struct dg_raycast_desc {
+    /** Step along the ray in voxels of the smallest spacing (default 0.25;
+     *  0.1 or less gives a converged reference). */
+    float step;
+    /** Opacity at which a ray stops (default 1: never, a reference). */
+    float termination;
+} dg_raycast_desc;
+
+/** Reference ray cast: per pixel, the exact transfer function on the
+ *  trilinearly interpolated field, midpoint rule with the exact opacity of
+ *  each step. Slow; for tests, the bench and ground truth. */
+DG_API dg_result dg_volume_raycast_cpu(const dg_volume *vol, const dg_transfer_function *tf,
+                                       const dg_volume_view *view, const dg_raycast_desc *desc,
+                                       dg_volume_image *out);
+
+/* ------------------------------------------------------------------------ */
+/* GL renderers: draw into the bound framebuffer                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum dg_volume_method {
+    DG_VOLUME_AUTO = 0,         /**< ray march on shader, fixed shear-warp on ES 1.1   */
+    DG_VOLUME_SHEAR_WARP_CPU,   /**< CPU shear-warp, its image drawn as a textured     */
+                                /**< quad (any backend)                                 */
+    DG_VOLUME_SHEAR_WARP_FIXED, /**< ES 1.1: the sheared slices as textured quads      */
+                                /**< composited by the fixed pipeline into an          */
+                                /**< intermediate target, then warped as a quad        */
+    DG_VOLUME_RAY_MARCH         /**< shader backend: GPU ray marching                  */
+} dg_volume_method;
+
+/** How the scene's depth reaches the ray marcher. */
+typedef enum dg_volume_depth {
+    DG_VOLUME_DEPTH_NONE = 0,   /**< no depth compositing                              */
+    /** The depth buffer of the bound framebuffer. ES 3: copied (blit) into a
+     *  depth texture and read per pixel, so rays stop at the scene exactly.
+     *  ES 2 (no depth blit): documented fallback, the march is split into
+     *  depth_slabs slabs, each drawn at its front depth with the depth test
+     *  on, so the scene hides the smoke behind it to within one slab. */
+    DG_VOLUME_DEPTH_FRAMEBUFFER,
+    /** depth_texture holds window-space depth (0..1) of the scene in its
+     *  red channel (a depth texture, or a float/8-bit colour texture). */
+    DG_VOLUME_DEPTH_TEXTURE
+} dg_volume_depth;
+
+typedef struct dg_volume_renderer_desc {
+    dg_volume_method method;
+    /** Ray march step in voxels (default 0.5). */
+    float step;
+    /** Early ray termination opacity (default 0.99). */
+    float termination;
+    /** CPU shear-warp options for DG_VOLUME_SHEAR_WARP_CPU. */
+    dg_shear_warp_desc shear_warp;
+} dg_volume_renderer_desc;
+
+typedef struct dg_volume_draw_desc {
+    /** Self-shadowing (ray march): direction the light travels (world
+     *  space). Zero: no light, the medium shows its own colour. */
+    dg_vec3 light_dir;
+    dg_vec3 light_color;   /**< default white                                       */
+    dg_vec3 ambient;       /**< light reaching shadowed smoke (default 0.25 grey)  */
+    int light_steps;       /**< steps of the light march (default 8; needs light)  */
+    dg_volume_depth depth;
+    unsigned depth_texture; /**< GL texture name for DG_VOLUME_DEPTH_TEXTURE        */
+    int depth_slabs;       /**< ES 2 fallback slabs (default 8)                    */
+} dg_volume_draw_desc;
+
+typedef struct dg_volume_renderer dg_volume_renderer;
+
+DG_API dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_desc *desc,
+                                           dg_volume_renderer **out);
+DG_API void dg_volume_renderer_destroy(dg_volume_renderer *r);
+/** The method actually used (AUTO resolved). */
+DG_API dg_volume_method dg_volume_renderer_method(const dg_volume_renderer *r);
+/** Draw the volume into the bound framebuffer over what is there
+ *  (premultiplied over), in the current viewport. Uploads the volume when
+ *  its version changed. draw may be NULL. */
+DG_API dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol,
+                                         const dg_transfer_function *tf, const dg_volume_view *view,
+                                         const dg_volume_draw_desc *draw);
+/** Fixed shear-warp only: draw the last intermediate image (the "after
+ *  shear" stage) over the rectangle [x0,x1]x[y0,y1] of NDC. */
+DG_API dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, float y0,
+                                                      float x1, float y1);
+/** Name of a method, e.g. "ray_march". */
+DG_API const char *dg_volume_method_name(dg_volume_method method);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,607 @@
+/* CPU shear-warp volume rendering (Lacroute & Levoy 1994).
+ *
+ * Per frame, for a volume that may change every frame:
+ *  1. encode: copy the fields into slice order for the principal axis (one
+ *     padded 2D grid per slice, densities pre-scaled to table positions) and
+ *     record per voxel scanline the range of non-empty voxels (min-max per
+ *     scanline, the empty-run skipping of the paper);
+ *  2. composite the sheared slices front to back into the intermediate
+ *     image: bilinear resampling within the slice, classification through
+ *     precomputed tables of opacity and premultiplied colour for the sample
+ *     spacing of the view (post-classification, float opacity), early ray
+ *     termination through per-scanline skip links over opaque pixels;
+ *  3. warp the intermediate image into the output with the 2D (projective)
+ *     warp, bilinear.
+ */
+#include "volume/volume_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#define MAX_LEVELS 32
+#define MAX_INTERMEDIATE 8192
+/* Relative spacing between two perspective step levels: a sample's step is
+ * off by at most half of this (0.5% of its optical depth). */
+#define LEVEL_RATIO 0.01
+
+struct dg_shear_warp {
+    dg_shear_warp_desc desc;
+    /* Encoded volume (slice order, one padding row and column per slice). */
+    float *enc_d, *enc_t;
+    size_t enc_cap, enc_t_cap;
+    int32_t *row_lo, *row_hi; /* per (slice, scanline); lo > hi: empty */
+    size_t lo_cap, hi_cap;
+    /* Intermediate image with a one-pixel zero border; stride width + 2. */
+    float *inter;
+    size_t inter_cap;
+    int32_t *next; /* skip links, (width + 1) per scanline */
+    size_t next_cap;
+    uint8_t *level;
+    size_t level_cap;
+    /* Classification tables per step level: (DGI_TF_N + 1) x {a, a*r, a*g, a*b},
+     * and the emission weight (1 - exp(-sigma d)) / sigma. */
+    float *tab, *wtab;
+    size_t tab_cap, wtab_cap;
+    int levels;
+    bool valid;
+    dgi_shear_factor f;
+    dg_shear_warp_info info;
+};
+
+dg_result dg_shear_warp_create(const dg_shear_warp_desc *desc, dg_shear_warp **out) {
+    static const char *fn = "dg_shear_warp_create";
+    DGI_CHECK_ARG(out != NULL, fn, "out is NULL");
+    *out = NULL;
+    dg_shear_warp_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if (d.termination == 0.0f) d.termination = 0.995f;
+    if (d.intermediate_scale == 0.0f) d.intermediate_scale = 1.0f;
+    if (!dgi_finite(d.termination) || d.termination <= 0.0f || d.termination > 1.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: termination %g out of range (0,1]", fn, (double)d.termination);
+    if (!dgi_finite(d.intermediate_scale) || d.intermediate_scale < 0.25f || d.intermediate_scale > 4.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: intermediate_scale %g out of range [0.25,4]", fn,
+                        (double)d.intermediate_scale);
+    dg_shear_warp *sw = dgi_calloc(1, sizeof *sw);
+    if (!sw) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    sw->desc = d;
+    *out = sw;
+    return DG_OK;
+}
+
+void dg_shear_warp_destroy(dg_shear_warp *sw) {
+    if (!sw) return;
+    free(sw->enc_d);
+    free(sw->enc_t);
+    free(sw->row_lo);
+    free(sw->row_hi);
+    free(sw->inter);
+    free(sw->next);
+    free(sw->level);
+    free(sw->tab);
+    free(sw->wtab);
+    free(sw);
+}
+
+/* A buffer of at least count elements of size bytes (contents not kept);
+ * on failure the old buffer stays and *ok turns false. */
+static void *reserve(void *buf, size_t *cap, size_t count, size_t size, bool *ok) {
+    if (buf && count <= *cap) return buf;
+    size_t bytes = dgi_mul_size(count, size);
+    void *p = bytes ? malloc(bytes) : NULL;
+    if (!p) {
+        *ok = false;
+        return buf;
+    }
+    free(buf);
+    *cap = count;
+    return p;
+}
+#define RESERVE(ptr, cap, count, ok) ((ptr) = reserve((ptr), &(cap), (count), sizeof *(ptr), &(ok)))
+
+/* ------------------------------------------------------------------------ */
+/* 1. Encode                                                                  */
+
+/* Copy one field into slice order; false when it holds NaN/Inf. */
+static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const float *src, float *dst,
+                         float offset, float scale) {
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
+    const size_t si = st[f->i], sj = st[f->j], sk = st[f->k];
+    const float top = (float)(DGI_TF_N - 1);
+    int bad = 0;
+    if (si == 1) {
+        /* Principal axis y or z: source scanlines are contiguous. */
+        for (int s = 0; s < n_k; ++s)
+            for (int j = 0; j < n_j; ++j) {
+                const float *in = src + (size_t)s * sk + (size_t)j * sj;
+                float *o = dst + (size_t)s * ss + (size_t)j * rw;
+                for (int i = 0; i < n_i; ++i) {
+                    float v = in[i];
+                    bad |= !(v - v == 0.0f);
+                    float x = (v - offset) * scale;
+                    x = x > 0.0f ? x : 0.0f;
+                    o[i] = x < top ? x : top;
+                }
+            }
+    } else {
+        /* Principal axis x: read source rows along x, scatter into slices
+         * (the writes of one row hit n_k slices; consecutive rows fill the
+         * neighbouring entries of the same cache lines). */
+        for (int j = 0; j < n_j; ++j)
+            for (int i = 0; i < n_i; ++i) {
+                const float *in = src + (size_t)j * sj + (size_t)i * si;
+                float *o = dst + (size_t)j * rw + (size_t)i;
+                for (int s = 0; s < n_k; ++s) {
+                    float v = in[(size_t)s * sk];
+                    bad |= !(v - v == 0.0f);
+                    float x = (v - offset) * scale;
+                    x = x > 0.0f ? x : 0.0f;
+                    o[(size_t)s * ss] = x < top ? x : top;
+                }
+            }
+    }
+    /* Padding: the extra column and row repeat the last ones, so bilinear
+     * reads of index + 1 stay inside and clamp to the edge. */
+    for (int s = 0; s < n_k; ++s) {
+        float *sl = dst + (size_t)s * ss;
+        for (int j = 0; j < n_j; ++j) sl[(size_t)j * rw + (size_t)n_i] = sl[(size_t)j * rw + (size_t)n_i - 1];
+        memcpy(sl + (size_t)n_j * rw, sl + (size_t)(n_j - 1) * rw, rw * sizeof(float));
+    }
+    return !bad;
+}
+
+/* Range of entries above threshold in each scanline, merged into lo/hi. */
+static void scan_ranges(const dgi_shear_factor *f, const float *enc, float thr, int32_t *lo, int32_t *hi,
+                        bool merge) {
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    for (int s = 0; s < n_k; ++s)
+        for (int j = 0; j < n_j; ++j) {
+            const float *row = enc + (size_t)s * ss + (size_t)j * rw;
+            int a = 0, b = n_i - 1;
+            while (a < n_i && row[a] <= thr) ++a;
+            if (a < n_i)
+                while (row[b] <= thr) --b;
+            else
+                b = -1, a = n_i;
+            size_t r = (size_t)s * (size_t)n_j + (size_t)j;
+            if (merge) {
+                if (a < lo[r]) lo[r] = a;
+                if (b > hi[r]) hi[r] = b;
+            } else {
+                lo[r] = a;
+                hi[r] = b;
+            }
+        }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Classification tables                                                      */
+
+static void build_level(const dg_transfer_function *tf, double step, float *tab, float *wtab) {
+    for (int e = 0; e <= DGI_TF_N; ++e) {
+        double sigma = tf->sigma[e];
+        double a = -expm1(-sigma * step);
+        tab[e * 4 + 0] = (float)a;
+        tab[e * 4 + 1] = (float)(a * tf->color[e][0]);
+        tab[e * 4 + 2] = (float)(a * tf->color[e][1]);
+        tab[e * 4 + 3] = (float)(a * tf->color[e][2]);
+        if (wtab) wtab[e] = (float)(sigma > 0.0 ? a / sigma : step);
+    }
+}
+
+/* ------------------------------------------------------------------------ */
+/* 2. Composite                                                               */
+
+static inline int32_t find_open(int32_t *next, int32_t p) {
+    int32_t r = p;
+    while (next[r] != r) r = next[r];
+    while (next[p] != r) { /* path compression */
+        int32_t t = next[p];
+        next[p] = r;
+        p = t;
+    }
+    return r;
+}
+
+typedef struct row_job {
+    const float *r0, *r1;     /* density scanlines (table positions)        */
+    const float *t0, *t1;     /* temperature scanlines (emission only)      */
+    float fy;
+    double x0, dx;
+    int p_lo, p_hi;
+    float xmax;               /* n_i - 1                                    */
+    float *pix;               /* intermediate row, pixel 0                  */
+    int32_t *next;
+    const uint8_t *level;
+    const float *tab, *wtab, *etab;
+    float thr_d, thr_t, term;
+} row_job;
+
+static long composite_row_absorb(const row_job *J) {
+    long samples = 0;
+    const float *r0 = J->r0, *r1 = J->r1;
+    const float fy = J->fy, xmax = J->xmax, thr = J->thr_d, term = J->term;
+    const size_t lev_stride = (size_t)(DGI_TF_N + 1) * 4;
+    for (int32_t p = J->p_lo; p <= J->p_hi; ++p) {
+        if (J->next[p] != p) {
+            p = find_open(J->next, p);
+            if (p > J->p_hi) break;
+        }
+        float x = (float)(J->x0 + (double)p * J->dx);
+        x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
+        int xi = (int)x;
+        float fx = x - (float)xi;
+        float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
+        float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
+        float d = a + fy * (b - a);
+        ++samples;
+        if (d <= thr) continue;
+        int ti = (int)d;
+        float tf = d - (float)ti;
+        const float *T = J->tab + (size_t)J->level[p] * lev_stride + (size_t)ti * 4;
+        float al = T[0] + tf * (T[4] - T[0]);
+        float *px = J->pix + (size_t)p * 4;
+        float t = 1.0f - px[3];
+        px[0] += t * (T[1] + tf * (T[5] - T[1]));
+        px[1] += t * (T[2] + tf * (T[6] - T[2]));
+        px[2] += t * (T[3] + tf * (T[7] - T[3]));
+        px[3] += t * al;
+        if (px[3] >= term) J->next[p] = p + 1;
+    }
+    return samples;
+}
+
+static long composite_row_emit(const row_job *J) {
+    long samples = 0;
+    const float *r0 = J->r0, *r1 = J->r1, *t0 = J->t0, *t1 = J->t1;
+    const float fy = J->fy, xmax = J->xmax, term = J->term;
+    const size_t lev_stride = (size_t)(DGI_TF_N + 1) * 4, wlev_stride = (size_t)(DGI_TF_N + 1);
+    for (int32_t p = J->p_lo; p <= J->p_hi; ++p) {
+        if (J->next[p] != p) {
+            p = find_open(J->next, p);
+            if (p > J->p_hi) break;
+        }
+        float x = (float)(J->x0 + (double)p * J->dx);
+        x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
+        int xi = (int)x;
+        float fx = x - (float)xi;
+        float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
+        float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
+        float d = a + fy * (b - a);
+        float c = t0[xi] + fx * (t0[xi + 1] - t0[xi]);
+        float e = t1[xi] + fx * (t1[xi + 1] - t1[xi]);
+        float tt = c + fy * (e - c);
+        ++samples;
+        if (d <= J->thr_d && tt <= J->thr_t) continue;
+        int ti = (int)d;
+        float tf = d - (float)ti;
+        const float *T = J->tab + (size_t)J->level[p] * lev_stride + (size_t)ti * 4;
+        const float *W = J->wtab + (size_t)J->level[p] * wlev_stride + (size_t)ti;
+        float al = T[0] + tf * (T[4] - T[0]);
+        float w = W[0] + tf * (W[1] - W[0]);
+        int ei = (int)tt;
+        float ef = tt - (float)ei;
+        const float *E = J->etab + (size_t)ei * 3;
+        float *px = J->pix + (size_t)p * 4;
+        float t = 1.0f - px[3];
+        px[0] += t * (T[1] + tf * (T[5] - T[1]) + w * (E[0] + ef * (E[3] - E[0])));
+        px[1] += t * (T[2] + tf * (T[6] - T[2]) + w * (E[1] + ef * (E[4] - E[1])));
+        px[2] += t * (T[3] + tf * (T[7] - T[3]) + w * (E[2] + ef * (E[5] - E[2])));
+        px[3] += t * al;
+        if (px[3] >= term) J->next[p] = p + 1;
+    }
+    return samples;
+}
+
+/* ------------------------------------------------------------------------ */
+
+static bool invert3(const double m[9], double inv[9]) {
+    /* column-major: m[c*3 + r] */
+#define M(r, c) m[(c) * 3 + (r)]
+    double c00 = M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
+    double c01 = M(1, 2) * M(2, 0) - M(1, 0) * M(2, 2);
+    double c02 = M(1, 0) * M(2, 1) - M(1, 1) * M(2, 0);
+    double det = M(0, 0) * c00 + M(0, 1) * c01 + M(0, 2) * c02;
+    if (!(fabs(det) > 1e-300)) return false;
+    double id = 1.0 / det;
+    double r[3][3];
+    r[0][0] = c00 * id;
+    r[0][1] = (M(0, 2) * M(2, 1) - M(0, 1) * M(2, 2)) * id;
+    r[0][2] = (M(0, 1) * M(1, 2) - M(0, 2) * M(1, 1)) * id;
+    r[1][0] = c01 * id;
+    r[1][1] = (M(0, 0) * M(2, 2) - M(0, 2) * M(2, 0)) * id;
+    r[1][2] = (M(0, 2) * M(1, 0) - M(0, 0) * M(1, 2)) * id;
+    r[2][0] = c02 * id;
+    r[2][1] = (M(0, 1) * M(2, 0) - M(0, 0) * M(2, 1)) * id;
+    r[2][2] = (M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) * id;
+#undef M
+    for (int rr = 0; rr < 3; ++rr)
+        for (int cc = 0; cc < 3; ++cc) inv[cc * 3 + rr] = r[rr][cc];
+    return true;
+}
+
+dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, const dg_transfer_function *tf,
+                                   const dg_volume_view *view, dg_volume_image *out) {
+    static const char *fn = "dg_shear_warp_render_cpu";
+    DGI_CHECK_ARG(sw != NULL, fn, "renderer is NULL");
+    DGI_CHECK_ARG(tf != NULL, fn, "transfer function is NULL");
+    DGI_CHECK_ARG(out != NULL && out->rgba != NULL && out->width > 0 && out->height > 0, fn,
+                  "output image is NULL or empty");
+    dg_result r = dgi_volume_check(vol, fn);
+    if (r != DG_OK) return r;
+    sw->valid = false;
+    dg_mat4 mvp;
+    r = dgi_volume_mvp(vol, view, fn, &mvp);
+    if (r != DG_OK) return r;
+    dgi_shear_factor *f = &sw->f;
+    r = dgi_shear_factor_compute(vol, &mvp, sw->desc.intermediate_scale, MAX_INTERMEDIATE, fn, f);
+    if (r != DG_OK) return r;
+    const bool emit = tf->has_emission && vol->temperature != NULL;
+    const bool skip = !sw->desc.no_empty_skip;
+    dg_shear_warp_info *info = &sw->info;
+    memset(info, 0, sizeof *info);
+    double t_start = dg_time_seconds();
+
+    /* 1. Encode. */
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    const size_t enc_count = ss * (size_t)n_k, rows = (size_t)n_j * (size_t)n_k;
+    bool ok = true;
+    RESERVE(sw->enc_d, sw->enc_cap, enc_count, ok);
+    if (emit) RESERVE(sw->enc_t, sw->enc_t_cap, enc_count, ok);
+    RESERVE(sw->row_lo, sw->lo_cap, rows, ok);
+    RESERVE(sw->row_hi, sw->hi_cap, rows, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    const dg_transfer_function_desc *td = &tf->desc;
+    const float top = (float)(DGI_TF_N - 1);
+    if (!encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
+    /* A sample is empty when every table entry it interpolates is zero. */
+    float thr_d = skip ? (float)tf->zero_density_entries - 1.0f : -1.0f;
+    float thr_t = -1.0f;
+    if (emit) {
+        if (!encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
+                          top / (td->temperature_max - td->temperature_min)))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
+        thr_t = skip ? (float)tf->zero_emission_entries - 1.0f : -1.0f;
+    }
+    if (skip) {
+        scan_ranges(f, sw->enc_d, thr_d, sw->row_lo, sw->row_hi, false);
+        if (emit) scan_ranges(f, sw->enc_t, thr_t, sw->row_lo, sw->row_hi, true);
+    } else {
+        for (size_t q = 0; q < rows; ++q) {
+            sw->row_lo[q] = 0;
+            sw->row_hi[q] = n_i - 1;
+        }
+    }
+    double t_encoded = dg_time_seconds();
+
+    /* Intermediate image, skip links, step levels. */
+    const int W = f->width, H = f->height;
+    const size_t istride = (size_t)W + 2;
+    const size_t icount = istride * ((size_t)H + 2) * 4;
+    const size_t ncount = ((size_t)W + 1) * (size_t)H;
+    RESERVE(sw->inter, sw->inter_cap, icount, ok);
+    RESERVE(sw->next, sw->next_cap, ncount, ok);
+    RESERVE(sw->level, sw->level_cap, (size_t)W * (size_t)H, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for a %dx%d intermediate image", fn, W, H);
+    memset(sw->inter, 0, icount * sizeof(float));
+    for (int q = 0; q < H; ++q) {
+        int32_t *nx = sw->next + (size_t)q * ((size_t)W + 1);
+        for (int p = 0; p <= W; ++p) nx[p] = p;
+    }
+    double step_lo = f->step_parallel, step_hi = f->step_parallel;
+    int levels = 1;
+    memset(sw->level, 0, (size_t)W * (size_t)H);
+    if (f->perspective) {
+        /* The step of a ray is the same through every slice; it changes
+         * slowly across the image, so a few tables serve all rays. */
+        step_lo = INFINITY;
+        step_hi = 0.0;
+        for (int q = 0; q < H; q += (H > 1 ? H - 1 : 1))
+            for (int p = 0; p < W; p += (W > 1 ? W - 1 : 1)) {
+                double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+                step_lo = fmin(step_lo, s);
+                step_hi = fmax(step_hi, s);
+            }
+        /* the nearest point of the base plane may lie inside the image */
+        double foot[2] = {(f->eye[f->i] - f->u_min) * f->scale, (f->eye[f->j] - f->v_min) * f->scale};
+        if (foot[0] >= 0 && foot[0] <= W && foot[1] >= 0 && foot[1] <= H)
+            step_lo = fmin(step_lo, dgi_shear_step(f, foot[0], foot[1]));
+        double ratio = step_hi / step_lo;
+        levels = (int)ceil(log(ratio) / log(1.0 + LEVEL_RATIO)) + 1;
+        if (levels > MAX_LEVELS) levels = MAX_LEVELS;
+        if (levels > 1) {
+            double lr = log(ratio) / (levels - 1);
+            for (int q = 0; q < H; ++q)
+                for (int p = 0; p < W; ++p) {
+                    double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+                    int l = (int)floor(log(s / step_lo) / lr + 0.5);
+                    sw->level[(size_t)q * W + p] = (uint8_t)(l < 0 ? 0 : (l >= levels ? levels - 1 : l));
+                }
+        }
+    }
+    const size_t lev_entries = (size_t)(DGI_TF_N + 1);
+    RESERVE(sw->tab, sw->tab_cap, lev_entries * 4 * (size_t)levels, ok);
+    if (emit) RESERVE(sw->wtab, sw->wtab_cap, lev_entries * (size_t)levels, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    for (int l = 0; l < levels; ++l) {
+        double s = levels > 1 ? step_lo * pow(step_hi / step_lo, (double)l / (levels - 1)) : step_lo;
+        if (f->perspective && levels == 1) s = 0.5 * (step_lo + step_hi);
+        build_level(tf, s, sw->tab + (size_t)l * lev_entries * 4, emit ? sw->wtab + (size_t)l * lev_entries : NULL);
+    }
+    sw->levels = levels;
+
+    /* 2. Composite front to back. */
+    row_job J;
+    memset(&J, 0, sizeof J);
+    J.tab = sw->tab;
+    J.wtab = sw->wtab;
+    J.etab = &tf->emission[0][0];
+    J.thr_d = thr_d;
+    J.thr_t = thr_t;
+    J.term = sw->desc.termination;
+    J.xmax = (float)(n_i - 1);
+    double samples = 0.0, possible = 0.0;
+    for (int c = 0, s = f->first_slice; c < n_k; ++c, s += f->slice_step) {
+        double x0, dx, y0, dy;
+        dgi_shear_slice(f, s, &x0, &dx, &y0, &dy);
+        /* Pixels whose sample lies inside the box: x in [-0.5, n - 0.5]. */
+        int p_box_lo = (int)ceil((-0.5 - x0) / dx), p_box_hi = (int)floor((n_i - 0.5 - x0) / dx);
+        int q_box_lo = (int)ceil((-0.5 - y0) / dy), q_box_hi = (int)floor((n_j - 0.5 - y0) / dy);
+        if (p_box_lo < 0) p_box_lo = 0;
+        if (q_box_lo < 0) q_box_lo = 0;
+        if (p_box_hi > W - 1) p_box_hi = W - 1;
+        if (q_box_hi > H - 1) q_box_hi = H - 1;
+        if (p_box_lo > p_box_hi || q_box_lo > q_box_hi) continue;
+        possible += (double)(p_box_hi - p_box_lo + 1) * (double)(q_box_hi - q_box_lo + 1);
+        const float *slice = sw->enc_d + (size_t)s * ss;
+        const float *tslice = emit ? sw->enc_t + (size_t)s * ss : NULL;
+        const int32_t *lo = sw->row_lo + (size_t)s * (size_t)n_j, *hi = sw->row_hi + (size_t)s * (size_t)n_j;
+        J.x0 = x0;
+        J.dx = dx;
+        const float ymax = (float)(n_j - 1);
+        for (int q = q_box_lo; q <= q_box_hi; ++q) {
+            float y = (float)(y0 + (double)q * dy);
+            y = y > 0.0f ? (y < ymax ? y : ymax) : 0.0f;
+            int yi = (int)y;
+            int yi1 = yi + 1 < n_j ? yi + 1 : yi;
+            int rlo = lo[yi] < lo[yi1] ? lo[yi] : lo[yi1];
+            int rhi = hi[yi] > hi[yi1] ? hi[yi] : hi[yi1];
+            if (rlo > rhi) continue;
+            /* x must reach into (rlo - 1, rhi + 1) for a non-empty sample. */
+            int p_lo = (int)ceil((rlo - 1 - x0) / dx), p_hi = (int)floor((rhi + 1 - x0) / dx);
+            if (p_lo < p_box_lo) p_lo = p_box_lo;
+            if (p_hi > p_box_hi) p_hi = p_box_hi;
+            if (p_lo > p_hi) continue;
+            J.fy = y - (float)yi;
+            J.r0 = slice + (size_t)yi * rw;
+            J.r1 = J.r0 + rw;
+            if (emit) {
+                J.t0 = tslice + (size_t)yi * rw;
+                J.t1 = J.t0 + rw;
+            }
+            J.p_lo = p_lo;
+            J.p_hi = p_hi;
+            J.pix = sw->inter + (((size_t)q + 1) * istride + 1) * 4;
+            J.next = sw->next + (size_t)q * ((size_t)W + 1);
+            J.level = sw->level + (size_t)q * (size_t)W;
+            samples += (double)(emit ? composite_row_emit(&J) : composite_row_absorb(&J));
+        }
+    }
+    double t_composited = dg_time_seconds();
+
+    /* 3. Warp: output pixel -> intermediate pixel through the inverse of
+     * viewport * warp. */
+    const int OW = out->width, OH = out->height;
+    double vp[9] = {OW * 0.5, 0, 0, 0, OH * 0.5, 0, OW * 0.5, OH * 0.5, 1}; /* column-major */
+    double g[9];
+    for (int c = 0; c < 3; ++c)
+        for (int rr = 0; rr < 3; ++rr) {
+            double s = 0.0;
+            for (int k = 0; k < 3; ++k) s += vp[k * 3 + rr] * f->warp[c * 3 + k];
+            g[c * 3 + rr] = s;
+        }
+    double gi[9];
+    if (!invert3(g, gi)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (warp is singular)", fn);
+    /* Output rows and columns the intermediate image can reach. */
+    int bx0 = 0, by0 = 0, bx1 = OW - 1, by1 = OH - 1;
+    {
+        double cx0 = INFINITY, cy0 = INFINITY, cx1 = -INFINITY, cy1 = -INFINITY;
+        bool all_front = true;
+        for (int c = 0; c < 4; ++c) {
+            double pc = (c & 1) ? W + 1.0 : -1.0, qc = (c & 2) ? H + 1.0 : -1.0;
+            double X = g[0] * pc + g[3] * qc + g[6], Y = g[1] * pc + g[4] * qc + g[7], Z = g[2] * pc + g[5] * qc + g[8];
+            if (!(Z > 0.0)) {
+                all_front = false;
+                break;
+            }
+            cx0 = fmin(cx0, X / Z);
+            cx1 = fmax(cx1, X / Z);
+            cy0 = fmin(cy0, Y / Z);
+            cy1 = fmax(cy1, Y / Z);
+        }
+        if (all_front) {
+            bx0 = (int)fmax(0.0, floor(cx0));
+            by0 = (int)fmax(0.0, floor(cy0));
+            bx1 = (int)fmin(OW - 1.0, ceil(cx1));
+            by1 = (int)fmin(OH - 1.0, ceil(cy1));
+        }
+    }
+    const float *I = sw->inter;
+    for (int y = 0; y < OH; ++y) {
+        float *o = out->rgba + (size_t)y * (size_t)OW * 4;
+        if (y < by0 || y > by1 || bx0 > bx1) {
+            memset(o, 0, (size_t)OW * 4 * sizeof(float));
+            continue;
+        }
+        if (bx0 > 0) memset(o, 0, (size_t)bx0 * 4 * sizeof(float));
+        if (bx1 < OW - 1) memset(o + (size_t)(bx1 + 1) * 4, 0, (size_t)(OW - 1 - bx1) * 4 * sizeof(float));
+        double yc = y + 0.5;
+        for (int x = bx0; x <= bx1; ++x) {
+            double xc = x + 0.5;
+            double a = gi[0] * xc + gi[3] * yc + gi[6];
+            double b = gi[1] * xc + gi[4] * yc + gi[7];
+            double h = gi[2] * xc + gi[5] * yc + gi[8];
+            float *px = o + (size_t)x * 4;
+            /* h = 1 / (clip w): positive in front of the eye */
+            double u = a / h - 0.5, v = b / h - 0.5;
+            if (!(h > 0.0) || !(u > -1.0 && u < W && v > -1.0 && v < H)) {
+                px[0] = px[1] = px[2] = px[3] = 0.0f;
+                continue;
+            }
+            int ui = (int)floor(u), vi = (int)floor(v);
+            float fu = (float)(u - ui), fv = (float)(v - vi);
+            /* border of one zero pixel: index -1 maps to 0 */
+            const float *p00 = I + (((size_t)(vi + 1)) * istride + (size_t)(ui + 1)) * 4;
+            const float *p10 = p00 + 4, *p01 = p00 + istride * 4, *p11 = p01 + 4;
+            float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+            for (int c = 0; c < 4; ++c) px[c] = w00 * p00[c] + w10 * p10[c] + w01 * p01[c] + w11 * p11[c];
+        }
+    }
+    double t_end = dg_time_seconds();
+
+    info->principal_axis = f->k;
+    info->slice_step = f->slice_step;
+    info->perspective = f->perspective;
+    info->slice_count = n_k;
+    info->intermediate_width = W;
+    info->intermediate_height = H;
+    for (int c = 0; c < 9; ++c) info->warp[c] = (float)g[c];
+    info->samples = samples;
+    info->samples_possible = possible;
+    info->encode_ms = (t_encoded - t_start) * 1e3;
+    info->composite_ms = (t_composited - t_encoded) * 1e3;
+    info->warp_ms = (t_end - t_composited) * 1e3;
+    sw->valid = true;
+    return DG_OK;
+}
+
+dg_result dg_shear_warp_get_info(const dg_shear_warp *sw, dg_shear_warp_info *out) {
+    static const char *fn = "dg_shear_warp_get_info";
+    DGI_CHECK_ARG(sw != NULL && out != NULL, fn, "renderer or out is NULL");
+    if (!sw->valid) return dgi_fail(DG_ERR_STATE, "%s: nothing rendered yet", fn);
+    *out = sw->info;
+    return DG_OK;
+}
+
+dg_result dg_shear_warp_copy_intermediate(const dg_shear_warp *sw, dg_volume_image *out) {
+    static const char *fn = "dg_shear_warp_copy_intermediate";
+    DGI_CHECK_ARG(sw != NULL && out != NULL, fn, "renderer or out is NULL");
+    if (!sw->valid) return dgi_fail(DG_ERR_STATE, "%s: nothing rendered yet", fn);
+    const int W = sw->f.width, H = sw->f.height;
+    dg_result r = dg_volume_image_alloc(W, H, out);
+    if (r != DG_OK) return r;
+    const size_t istride = (size_t)W + 2;
+    for (int q = 0; q < H; ++q)
+        memcpy(out->rgba + (size_t)q * W * 4, sw->inter + (((size_t)q + 1) * istride + 1) * 4,
+               (size_t)W * 4 * sizeof(float));
+    return DG_OK;
+}

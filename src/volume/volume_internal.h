@@ -1,0 +1,93 @@
+/* Internals shared by the volume renderers. Not installed. */
+#ifndef DMGL_VOLUME_INTERNAL_H
+#define DMGL_VOLUME_INTERNAL_H
+
+#include "core/internal.h"
+#include "dmgl/volume.h"
+
+struct dg_volume {
+    int n[3];
+    float spacing[3];
+    float *density;
+    float *temperature; /* NULL without */
+    bool density_set;
+    uint64_t version;
+};
+
+/* Transfer-function tables: DGI_TF_N entries over the normalised range
+ * [0,1], plus one padding entry so linear interpolation may read i+1. */
+#define DGI_TF_N 1024
+
+struct dg_transfer_function {
+    dg_transfer_function_desc desc;
+    uint64_t version;
+    /* Exact curves sampled at the table positions (independent of step). */
+    float sigma[DGI_TF_N + 1];      /* extinction per object unit */
+    float color[DGI_TF_N + 1][3];
+    float emission[DGI_TF_N + 1][3]; /* radiance per object unit */
+    /* Largest normalised density (table position) below which sigma is zero,
+     * and the same for emission over temperature: samples below both are
+     * empty, which is what empty-space skipping relies on. */
+    int zero_density_entries;       /* table entries 0..k-1 with sigma == 0 */
+    int zero_emission_entries;
+    bool has_emission;
+};
+
+/* Validate a volume for rendering: fields present. */
+dg_result dgi_volume_check(const dg_volume *vol, const char *fn);
+/* Scan a field for NaN/Inf (GL renderers, which do not encode on the CPU). */
+bool dgi_field_finite(const float *f, size_t count);
+
+/* Matrix used by every renderer: voxel coordinates ([0,n] per axis) to clip
+ * space, and whether it is usable. Zero matrices are replaced as the view
+ * documents (context camera handled by the caller). */
+dg_result dgi_volume_mvp(const dg_volume *vol, const dg_volume_view *view, const char *fn,
+                         dg_mat4 *voxel_to_clip);
+dg_mat4 dgi_volume_voxel_to_object(const dg_volume *vol);
+/* Inverse of a column-major 4x4 in double; false when singular. */
+bool dgi_inverse4d(const double m[16], double inv[16]);
+static inline bool dgi_mat4_is_zero(const dg_mat4 *m) {
+    for (int i = 0; i < 16; ++i)
+        if (m->m[i] != 0.0f) return false;
+    return true;
+}
+
+/* The shear-warp factorisation of a view (Lacroute & Levoy 1994, with the
+ * perspective case of Lacroute's thesis). Slice s (0..n_k-1) along the
+ * principal axis k lies at w = s + 0.5 in voxel units. Intermediate pixel
+ * (p, q) samples slice s at voxel index coordinates (cell centres at
+ * integers)  x = x0[s] + p * dx[s],  y = y0[s] + q * dy[s]  along the slice
+ * axes i and j. The intermediate image lies on the base plane w = base_w:
+ * pixel (p, q) (continuous, centres at +0.5) is the voxel-space point
+ * axis_i: u_min + p / scale, axis_j: v_min + q / scale, axis_k: base_w. */
+typedef struct dgi_shear_factor {
+    int k, i, j;          /* principal axis and the slice axes (i < j)         */
+    int n_i, n_j, n_k;
+    bool perspective;
+    int first_slice, slice_step; /* front to back                                 */
+    float scale;          /* intermediate pixels per voxel                      */
+    double u_min, v_min, base_w;
+    int width, height;    /* intermediate image size                            */
+    double eye[3];        /* voxel space (perspective)                          */
+    double dir[3];        /* voxel space view direction (parallel)              */
+    /* Per ray: path length in object units through one slice. For parallel
+     * views it is the same for every ray. */
+    double step_parallel;
+    double spacing[3];
+    dg_mat4 voxel_to_clip;
+    double warp[9];       /* intermediate pixel -> NDC xy (homogeneous), col-major */
+} dgi_shear_factor;
+
+/* Factor the view. Fails on degenerate views (singular matrices, eye inside
+ * the volume for perspective, projection edge-on). */
+dg_result dgi_shear_factor_compute(const dg_volume *vol, const dg_mat4 *voxel_to_clip, float scale,
+                                   int max_intermediate, const char *fn, dgi_shear_factor *f);
+/* Sampling positions of slice s (see above). */
+void dgi_shear_slice(const dgi_shear_factor *f, int s, double *x0, double *dx, double *y0, double *dy);
+/* Path length (object units) per slice of the ray through intermediate
+ * pixel centre (p + 0.5, q + 0.5). */
+double dgi_shear_step(const dgi_shear_factor *f, double pc, double qc);
+/* Voxel-space point of intermediate continuous coordinate (pc, qc). */
+void dgi_shear_intermediate_point(const dgi_shear_factor *f, double pc, double qc, double out[3]);
+
+#endif
