@@ -106,6 +106,7 @@ dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mes
     for (uint32_t i = 0; i < out->vertex_count; ++i)
         for (int k = 0; k < 3; ++k)
             if (!isfinite(out->vertices[i].position[k])) r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" has NaN positions", path);
+    if (r == DG_OK && d.z_up) r = dg_mesh_data_transform(out, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 2));
     if (r == DG_OK && d.center_and_scale) {
         dg_vec3 mn, mx;
         dg_mesh_data_bounds(out, &mn, &mx);

@@ -4,6 +4,8 @@
 
 #include "dmgl/dmgl.h"
 
+struct dgs_scene;
+
 typedef struct dgb_bench dgb_bench;
 
 /* Options of this run. */
@@ -19,9 +21,17 @@ void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char 
 /* Progress line on stderr. */
 void dgb_progress(dgb_bench *b, const char *fmt, ...);
 
-/* Context for a profile, created once per run and reused (NULL if the
- * profile is unavailable on this machine; the reason is logged). */
+/* Context for a profile (256x256 default framebuffer), created once per run
+ * and reused (NULL if the profile is unavailable here; the reason is logged). */
 dg_context *dgb_context(dgb_bench *b, dg_profile profile);
+/* The same with a default framebuffer of width x height. */
+dg_context *dgb_context_sized(dgb_bench *b, dg_profile profile, int width, int height);
+/* "AMD EPYC ..." from /proc/cpuinfo, or "unknown CPU". */
+const char *dgb_cpu_name(void);
+/* Time one scene: warm-up, then dgb_frames() frames, each GPU-synchronised
+ * (glFinish); returns the median frame time in seconds, or a negative value
+ * when the scene failed (the error is logged). */
+double dgb_time_scene(dgb_bench *b, dg_context *ctx, const struct dgs_scene *scene, int width, int height, const char *arg);
 
 /* Median of n samples (sorts in place). */
 double dgb_median(double *samples, int n);

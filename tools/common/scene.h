@@ -1,7 +1,9 @@
 /* Scenes shared by dmgl-gallery, dmgl-bench and the viewer.
  *
- * A scene renders one frame into whatever framebuffer is bound (the tools
- * bind an offscreen target of params->width x params->height first). Each
+ * A scene renders one frame into the context's default framebuffer, which
+ * the tools size to params->width x params->height and bind before each
+ * frame. A scene that renders into its own targets calls
+ * dg_context_bind_default(ctx) before drawing its final image. Each
  * area registers its scenes in tools/scenes/<area>.c through
  * dgs_register_<area>() (listed in tools/common/scene_registry.c).
  */

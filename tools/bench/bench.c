@@ -1,0 +1,277 @@
+/* dmgl-bench: times scenes and solvers, prints markdown tables, writes
+ * long-format CSV (suite,case,backend,metric,value,unit) and plot PNGs. */
+#include "bench.h"
+#include "scene.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+void dgb_suite_effects(dgb_bench *b);
+void dgb_suite_fluid2d(dgb_bench *b);
+void dgb_suite_volume_render(dgb_bench *b);
+void dgb_suite_volume_solver(dgb_bench *b);
+
+static const struct {
+    const char *name;
+    dgb_suite_fn fn;
+} k_suites[] = {
+    {"effects", dgb_suite_effects},
+    {"fluid2d", dgb_suite_fluid2d},
+    {"volume", dgb_suite_volume_render},
+    {"volume", dgb_suite_volume_solver},
+};
+#define NSUITES ((int)(sizeof k_suites / sizeof k_suites[0]))
+
+typedef struct row {
+    char suite[32], case_name[96], backend[8], metric[48], unit[24];
+    double value;
+} row;
+
+typedef struct ctx_entry {
+    dg_profile profile;
+    int w, h;
+    dg_context *ctx;
+    bool failed;
+} ctx_entry;
+
+struct dgb_bench {
+    bool quick;
+    int frames, warmup;
+    const char *shared, *out;
+    row *rows;
+    int nrows, cap;
+    ctx_entry ctxs[24];
+    int nctx;
+};
+
+bool dgb_quick(const dgb_bench *b) { return b->quick; }
+int dgb_frames(const dgb_bench *b) { return b->frames; }
+int dgb_warmup(const dgb_bench *b) { return b->warmup; }
+const char *dgb_shared_dir(const dgb_bench *b) { return b->shared; }
+const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
+
+void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char *backend, const char *metric,
+             double value, const char *unit) {
+    if (b->nrows == b->cap) {
+        int cap = b->cap ? b->cap * 2 : 256;
+        row *r = realloc(b->rows, sizeof *r * (size_t)cap);
+        if (!r) return;
+        b->rows = r;
+        b->cap = cap;
+    }
+    row *r = &b->rows[b->nrows++];
+    snprintf(r->suite, sizeof r->suite, "%s", suite);
+    snprintf(r->case_name, sizeof r->case_name, "%s", case_name);
+    snprintf(r->backend, sizeof r->backend, "%s", backend);
+    snprintf(r->metric, sizeof r->metric, "%s", metric);
+    snprintf(r->unit, sizeof r->unit, "%s", unit);
+    r->value = value;
+}
+
+void dgb_progress(dgb_bench *b, const char *fmt, ...) {
+    (void)b;
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "  ");
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+dg_context *dgb_context_sized(dgb_bench *b, dg_profile profile, int w, int h) {
+    for (int i = 0; i < b->nctx; ++i)
+        if (b->ctxs[i].profile == profile && b->ctxs[i].w == w && b->ctxs[i].h == h) {
+            if (b->ctxs[i].ctx) dg_context_make_current(b->ctxs[i].ctx);
+            return b->ctxs[i].ctx;
+        }
+    if (b->nctx == 24) { /* drop the oldest */
+        dg_context_destroy(b->ctxs[0].ctx);
+        memmove(&b->ctxs[0], &b->ctxs[1], sizeof b->ctxs[0] * 23);
+        b->nctx--;
+    }
+    ctx_entry *e = &b->ctxs[b->nctx++];
+    memset(e, 0, sizeof *e);
+    e->profile = profile;
+    e->w = w;
+    e->h = h;
+    dg_context_desc d;
+    memset(&d, 0, sizeof d);
+    d.profile = profile;
+    d.width = w;
+    d.height = h;
+    if (dg_context_create(&d, &e->ctx) != DG_OK) {
+        e->failed = true;
+        fprintf(stderr, "  %s unavailable: %s\n", dg_profile_name(profile), dg_last_error());
+    }
+    return e->ctx;
+}
+
+dg_context *dgb_context(dgb_bench *b, dg_profile profile) { return dgb_context_sized(b, profile, 256, 256); }
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+double dgb_median(double *s, int n) {
+    if (n <= 0) return 0;
+    qsort(s, (size_t)n, sizeof *s, cmp_double);
+    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+}
+
+const char *dgb_cpu_name(void) {
+    static char name[160];
+    if (name[0]) return name;
+    snprintf(name, sizeof name, "unknown CPU");
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    if (!f) return name;
+    char line[512];
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, "model name", 10)) {
+            char *c = strchr(line, ':');
+            if (c) {
+                c += 2;
+                c[strcspn(c, "\n")] = '\0';
+                snprintf(name, sizeof name, "%s", c);
+            }
+            break;
+        }
+    fclose(f);
+    return name;
+}
+
+double dgb_time_scene(dgb_bench *b, dg_context *ctx, const dgs_scene *s, int w, int h, const char *arg) {
+    dgs_params p;
+    memset(&p, 0, sizeof p);
+    p.width = w;
+    p.height = h;
+    p.dt = 1.0f / 30.0f;
+    p.shared_dir = b->shared;
+    p.arg = arg;
+    p.frame_count = b->warmup + b->frames;
+    void *state = s->state_size ? calloc(1, s->state_size) : NULL;
+    dg_context_bind_default(ctx);
+    dg_result r = s->init ? s->init(ctx, state, &p) : DG_OK;
+    double *t = calloc((size_t)b->frames, sizeof *t), med = -1.0;
+    for (int f = 0; r == DG_OK && f < b->warmup + b->frames; ++f) {
+        p.frame = f;
+        p.time = f * p.dt;
+        dg_context_bind_default(ctx);
+        dg_context_finish_frame(ctx);
+        r = s->frame(ctx, state, &p);
+        double dt = dg_context_finish_frame(ctx);
+        if (f >= b->warmup && t) t[f - b->warmup] = dt;
+    }
+    if (r == DG_OK && t) med = dgb_median(t, b->frames);
+    else fprintf(stderr, "  %s failed: %s\n", s->name, dg_last_error());
+    free(t);
+    if (s->destroy) s->destroy(ctx, state);
+    free(state);
+    return med;
+}
+
+static void usage(FILE *f) {
+    fprintf(f, "usage: dmgl-bench [--suite NAME]... [--csv FILE] [--out DIR] [--quick] [--frames N]\n"
+               "Suites: effects, fluid2d, volume (default: all). Prints markdown tables, writes\n"
+               "CSV rows suite,case,backend,metric,value,unit (default out/bench/results.csv)\n"
+               "and plot PNGs into DIR (default out/bench). Frame times are medians of N frames\n"
+               "after warm-up, each synchronised with glFinish.\n"
+               "  --quick     few frames and sizes (a smoke run)\n"
+               "  --frames N  timed frames per case (default 30, quick 5)\n"
+               "  --shared D  shared data folder with models/ (default ../shared)\n");
+}
+
+static int mkdirs(const char *path) {
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; ++p)
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(tmp, 0755);
+            *p = '/';
+        }
+    return mkdir(tmp, 0755) == 0 || errno == EEXIST ? 0 : -1;
+}
+
+int main(int argc, char **argv) {
+    dgb_bench b;
+    memset(&b, 0, sizeof b);
+    b.out = "out/bench";
+    b.shared = getenv("DMGL_SHARED_DIR") ? getenv("DMGL_SHARED_DIR") : "../shared";
+    const char *csv = NULL, *suites[16];
+    int nsuites = 0, frames = 0;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--suite") && i + 1 < argc && nsuites < 16) suites[nsuites++] = argv[++i];
+        else if (!strcmp(a, "--csv") && i + 1 < argc) csv = argv[++i];
+        else if (!strcmp(a, "--out") && i + 1 < argc) b.out = argv[++i];
+        else if (!strcmp(a, "--shared") && i + 1 < argc) b.shared = argv[++i];
+        else if (!strcmp(a, "--quick")) b.quick = true;
+        else if (!strcmp(a, "--frames") && i + 1 < argc) frames = atoi(argv[++i]);
+        else {
+            fprintf(stderr, "dmgl-bench: unknown argument %s\n", a);
+            usage(stderr);
+            return 2;
+        }
+    }
+    for (int i = 0; i < nsuites; ++i) {
+        bool known = false;
+        for (int k = 0; k < NSUITES; ++k) known |= !strcmp(suites[i], k_suites[k].name);
+        if (!known) {
+            fprintf(stderr, "dmgl-bench: unknown suite %s\n", suites[i]);
+            return 2;
+        }
+    }
+    b.frames = frames > 0 ? frames : b.quick ? 5 : 30;
+    b.warmup = b.quick ? 2 : 5;
+    if (mkdirs(b.out) != 0) {
+        fprintf(stderr, "dmgl-bench: cannot create %s\n", b.out);
+        return 1;
+    }
+    dgs_register_all();
+    printf("# DMGL bench\n\nCPU: %s\n", dgb_cpu_name());
+    for (int p = DG_PROFILE_ES1; p <= DG_PROFILE_ES3; ++p) {
+        dg_context *ctx = dgb_context(&b, (dg_profile)p);
+        if (ctx) printf("%s: %s (%s)\n", dg_profile_name((dg_profile)p), dg_context_caps(ctx)->renderer, dg_context_caps(ctx)->version);
+    }
+    for (int k = 0; k < NSUITES; ++k) {
+        bool run = nsuites == 0;
+        for (int i = 0; i < nsuites; ++i) run |= !strcmp(suites[i], k_suites[k].name);
+        if (!run) continue;
+        fprintf(stderr, "suite %s\n", k_suites[k].name);
+        int first = b.nrows;
+        k_suites[k].fn(&b);
+        if (b.nrows > first) {
+            printf("\n## %s\n\n| case | backend | metric | value | unit |\n|---|---|---|---:|---|\n", k_suites[k].name);
+            for (int r = first; r < b.nrows; ++r)
+                printf("| %s | %s | %s | %.4g | %s |\n", b.rows[r].case_name, b.rows[r].backend, b.rows[r].metric,
+                       b.rows[r].value, b.rows[r].unit);
+        }
+    }
+    char path[4096];
+    if (!csv) {
+        snprintf(path, sizeof path, "%s/results.csv", b.out);
+        csv = path;
+    }
+    FILE *f = fopen(csv, "w");
+    if (!f) {
+        fprintf(stderr, "dmgl-bench: cannot write %s\n", csv);
+        return 1;
+    }
+    fprintf(f, "suite,case,backend,metric,value,unit\n");
+    for (int r = 0; r < b.nrows; ++r)
+        fprintf(f, "%s,\"%s\",%s,%s,%.6g,%s\n", b.rows[r].suite, b.rows[r].case_name, b.rows[r].backend, b.rows[r].metric,
+                b.rows[r].value, b.rows[r].unit);
+    fclose(f);
+    printf("\nwrote %s (%d rows)\n", csv, b.nrows);
+    for (int i = 0; i < b.nctx; ++i) dg_context_destroy(b.ctxs[i].ctx);
+    free(b.rows);
+    return 0;
+}

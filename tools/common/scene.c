@@ -1,0 +1,59 @@
+#include "scene.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define DGS_MAX_SCENES 256
+static const dgs_scene *g_scenes[DGS_MAX_SCENES];
+static int g_count;
+
+void dgs_register(const dgs_scene *s) {
+    if (!s || !s->name || g_count == DGS_MAX_SCENES) return;
+    for (int i = 0; i < g_count; ++i)
+        if (!strcmp(g_scenes[i]->name, s->name)) return;
+    g_scenes[g_count++] = s;
+}
+
+int dgs_count(void) { return g_count; }
+const dgs_scene *dgs_get(int i) { return i >= 0 && i < g_count ? g_scenes[i] : NULL; }
+
+const dgs_scene *dgs_find(const char *name) {
+    for (int i = 0; i < g_count; ++i)
+        if (!strcmp(g_scenes[i]->name, name)) return g_scenes[i];
+    return NULL;
+}
+
+unsigned dgs_profile_bit(dg_profile p) {
+    switch (p) {
+    case DG_PROFILE_ES1: return DGS_ES1;
+    case DG_PROFILE_ES2: return DGS_ES2;
+    case DG_PROFILE_ES3: return DGS_ES3;
+    default: return 0;
+    }
+}
+
+dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/models/suzanne.obj", p && p->shared_dir ? p->shared_dir : "../shared");
+    dg_model_load_desc d;
+    memset(&d, 0, sizeof d);
+    d.center_and_scale = true;
+    d.z_up = true;
+    dg_mesh_data md;
+    dg_result r = dg_model_load(path, &d, &md);
+    if (r != DG_OK) {
+        fprintf(stderr, "warning: Suzanne unavailable (%s): using a sphere\n", dg_last_error());
+        r = dg_mesh_data_sphere(1.0f, 48, 32, &md);
+        if (r != DG_OK) return r;
+    }
+    r = dg_mesh_create(ctx, &md, out);
+    dg_mesh_data_free(&md);
+    return r;
+}
+
+void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pitch, float distance) {
+    dg_vec3 eye = dg_v3(distance * cosf(pitch) * sinf(yaw), distance * sinf(pitch), distance * cosf(pitch) * cosf(yaw));
+    float aspect = p->height > 0 ? (float)p->width / (float)p->height : 1.0f;
+    dg_set_camera_look_at(ctx, eye, dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45.0f, aspect, 0.1f, 100.0f);
+}

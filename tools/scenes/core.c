@@ -1,0 +1,55 @@
+/* The reference scene: Suzanne, Blinn-Phong lit, turning under one light. */
+#include "scene.h"
+
+#include <string.h>
+
+typedef struct lit_state {
+    dg_mesh *suzanne;
+} lit_state;
+
+static dg_result lit_init(dg_context *ctx, void *state, const dgs_params *p) {
+    lit_state *s = state;
+    return dgs_load_suzanne(ctx, p, &s->suzanne);
+}
+
+static dg_result lit_frame(dg_context *ctx, void *state, const dgs_params *p) {
+    lit_state *s = state;
+    dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
+    dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+    dg_light light;
+    memset(&light, 0, sizeof light);
+    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
+    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
+    dg_set_light(ctx, &light);
+    dg_material m = dg_material_default();
+    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
+    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
+    m.shininess = 40.0f;
+    dg_draw_desc d;
+    memset(&d, 0, sizeof d);
+    d.mesh = s->suzanne;
+    d.material = &m;
+    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
+    return dg_draw(ctx, &d);
+}
+
+static void lit_destroy(dg_context *ctx, void *state) {
+    (void)ctx;
+    lit_state *s = state;
+    dg_mesh_destroy(s->suzanne);
+}
+
+static const dgs_scene k_lit = {
+    .name = "lit_suzanne",
+    .title = "Reference scene: Blinn-Phong lit Suzanne (per vertex on es1, per pixel on es2/es3)",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 1,
+    .bench = true,
+    .state_size = sizeof(lit_state),
+    .init = lit_init,
+    .frame = lit_frame,
+    .destroy = lit_destroy,
+};
+
+void dgs_register_core(void) { dgs_register(&k_lit); }
