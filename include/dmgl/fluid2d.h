@@ -150,7 +150,7 @@ typedef struct dg_fluid2d_fixed_ranges {
 } dg_fluid2d_fixed_ranges;
 
 typedef struct dg_fluid2d_desc {
-    int width, height;           /**< cells, default 64 x 64, at least 2 (GPU: at most the max texture size) */
+    int width, height;           /**< cells, required: 2..DG_FLUID2D_MAX_SIZE (GPU: at most the max texture size) */
     dg_fluid2d_engine engine;
     dg_fluid2d_storage storage;  /**< GPU engine only                                     */
     int threads;                 /**< CPU engine: 0 picks (2 where it pays), 1 single-threaded, at most 16 */
@@ -215,11 +215,12 @@ typedef struct dg_fluid2d_info {
     char path[96];               /**< e.g. "gpu es3 rgba32f linear", "cpu 2 threads"    */
 } dg_fluid2d_info;
 
-/** The default desc values (what a zeroed desc means). */
+/** The default desc values (what zeroed fields mean; width and height 64). */
 DG_API dg_fluid2d_desc dg_fluid2d_desc_default(void);
 
 /** Create a simulation. ctx may be NULL for the CPU engine (it then cannot
- *  render). desc may be NULL for the defaults. */
+ *  render). desc must name the grid size; its other zero fields mean the
+ *  defaults. */
 DG_API dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc, dg_fluid2d **out);
 /** NULL is ignored. */
 DG_API void dg_fluid2d_destroy(dg_fluid2d *fluid);
