@@ -69,6 +69,11 @@ DG_API dg_vec3 dg_volume_extent(const dg_volume *vol);
 DG_API bool dg_volume_has_temperature(const dg_volume *vol);
 /** Incremented by every change; GL renderers re-upload when it moves. */
 DG_API uint64_t dg_volume_version(const dg_volume *vol);
+/** Fill the volume with an animated procedural smoke plume (fractal noise
+ *  in a rising, swirling column) at time t seconds; with a temperature
+ *  field, hot at the base (fire). Deterministic; for demos, tests and the
+ *  bench. */
+DG_API dg_result dg_volume_fill_smoke(dg_volume *vol, float t);
 
 /* ------------------------------------------------------------------------ */
 /* Transfer function                                                         */

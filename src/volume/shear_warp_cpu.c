@@ -19,6 +19,52 @@
 #include <math.h>
 #include <string.h>
 
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#define DGI_SSE 1
+#endif
+
+/* Four-channel helpers (RGBA in one SSE register where there is SSE). */
+/* out = a + t (b - a) */
+static inline void lerp4(const float *a, const float *b, float t, float *out) {
+#ifdef DGI_SSE
+    __m128 va = _mm_loadu_ps(a), vb = _mm_loadu_ps(b);
+    _mm_storeu_ps(out, _mm_add_ps(va, _mm_mul_ps(_mm_set1_ps(t), _mm_sub_ps(vb, va))));
+#else
+    for (int c = 0; c < 4; ++c) out[c] = a[c] + t * (b[c] - a[c]);
+#endif
+}
+/* px += (1 - px.a) v, the front-to-back "under" operator */
+static inline float under4(float *px, const float *v) {
+#ifdef DGI_SSE
+    __m128 p = _mm_loadu_ps(px);
+    __m128 t = _mm_set1_ps(1.0f - px[3]);
+    p = _mm_add_ps(p, _mm_mul_ps(t, _mm_loadu_ps(v)));
+    _mm_storeu_ps(px, p);
+    return px[3];
+#else
+    float t = 1.0f - px[3];
+    for (int c = 0; c < 4; ++c) px[c] += t * v[c];
+    return px[3];
+#endif
+}
+/* bilinear of the four RGBA texels p00, p00 + 4, p01, p01 + 4 */
+static inline void bilerp4(const float *p00, const float *p01, float fu, float fv, float *out) {
+#ifdef DGI_SSE
+    __m128 u = _mm_set1_ps(fu);
+    __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + 4), c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + 4);
+    __m128 top = _mm_add_ps(a, _mm_mul_ps(u, _mm_sub_ps(b, a)));
+    __m128 bot = _mm_add_ps(c, _mm_mul_ps(u, _mm_sub_ps(d, c)));
+    _mm_storeu_ps(out, _mm_add_ps(top, _mm_mul_ps(_mm_set1_ps(fv), _mm_sub_ps(bot, top))));
+#else
+    for (int c = 0; c < 4; ++c) {
+        float top = p00[c] + fu * (p00[c + 4] - p00[c]);
+        float bot = p01[c] + fu * (p01[c + 4] - p01[c]);
+        out[c] = top + fv * (bot - top);
+    }
+#endif
+}
+
 #define MAX_LEVELS 32
 #define MAX_INTERMEDIATE 8192
 /* Relative spacing between two perspective step levels: a sample's step is
@@ -39,10 +85,12 @@ struct dg_shear_warp {
     size_t next_cap;
     uint8_t *level;
     size_t level_cap;
-    /* Classification tables per step level: (DGI_TF_N + 1) x {a, a*r, a*g, a*b},
-     * and the emission weight (1 - exp(-sigma d)) / sigma. */
+    /* Classification tables per step level: (DGI_TF_N + 1) x {a*r, a*g, a*b, a}
+     * (premultiplied, in pixel order), the emission weight
+     * (1 - exp(-sigma d)) / sigma, and the emission as {r, g, b, 0}. */
     float *tab, *wtab;
     size_t tab_cap, wtab_cap;
+    float etab[(DGI_TF_N + 1) * 4];
     int levels;
     bool valid;
     dgi_shear_factor f;
@@ -103,33 +151,81 @@ static void *reserve(void *buf, size_t *cap, size_t count, size_t size, bool *ok
 /* ------------------------------------------------------------------------ */
 /* 1. Encode                                                                  */
 
-/* Copy one field into slice order; false when it holds NaN/Inf. */
-static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const float *src, float *dst,
-                         float offset, float scale) {
+/* One contiguous scanline: out = clamp((in - offset) * scale, 0, top);
+ * returns false on NaN/Inf; *first / *last get the first and last entry
+ * above thr (untouched when none). */
+static bool encode_row(const float *in, float *out, int n, float offset, float scale, float top, float thr,
+                       int *first, int *last) {
+    int i = 0, lo = -1, hi = -1;
+    bool finite = true;
+#ifdef DGI_SSE
+    const __m128 off4 = _mm_set1_ps(offset), sc4 = _mm_set1_ps(scale), top4 = _mm_set1_ps(top);
+    const __m128 zero = _mm_setzero_ps(), thr4 = _mm_set1_ps(thr);
+    __m128 ord = _mm_cmpeq_ps(zero, zero); /* all ones */
+    for (; i + 4 <= n; i += 4) {
+        __m128 v = _mm_loadu_ps(in + i);
+        __m128 z = _mm_sub_ps(v, v); /* 0, or NaN for NaN and Inf */
+        ord = _mm_and_ps(ord, _mm_cmpord_ps(z, z));
+        __m128 x = _mm_min_ps(_mm_max_ps(_mm_mul_ps(_mm_sub_ps(v, off4), sc4), zero), top4);
+        _mm_storeu_ps(out + i, x);
+        int m = _mm_movemask_ps(_mm_cmpgt_ps(x, thr4));
+        if (m) {
+            int b0 = (m & 1) ? 0 : (m & 2) ? 1 : (m & 4) ? 2 : 3;
+            int b1 = (m & 8) ? 3 : (m & 4) ? 2 : (m & 2) ? 1 : 0;
+            if (lo < 0) lo = i + b0;
+            hi = i + b1;
+        }
+    }
+    finite = _mm_movemask_ps(ord) == 0xf;
+#endif
+    int bad = 0;
+    for (; i < n; ++i) {
+        float v = in[i];
+        bad |= !(v - v == 0.0f);
+        float x = (v - offset) * scale;
+        x = x > 0.0f ? x : 0.0f;
+        x = x < top ? x : top;
+        out[i] = x;
+        if (x > thr) {
+            if (lo < 0) lo = i;
+            hi = i;
+        }
+    }
+    if (lo >= 0) {
+        if (lo < *first) *first = lo;
+        if (hi > *last) *last = hi;
+    }
+    return finite && !bad;
+}
+
+/* Copy one field into slice order, pre-scaled to table positions, and merge
+ * the range of entries above thr of each scanline into lo/hi (which the
+ * caller initialises to empty). False when the field holds NaN/Inf. */
+static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const float *src, float *dst, float offset,
+                         float scale, float thr, int32_t *row_lo, int32_t *row_hi) {
     const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
     const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
     const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
     const size_t si = st[f->i], sj = st[f->j], sk = st[f->k];
     const float top = (float)(DGI_TF_N - 1);
-    int bad = 0;
+    bool finite = true;
     if (si == 1) {
         /* Principal axis y or z: source scanlines are contiguous. */
         for (int s = 0; s < n_k; ++s)
             for (int j = 0; j < n_j; ++j) {
-                const float *in = src + (size_t)s * sk + (size_t)j * sj;
-                float *o = dst + (size_t)s * ss + (size_t)j * rw;
-                for (int i = 0; i < n_i; ++i) {
-                    float v = in[i];
-                    bad |= !(v - v == 0.0f);
-                    float x = (v - offset) * scale;
-                    x = x > 0.0f ? x : 0.0f;
-                    o[i] = x < top ? x : top;
-                }
+                size_t r = (size_t)s * (size_t)n_j + (size_t)j;
+                int lo = row_lo[r], hi = row_hi[r];
+                finite &= encode_row(src + (size_t)s * sk + (size_t)j * sj, dst + (size_t)s * ss + (size_t)j * rw,
+                                     n_i, offset, scale, top, thr, &lo, &hi);
+                row_lo[r] = lo;
+                row_hi[r] = hi;
             }
     } else {
         /* Principal axis x: read source rows along x, scatter into slices
          * (the writes of one row hit n_k slices; consecutive rows fill the
-         * neighbouring entries of the same cache lines). */
+         * neighbouring entries of the same cache lines). i rises, so the
+         * last entry above thr is the current one. */
+        int bad = 0;
         for (int j = 0; j < n_j; ++j)
             for (int i = 0; i < n_i; ++i) {
                 const float *in = src + (size_t)j * sj + (size_t)i * si;
@@ -139,9 +235,16 @@ static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const 
                     bad |= !(v - v == 0.0f);
                     float x = (v - offset) * scale;
                     x = x > 0.0f ? x : 0.0f;
-                    o[(size_t)s * ss] = x < top ? x : top;
+                    x = x < top ? x : top;
+                    o[(size_t)s * ss] = x;
+                    if (x > thr) {
+                        size_t r = (size_t)s * (size_t)n_j + (size_t)j;
+                        if (i < row_lo[r]) row_lo[r] = i;
+                        if (i > row_hi[r]) row_hi[r] = i;
+                    }
                 }
             }
+        finite = !bad;
     }
     /* Padding: the extra column and row repeat the last ones, so bilinear
      * reads of index + 1 stay inside and clamp to the edge. */
@@ -150,32 +253,7 @@ static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const 
         for (int j = 0; j < n_j; ++j) sl[(size_t)j * rw + (size_t)n_i] = sl[(size_t)j * rw + (size_t)n_i - 1];
         memcpy(sl + (size_t)n_j * rw, sl + (size_t)(n_j - 1) * rw, rw * sizeof(float));
     }
-    return !bad;
-}
-
-/* Range of entries above threshold in each scanline, merged into lo/hi. */
-static void scan_ranges(const dgi_shear_factor *f, const float *enc, float thr, int32_t *lo, int32_t *hi,
-                        bool merge) {
-    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
-    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
-    for (int s = 0; s < n_k; ++s)
-        for (int j = 0; j < n_j; ++j) {
-            const float *row = enc + (size_t)s * ss + (size_t)j * rw;
-            int a = 0, b = n_i - 1;
-            while (a < n_i && row[a] <= thr) ++a;
-            if (a < n_i)
-                while (row[b] <= thr) --b;
-            else
-                b = -1, a = n_i;
-            size_t r = (size_t)s * (size_t)n_j + (size_t)j;
-            if (merge) {
-                if (a < lo[r]) lo[r] = a;
-                if (b > hi[r]) hi[r] = b;
-            } else {
-                lo[r] = a;
-                hi[r] = b;
-            }
-        }
+    return finite;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -185,10 +263,10 @@ static void build_level(const dg_transfer_function *tf, double step, float *tab,
     for (int e = 0; e <= DGI_TF_N; ++e) {
         double sigma = tf->sigma[e];
         double a = -expm1(-sigma * step);
-        tab[e * 4 + 0] = (float)a;
-        tab[e * 4 + 1] = (float)(a * tf->color[e][0]);
-        tab[e * 4 + 2] = (float)(a * tf->color[e][1]);
-        tab[e * 4 + 3] = (float)(a * tf->color[e][2]);
+        tab[e * 4 + 0] = (float)(a * tf->color[e][0]);
+        tab[e * 4 + 1] = (float)(a * tf->color[e][1]);
+        tab[e * 4 + 2] = (float)(a * tf->color[e][2]);
+        tab[e * 4 + 3] = (float)a;
         if (wtab) wtab[e] = (float)(sigma > 0.0 ? a / sigma : step);
     }
 }
@@ -221,17 +299,26 @@ typedef struct row_job {
     float thr_d, thr_t, term;
 } row_job;
 
+/* The row loops copy everything into locals: the stores into the image are
+ * floats and could otherwise alias the job's fields. */
 static long composite_row_absorb(const row_job *J) {
-    long samples = 0;
     const float *r0 = J->r0, *r1 = J->r1;
     const float fy = J->fy, xmax = J->xmax, thr = J->thr_d, term = J->term;
+    const float dx = (float)J->dx;
+    const double x0 = J->x0;
+    const int32_t p_hi = J->p_hi;
+    int32_t *next = J->next;
+    const uint8_t *level = J->level;
+    const float *tab = J->tab;
+    float *pix = J->pix;
     const size_t lev_stride = (size_t)(DGI_TF_N + 1) * 4;
-    for (int32_t p = J->p_lo; p <= J->p_hi; ++p) {
-        if (J->next[p] != p) {
-            p = find_open(J->next, p);
-            if (p > J->p_hi) break;
+    long samples = 0;
+    for (int32_t p = J->p_lo; p <= p_hi; ++p) {
+        if (next[p] != p) {
+            p = find_open(next, p);
+            if (p > p_hi) break;
         }
-        float x = (float)(J->x0 + (double)p * J->dx);
+        float x = (float)(x0 + (double)p * dx);
         x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
         int xi = (int)x;
         float fx = x - (float)xi;
@@ -242,30 +329,32 @@ static long composite_row_absorb(const row_job *J) {
         if (d <= thr) continue;
         int ti = (int)d;
         float tf = d - (float)ti;
-        const float *T = J->tab + (size_t)J->level[p] * lev_stride + (size_t)ti * 4;
-        float al = T[0] + tf * (T[4] - T[0]);
-        float *px = J->pix + (size_t)p * 4;
-        float t = 1.0f - px[3];
-        px[0] += t * (T[1] + tf * (T[5] - T[1]));
-        px[1] += t * (T[2] + tf * (T[6] - T[2]));
-        px[2] += t * (T[3] + tf * (T[7] - T[3]));
-        px[3] += t * al;
-        if (px[3] >= term) J->next[p] = p + 1;
+        const float *T = tab + (size_t)level[p] * lev_stride + (size_t)ti * 4;
+        float v[4];
+        lerp4(T, T + 4, tf, v);
+        if (under4(pix + (size_t)p * 4, v) >= term) next[p] = p + 1;
     }
     return samples;
 }
 
 static long composite_row_emit(const row_job *J) {
-    long samples = 0;
     const float *r0 = J->r0, *r1 = J->r1, *t0 = J->t0, *t1 = J->t1;
-    const float fy = J->fy, xmax = J->xmax, term = J->term;
+    const float fy = J->fy, xmax = J->xmax, term = J->term, thr_d = J->thr_d, thr_t = J->thr_t;
+    const float dx = (float)J->dx;
+    const double x0 = J->x0;
+    const int32_t p_hi = J->p_hi;
+    int32_t *next = J->next;
+    const uint8_t *level = J->level;
+    const float *tab = J->tab, *wtab = J->wtab, *etab = J->etab;
+    float *pix = J->pix;
     const size_t lev_stride = (size_t)(DGI_TF_N + 1) * 4, wlev_stride = (size_t)(DGI_TF_N + 1);
-    for (int32_t p = J->p_lo; p <= J->p_hi; ++p) {
-        if (J->next[p] != p) {
-            p = find_open(J->next, p);
-            if (p > J->p_hi) break;
+    long samples = 0;
+    for (int32_t p = J->p_lo; p <= p_hi; ++p) {
+        if (next[p] != p) {
+            p = find_open(next, p);
+            if (p > p_hi) break;
         }
-        float x = (float)(J->x0 + (double)p * J->dx);
+        float x = (float)(x0 + (double)p * dx);
         x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
         int xi = (int)x;
         float fx = x - (float)xi;
@@ -276,23 +365,20 @@ static long composite_row_emit(const row_job *J) {
         float e = t1[xi] + fx * (t1[xi + 1] - t1[xi]);
         float tt = c + fy * (e - c);
         ++samples;
-        if (d <= J->thr_d && tt <= J->thr_t) continue;
+        if (d <= thr_d && tt <= thr_t) continue;
         int ti = (int)d;
         float tf = d - (float)ti;
-        const float *T = J->tab + (size_t)J->level[p] * lev_stride + (size_t)ti * 4;
-        const float *W = J->wtab + (size_t)J->level[p] * wlev_stride + (size_t)ti;
-        float al = T[0] + tf * (T[4] - T[0]);
-        float w = W[0] + tf * (W[1] - W[0]);
+        const float *T = tab + (size_t)level[p] * lev_stride + (size_t)ti * 4;
+        const float *Wt = wtab + (size_t)level[p] * wlev_stride + (size_t)ti;
+        float w = Wt[0] + tf * (Wt[1] - Wt[0]);
         int ei = (int)tt;
         float ef = tt - (float)ei;
-        const float *E = J->etab + (size_t)ei * 3;
-        float *px = J->pix + (size_t)p * 4;
-        float t = 1.0f - px[3];
-        px[0] += t * (T[1] + tf * (T[5] - T[1]) + w * (E[0] + ef * (E[3] - E[0])));
-        px[1] += t * (T[2] + tf * (T[6] - T[2]) + w * (E[1] + ef * (E[4] - E[1])));
-        px[2] += t * (T[3] + tf * (T[7] - T[3]) + w * (E[2] + ef * (E[5] - E[2])));
-        px[3] += t * al;
-        if (px[3] >= term) J->next[p] = p + 1;
+        const float *E = etab + (size_t)ei * 4;
+        float v[4], em[4];
+        lerp4(T, T + 4, tf, v);
+        lerp4(E, E + 4, ef, em);
+        for (int c = 0; c < 3; ++c) v[c] += w * em[c];
+        if (under4(pix + (size_t)p * 4, v) >= term) next[p] = p + 1;
     }
     return samples;
 }
@@ -322,6 +408,86 @@ static bool invert3(const double m[9], double inv[9]) {
     for (int rr = 0; rr < 3; ++rr)
         for (int cc = 0; cc < 3; ++cc) inv[cc * 3 + rr] = r[rr][cc];
     return true;
+}
+
+/* ------------------------------------------------------------------------ */
+/* 3. Warp                                                                    */
+
+/* Open interval of x where c0 + c1 x > 0, intersected into (*lo, *hi). */
+static void clip_halfline(double c0, double c1, double *lo, double *hi) {
+    if (c1 == 0.0) {
+        if (!(c0 > 0.0)) *hi = -INFINITY;
+        return;
+    }
+    double r = -c0 / c1;
+    if (c1 > 0.0) {
+        if (r > *lo) *lo = r;
+    } else if (r < *hi) {
+        *hi = r;
+    }
+}
+
+/* out(x, y) = bilinear intermediate at gi * (x + 0.5, y + 0.5, 1). Per
+ * output row, the pixels that reach the intermediate image (plus its
+ * one-pixel zero border) form one interval, solved from the linear
+ * constraints; the rest of the row is cleared. */
+static void warp_image(const float *I, int W, int H, const double gi[9], dg_volume_image *out) {
+    const int OW = out->width, OH = out->height;
+    const size_t istride = (size_t)W + 2;
+    const float umax = (float)W - 1e-3f, vmax = (float)H - 1e-3f;
+    for (int y = 0; y < OH; ++y) {
+        float *o = out->rgba + (size_t)y * (size_t)OW * 4;
+        const double yc = y + 0.5;
+        const double A0 = gi[3] * yc + gi[6], A1 = gi[0];
+        const double B0 = gi[4] * yc + gi[7], B1 = gi[1];
+        const double H0 = gi[5] * yc + gi[8], H1 = gi[2];
+        /* in x centre coordinates xc: h > 0, -0.5 < a/h < W + 0.5, same for b */
+        double lo = -INFINITY, hi = INFINITY;
+        clip_halfline(H0, H1, &lo, &hi);
+        clip_halfline(A0 + 0.5 * H0, A1 + 0.5 * H1, &lo, &hi);
+        clip_halfline((W + 0.5) * H0 - A0, (W + 0.5) * H1 - A1, &lo, &hi);
+        clip_halfline(B0 + 0.5 * H0, B1 + 0.5 * H1, &lo, &hi);
+        clip_halfline((H + 0.5) * H0 - B0, (H + 0.5) * H1 - B1, &lo, &hi);
+        int x0 = 0, x1 = -1;
+        if (lo < hi) {
+            double a = fmax(lo - 0.5, -1.0), b = fmin(hi - 0.5, (double)OW);
+            x0 = (int)ceil(a);
+            x1 = (int)floor(b);
+            if (x0 < 0) x0 = 0;
+            if (x1 > OW - 1) x1 = OW - 1;
+        }
+        if (x0 > x1) {
+            memset(o, 0, (size_t)OW * 4 * sizeof(float));
+            continue;
+        }
+        if (x0 > 0) memset(o, 0, (size_t)x0 * 4 * sizeof(float));
+        if (x1 < OW - 1) memset(o + (size_t)(x1 + 1) * 4, 0, (size_t)(OW - 1 - x1) * 4 * sizeof(float));
+        const bool affine = H1 == 0.0;
+        const double ih = affine ? 1.0 / H0 : 0.0;
+        /* affine: u, v linear in x, from the row start in float */
+        const double xs = x0 + 0.5;
+        const float ua = (float)((A0 + A1 * xs) * ih - 0.5), va = (float)((B0 + B1 * xs) * ih - 0.5);
+        const float du = (float)(A1 * ih), dv = (float)(B1 * ih);
+        for (int x = x0; x <= x1; ++x) {
+            float u, v;
+            if (affine) {
+                u = ua + (float)(x - x0) * du;
+                v = va + (float)(x - x0) * dv;
+            } else {
+                const double xc = x + 0.5;
+                double h = 1.0 / (H0 + H1 * xc);
+                u = (float)((A0 + A1 * xc) * h - 0.5);
+                v = (float)((B0 + B1 * xc) * h - 0.5);
+            }
+            /* the interval is exact up to rounding: clamp into the border */
+            u = u > -1.0f ? (u < umax ? u : umax) : -1.0f;
+            v = v > -1.0f ? (v < vmax ? v : vmax) : -1.0f;
+            int ui = (int)(u + 1.0f), vi = (int)(v + 1.0f); /* padded indices, floor */
+            float fu = u + 1.0f - (float)ui, fv = v + 1.0f - (float)vi;
+            const float *p00 = I + ((size_t)vi * istride + (size_t)ui) * 4;
+            bilerp4(p00, p00 + istride * 4, fu, fv, o + (size_t)x * 4);
+        }
+    }
 }
 
 dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, const dg_transfer_function *tf,
@@ -359,26 +525,18 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     const dg_transfer_function_desc *td = &tf->desc;
     const float top = (float)(DGI_TF_N - 1);
-    if (!encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
     /* A sample is empty when every table entry it interpolates is zero. */
     float thr_d = skip ? (float)tf->zero_density_entries - 1.0f : -1.0f;
-    float thr_t = -1.0f;
-    if (emit) {
-        if (!encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
-                          top / (td->temperature_max - td->temperature_min)))
-            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
-        thr_t = skip ? (float)tf->zero_emission_entries - 1.0f : -1.0f;
+    float thr_t = emit && skip ? (float)tf->zero_emission_entries - 1.0f : -1.0f;
+    for (size_t q = 0; q < rows; ++q) {
+        sw->row_lo[q] = n_i;
+        sw->row_hi[q] = -1;
     }
-    if (skip) {
-        scan_ranges(f, sw->enc_d, thr_d, sw->row_lo, sw->row_hi, false);
-        if (emit) scan_ranges(f, sw->enc_t, thr_t, sw->row_lo, sw->row_hi, true);
-    } else {
-        for (size_t q = 0; q < rows; ++q) {
-            sw->row_lo[q] = 0;
-            sw->row_hi[q] = n_i - 1;
-        }
-    }
+    if (!encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max, thr_d, sw->row_lo, sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
+    if (emit && !encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
+                              top / (td->temperature_max - td->temperature_min), thr_t, sw->row_lo, sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
     double t_encoded = dg_time_seconds();
 
     /* Intermediate image, skip links, step levels. */
@@ -444,7 +602,12 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     memset(&J, 0, sizeof J);
     J.tab = sw->tab;
     J.wtab = sw->wtab;
-    J.etab = &tf->emission[0][0];
+    if (emit)
+        for (int e = 0; e <= DGI_TF_N; ++e) {
+            for (int c = 0; c < 3; ++c) sw->etab[e * 4 + c] = tf->emission[e][c];
+            sw->etab[e * 4 + 3] = 0.0f;
+        }
+    J.etab = sw->etab;
     J.thr_d = thr_d;
     J.thr_t = thr_t;
     J.term = sw->desc.termination;
@@ -511,61 +674,7 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
         }
     double gi[9];
     if (!invert3(g, gi)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (warp is singular)", fn);
-    /* Output rows and columns the intermediate image can reach. */
-    int bx0 = 0, by0 = 0, bx1 = OW - 1, by1 = OH - 1;
-    {
-        double cx0 = INFINITY, cy0 = INFINITY, cx1 = -INFINITY, cy1 = -INFINITY;
-        bool all_front = true;
-        for (int c = 0; c < 4; ++c) {
-            double pc = (c & 1) ? W + 1.0 : -1.0, qc = (c & 2) ? H + 1.0 : -1.0;
-            double X = g[0] * pc + g[3] * qc + g[6], Y = g[1] * pc + g[4] * qc + g[7], Z = g[2] * pc + g[5] * qc + g[8];
-            if (!(Z > 0.0)) {
-                all_front = false;
-                break;
-            }
-            cx0 = fmin(cx0, X / Z);
-            cx1 = fmax(cx1, X / Z);
-            cy0 = fmin(cy0, Y / Z);
-            cy1 = fmax(cy1, Y / Z);
-        }
-        if (all_front) {
-            bx0 = (int)fmax(0.0, floor(cx0));
-            by0 = (int)fmax(0.0, floor(cy0));
-            bx1 = (int)fmin(OW - 1.0, ceil(cx1));
-            by1 = (int)fmin(OH - 1.0, ceil(cy1));
-        }
-    }
-    const float *I = sw->inter;
-    for (int y = 0; y < OH; ++y) {
-        float *o = out->rgba + (size_t)y * (size_t)OW * 4;
-        if (y < by0 || y > by1 || bx0 > bx1) {
-            memset(o, 0, (size_t)OW * 4 * sizeof(float));
-            continue;
-        }
-        if (bx0 > 0) memset(o, 0, (size_t)bx0 * 4 * sizeof(float));
-        if (bx1 < OW - 1) memset(o + (size_t)(bx1 + 1) * 4, 0, (size_t)(OW - 1 - bx1) * 4 * sizeof(float));
-        double yc = y + 0.5;
-        for (int x = bx0; x <= bx1; ++x) {
-            double xc = x + 0.5;
-            double a = gi[0] * xc + gi[3] * yc + gi[6];
-            double b = gi[1] * xc + gi[4] * yc + gi[7];
-            double h = gi[2] * xc + gi[5] * yc + gi[8];
-            float *px = o + (size_t)x * 4;
-            /* h = 1 / (clip w): positive in front of the eye */
-            double u = a / h - 0.5, v = b / h - 0.5;
-            if (!(h > 0.0) || !(u > -1.0 && u < W && v > -1.0 && v < H)) {
-                px[0] = px[1] = px[2] = px[3] = 0.0f;
-                continue;
-            }
-            int ui = (int)floor(u), vi = (int)floor(v);
-            float fu = (float)(u - ui), fv = (float)(v - vi);
-            /* border of one zero pixel: index -1 maps to 0 */
-            const float *p00 = I + (((size_t)(vi + 1)) * istride + (size_t)(ui + 1)) * 4;
-            const float *p10 = p00 + 4, *p01 = p00 + istride * 4, *p11 = p01 + 4;
-            float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
-            for (int c = 0; c < 4; ++c) px[c] = w00 * p00[c] + w10 * p10[c] + w01 * p01[c] + w11 * p11[c];
-        }
-    }
+    warp_image(sw->inter, W, H, gi, out);
     double t_end = dg_time_seconds();
 
     info->principal_axis = f->k;

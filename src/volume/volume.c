@@ -409,3 +409,69 @@ double dgi_shear_step(const dgi_shear_factor *f, double pc, double qc) {
     double dk = fabs(p[f->k] - f->eye[f->k]);
     return sqrt(len) / dk;
 }
+
+/* ------------------------------------------------------------------------ */
+/* Procedural smoke                                                           */
+
+static float lattice(int x, int y, int z) {
+    uint32_t h = (uint32_t)x * 374761393u + (uint32_t)y * 668265263u + (uint32_t)z * 2147483647u;
+    h = (h ^ (h >> 13)) * 1274126177u;
+    h ^= h >> 16;
+    return (float)(h & 0xffffffu) / 16777215.0f;
+}
+
+static float smooth_noise(float x, float y, float z) {
+    float fx = floorf(x), fy = floorf(y), fz = floorf(z);
+    int ix = (int)fx, iy = (int)fy, iz = (int)fz;
+    float u = x - fx, v = y - fy, w = z - fz;
+    u = u * u * (3 - 2 * u);
+    v = v * v * (3 - 2 * v);
+    w = w * w * (3 - 2 * w);
+    float c[2][2];
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            float p = lattice(ix, iy + a, iz + b), q = lattice(ix + 1, iy + a, iz + b);
+            c[b][a] = p + u * (q - p);
+        }
+    float e = c[0][0] + v * (c[0][1] - c[0][0]), f = c[1][0] + v * (c[1][1] - c[1][0]);
+    return e + w * (f - e);
+}
+
+dg_result dg_volume_fill_smoke(dg_volume *vol, float t) {
+    static const char *fn = "dg_volume_fill_smoke";
+    DGI_CHECK_ARG(vol != NULL, fn, "volume is NULL");
+    DGI_CHECK_ARG(dgi_finite(t), fn, "time is not finite");
+    const int nx = vol->n[0], ny = vol->n[1], nz = vol->n[2];
+    for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y) {
+            float h = (y + 0.5f) / ny;
+            float cx = 0.5f + 0.09f * sinf(5.0f * h + 1.1f * t), cz = 0.5f + 0.09f * cosf(4.0f * h + 0.8f * t);
+            float r0 = 0.10f + 0.22f * h;
+            /* fade in above the source and out below the top */
+            float fade = fminf(1.0f, h * 8.0f) * fminf(1.0f, (1.0f - h) * 5.0f);
+            for (int x = 0; x < nx; ++x) {
+                float px = (x + 0.5f) / nx, pz = (z + 0.5f) / nz;
+                float dx = px - cx, dz = pz - cz;
+                float radial = expf(-(dx * dx + dz * dz) / (r0 * r0));
+                size_t i = (size_t)x + (size_t)nx * ((size_t)y + (size_t)ny * (size_t)z);
+                float d = 0.0f, temp = 0.0f;
+                if (radial > 0.02f) {
+                    float n = 0.0f, amp = 0.5f, fq = 4.0f;
+                    for (int o = 0; o < 3; ++o) {
+                        n += amp * smooth_noise(px * fq + 0.3f * t, h * fq - 1.2f * t, pz * fq);
+                        amp *= 0.5f;
+                        fq *= 2.0f;
+                    }
+                    d = radial * (0.3f + 1.4f * n) - 0.25f;
+                    d = d > 0.0f ? d * fade * 1.6f : 0.0f;
+                    temp = radial * expf(-h * 5.0f) * (0.6f + 0.8f * n);
+                    temp = temp > 1.0f ? 1.0f : temp;
+                }
+                vol->density[i] = d;
+                if (vol->temperature) vol->temperature[i] = temp;
+            }
+        }
+    vol->density_set = true;
+    vol->version++;
+    return DG_OK;
+}
