@@ -39,7 +39,7 @@ dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out) 
     dg_model_load_desc d;
     memset(&d, 0, sizeof d);
     d.center_and_scale = true;
-    d.z_up = true;
+    d.z_up = true; /* shared/models keep Blender axes: Z up, front at -Y */
     dg_mesh_data md;
     dg_result r = dg_model_load(path, &d, &md);
     if (r != DG_OK) {
