@@ -265,14 +265,16 @@ DG_API dg_result dg_fluid3d_set_obstacles(dg_fluid3d *fluid, const uint8_t *soli
 /** Voxelise a moving mesh as an obstacle for the next step. model maps
  *  object space to grid space now, prev_model dt seconds ago. Each vertex
  *  moves with (model * v - prev_model * v) / dt, current minus previous
- *  (the physical direction of motion); cells a triangle passes through take
- *  the barycentric blend of its vertices' velocities, cells inside the mesh
- *  (the majority of parity votes along x, y and z, so small holes do not
- *  matter) the velocity (x - prev_model * model^-1 * x) / dt of the point
- *  at their centre, which is the same blend for the rigid and affine
- *  motions a model matrix describes. Several meshes may be injected before
- *  one step; cells not covered keep the static obstacles. Both engines
- *  voxelise on the host (the GPU engine uploads the obstacle texture). */
+ *  (the physical direction of motion). Since both transforms are affine,
+ *  these per-vertex velocities span the field
+ *      u(x) = (x - prev_model * model^-1 * x) / dt,
+ *  and each solid cell takes its value at the cell centre. Solid cells:
+ *  those whose centre lies inside the mesh (the majority of parity votes
+ *  along x, y and z, so small holes do not matter) and those a triangle
+ *  passes through (so thin parts block the flow; a closed mesh thus comes
+ *  out up to one cell thicker than its volume). Several meshes may be
+ *  injected before one step; cells not covered keep the static obstacles.
+ *  Both engines voxelise on the host (the GPU engine uploads the result). */
 DG_API dg_result dg_fluid3d_inject_mesh(dg_fluid3d *fluid, const dg_mesh_data *mesh,
                                         dg_mat4 prev_model, dg_mat4 model, float dt);
 

@@ -1,0 +1,1197 @@
+/* fluid3d CPU engine: the reference discretisation (see dmgl/fluid3d.h).
+ *
+ * Storage: every field is a float array over the grid padded by one ghost
+ * cell on each side, x fastest: index(i, j, k) = i + sx * (j + sy * k) with
+ * interior cells 1..n. Cell i's centre is at padded coordinate i, the x face
+ * u[i] lies between cells i-1 and i (coordinate i - 0.5), so u runs over
+ * 1..nx+1 (the two walls included); likewise v in y and w in z.
+ *
+ * Obstacles and walls: fl = 1 in fluid cells and in the ghosts of open faces,
+ * 0 in solid cells and the ghosts of closed walls. Pressure is kept 0 in solid
+ * cells and in every ghost, so the Jacobi update over all six neighbours,
+ *     p = inv_n * (sum of neighbour p - div),   inv_n = 1 / (fluid neighbours),
+ * is the Neumann condition at solids and walls and p = 0 outside open faces.
+ *
+ * Loops run over contiguous x rows with restrict pointers so the compiler
+ * vectorises them; passes split their z range between threads where the
+ * engine has more than one.
+ */
+#if defined(__GNUC__) && !defined(__clang__)
+/* -O2 on GCC 12 only vectorises loops whose trip count is a known multiple
+ * of the vector width; the stencil rows here are not. */
+#pragma GCC optimize("O3")
+#endif
+
+#include "fluid/fluid3d_internal.h"
+#include "fluid/fluid3d_pool.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#define F3_MAX_LEVELS 12
+#define F3_COARSEST_SWEEPS 24
+
+typedef struct f3_level {
+    int nx, ny, nz, sx, sy, sz;
+    long sxy;
+    size_t size;
+    float *x, *b, *r, *fl, *nn, *inv_n;
+    bool owns;                     /* level 0 borrows the engine's arrays */
+} f3_level;
+
+typedef struct f3_cpu {
+    int nx, ny, nz, sx, sy, sz;
+    long sxy;
+    size_t size;
+    float *u, *v, *w, *d, *t, *fu;       /* state */
+    float *u1, *v1, *w1, *d1, *t1, *fu1; /* advection output, then scratch */
+    float *u2, *v2, *w2, *d2, *t2, *fu2; /* MacCormack / vorticity scratch */
+    float *p, *p2, *div;
+    float *fl, *nn, *inv_n;
+    float *su, *sv, *sw;                 /* velocity of the solid in each cell */
+    int solid_cells;
+    unsigned open_faces;                 /* the mask fl's ghosts were built for */
+    bool obstacles_built;
+    f3_level lv[F3_MAX_LEVELS];
+    int levels;
+    dgi_f3_pool *pool;
+} f3_cpu;
+
+#define F3(f) ((f3_cpu *)(f)->impl)
+
+/* ------------------------------------------------------------------------ */
+/* Helpers                                                                   */
+
+static inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+/* Fill the ghosts of a, outside the index box [lo, hi] per axis, with the
+ * nearest value inside (clamp to edge). */
+static void fill_clamp(float *a, int sx, int sy, int sz, int lox, int hix, int loy, int hiy, int loz, int hiz) {
+    long sxy = (long)sx * sy;
+    for (int k = loz; k <= hiz; k++)
+        for (int j = loy; j <= hiy; j++) {
+            float *row = a + (long)k * sxy + (long)j * sx;
+            for (int i = 0; i < lox; i++) row[i] = row[lox];
+            for (int i = hix + 1; i < sx; i++) row[i] = row[hix];
+        }
+    for (int k = loz; k <= hiz; k++) {
+        float *plane = a + (long)k * sxy;
+        for (int j = 0; j < loy; j++) memcpy(plane + (long)j * sx, plane + (long)loy * sx, sizeof(float) * (size_t)sx);
+        for (int j = hiy + 1; j < sy; j++) memcpy(plane + (long)j * sx, plane + (long)hiy * sx, sizeof(float) * (size_t)sx);
+    }
+    for (int k = 0; k < loz; k++) memcpy(a + (long)k * sxy, a + (long)loz * sxy, sizeof(float) * (size_t)sxy);
+    for (int k = hiz + 1; k < sz; k++) memcpy(a + (long)k * sxy, a + (long)hiz * sxy, sizeof(float) * (size_t)sxy);
+}
+
+/* Trilinear sampling setup at index coordinates (x, y, z) clamped to
+ * [1, h] per axis: base index and the fractions. */
+typedef struct f3_tap {
+    long base;
+    float fx, fy, fz;
+} f3_tap;
+
+static inline f3_tap tap_at(float x, float y, float z, int hx, int hy, int hz, int sx, long sxy) {
+    f3_tap t;
+    x = clampf(x, 1.0f, (float)hx);
+    y = clampf(y, 1.0f, (float)hy);
+    z = clampf(z, 1.0f, (float)hz);
+    int i = (int)x, j = (int)y, k = (int)z;
+    if (i > hx - 1) i = hx - 1;
+    if (j > hy - 1) j = hy - 1;
+    if (k > hz - 1) k = hz - 1;
+    t.fx = x - (float)i;
+    t.fy = y - (float)j;
+    t.fz = z - (float)k;
+    t.base = i + (long)j * sx + (long)k * sxy;
+    return t;
+}
+
+static inline float lerpf(float a, float b, float t) { return a + t * (b - a); }
+
+static inline float tap_sample(const float *a, f3_tap t, int sx, long sxy) {
+    const float *p = a + t.base;
+    float c00 = lerpf(p[0], p[1], t.fx);
+    float c10 = lerpf(p[sx], p[sx + 1], t.fx);
+    float c01 = lerpf(p[sxy], p[sxy + 1], t.fx);
+    float c11 = lerpf(p[sxy + sx], p[sxy + sx + 1], t.fx);
+    return lerpf(lerpf(c00, c10, t.fy), lerpf(c01, c11, t.fy), t.fz);
+}
+
+static inline void tap_minmax(const float *a, f3_tap t, int sx, long sxy, float *lo, float *hi) {
+    const float *p = a + t.base;
+    float v[8] = {p[0], p[1], p[sx], p[sx + 1], p[sxy], p[sxy + 1], p[sxy + sx], p[sxy + sx + 1]};
+    float mn = v[0], mx = v[0];
+    for (int q = 1; q < 8; q++) {
+        mn = v[q] < mn ? v[q] : mn;
+        mx = v[q] > mx ? v[q] : mx;
+    }
+    *lo = mn;
+    *hi = mx;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Passes. Each runs over z slices [kb, ke) of its own range.               */
+
+typedef struct f3_pass {
+    f3_cpu *c;
+    const dg_fluid3d_params *prm;
+    float dt;
+    int color;
+    f3_level *lv, *coarse;
+    const float *src, *src2;             /* generic inputs */
+    float *dst;
+    double sum2, maxabs;                 /* reductions (single-threaded passes only) */
+} f3_pass;
+
+/* Velocity at an x face (i, j, k) from the MAC components around it. */
+static inline void vel_at_u(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
+    long sx = c->sx, sxy = c->sxy;
+    *uu = c->u[q];
+    *vv = 0.25f * (c->v[q - 1] + c->v[q] + c->v[q - 1 + sx] + c->v[q + sx]);
+    *ww = 0.25f * (c->w[q - 1] + c->w[q] + c->w[q - 1 + sxy] + c->w[q + sxy]);
+}
+static inline void vel_at_v(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
+    long sx = c->sx, sxy = c->sxy;
+    *uu = 0.25f * (c->u[q - sx] + c->u[q] + c->u[q - sx + 1] + c->u[q + 1]);
+    *vv = c->v[q];
+    *ww = 0.25f * (c->w[q - sx] + c->w[q] + c->w[q - sx + sxy] + c->w[q + sxy]);
+}
+static inline void vel_at_w(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
+    long sx = c->sx, sxy = c->sxy;
+    *uu = 0.25f * (c->u[q - sxy] + c->u[q] + c->u[q - sxy + 1] + c->u[q + 1]);
+    *vv = 0.25f * (c->v[q - sxy] + c->v[q] + c->v[q - sxy + sx] + c->v[q + sx]);
+    *ww = c->w[q];
+}
+static inline void vel_at_center(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
+    *uu = 0.5f * (c->u[q] + c->u[q + 1]);
+    *vv = 0.5f * (c->v[q] + c->v[q + c->sx]);
+    *ww = 0.5f * (c->w[q] + c->w[q + c->sxy]);
+}
+
+/* Sampling ranges (index coordinates) of each staggered component. */
+typedef enum f3_comp { F3_U = 0, F3_V, F3_W, F3_C } f3_comp;
+
+static inline void comp_range(const f3_cpu *c, f3_comp comp, int *hx, int *hy, int *hz) {
+    *hx = c->nx + (comp == F3_U);
+    *hy = c->ny + (comp == F3_V);
+    *hz = c->nz + (comp == F3_W);
+}
+
+static inline void vel_at(const f3_cpu *c, f3_comp comp, long q, float *uu, float *vv, float *ww) {
+    switch (comp) {
+    case F3_U: vel_at_u(c, q, uu, vv, ww); break;
+    case F3_V: vel_at_v(c, q, uu, vv, ww); break;
+    case F3_W: vel_at_w(c, q, uu, vv, ww); break;
+    default: vel_at_center(c, q, uu, vv, ww); break;
+    }
+}
+
+/* Semi-Lagrangian advection of one velocity component. */
+static void advect_comp(f3_pass *ps, f3_comp comp, const float *src, float *dst, int kb, int ke) {
+    f3_cpu *c = ps->c;
+    int hx, hy, hz;
+    comp_range(c, comp, &hx, &hy, &hz);
+    float dt = ps->dt;
+    int ie = hx, je = hy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= je; j++)
+            for (int i = 1; i <= ie; i++) {
+                long q = i + (long)j * c->sx + (long)k * c->sxy;
+                float uu, vv, ww;
+                vel_at(c, comp, q, &uu, &vv, &ww);
+                f3_tap t = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, hx, hy, hz, c->sx, c->sxy);
+                dst[q] = tap_sample(src, t, c->sx, c->sxy);
+            }
+}
+
+/* MacCormack correction for one component: phi_hat (forward result) is in
+ * fwd; out = clamp(phi_hat + (phi - back(phi_hat)) / 2) to the forward
+ * sample's neighbourhood (Selle et al. 2008). */
+static void maccormack_comp(f3_pass *ps, f3_comp comp, const float *src, const float *fwd, float *dst, int kb, int ke) {
+    f3_cpu *c = ps->c;
+    int hx, hy, hz;
+    comp_range(c, comp, &hx, &hy, &hz);
+    float dt = ps->dt;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= hy; j++)
+            for (int i = 1; i <= hx; i++) {
+                long q = i + (long)j * c->sx + (long)k * c->sxy;
+                float uu, vv, ww;
+                vel_at(c, comp, q, &uu, &vv, &ww);
+                f3_tap tf = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, hx, hy, hz, c->sx, c->sxy);
+                f3_tap tb = tap_at((float)i + dt * uu, (float)j + dt * vv, (float)k + dt * ww, hx, hy, hz, c->sx, c->sxy);
+                float lo, hi;
+                tap_minmax(src, tf, c->sx, c->sxy, &lo, &hi);
+                float back = tap_sample(fwd, tb, c->sx, c->sxy);
+                dst[q] = clampf(fwd[q] + 0.5f * (src[q] - back), lo, hi);
+            }
+}
+
+static void task_advect_velocity(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    /* u and v faces span z cells 1..nz, w faces 1..nz+1: the last slice of
+     * the range also takes the top w wall. */
+    int kc = ke > c->nz + 1 ? c->nz + 1 : ke;
+    advect_comp(ps, F3_U, c->u, c->u1, kb, kc);
+    advect_comp(ps, F3_V, c->v, c->v1, kb, kc);
+    advect_comp(ps, F3_W, c->w, c->w1, kb, ke + (ke == c->nz + 1));
+}
+
+static void task_maccormack_velocity(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    maccormack_comp(ps, F3_U, c->u, c->u1, c->u2, kb, ke);
+    maccormack_comp(ps, F3_V, c->v, c->v1, c->v2, kb, ke);
+    maccormack_comp(ps, F3_W, c->w, c->w1, c->w2, kb, ke + (ke == c->nz + 1));
+}
+
+/* Scalars share one back-trace per cell. */
+static void task_advect_scalars(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    float dt = ps->dt;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                long q = i + (long)j * sx + (long)k * sxy;
+                float uu, vv, ww;
+                vel_at_center(c, q, &uu, &vv, &ww);
+                f3_tap t = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, c->nx, c->ny, c->nz, sx, sxy);
+                c->d1[q] = tap_sample(c->d, t, sx, sxy);
+                c->t1[q] = tap_sample(c->t, t, sx, sxy);
+                c->fu1[q] = tap_sample(c->fu, t, sx, sxy);
+            }
+}
+
+static void task_maccormack_scalars(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    float dt = ps->dt;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    const float *src[3] = {c->d, c->t, c->fu};
+    const float *fwd[3] = {c->d1, c->t1, c->fu1};
+    float *dst[3] = {c->d2, c->t2, c->fu2};
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                long q = i + (long)j * sx + (long)k * sxy;
+                float uu, vv, ww;
+                vel_at_center(c, q, &uu, &vv, &ww);
+                f3_tap tf = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, c->nx, c->ny, c->nz, sx, sxy);
+                f3_tap tb = tap_at((float)i + dt * uu, (float)j + dt * vv, (float)k + dt * ww, c->nx, c->ny, c->nz, sx, sxy);
+                for (int s = 0; s < 3; s++) {
+                    float lo, hi;
+                    tap_minmax(src[s], tf, sx, sxy, &lo, &hi);
+                    float back = tap_sample(fwd[s], tb, sx, sxy);
+                    dst[s][q] = clampf(fwd[s][q] + 0.5f * (src[s][q] - back), lo, hi);
+                }
+            }
+}
+
+/* Combustion and dissipation of the scalars; nothing stays inside solids. */
+static void task_scalars_react(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    const dg_fluid3d_params *prm = ps->prm;
+    float dt = ps->dt;
+    float kd = 1.0f / (1.0f + prm->density_dissipation * dt);
+    float kt = 1.0f / (1.0f + prm->temperature_dissipation * dt);
+    float kf = 1.0f / (1.0f + prm->fuel_dissipation * dt);
+    float burn_max = prm->burn_rate * dt, ign = prm->ignition_temperature;
+    float heat = prm->burn_heat, smoke = prm->burn_smoke;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * c->sx + (long)k * c->sxy;
+            float *restrict d = c->d + row, *restrict t = c->t + row, *restrict fu = c->fu + row;
+            const float *restrict fl = c->fl + row;
+            for (int i = 1; i <= c->nx; i++) {
+                float T = t[i], F = fu[i];
+                float burned = T > ign ? (F < burn_max ? F : burn_max) : 0.0f;
+                d[i] = (d[i] + smoke * burned) * kd * fl[i];
+                t[i] = (T + heat * burned) * kt * fl[i];
+                fu[i] = (F - burned) * kf * fl[i];
+            }
+        }
+}
+
+/* Centred velocity (for vorticity) into u1, v1, w1. */
+static void task_center_velocity(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * c->sx + (long)k * c->sxy;
+            const float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
+            const float *restrict vn = c->v + row + c->sx, *restrict wn = c->w + row + c->sxy;
+            float *restrict cu = c->u1 + row, *restrict cv = c->v1 + row, *restrict cw = c->w1 + row;
+            for (int i = 1; i <= c->nx; i++) {
+                cu[i] = 0.5f * (u[i] + u[i + 1]);
+                cv[i] = 0.5f * (v[i] + vn[i]);
+                cw[i] = 0.5f * (w[i] + wn[i]);
+            }
+        }
+}
+
+/* Vorticity (central differences of the centred velocity) into d1, t1, fu1
+ * and its magnitude into d2. */
+static void task_vorticity(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict cu = c->u1 + row, *restrict cv = c->v1 + row, *restrict cw = c->w1 + row;
+            float *restrict ox = c->d1 + row, *restrict oy = c->t1 + row, *restrict oz = c->fu1 + row;
+            float *restrict om = c->d2 + row;
+            for (int i = 1; i <= c->nx; i++) {
+                float wx = 0.5f * ((cw[i + sx] - cw[i - sx]) - (cv[i + sxy] - cv[i - sxy]));
+                float wy = 0.5f * ((cu[i + sxy] - cu[i - sxy]) - (cw[i + 1] - cw[i - 1]));
+                float wz = 0.5f * ((cv[i + 1] - cv[i - 1]) - (cu[i + sx] - cu[i - sx]));
+                ox[i] = wx;
+                oy[i] = wy;
+                oz[i] = wz;
+                om[i] = sqrtf(wx * wx + wy * wy + wz * wz);
+            }
+        }
+}
+
+/* Centred force: vorticity confinement eps * (N x omega), N = grad|w|/|grad|w||,
+ * plus buoyancy along +Y; into u1, v1, w1 (zero in solids). */
+static void task_center_force(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    const dg_fluid3d_params *prm = ps->prm;
+    float eps = prm->vorticity, alpha = prm->buoyancy_density, beta = prm->buoyancy_temperature;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    bool vort = eps != 0.0f;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict ox = c->d1 + row, *restrict oy = c->t1 + row, *restrict oz = c->fu1 + row;
+            const float *restrict om = c->d2 + row;
+            const float *restrict d = c->d + row, *restrict t = c->t + row, *restrict fl = c->fl + row;
+            float *restrict fx = c->u1 + row, *restrict fy = c->v1 + row, *restrict fz = c->w1 + row;
+            if (vort) {
+                for (int i = 1; i <= c->nx; i++) {
+                    float gx = 0.5f * (om[i + 1] - om[i - 1]);
+                    float gy = 0.5f * (om[i + sx] - om[i - sx]);
+                    float gz = 0.5f * (om[i + sxy] - om[i - sxy]);
+                    float inv = 1.0f / (sqrtf(gx * gx + gy * gy + gz * gz) + 1e-20f);
+                    gx *= inv;
+                    gy *= inv;
+                    gz *= inv;
+                    float s = eps * fl[i];
+                    fx[i] = s * (gy * oz[i] - gz * oy[i]);
+                    fy[i] = s * (gz * ox[i] - gx * oz[i]) + (beta * t[i] - alpha * d[i]) * fl[i];
+                    fz[i] = s * (gx * oy[i] - gy * ox[i]);
+                }
+            } else {
+                for (int i = 1; i <= c->nx; i++) {
+                    fx[i] = 0.0f;
+                    fy[i] = (beta * t[i] - alpha * d[i]) * fl[i];
+                    fz[i] = 0.0f;
+                }
+            }
+        }
+}
+
+/* Faces between two interior cells gain dt * (average of the centred
+ * forces on both sides + gravity). */
+static void task_apply_force(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    float dt = ps->dt;
+    const dg_fluid3d_params *prm = ps->prm;
+    float gx = prm->gravity.x * dt, gy = prm->gravity.y * dt, gz = prm->gravity.z * dt;
+    float h = 0.5f * dt;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
+            const float *restrict fx = c->u1 + row, *restrict fy = c->v1 + row, *restrict fz = c->w1 + row;
+            for (int i = 2; i <= c->nx; i++) u[i] += h * (fx[i - 1] + fx[i]) + gx;
+            if (j >= 2)
+                for (int i = 1; i <= c->nx; i++) v[i] += h * (fy[i - sx] + fy[i]) + gy;
+            if (k >= 2)
+                for (int i = 1; i <= c->nx; i++) w[i] += h * (fz[i - sxy] + fz[i]) + gz;
+        }
+}
+
+/* Faces touching a solid cell or a closed wall take the solid's velocity. */
+static void task_boundary(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++) {
+        for (int j = 1; j <= c->ny + 1; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict fl = c->fl + row;
+            if (j <= c->ny && k <= c->nz) {
+                float *restrict u = c->u + row;
+                const float *restrict s = c->su + row;
+                for (int i = 1; i <= c->nx + 1; i++) {
+                    float open = fl[i] * fl[i - 1];
+                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * s[i - 1];
+                    u[i] = open * u[i] + (1.0f - open) * sv;
+                }
+            }
+            if (k <= c->nz) {
+                float *restrict v = c->v + row;
+                const float *restrict s = c->sv + row;
+                const float *restrict flb = c->fl + row - sx;
+                const float *restrict sb = c->sv + row - sx;
+                for (int i = 1; i <= c->nx; i++) {
+                    float open = fl[i] * flb[i];
+                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * sb[i];
+                    v[i] = open * v[i] + (1.0f - open) * sv;
+                }
+            }
+            if (j <= c->ny) {
+                float *restrict w = c->w + row;
+                const float *restrict s = c->sw + row;
+                const float *restrict flb = c->fl + row - sxy;
+                const float *restrict sb = c->sw + row - sxy;
+                for (int i = 1; i <= c->nx; i++) {
+                    float open = fl[i] * flb[i];
+                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * sb[i];
+                    w[i] = open * w[i] + (1.0f - open) * sv;
+                }
+            }
+        }
+    }
+}
+
+static void task_divergence(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
+            const float *restrict vn = c->v + row + sx, *restrict wn = c->w + row + sxy;
+            const float *restrict fl = c->fl + row;
+            float *restrict div = ps->dst + row;
+            for (int i = 1; i <= c->nx; i++)
+                div[i] = fl[i] * ((u[i + 1] - u[i]) + (vn[i] - v[i]) + (wn[i] - w[i]));
+        }
+}
+
+static void task_subtract_gradient(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_cpu *c = ps->c;
+    int sx = c->sx;
+    long sxy = c->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny + 1; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict p = c->p + row, *restrict fl = c->fl + row;
+            if (j <= c->ny && k <= c->nz) {
+                float *restrict u = c->u + row;
+                for (int i = 1; i <= c->nx + 1; i++) u[i] -= fl[i] * fl[i - 1] * (p[i] - p[i - 1]);
+            }
+            if (k <= c->nz) {
+                float *restrict v = c->v + row;
+                const float *restrict pb = p - sx, *restrict flb = fl - sx;
+                for (int i = 1; i <= c->nx; i++) v[i] -= fl[i] * flb[i] * (p[i] - pb[i]);
+            }
+            if (j <= c->ny) {
+                float *restrict w = c->w + row;
+                const float *restrict pb = p - sxy, *restrict flb = fl - sxy;
+                for (int i = 1; i <= c->nx; i++) w[i] -= fl[i] * flb[i] * (p[i] - pb[i]);
+            }
+        }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Pressure: Jacobi and multigrid                                           */
+
+static void task_jacobi(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_level *L = ps->lv;
+    int sx = L->sx;
+    long sxy = L->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= L->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict p = ps->src + row;
+            const float *restrict b = L->b + row, *restrict inv = L->inv_n + row;
+            float *restrict out = ps->dst + row;
+            for (int i = 1; i <= L->nx; i++)
+                out[i] = inv[i] * (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - b[i]);
+        }
+}
+
+/* One colour of red-black Gauss-Seidel in place: cells with
+ * (i + j + k) % 2 == color. Same-colour cells never neighbour each other,
+ * so slices may run in parallel. */
+static void task_rbgs(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_level *L = ps->lv;
+    int sx = L->sx;
+    long sxy = L->sxy;
+    float *x = L->x;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= L->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            float *p = x + row;
+            const float *b = L->b + row, *inv = L->inv_n + row;
+            for (int i = 1 + ((ps->color + j + k + 1) & 1); i <= L->nx; i += 2)
+                p[i] = inv[i] * (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - b[i]);
+        }
+}
+
+/* r = b - A x in fluid cells (A x = sum of neighbours - n x). */
+static void task_residual(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_level *L = ps->lv;
+    int sx = L->sx;
+    long sxy = L->sxy;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= L->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            const float *restrict p = L->x + row, *restrict b = L->b + row, *restrict nn = L->nn + row;
+            const float *restrict fl = L->fl + row;
+            float *restrict r = L->r + row;
+            for (int i = 1; i <= L->nx; i++)
+                r[i] = fl[i] * (b[i] - (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - nn[i] * p[i]));
+        }
+}
+
+/* Coarse right-hand side: the coarse operator with spacing 2h is four times
+ * the fine one, so b_c = 4 * mean of the 8 children's residuals. Also clears
+ * the coarse solution. Runs over coarse slices. */
+static void task_restrict(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_level *F = ps->lv, *C = ps->coarse;
+    for (int K = kb; K < ke; K++)
+        for (int J = 1; J <= C->ny; J++)
+            for (int I = 1; I <= C->nx; I++) {
+                float s = 0.0f;
+                for (int dk = 0; dk < 2; dk++) {
+                    int k = 2 * K - 1 + dk;
+                    if (k > F->nz) continue;
+                    for (int dj = 0; dj < 2; dj++) {
+                        int j = 2 * J - 1 + dj;
+                        if (j > F->ny) continue;
+                        const float *r = F->r + (long)j * F->sx + (long)k * F->sxy;
+                        int i = 2 * I - 1;
+                        s += r[i];
+                        if (i + 1 <= F->nx) s += r[i + 1];
+                    }
+                }
+                long q = I + (long)J * C->sx + (long)K * C->sxy;
+                C->b[q] = 0.5f * s * C->fl[q];
+                C->x[q] = 0.0f;
+            }
+}
+
+/* Fine x += trilinear interpolation of the coarse correction over the coarse
+ * fluid cells (weights renormalised; closed-wall ghosts weigh nothing, open
+ * ones contribute zero). Runs over fine slices. */
+static void task_prolong(void *arg, int kb, int ke) {
+    f3_pass *ps = (f3_pass *)arg;
+    f3_level *F = ps->lv, *C = ps->coarse;
+    for (int k = kb; k < ke; k++) {
+        int K0 = (k + 1) / 2, K1 = (k & 1) ? K0 - 1 : K0 + 1;
+        for (int j = 1; j <= F->ny; j++) {
+            int J0 = (j + 1) / 2, J1 = (j & 1) ? J0 - 1 : J0 + 1;
+            for (int i = 1; i <= F->nx; i++) {
+                long q = i + (long)j * F->sx + (long)k * F->sxy;
+                if (F->fl[q] == 0.0f) continue;
+                int I0 = (i + 1) / 2, I1 = (i & 1) ? I0 - 1 : I0 + 1;
+                float num = 0.0f, den = 0.0f;
+                for (int a = 0; a < 8; a++) {
+                    int I = (a & 1) ? I1 : I0, J = (a & 2) ? J1 : J0, K = (a & 4) ? K1 : K0;
+                    float wgt = ((a & 1) ? 0.25f : 0.75f) * ((a & 2) ? 0.25f : 0.75f) * ((a & 4) ? 0.25f : 0.75f);
+                    long qc = I + (long)J * C->sx + (long)K * C->sxy;
+                    float fw = wgt * C->fl[qc];
+                    num += fw * C->x[qc];
+                    den += fw;
+                }
+                if (den > 0.0f) F->x[q] += num / den;
+            }
+        }
+    }
+}
+
+static void run(f3_cpu *c, dgi_f3_task task, f3_pass *ps, int kb, int ke) {
+    dgi_f3_pool_run(c->pool, task, ps, kb, ke);
+}
+
+static void smooth(f3_cpu *c, f3_level *L, int sweeps) {
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.lv = L;
+    for (int s = 0; s < sweeps; s++)
+        for (int color = 0; color < 2; color++) {
+            ps.color = color;
+            run(c, task_rbgs, &ps, 1, L->nz + 1);
+        }
+}
+
+static void vcycle(f3_cpu *c, int l, int nu) {
+    f3_level *L = &c->lv[l];
+    if (l == c->levels - 1) {
+        smooth(c, L, F3_COARSEST_SWEEPS);
+        return;
+    }
+    f3_level *C = &c->lv[l + 1];
+    smooth(c, L, nu);
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.lv = L;
+    ps.coarse = C;
+    run(c, task_residual, &ps, 1, L->nz + 1);
+    run(c, task_restrict, &ps, 1, C->nz + 1);
+    vcycle(c, l + 1, nu);
+    run(c, task_prolong, &ps, 1, L->nz + 1);
+    smooth(c, L, nu);
+}
+
+/* Fine-grid sweep equivalents of one V-cycle (for stats and fair
+ * comparisons): smoothing sweeps plus residual, restriction and
+ * prolongation, each level weighted by its size. */
+static int vcycle_work(const f3_cpu *c, int nu) {
+    double w = 0.0, fine = (double)c->lv[0].nx * c->lv[0].ny * c->lv[0].nz;
+    for (int l = 0; l < c->levels; l++) {
+        double cells = (double)c->lv[l].nx * c->lv[l].ny * c->lv[l].nz;
+        double sweeps = l == c->levels - 1 ? F3_COARSEST_SWEEPS : 2.0 * nu + 2.0;
+        w += sweeps * cells / fine;
+    }
+    return (int)ceil(w);
+}
+
+static double now_ms(void) {
+    struct timespec ts;
+    timespec_get(&ts, TIME_UTC);
+    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+}
+
+/* Largest |b - A x| over the fluid cells: the divergence the velocity will
+ * have once the gradient of the current pressure is subtracted. */
+static float max_residual(f3_cpu *c) {
+    f3_level *L = &c->lv[0];
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.lv = L;
+    run(c, task_residual, &ps, 1, L->nz + 1);
+    float mx = 0.0f;
+    for (int k = 1; k <= L->nz; k++)
+        for (int j = 1; j <= L->ny; j++) {
+            const float *r = L->r + (long)j * L->sx + (long)k * L->sxy;
+            for (int i = 1; i <= L->nx; i++) {
+                float a = fabsf(r[i]);
+                mx = a > mx ? a : mx;
+            }
+        }
+    return mx;
+}
+
+static void jacobi_sweeps(f3_cpu *c, int sweeps) {
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.lv = &c->lv[0];
+    for (int it = 0; it < sweeps; it++) {
+        ps.src = c->p;
+        ps.dst = c->p2;
+        run(c, task_jacobi, &ps, 1, c->nz + 1);
+        float *tmp = c->p;
+        c->p = c->p2;
+        c->p2 = tmp;
+    }
+    c->lv[0].x = c->p;
+    c->lv[0].r = c->p2;
+}
+
+static void solve_pressure(dg_fluid3d *f) {
+    f3_cpu *c = F3(f);
+    const dg_fluid3d_params *prm = &f->params;
+    f3_level *L0 = &c->lv[0];
+    if (prm->cold_start) memset(c->p, 0, sizeof(float) * c->size);
+    bool mg = prm->pressure == DG_FLUID3D_PRESSURE_MULTIGRID;
+    int cap = prm->iterations;
+    int block = prm->adaptive == DG_FLUID3D_ADAPTIVE_OFF ? cap : prm->check_interval;
+    if (block < 1) block = 1;
+    /* Fine-grid sweep equivalents of one iteration. */
+    int work = mg ? (c->levels > 1 ? vcycle_work(c, prm->multigrid_smooth) : 2 * prm->multigrid_smooth + 1) : 1;
+    double t0 = now_ms();
+    int done = 0;
+    if (prm->adaptive == DG_FLUID3D_ADAPTIVE_DIVERGENCE && max_residual(c) <= prm->divergence_target) cap = 0;
+    while (done < cap) {
+        int n = block < cap - done ? block : cap - done;
+        if (!mg)
+            jacobi_sweeps(c, n);
+        else if (c->levels > 1)
+            for (int cyc = 0; cyc < n; cyc++) vcycle(c, 0, prm->multigrid_smooth);
+        else
+            smooth(c, L0, n * (2 * prm->multigrid_smooth + 1));
+        done += n;
+        if (prm->adaptive == DG_FLUID3D_ADAPTIVE_DIVERGENCE && max_residual(c) <= prm->divergence_target) break;
+        if (prm->adaptive == DG_FLUID3D_ADAPTIVE_TIME && now_ms() - t0 >= prm->time_budget_ms) break;
+    }
+    f->stats.iterations = done;
+    f->stats.pressure_work = done * work;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Obstacles                                                                 */
+
+static void level_flags(f3_level *L, unsigned open) {
+    int sx = L->sx, sy = L->sy, sz = L->sz;
+    long sxy = L->sxy;
+    /* Ghost faces. */
+    for (int k = 0; k < sz; k++)
+        for (int j = 0; j < sy; j++) {
+            L->fl[(long)j * sx + (long)k * sxy] = (open & DG_FLUID3D_OPEN_NEG_X) ? 1.0f : 0.0f;
+            L->fl[sx - 1 + (long)j * sx + (long)k * sxy] = (open & DG_FLUID3D_OPEN_POS_X) ? 1.0f : 0.0f;
+        }
+    for (int k = 0; k < sz; k++)
+        for (int i = 0; i < sx; i++) {
+            L->fl[i + (long)k * sxy] = (open & DG_FLUID3D_OPEN_NEG_Y) ? 1.0f : 0.0f;
+            L->fl[i + (long)(sy - 1) * sx + (long)k * sxy] = (open & DG_FLUID3D_OPEN_POS_Y) ? 1.0f : 0.0f;
+        }
+    for (int j = 0; j < sy; j++)
+        for (int i = 0; i < sx; i++) {
+            L->fl[i + (long)j * sx] = (open & DG_FLUID3D_OPEN_NEG_Z) ? 1.0f : 0.0f;
+            L->fl[i + (long)j * sx + (long)(sz - 1) * sxy] = (open & DG_FLUID3D_OPEN_POS_Z) ? 1.0f : 0.0f;
+        }
+    for (int k = 1; k <= L->nz; k++)
+        for (int j = 1; j <= L->ny; j++)
+            for (int i = 1; i <= L->nx; i++) {
+                long q = i + (long)j * sx + (long)k * sxy;
+                float n = 0.0f;
+                if (L->fl[q] != 0.0f)
+                    n = L->fl[q - 1] + L->fl[q + 1] + L->fl[q - sx] + L->fl[q + sx] + L->fl[q - sxy] + L->fl[q + sxy];
+                L->nn[q] = n;
+                L->inv_n[q] = n > 0.0f ? 1.0f / n : 0.0f;
+            }
+}
+
+static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *velocity) {
+    f3_cpu *c = F3(f);
+    unsigned open = f->params.open_faces;
+    int solid_cells = 0;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                long q = i + (long)j * c->sx + (long)k * c->sxy;
+                size_t e = (size_t)(i - 1) + (size_t)c->nx * ((size_t)(j - 1) + (size_t)c->ny * (size_t)(k - 1));
+                bool s = solid && solid[e];
+                c->fl[q] = s ? 0.0f : 1.0f;
+                c->su[q] = s && velocity ? velocity[3 * e + 0] : 0.0f;
+                c->sv[q] = s && velocity ? velocity[3 * e + 1] : 0.0f;
+                c->sw[q] = s && velocity ? velocity[3 * e + 2] : 0.0f;
+                if (s) {
+                    solid_cells++;
+                    c->p[q] = 0.0f;
+                    c->d[q] = c->t[q] = c->fu[q] = 0.0f;
+                }
+            }
+    level_flags(&c->lv[0], open);
+    for (int l = 1; l < c->levels; l++) {
+        f3_level *F = &c->lv[l - 1], *C = &c->lv[l];
+        for (int K = 1; K <= C->nz; K++)
+            for (int J = 1; J <= C->ny; J++)
+                for (int I = 1; I <= C->nx; I++) {
+                    float any = 0.0f;
+                    for (int a = 0; a < 8; a++) {
+                        int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
+                        if (i > F->nx || j > F->ny || k > F->nz) continue;
+                        if (F->fl[i + (long)j * F->sx + (long)k * F->sxy] != 0.0f) any = 1.0f;
+                    }
+                    C->fl[I + (long)J * C->sx + (long)K * C->sxy] = any;
+                }
+        level_flags(C, open);
+    }
+    c->solid_cells = solid_cells;
+    c->open_faces = open;
+    c->obstacles_built = true;
+}
+
+static dg_result cpu_set_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *velocity) {
+    build_obstacles(f, solid, velocity);
+    return DG_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Step                                                                      */
+
+/* Vorticity of the centred velocity into d1, t1, fu1 (d2: magnitude). */
+static void compute_vorticity(f3_cpu *c, f3_pass *ps) {
+    run(c, task_center_velocity, ps, 1, c->nz + 1);
+    fill_clamp(c->u1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
+    fill_clamp(c->v1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
+    fill_clamp(c->w1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
+    run(c, task_vorticity, ps, 1, c->nz + 1);
+}
+
+static void swap(float **a, float **b) {
+    float *t = *a;
+    *a = *b;
+    *b = t;
+}
+
+static void fill_velocity_ghosts(f3_cpu *c) {
+    fill_clamp(c->u, c->sx, c->sy, c->sz, 1, c->nx + 1, 1, c->ny, 1, c->nz);
+    fill_clamp(c->v, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny + 1, 1, c->nz);
+    fill_clamp(c->w, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz + 1);
+}
+
+static void enforce_boundary(f3_cpu *c, f3_pass *ps) {
+    run(c, task_boundary, ps, 1, c->nz + 2);
+}
+
+static dg_result cpu_step(dg_fluid3d *f, float dt) {
+    f3_cpu *c = F3(f);
+    const dg_fluid3d_params *prm = &f->params;
+    if (!c->obstacles_built || c->open_faces != prm->open_faces) build_obstacles(f, NULL, NULL);
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.prm = prm;
+    ps.dt = dt;
+
+    /* 1. Advection by the current (projected) velocity. */
+    fill_velocity_ghosts(c);
+    run(c, task_advect_velocity, &ps, 1, c->nz + 1);
+    run(c, task_advect_scalars, &ps, 1, c->nz + 1);
+    if (prm->advection == DG_FLUID3D_ADVECT_MACCORMACK) {
+        /* The forward results are in u1.. / d1..; the corrected ones go to u2.. / d2.. */
+        run(c, task_maccormack_velocity, &ps, 1, c->nz + 1);
+        run(c, task_maccormack_scalars, &ps, 1, c->nz + 1);
+        swap(&c->u, &c->u2);
+        swap(&c->v, &c->v2);
+        swap(&c->w, &c->w2);
+        swap(&c->d, &c->d2);
+        swap(&c->t, &c->t2);
+        swap(&c->fu, &c->fu2);
+    } else {
+        swap(&c->u, &c->u1);
+        swap(&c->v, &c->v1);
+        swap(&c->w, &c->w1);
+        swap(&c->d, &c->d1);
+        swap(&c->t, &c->t1);
+        swap(&c->fu, &c->fu1);
+    }
+
+    /* 2. Combustion and dissipation. */
+    run(c, task_scalars_react, &ps, 1, c->nz + 1);
+    if (prm->velocity_dissipation > 0.0f) {
+        float kv = 1.0f / (1.0f + prm->velocity_dissipation * dt);
+        for (size_t q = 0; q < c->size; q++) {
+            c->u[q] *= kv;
+            c->v[q] *= kv;
+            c->w[q] *= kv;
+        }
+    }
+
+    /* 3. Forces. */
+    bool buoyant = prm->buoyancy_density != 0.0f || prm->buoyancy_temperature != 0.0f;
+    bool gravity = prm->gravity.x != 0.0f || prm->gravity.y != 0.0f || prm->gravity.z != 0.0f;
+    if (prm->vorticity != 0.0f) {
+        compute_vorticity(c, &ps);
+        fill_clamp(c->d2, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
+    }
+    if (prm->vorticity != 0.0f || buoyant || gravity) {
+        run(c, task_center_force, &ps, 1, c->nz + 1);
+        run(c, task_apply_force, &ps, 1, c->nz + 1);
+    }
+
+    /* 4. Obstacles and walls, 5. projection. */
+    enforce_boundary(c, &ps);
+    ps.dst = c->div;
+    run(c, task_divergence, &ps, 1, c->nz + 1);
+    c->lv[0].x = c->p;
+    c->lv[0].r = c->p2;
+    solve_pressure(f);
+    run(c, task_subtract_gradient, &ps, 1, c->nz + 2);
+    f->stats.solid_cells = c->solid_cells;
+    return DG_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Splats, fields                                                            */
+
+static void splat_array(f3_cpu *c, float *a, float amount, float px, float py, float pz, float r,
+                        int ilo, int ihi, int jlo, int jhi, int klo, int khi) {
+    /* (px, py, pz): the splat centre in this array's index coordinates. */
+    float reach = 3.0f * r, inv_r2 = 1.0f / (r * r);
+    int i0 = (int)floorf(px - reach), i1 = (int)ceilf(px + reach);
+    int j0 = (int)floorf(py - reach), j1 = (int)ceilf(py + reach);
+    int k0 = (int)floorf(pz - reach), k1 = (int)ceilf(pz + reach);
+    if (i0 < ilo) i0 = ilo;
+    if (j0 < jlo) j0 = jlo;
+    if (k0 < klo) k0 = klo;
+    if (i1 > ihi) i1 = ihi;
+    if (j1 > jhi) j1 = jhi;
+    if (k1 > khi) k1 = khi;
+    for (int k = k0; k <= k1; k++)
+        for (int j = j0; j <= j1; j++)
+            for (int i = i0; i <= i1; i++) {
+                float dx = (float)i - px, dy = (float)j - py, dz = (float)k - pz;
+                float g = expf(-(dx * dx + dy * dy + dz * dz) * inv_r2);
+                a[i + (long)j * c->sx + (long)k * c->sxy] += amount * g;
+            }
+}
+
+static dg_result cpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
+    f3_cpu *c = F3(f);
+    /* Grid x -> centre index coordinate x + 0.5, x-face index coordinate x + 1. */
+    float cx = s->position.x + 0.5f, cy = s->position.y + 0.5f, cz = s->position.z + 0.5f;
+    int nx = c->nx, ny = c->ny, nz = c->nz;
+    if (s->density != 0.0f) splat_array(c, c->d, s->density, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->temperature != 0.0f) splat_array(c, c->t, s->temperature, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->fuel != 0.0f) splat_array(c, c->fu, s->fuel, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->velocity.x != 0.0f) splat_array(c, c->u, s->velocity.x, cx + 0.5f, cy, cz, s->radius, 1, nx + 1, 1, ny, 1, nz);
+    if (s->velocity.y != 0.0f) splat_array(c, c->v, s->velocity.y, cx, cy + 0.5f, cz, s->radius, 1, nx, 1, ny + 1, 1, nz);
+    if (s->velocity.z != 0.0f) splat_array(c, c->w, s->velocity.z, cx, cy, cz + 0.5f, s->radius, 1, nx, 1, ny, 1, nz + 1);
+    return DG_OK;
+}
+
+static float *scalar_array(f3_cpu *c, dg_fluid3d_field field) {
+    switch (field) {
+    case DG_FLUID3D_DENSITY: return c->d;
+    case DG_FLUID3D_TEMPERATURE: return c->t;
+    case DG_FLUID3D_FUEL: return c->fu;
+    case DG_FLUID3D_PRESSURE: return c->p;
+    default: return NULL;
+    }
+}
+
+static dg_result cpu_read(dg_fluid3d *f, dg_fluid3d_field field, float *out) {
+    f3_cpu *c = F3(f);
+    if (!c->obstacles_built) build_obstacles(f, NULL, NULL);
+    f3_pass ps = {0};
+    ps.c = c;
+    const float *a = scalar_array(c, field);
+    if (field == DG_FLUID3D_DIVERGENCE) {
+        ps.dst = c->p2;
+        run(c, task_divergence, &ps, 1, c->nz + 1);
+        a = ps.dst;
+    } else if (field == DG_FLUID3D_OBSTACLE) {
+        a = c->fl;
+    } else if (field == DG_FLUID3D_VORTICITY) {
+        compute_vorticity(c, &ps);
+    }
+    size_t e = 0;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++, e++) {
+                long q = i + (long)j * c->sx + (long)k * c->sxy;
+                switch (field) {
+                case DG_FLUID3D_VELOCITY: vel_at_center(c, q, &out[3 * e], &out[3 * e + 1], &out[3 * e + 2]); break;
+                case DG_FLUID3D_VELOCITY_FACES:
+                    out[3 * e] = c->u[q + 1];
+                    out[3 * e + 1] = c->v[q + c->sx];
+                    out[3 * e + 2] = c->w[q + c->sxy];
+                    break;
+                case DG_FLUID3D_VORTICITY:
+                    out[3 * e] = c->d1[q];
+                    out[3 * e + 1] = c->t1[q];
+                    out[3 * e + 2] = c->fu1[q];
+                    break;
+                case DG_FLUID3D_OBSTACLE: out[e] = 1.0f - a[q]; break;
+                default: out[e] = a[q]; break;
+                }
+            }
+    return DG_OK;
+}
+
+static dg_result cpu_write(dg_fluid3d *f, dg_fluid3d_field field, const float *data) {
+    f3_cpu *c = F3(f);
+    if (field == DG_FLUID3D_VELOCITY_FACES) {
+        size_t e = 0;
+        for (int k = 1; k <= c->nz; k++)
+            for (int j = 1; j <= c->ny; j++)
+                for (int i = 1; i <= c->nx; i++, e++) {
+                    long q = i + (long)j * c->sx + (long)k * c->sxy;
+                    c->u[q + 1] = data[3 * e];
+                    c->v[q + c->sx] = data[3 * e + 1];
+                    c->w[q + c->sxy] = data[3 * e + 2];
+                }
+        return DG_OK;
+    }
+    if (field == DG_FLUID3D_VELOCITY) {
+        /* Each face gets the mean of the centre values on both sides (the
+         * single side at the walls). */
+        int nx = c->nx, ny = c->ny, nz = c->nz;
+#define CEL(i, j, k, m) data[3 * ((size_t)((i) - 1) + (size_t)nx * ((size_t)((j) - 1) + (size_t)ny * (size_t)((k) - 1))) + (m)]
+        for (int k = 1; k <= nz + 1; k++)
+            for (int j = 1; j <= ny + 1; j++)
+                for (int i = 1; i <= nx + 1; i++) {
+                    long q = i + (long)j * c->sx + (long)k * c->sxy;
+                    int ic = i > nx ? nx : i, jc = j > ny ? ny : j, kc = k > nz ? nz : k;
+                    if (j <= ny && k <= nz) c->u[q] = 0.5f * (CEL(i > 1 ? i - 1 : 1, j, k, 0) + CEL(ic, j, k, 0));
+                    if (i <= nx && k <= nz) c->v[q] = 0.5f * (CEL(i, j > 1 ? j - 1 : 1, k, 1) + CEL(i, jc, k, 1));
+                    if (i <= nx && j <= ny) c->w[q] = 0.5f * (CEL(i, j, k > 1 ? k - 1 : 1, 2) + CEL(i, j, kc, 2));
+                }
+#undef CEL
+        return DG_OK;
+    }
+    float *a = scalar_array(c, field);
+    size_t e = 0;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++, e++) a[i + (long)j * c->sx + (long)k * c->sxy] = data[e];
+    return DG_OK;
+}
+
+static dg_result cpu_clear(dg_fluid3d *f) {
+    f3_cpu *c = F3(f);
+    float *arrays[] = {c->u, c->v, c->w, c->d, c->t, c->fu, c->p, c->p2, c->div};
+    for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) memset(arrays[a], 0, sizeof(float) * c->size);
+    return DG_OK;
+}
+
+static dg_result cpu_divergence(dg_fluid3d *f, dg_fluid3d_divergence *out) {
+    f3_cpu *c = F3(f);
+    if (!c->obstacles_built) build_obstacles(f, NULL, NULL);
+    f3_pass ps = {0};
+    ps.c = c;
+    ps.dst = c->p2;
+    run(c, task_divergence, &ps, 1, c->nz + 1);
+    double s2 = 0.0, mx = 0.0;
+    long fluid = 0;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                long q = i + (long)j * c->sx + (long)k * c->sxy;
+                if (c->fl[q] == 0.0f) continue;
+                double dv = c->p2[q];
+                s2 += dv * dv;
+                if (fabs(dv) > mx || dv != dv) mx = dv != dv ? (double)NAN : fabs(dv);
+                fluid++;
+            }
+    out->rms = fluid ? (float)sqrt(s2 / (double)fluid) : 0.0f;
+    out->max_abs = (float)mx;
+    return DG_OK;
+}
+
+static void cpu_destroy(dg_fluid3d *f) {
+    f3_cpu *c = F3(f);
+    if (!c) return;
+    float *arrays[] = {c->u, c->v, c->w, c->d, c->t, c->fu, c->u1, c->v1, c->w1, c->d1, c->t1, c->fu1,
+                       c->u2, c->v2, c->w2, c->d2, c->t2, c->fu2, c->p, c->p2, c->div, c->fl, c->nn,
+                       c->inv_n, c->su, c->sv, c->sw};
+    for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) free(arrays[a]);
+    for (int l = 1; l < c->levels; l++) {
+        f3_level *L = &c->lv[l];
+        free(L->x);
+        free(L->b);
+        free(L->r);
+        free(L->fl);
+        free(L->nn);
+        free(L->inv_n);
+    }
+    dgi_f3_pool_destroy(c->pool);
+    free(c);
+    f->impl = NULL;
+}
+
+static dg_result cpu_texture_info(const dg_fluid3d *f, dg_fluid3d_field field, dg_fluid3d_texture_info *out) {
+    (void)f;
+    (void)field;
+    (void)out;
+    return dgi_fail(DG_ERR_STATE, "dg_fluid3d_texture_info: the CPU engine keeps its fields in host memory (use dg_fluid3d_read)");
+}
+
+static void cpu_info(const dg_fluid3d *f, dg_fluid3d_info *out) {
+    const f3_cpu *c = F3(f);
+    size_t bytes = 27 * c->size * sizeof(float);
+    for (int l = 1; l < c->levels; l++) bytes += 6 * c->lv[l].size * sizeof(float);
+    out->threads = dgi_f3_pool_threads(c->pool);
+    out->host_bytes = bytes;
+    /* velocity (3), density, temperature, fuel, pressure */
+    out->minimal_bytes = f->cells * 7 * sizeof(float);
+    snprintf(out->path, sizeof out->path, "cpu %d thread%s", out->threads, out->threads == 1 ? "" : "s");
+}
+
+static const dgi_fluid3d_ops cpu_ops = {
+    cpu_destroy, cpu_set_obstacles, cpu_step, cpu_splat, cpu_read, cpu_write, cpu_clear, cpu_divergence, cpu_texture_info,
+    cpu_info,
+};
+
+static float *alloc_field(size_t n) { return (float *)dgi_calloc(n, sizeof(float)); }
+
+static bool level_alloc(f3_level *L, int nx, int ny, int nz, bool own) {
+    L->nx = nx;
+    L->ny = ny;
+    L->nz = nz;
+    L->sx = nx + 2;
+    L->sy = ny + 2;
+    L->sz = nz + 2;
+    L->sxy = (long)L->sx * L->sy;
+    L->size = (size_t)L->sxy * (size_t)L->sz;
+    L->owns = own;
+    if (!own) return true;
+    L->x = alloc_field(L->size);
+    L->b = alloc_field(L->size);
+    L->r = alloc_field(L->size);
+    L->fl = alloc_field(L->size);
+    L->nn = alloc_field(L->size);
+    L->inv_n = alloc_field(L->size);
+    return L->x && L->b && L->r && L->fl && L->nn && L->inv_n;
+}
+
+dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f) {
+    f3_cpu *c = (f3_cpu *)calloc(1, sizeof *c);
+    if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
+    f->impl = c;
+    f->ops = &cpu_ops;
+    c->nx = f->nx;
+    c->ny = f->ny;
+    c->nz = f->nz;
+    c->sx = c->nx + 2;
+    c->sy = c->ny + 2;
+    c->sz = c->nz + 2;
+    c->sxy = (long)c->sx * c->sy;
+    c->size = (size_t)c->sxy * (size_t)c->sz;
+    float **arrays[] = {&c->u, &c->v, &c->w, &c->d, &c->t, &c->fu, &c->u1, &c->v1, &c->w1, &c->d1, &c->t1, &c->fu1,
+                        &c->u2, &c->v2, &c->w2, &c->d2, &c->t2, &c->fu2, &c->p, &c->p2, &c->div, &c->fl, &c->nn,
+                        &c->inv_n, &c->su, &c->sv, &c->sw};
+    bool ok = true;
+    for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) {
+        *arrays[a] = alloc_field(c->size);
+        ok = ok && *arrays[a];
+    }
+    /* Multigrid hierarchy: halve (rounding up) while every axis has 8 cells or more. */
+    ok = ok && level_alloc(&c->lv[0], c->nx, c->ny, c->nz, false);
+    c->levels = 1;
+    if (ok) {
+        f3_level *L0 = &c->lv[0];
+        L0->x = c->p;
+        L0->b = c->div;
+        L0->r = c->p2;
+        L0->fl = c->fl;
+        L0->nn = c->nn;
+        L0->inv_n = c->inv_n;
+        while (ok && c->levels < F3_MAX_LEVELS) {
+            f3_level *F = &c->lv[c->levels - 1];
+            if (F->nx < 8 || F->ny < 8 || F->nz < 8) break;
+            ok = level_alloc(&c->lv[c->levels], (F->nx + 1) / 2, (F->ny + 1) / 2, (F->nz + 1) / 2, true);
+            c->levels++;
+        }
+    }
+    if (!ok) {
+        cpu_destroy(f);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory for a %dx%dx%d grid", f->nx, f->ny, f->nz);
+    }
+    if (f->threads > 1) {
+        c->pool = dgi_f3_pool_create(f->threads);
+        if (!c->pool) dgi_log(DG_LOG_WARN, "dg_fluid3d_create: could not start %d threads, running on one", f->threads);
+    }
+    return DG_OK;
+}

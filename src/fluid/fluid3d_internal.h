@@ -1,0 +1,70 @@
+/* fluid3d internals: the simulation object and the engine interface. */
+#ifndef DMGL_FLUID3D_INTERNAL_H
+#define DMGL_FLUID3D_INTERNAL_H
+
+#include "core/internal.h"
+#include "dmgl/fluid3d.h"
+
+typedef struct dgi_fluid3d_ops {
+    void (*destroy)(dg_fluid3d *f);
+    /* Obstacles changed: solid (interior cells, 1 = solid) and velocity
+     * (3 floats per interior cell) are the combined static + mesh sets. */
+    dg_result (*set_obstacles)(dg_fluid3d *f, const uint8_t *solid, const float *velocity);
+    dg_result (*step)(dg_fluid3d *f, float dt);
+    dg_result (*splat)(dg_fluid3d *f, const dg_fluid3d_splat_desc *s); /* apply now */
+    dg_result (*read)(dg_fluid3d *f, dg_fluid3d_field field, float *out);
+    dg_result (*write)(dg_fluid3d *f, dg_fluid3d_field field, const float *data);
+    dg_result (*clear)(dg_fluid3d *f);
+    dg_result (*divergence)(dg_fluid3d *f, dg_fluid3d_divergence *out);
+    dg_result (*texture_info)(const dg_fluid3d *f, dg_fluid3d_field field, dg_fluid3d_texture_info *out);
+    void (*info)(const dg_fluid3d *f, dg_fluid3d_info *out); /* engine part of the info */
+} dgi_fluid3d_ops;
+
+struct dg_fluid3d {
+    dg_context *ctx;
+    int nx, ny, nz;
+    size_t cells;                 /* nx * ny * nz */
+    dg_fluid3d_engine engine;
+    dg_fluid3d_storage storage;
+    dg_fluid3d_format format;
+    int threads;
+    dg_fluid3d_params params;     /* defaults resolved */
+    dg_fluid3d_stats stats;
+    const dgi_fluid3d_ops *ops;
+    void *impl;
+    dg_fluid3d_splat_desc splats[DG_FLUID3D_MAX_SPLATS];
+    int splat_count;
+
+    /* Obstacles kept on the host for both engines: static ones from
+     * dg_fluid3d_set_obstacles, mesh ones injected for the next step. */
+    uint8_t *static_solid;        /* NULL when none */
+    float *static_velocity;
+    uint8_t *mesh_solid;          /* NULL until the first injection */
+    float *mesh_velocity;
+    bool mesh_any;                /* mesh obstacles pending for the next step */
+    bool mesh_in_engine;          /* the engine holds mesh obstacles from the last step */
+    bool obstacles_dirty;
+    uint8_t *combined_solid;      /* scratch for the engine upload */
+    float *combined_velocity;
+};
+
+/* Parameters with zero fields replaced by their defaults. */
+dg_fluid3d_params dgi_fluid3d_resolve_params(const dg_fluid3d_params *in);
+
+/* Engines. */
+dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f);
+dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f);
+/* Can the GPU engine hold this grid on ctx with this storage and format?
+ * Resolves AUTO storage and format. Returns DG_ERR_UNSUPPORTED (with a message) when
+ * the context cannot run the GPU engine at all. */
+dg_result dgi_fluid3d_gpu_check(dg_context *ctx, int nx, int ny, int nz, dg_fluid3d_storage *storage,
+                                dg_fluid3d_format *format);
+
+/* Voxelise mesh (object space) under model (object -> grid) into solid /
+ * velocity (interior cells, x fastest), ORing into what is there. Velocity
+ * per vertex is (model*v - prev*v) / dt; interior cells use the affine map
+ * prev * model^-1. Returns the number of cells marked, or -1 (error raised). */
+long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 model, float dt,
+                          int nx, int ny, int nz, uint8_t *solid, float *velocity);
+
+#endif
