@@ -35,18 +35,6 @@ static void set_vertex(dg_vertex *v, float px, float py, float pz, float nx, flo
     v->uv[0] = u; v->uv[1] = t;
 }
 
-/* Grid of (cols+1) x (rows+1) vertices -> two CCW triangles per cell, with
- * vertex (i, j) at base + j*(cols+1) + i. */
-static uint32_t *grid_indices(uint32_t *idx, uint32_t base, int cols, int rows) {
-    for (int j = 0; j < rows; ++j)
-        for (int i = 0; i < cols; ++i) {
-            uint32_t a = base + (uint32_t)(j * (cols + 1) + i), b = a + 1;
-            uint32_t c = a + (uint32_t)(cols + 1), d = c + 1;
-            *idx++ = a; *idx++ = c; *idx++ = b;
-            *idx++ = b; *idx++ = c; *idx++ = d;
-        }
-    return idx;
-}
 
 dg_result dg_mesh_data_plane(float size, int segments, float uv_repeat, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_plane", "out is NULL");
@@ -110,17 +98,26 @@ dg_result dg_mesh_data_sphere(float radius, int slices, int stacks, dg_mesh_data
     DGI_CHECK_ARG(dgi_finite(radius) && radius > 0, "dg_mesh_data_sphere", "radius must be finite and > 0");
     DGI_CHECK_ARG(slices >= 3 && slices <= DGI_MAX_SEGMENTS && stacks >= 2 && stacks <= DGI_MAX_SEGMENTS,
                   "dg_mesh_data_sphere", "slices must be 3..4096 and stacks 2..4096");
-    dg_result r = mesh_alloc(out, (size_t)(slices + 1) * (stacks + 1), (size_t)slices * stacks * 6, "dg_mesh_data_sphere");
+    /* The pole rows have one triangle per cell, not two (no degenerate ones). */
+    dg_result r = mesh_alloc(out, (size_t)(slices + 1) * (stacks + 1), (size_t)slices * (stacks - 1) * 6, "dg_mesh_data_sphere");
     if (r != DG_OK) return r;
     for (int j = 0; j <= stacks; ++j) {
         float v = (float)j / stacks, theta = v * DG_PI; /* from the north pole */
+        float st = (j == 0 || j == stacks) ? 0.0f : sinf(theta), ct = j == 0 ? 1.0f : j == stacks ? -1.0f : cosf(theta);
         for (int i = 0; i <= slices; ++i) {
             float u = (float)i / slices, phi = u * 2.0f * DG_PI;
-            float x = sinf(theta) * sinf(phi), y = cosf(theta), z = sinf(theta) * cosf(phi);
+            float x = st * sinf(phi), y = ct, z = st * cosf(phi);
             set_vertex(&out->vertices[j * (slices + 1) + i], radius * x, radius * y, radius * z, x, y, z, u, 1.0f - v);
         }
     }
-    grid_indices(out->indices, 0, slices, stacks);
+    uint32_t *idx = out->indices;
+    for (int j = 0; j < stacks; ++j)
+        for (int i = 0; i < slices; ++i) {
+            uint32_t a = (uint32_t)(j * (slices + 1) + i), b = a + 1;
+            uint32_t c = a + (uint32_t)(slices + 1), d = c + 1;
+            if (j != 0) { *idx++ = a; *idx++ = c; *idx++ = b; }
+            if (j != stacks - 1) { *idx++ = b; *idx++ = c; *idx++ = d; }
+        }
     return dg_mesh_data_compute_tangents(out);
 }
 

@@ -1,2 +1,5 @@
 dmgl_test(test_math SOURCES test_math.c)
+dmgl_test(test_context SOURCES test_context.c PROFILES ${DMGL_ALL_PROFILES})
 dmgl_test(test_lit SOURCES test_lit.c PROFILES ${DMGL_ALL_PROFILES})
+dmgl_test(test_resources SOURCES test_resources.c PROFILES ${DMGL_ALL_PROFILES})
+dmgl_test(test_errors SOURCES test_errors.c PROFILES ${DMGL_ALL_PROFILES})
