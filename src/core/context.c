@@ -9,51 +9,28 @@
 #include <string.h>
 #include <time.h>
 
-/* ---- EGL displays are shared and reference counted: eglTerminate would
- * otherwise destroy every other context on the same display. ------------- */
+/* ---- EGL displays are process-wide: eglGetPlatformDisplay returns the
+ * same handle to every caller, and eglTerminate would tear down every other
+ * context on it (the application's included). DMGL therefore initialises a
+ * display once and never terminates it; the counts only track our use. ---- */
 
 #define DGI_MAX_DISPLAYS 8
-static struct {
-    EGLDisplay display;
-    int refs;
-} g_displays[DGI_MAX_DISPLAYS];
+static EGLDisplay g_displays[DGI_MAX_DISPLAYS];
+static int g_display_count;
 static pthread_mutex_t g_display_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static bool display_acquire(EGLDisplay dpy) {
-    bool ok = true;
     pthread_mutex_lock(&g_display_lock);
-    int free_slot = -1;
-    for (int i = 0; i < DGI_MAX_DISPLAYS; ++i) {
-        if (g_displays[i].refs > 0 && g_displays[i].display == dpy) {
-            g_displays[i].refs++;
+    for (int i = 0; i < g_display_count; ++i)
+        if (g_displays[i] == dpy) {
             pthread_mutex_unlock(&g_display_lock);
             return true;
         }
-        if (g_displays[i].refs == 0 && free_slot < 0) free_slot = i;
-    }
     EGLint major = 0, minor = 0;
-    if (free_slot < 0 || !eglInitialize(dpy, &major, &minor)) {
-        ok = false;
-    } else {
-        g_displays[free_slot].display = dpy;
-        g_displays[free_slot].refs = 1;
-    }
+    bool ok = g_display_count < DGI_MAX_DISPLAYS && eglInitialize(dpy, &major, &minor);
+    if (ok) g_displays[g_display_count++] = dpy;
     pthread_mutex_unlock(&g_display_lock);
     return ok;
-}
-
-static void display_release(EGLDisplay dpy) {
-    pthread_mutex_lock(&g_display_lock);
-    for (int i = 0; i < DGI_MAX_DISPLAYS; ++i) {
-        if (g_displays[i].refs > 0 && g_displays[i].display == dpy) {
-            if (--g_displays[i].refs == 0) {
-                eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-                eglTerminate(dpy);
-            }
-            break;
-        }
-    }
-    pthread_mutex_unlock(&g_display_lock);
 }
 
 bool dgi_has_extension(const char *exts, const char *name) {
@@ -186,7 +163,6 @@ static void egl_destroy(dg_context *ctx) {
     if (ctx->egl_context != EGL_NO_CONTEXT) eglDestroyContext(ctx->display, ctx->egl_context);
     ctx->surface = EGL_NO_SURFACE;
     ctx->egl_context = EGL_NO_CONTEXT;
-    display_release(ctx->display);
     ctx->display = EGL_NO_DISPLAY;
 }
 

@@ -123,6 +123,7 @@ int main(int argc, char **argv) {
     DGT_CHECK_ERR(dg_render_target_set_face(rt, DG_CUBE_POS_X), DG_ERR_STATE);
     dg_render_target_destroy(rt);
     dg_render_target_destroy(NULL);
+    dg_image_free(&img);
     DGT_CHECK_ERR(dg_read_pixels(ctx, 0, 0, 64, 64, &img), DG_ERR_INVALID_ARGUMENT); /* larger than the framebuffer */
     DGT_CHECK_ERR(dg_read_pixels(ctx, -1, 0, 4, 4, &img), DG_ERR_INVALID_ARGUMENT);
     DGT_CHECK_ERR(dg_read_pixels(NULL, 0, 0, 4, 4, &img), DG_ERR_INVALID_ARGUMENT);
