@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Install what DMGL needs to build and test on Debian 12 / Ubuntu (apt).
+# Installs only what is missing; uses sudo when not root.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + OpenGL ES 1.1/2/3 (Mesa llvmpipe)
+  libstb-dev                                            # image load/save
+  libassimp-dev                                         # OBJ / glTF models (optional module)
+  libglfw3-dev xvfb xauth                               # window contexts, the viewer and its test
+)
+if [ "${DMGL_WITH_WEB:-0}" = "1" ]; then
+  packages+=(emscripten nodejs chromium)                # web build and its browser test
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
