@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(dmgl_outside_app C)
+find_package(dmgl REQUIRED)
+add_executable(outside_app ../outside_app.c)
+target_link_libraries(outside_app PRIVATE dmgl::dmgl)
