@@ -42,7 +42,8 @@ typedef struct f3_level {
 } f3_level;
 
 typedef struct f3_cpu {
-    int nx, ny, nz, sx, sy, sz;
+    int nx, ny, nz;
+    long sx, sy, sz;
     long sxy;
     size_t size;
     float *u, *v, *w, *d, *t, *fu;       /* state */
@@ -64,7 +65,15 @@ typedef struct f3_cpu {
 /* ------------------------------------------------------------------------ */
 /* Helpers                                                                   */
 
-static inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+/* min/max as compares (fminf/fmaxf are library calls on x86 because of
+ * their NaN rules). clampf sends NaN to lo, so a bad value can never index
+ * outside the grid. */
+static inline float minf(float a, float b) { return a < b ? a : b; }
+static inline float maxf(float a, float b) { return a > b ? a : b; }
+static inline float clampf(float x, float lo, float hi) {
+    x = x > lo ? x : lo;
+    return x < hi ? x : hi;
+}
 
 /* Fill the ghosts of a, outside the index box [lo, hi] per axis, with the
  * nearest value inside (clamp to edge). */
@@ -109,6 +118,24 @@ static inline f3_tap tap_at(float x, float y, float z, int hx, int hy, int hz, i
 }
 
 static inline float lerpf(float a, float b, float t) { return a + t * (b - a); }
+
+/* 1 / sqrt(x) for x >= 0 to float precision: a bit-level estimate refined
+ * by three Newton steps. Unlike sqrtf (which may set errno, so compilers
+ * keep it scalar) it vectorises. x = 0 gives a large finite value. */
+static inline float rsqrtf(float x) {
+    union {
+        float f;
+        uint32_t i;
+    } u;
+    x += 1e-30f;
+    u.f = x;
+    u.i = 0x5f375a86u - (u.i >> 1);
+    float y = u.f, h = 0.5f * x;
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    return y;
+}
 
 static inline float tap_sample(const float *a, f3_tap t, int sx, long sxy) {
     const float *p = a + t.base;
@@ -188,45 +215,148 @@ static inline void vel_at(const f3_cpu *c, f3_comp comp, long q, float *uu, floa
     }
 }
 
-/* Semi-Lagrangian advection of one velocity component. */
-static void advect_comp(f3_pass *ps, f3_comp comp, const float *src, float *dst, int kb, int ke) {
-    f3_cpu *c = ps->c;
-    int hx, hy, hz;
-    comp_range(c, comp, &hx, &hy, &hz);
-    float dt = ps->dt;
-    int ie = hx, je = hy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= je; j++)
-            for (int i = 1; i <= ie; i++) {
-                long q = i + (long)j * c->sx + (long)k * c->sxy;
-                float uu, vv, ww;
-                vel_at(c, comp, q, &uu, &vv, &ww);
-                f3_tap t = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, hx, hy, hz, c->sx, c->sxy);
-                dst[q] = tap_sample(src, t, c->sx, c->sxy);
-            }
+/* Advection works on chunks of a row: first the back-traced positions of
+ * the chunk (plain arithmetic on contiguous arrays, which vectorises), then
+ * the gathers of the trilinear samples. A position is kept as the lower
+ * corner index per axis (clamped so the upper corner stays inside) and the
+ * fraction towards the upper corner. */
+#define F3_CHUNK 64
+
+typedef struct f3_trace {
+    float fx[F3_CHUNK], fy[F3_CHUNK], fz[F3_CHUNK]; /* fractions                 */
+    int32_t base[F3_CHUNK];                         /* index of the lower corner */
+} f3_trace;
+
+/* Positions (x, y, z) = (i - s*uu, j - s*vv, k - s*ww) for the chunk,
+ * clamped to [1, h] per axis. */
+static inline void trace_chunk(f3_trace *restrict t, int n, float i0, float j, float k, float s, const float *restrict uu,
+                               const float *restrict vv, const float *restrict ww, float hx, float hy, float hz,
+                               int32_t sx, int32_t sxy) {
+    for (int q = 0; q < n; q++) {
+        float x = clampf(i0 + (float)q - s * uu[q], 1.0f, hx);
+        float y = clampf(j - s * vv[q], 1.0f, hy);
+        float z = clampf(k - s * ww[q], 1.0f, hz);
+        /* x >= 1, so truncation is the floor. */
+        float xi = minf((float)(int)x, hx - 1.0f), yi = minf((float)(int)y, hy - 1.0f), zi = minf((float)(int)z, hz - 1.0f);
+        t->base[q] = (int32_t)xi + (int32_t)yi * sx + (int32_t)zi * sxy;
+        t->fx[q] = x - xi;
+        t->fy[q] = y - yi;
+        t->fz[q] = z - zi;
+    }
 }
 
-/* MacCormack correction for one component: phi_hat (forward result) is in
- * fwd; out = clamp(phi_hat + (phi - back(phi_hat)) / 2) to the forward
- * sample's neighbourhood (Selle et al. 2008). */
-static void maccormack_comp(f3_pass *ps, f3_comp comp, const float *src, const float *fwd, float *dst, int kb, int ke) {
+static inline long trace_base(const f3_trace *t, int q, int sx, long sxy) {
+    (void)sx;
+    (void)sxy;
+    return t->base[q];
+}
+
+static inline float trilerp(const float *p, int sx, long sxy, float fx, float fy, float fz) {
+    float c00 = lerpf(p[0], p[1], fx);
+    float c10 = lerpf(p[sx], p[sx + 1], fx);
+    float c01 = lerpf(p[sxy], p[sxy + 1], fx);
+    float c11 = lerpf(p[sxy + sx], p[sxy + sx + 1], fx);
+    return lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
+}
+
+static inline void corner_minmax(const float *p, int sx, long sxy, float *lo, float *hi) {
+    float a = minf(minf(p[0], p[1]), minf(p[sx], p[sx + 1]));
+    float b = minf(minf(p[sxy], p[sxy + 1]), minf(p[sxy + sx], p[sxy + sx + 1]));
+    float c = maxf(maxf(p[0], p[1]), maxf(p[sx], p[sx + 1]));
+    float d = maxf(maxf(p[sxy], p[sxy + 1]), maxf(p[sxy + sx], p[sxy + sx + 1]));
+    *lo = minf(a, b);
+    *hi = maxf(c, d);
+}
+
+/* The velocity at the chunk's sample points (faces of `comp`, or centres)
+ * into the buffers bu, bv, bw; the component stored at the faces
+ * themselves is pointed to in place rather than copied. */
+static inline void chunk_velocity(const f3_cpu *c, f3_comp comp, long q0, int n, float *restrict bu, float *restrict bv,
+                                  float *restrict bw, const float **uu, const float **vv, const float **ww) {
+    const long sx = c->sx;
+    const long sxy = c->sxy;
+    const float *restrict u = c->u + q0, *restrict v = c->v + q0, *restrict w = c->w + q0;
+    *uu = bu;
+    *vv = bv;
+    *ww = bw;
+    switch (comp) {
+    case F3_U:
+        *uu = u;
+        for (int q = 0; q < n; q++) {
+            bv[q] = 0.25f * (v[q - 1] + v[q] + v[q - 1 + sx] + v[q + sx]);
+            bw[q] = 0.25f * (w[q - 1] + w[q] + w[q - 1 + sxy] + w[q + sxy]);
+        }
+        break;
+    case F3_V:
+        *vv = v;
+        for (int q = 0; q < n; q++) {
+            bu[q] = 0.25f * (u[q - sx] + u[q] + u[q - sx + 1] + u[q + 1]);
+            bw[q] = 0.25f * (w[q - sx] + w[q] + w[q - sx + sxy] + w[q + sxy]);
+        }
+        break;
+    case F3_W:
+        *ww = w;
+        for (int q = 0; q < n; q++) {
+            bu[q] = 0.25f * (u[q - sxy] + u[q] + u[q - sxy + 1] + u[q + 1]);
+            bv[q] = 0.25f * (v[q - sxy] + v[q] + v[q - sxy + sx] + v[q + sx]);
+        }
+        break;
+    default:
+        for (int q = 0; q < n; q++) {
+            bu[q] = 0.5f * (u[q] + u[q + 1]);
+            bv[q] = 0.5f * (v[q] + v[q + sx]);
+            bw[q] = 0.5f * (w[q] + w[q + sxy]);
+        }
+        break;
+    }
+}
+
+/* Semi-Lagrangian advection of fields (one velocity component, or the
+ * scalars sharing the centre back-trace): dst[f] = src[f] at x - dt u(x).
+ * With fwd (MacCormack), the result is instead
+ *     clamp(fwd + (src - fwd(x + dt u)) / 2, corners of src at x - dt u). */
+static void advect_fields(f3_pass *ps, f3_comp comp, int nf, const float *const *src, const float *const *fwd,
+                          float *const *dst, int kb, int ke) {
     f3_cpu *c = ps->c;
     int hx, hy, hz;
     comp_range(c, comp, &hx, &hy, &hz);
-    float dt = ps->dt;
+    const long sx = c->sx;
+    const long sxy = c->sxy;
+    const float dt = ps->dt;
+    f3_trace tf, tb;
+    float bu[F3_CHUNK], bv[F3_CHUNK], bw[F3_CHUNK];
+    const float *uu, *vv, *ww;
     for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= hy; j++)
-            for (int i = 1; i <= hx; i++) {
-                long q = i + (long)j * c->sx + (long)k * c->sxy;
-                float uu, vv, ww;
-                vel_at(c, comp, q, &uu, &vv, &ww);
-                f3_tap tf = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, hx, hy, hz, c->sx, c->sxy);
-                f3_tap tb = tap_at((float)i + dt * uu, (float)j + dt * vv, (float)k + dt * ww, hx, hy, hz, c->sx, c->sxy);
-                float lo, hi;
-                tap_minmax(src, tf, c->sx, c->sxy, &lo, &hi);
-                float back = tap_sample(fwd, tb, c->sx, c->sxy);
-                dst[q] = clampf(fwd[q] + 0.5f * (src[q] - back), lo, hi);
+        for (int j = 1; j <= hy; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            for (int i0 = 1; i0 <= hx; i0 += F3_CHUNK) {
+                int n = hx + 1 - i0 < F3_CHUNK ? hx + 1 - i0 : F3_CHUNK;
+                long q0 = row + i0;
+                chunk_velocity(c, comp, q0, n, bu, bv, bw, &uu, &vv, &ww);
+                trace_chunk(&tf, n, (float)i0, (float)j, (float)k, dt, uu, vv, ww, (float)hx, (float)hy, (float)hz, sx, (int32_t)sxy);
+                if (!fwd) {
+                    for (int f = 0; f < nf; f++) {
+                        const float *a = src[f];
+                        float *out = dst[f] + q0;
+                        for (int q = 0; q < n; q++)
+                            out[q] = trilerp(a + trace_base(&tf, q, sx, sxy), sx, sxy, tf.fx[q], tf.fy[q], tf.fz[q]);
+                    }
+                    continue;
+                }
+                trace_chunk(&tb, n, (float)i0, (float)j, (float)k, -dt, uu, vv, ww, (float)hx, (float)hy, (float)hz, sx,
+                            (int32_t)sxy);
+                for (int f = 0; f < nf; f++) {
+                    const float *a = src[f], *b = fwd[f];
+                    float *out = dst[f] + q0;
+                    for (int q = 0; q < n; q++) {
+                        float lo, hi;
+                        corner_minmax(a + trace_base(&tf, q, sx, sxy), sx, sxy, &lo, &hi);
+                        float back = trilerp(b + trace_base(&tb, q, sx, sxy), sx, sxy, tb.fx[q], tb.fy[q], tb.fz[q]);
+                        out[q] = clampf(b[q0 + q] + 0.5f * (a[q0 + q] - back), lo, hi);
+                    }
+                }
             }
+        }
 }
 
 static void task_advect_velocity(void *arg, int kb, int ke) {
@@ -234,64 +364,34 @@ static void task_advect_velocity(void *arg, int kb, int ke) {
     f3_cpu *c = ps->c;
     /* u and v faces span z cells 1..nz, w faces 1..nz+1: the last slice of
      * the range also takes the top w wall. */
-    int kc = ke > c->nz + 1 ? c->nz + 1 : ke;
-    advect_comp(ps, F3_U, c->u, c->u1, kb, kc);
-    advect_comp(ps, F3_V, c->v, c->v1, kb, kc);
-    advect_comp(ps, F3_W, c->w, c->w1, kb, ke + (ke == c->nz + 1));
+    int kw = ke + (ke == c->nz + 1);
+    advect_fields(ps, F3_U, 1, (const float *const[]){c->u}, NULL, (float *const[]){c->u1}, kb, ke);
+    advect_fields(ps, F3_V, 1, (const float *const[]){c->v}, NULL, (float *const[]){c->v1}, kb, ke);
+    advect_fields(ps, F3_W, 1, (const float *const[]){c->w}, NULL, (float *const[]){c->w1}, kb, kw);
 }
 
 static void task_maccormack_velocity(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    maccormack_comp(ps, F3_U, c->u, c->u1, c->u2, kb, ke);
-    maccormack_comp(ps, F3_V, c->v, c->v1, c->v2, kb, ke);
-    maccormack_comp(ps, F3_W, c->w, c->w1, c->w2, kb, ke + (ke == c->nz + 1));
+    int kw = ke + (ke == c->nz + 1);
+    advect_fields(ps, F3_U, 1, (const float *const[]){c->u}, (const float *const[]){c->u1}, (float *const[]){c->u2}, kb, ke);
+    advect_fields(ps, F3_V, 1, (const float *const[]){c->v}, (const float *const[]){c->v1}, (float *const[]){c->v2}, kb, ke);
+    advect_fields(ps, F3_W, 1, (const float *const[]){c->w}, (const float *const[]){c->w1}, (float *const[]){c->w2}, kb, kw);
 }
 
 /* Scalars share one back-trace per cell. */
 static void task_advect_scalars(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    float dt = ps->dt;
-    int sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++)
-            for (int i = 1; i <= c->nx; i++) {
-                long q = i + (long)j * sx + (long)k * sxy;
-                float uu, vv, ww;
-                vel_at_center(c, q, &uu, &vv, &ww);
-                f3_tap t = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, c->nx, c->ny, c->nz, sx, sxy);
-                c->d1[q] = tap_sample(c->d, t, sx, sxy);
-                c->t1[q] = tap_sample(c->t, t, sx, sxy);
-                c->fu1[q] = tap_sample(c->fu, t, sx, sxy);
-            }
+    advect_fields(ps, F3_C, 3, (const float *const[]){c->d, c->t, c->fu}, NULL, (float *const[]){c->d1, c->t1, c->fu1},
+                  kb, ke);
 }
 
 static void task_maccormack_scalars(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    float dt = ps->dt;
-    int sx = c->sx;
-    long sxy = c->sxy;
-    const float *src[3] = {c->d, c->t, c->fu};
-    const float *fwd[3] = {c->d1, c->t1, c->fu1};
-    float *dst[3] = {c->d2, c->t2, c->fu2};
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++)
-            for (int i = 1; i <= c->nx; i++) {
-                long q = i + (long)j * sx + (long)k * sxy;
-                float uu, vv, ww;
-                vel_at_center(c, q, &uu, &vv, &ww);
-                f3_tap tf = tap_at((float)i - dt * uu, (float)j - dt * vv, (float)k - dt * ww, c->nx, c->ny, c->nz, sx, sxy);
-                f3_tap tb = tap_at((float)i + dt * uu, (float)j + dt * vv, (float)k + dt * ww, c->nx, c->ny, c->nz, sx, sxy);
-                for (int s = 0; s < 3; s++) {
-                    float lo, hi;
-                    tap_minmax(src[s], tf, sx, sxy, &lo, &hi);
-                    float back = tap_sample(fwd[s], tb, sx, sxy);
-                    dst[s][q] = clampf(fwd[s][q] + 0.5f * (src[s][q] - back), lo, hi);
-                }
-            }
+    advect_fields(ps, F3_C, 3, (const float *const[]){c->d, c->t, c->fu}, (const float *const[]){c->d1, c->t1, c->fu1},
+                  (float *const[]){c->d2, c->t2, c->fu2}, kb, ke);
 }
 
 /* Combustion and dissipation of the scalars; nothing stays inside solids. */
@@ -320,6 +420,15 @@ static void task_scalars_react(void *arg, int kb, int ke) {
         }
 }
 
+static void center_velocity_row(int nx, long sx, long sxy, const float *restrict u, const float *restrict v,
+                                const float *restrict w, float *restrict cu, float *restrict cv, float *restrict cw) {
+    for (int i = 1; i <= nx; i++) {
+        cu[i] = 0.5f * (u[i] + u[i + 1]);
+        cv[i] = 0.5f * (v[i] + v[i + sx]);
+        cw[i] = 0.5f * (w[i] + w[i + sxy]);
+    }
+}
+
 /* Centred velocity (for vorticity) into u1, v1, w1. */
 static void task_center_velocity(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
@@ -327,15 +436,24 @@ static void task_center_velocity(void *arg, int kb, int ke) {
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
             long row = (long)j * c->sx + (long)k * c->sxy;
-            const float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
-            const float *restrict vn = c->v + row + c->sx, *restrict wn = c->w + row + c->sxy;
-            float *restrict cu = c->u1 + row, *restrict cv = c->v1 + row, *restrict cw = c->w1 + row;
-            for (int i = 1; i <= c->nx; i++) {
-                cu[i] = 0.5f * (u[i] + u[i + 1]);
-                cv[i] = 0.5f * (v[i] + vn[i]);
-                cw[i] = 0.5f * (w[i] + wn[i]);
-            }
+            center_velocity_row(c->nx, c->sx, c->sxy, c->u + row, c->v + row, c->w + row, c->u1 + row, c->v1 + row,
+                                c->w1 + row);
         }
+}
+
+static void vorticity_row(int nx, long sx, long sxy, const float *restrict cu, const float *restrict cv,
+                          const float *restrict cw, float *restrict ox, float *restrict oy, float *restrict oz,
+                          float *restrict om) {
+    for (int i = 1; i <= nx; i++) {
+        float wx = 0.5f * ((cw[i + sx] - cw[i - sx]) - (cv[i + sxy] - cv[i - sxy]));
+        float wy = 0.5f * ((cu[i + sxy] - cu[i - sxy]) - (cw[i + 1] - cw[i - 1]));
+        float wz = 0.5f * ((cv[i + 1] - cv[i - 1]) - (cu[i + sx] - cu[i - sx]));
+        ox[i] = wx;
+        oy[i] = wy;
+        oz[i] = wz;
+        float q = wx * wx + wy * wy + wz * wz;
+        om[i] = q * rsqrtf(q);
+    }
 }
 
 /* Vorticity (central differences of the centred velocity) into d1, t1, fu1
@@ -343,24 +461,42 @@ static void task_center_velocity(void *arg, int kb, int ke) {
 static void task_vorticity(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    int sx = c->sx;
-    long sxy = c->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict cu = c->u1 + row, *restrict cv = c->v1 + row, *restrict cw = c->w1 + row;
-            float *restrict ox = c->d1 + row, *restrict oy = c->t1 + row, *restrict oz = c->fu1 + row;
-            float *restrict om = c->d2 + row;
-            for (int i = 1; i <= c->nx; i++) {
-                float wx = 0.5f * ((cw[i + sx] - cw[i - sx]) - (cv[i + sxy] - cv[i - sxy]));
-                float wy = 0.5f * ((cu[i + sxy] - cu[i - sxy]) - (cw[i + 1] - cw[i - 1]));
-                float wz = 0.5f * ((cv[i + 1] - cv[i - 1]) - (cu[i + sx] - cu[i - sx]));
-                ox[i] = wx;
-                oy[i] = wy;
-                oz[i] = wz;
-                om[i] = sqrtf(wx * wx + wy * wy + wz * wz);
-            }
+            long row = (long)j * c->sx + (long)k * c->sxy;
+            vorticity_row(c->nx, c->sx, c->sxy, c->u1 + row, c->v1 + row, c->w1 + row, c->d1 + row, c->t1 + row,
+                          c->fu1 + row, c->d2 + row);
         }
+}
+
+/* One row of the centred force (restrict parameters let the compiler
+ * vectorise it). */
+static void force_row(int nx, long sx, long sxy, float eps, float alpha, float beta, const float *restrict om,
+                      const float *restrict ox, const float *restrict oy, const float *restrict oz, const float *restrict d,
+                      const float *restrict t, const float *restrict fl, float *restrict fx, float *restrict fy,
+                      float *restrict fz) {
+    for (int i = 1; i <= nx; i++) {
+        float gx = 0.5f * (om[i + 1] - om[i - 1]);
+        float gy = 0.5f * (om[i + sx] - om[i - sx]);
+        float gz = 0.5f * (om[i + sxy] - om[i - sxy]);
+        float inv = rsqrtf(gx * gx + gy * gy + gz * gz);
+        gx *= inv;
+        gy *= inv;
+        gz *= inv;
+        float s = eps * fl[i];
+        fx[i] = s * (gy * oz[i] - gz * oy[i]);
+        fy[i] = s * (gz * ox[i] - gx * oz[i]) + (beta * t[i] - alpha * d[i]) * fl[i];
+        fz[i] = s * (gx * oy[i] - gy * ox[i]);
+    }
+}
+
+static void buoyancy_row(int nx, float alpha, float beta, const float *restrict d, const float *restrict t,
+                         const float *restrict fl, float *restrict fx, float *restrict fy, float *restrict fz) {
+    for (int i = 1; i <= nx; i++) {
+        fx[i] = 0.0f;
+        fy[i] = (beta * t[i] - alpha * d[i]) * fl[i];
+        fz[i] = 0.0f;
+    }
 }
 
 /* Centred force: vorticity confinement eps * (N x omega), N = grad|w|/|grad|w||,
@@ -370,37 +506,16 @@ static void task_center_force(void *arg, int kb, int ke) {
     f3_cpu *c = ps->c;
     const dg_fluid3d_params *prm = ps->prm;
     float eps = prm->vorticity, alpha = prm->buoyancy_density, beta = prm->buoyancy_temperature;
-    int sx = c->sx;
+    long sx = c->sx;
     long sxy = c->sxy;
-    bool vort = eps != 0.0f;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
             long row = (long)j * sx + (long)k * sxy;
-            const float *restrict ox = c->d1 + row, *restrict oy = c->t1 + row, *restrict oz = c->fu1 + row;
-            const float *restrict om = c->d2 + row;
-            const float *restrict d = c->d + row, *restrict t = c->t + row, *restrict fl = c->fl + row;
-            float *restrict fx = c->u1 + row, *restrict fy = c->v1 + row, *restrict fz = c->w1 + row;
-            if (vort) {
-                for (int i = 1; i <= c->nx; i++) {
-                    float gx = 0.5f * (om[i + 1] - om[i - 1]);
-                    float gy = 0.5f * (om[i + sx] - om[i - sx]);
-                    float gz = 0.5f * (om[i + sxy] - om[i - sxy]);
-                    float inv = 1.0f / (sqrtf(gx * gx + gy * gy + gz * gz) + 1e-20f);
-                    gx *= inv;
-                    gy *= inv;
-                    gz *= inv;
-                    float s = eps * fl[i];
-                    fx[i] = s * (gy * oz[i] - gz * oy[i]);
-                    fy[i] = s * (gz * ox[i] - gx * oz[i]) + (beta * t[i] - alpha * d[i]) * fl[i];
-                    fz[i] = s * (gx * oy[i] - gy * ox[i]);
-                }
-            } else {
-                for (int i = 1; i <= c->nx; i++) {
-                    fx[i] = 0.0f;
-                    fy[i] = (beta * t[i] - alpha * d[i]) * fl[i];
-                    fz[i] = 0.0f;
-                }
-            }
+            if (eps != 0.0f)
+                force_row(c->nx, sx, sxy, eps, alpha, beta, c->d2 + row, c->d1 + row, c->t1 + row, c->fu1 + row, c->d + row,
+                          c->t + row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
+            else
+                buoyancy_row(c->nx, alpha, beta, c->d + row, c->t + row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
         }
 }
 
@@ -413,7 +528,7 @@ static void task_apply_force(void *arg, int kb, int ke) {
     const dg_fluid3d_params *prm = ps->prm;
     float gx = prm->gravity.x * dt, gy = prm->gravity.y * dt, gz = prm->gravity.z * dt;
     float h = 0.5f * dt;
-    int sx = c->sx;
+    long sx = c->sx;
     long sxy = c->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
@@ -432,7 +547,7 @@ static void task_apply_force(void *arg, int kb, int ke) {
 static void task_boundary(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    int sx = c->sx;
+    long sx = c->sx;
     long sxy = c->sxy;
     for (int k = kb; k < ke; k++) {
         for (int j = 1; j <= c->ny + 1; j++) {
@@ -476,7 +591,7 @@ static void task_boundary(void *arg, int kb, int ke) {
 static void task_divergence(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    int sx = c->sx;
+    long sx = c->sx;
     long sxy = c->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
@@ -493,7 +608,7 @@ static void task_divergence(void *arg, int kb, int ke) {
 static void task_subtract_gradient(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
-    int sx = c->sx;
+    long sx = c->sx;
     long sxy = c->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny + 1; j++) {
@@ -522,7 +637,7 @@ static void task_subtract_gradient(void *arg, int kb, int ke) {
 static void task_jacobi(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_level *L = ps->lv;
-    int sx = L->sx;
+    long sx = L->sx;
     long sxy = L->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= L->ny; j++) {
@@ -541,7 +656,7 @@ static void task_jacobi(void *arg, int kb, int ke) {
 static void task_rbgs(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_level *L = ps->lv;
-    int sx = L->sx;
+    long sx = L->sx;
     long sxy = L->sxy;
     float *x = L->x;
     for (int k = kb; k < ke; k++)
@@ -558,7 +673,7 @@ static void task_rbgs(void *arg, int kb, int ke) {
 static void task_residual(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_level *L = ps->lv;
-    int sx = L->sx;
+    long sx = L->sx;
     long sxy = L->sxy;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= L->ny; j++) {
@@ -927,7 +1042,8 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
 
 static void splat_array(f3_cpu *c, float *a, float amount, float px, float py, float pz, float r,
                         int ilo, int ihi, int jlo, int jhi, int klo, int khi) {
-    /* (px, py, pz): the splat centre in this array's index coordinates. */
+    /* (px, py, pz): the splat centre in this array's index coordinates. The
+     * Gaussian is separable: one exp per axis and cell index, not per cell. */
     float reach = 3.0f * r, inv_r2 = 1.0f / (r * r);
     int i0 = (int)floorf(px - reach), i1 = (int)ceilf(px + reach);
     int j0 = (int)floorf(py - reach), j1 = (int)ceilf(py + reach);
@@ -938,13 +1054,20 @@ static void splat_array(f3_cpu *c, float *a, float amount, float px, float py, f
     if (i1 > ihi) i1 = ihi;
     if (j1 > jhi) j1 = jhi;
     if (k1 > khi) k1 = khi;
+    if (i0 > i1 || j0 > j1 || k0 > k1) return;
+    float *g = (float *)malloc(sizeof(float) * (size_t)((i1 - i0 + 1) + (j1 - j0 + 1) + (k1 - k0 + 1)));
+    if (!g) return;
+    float *gx = g, *gy = gx + (i1 - i0 + 1), *gz = gy + (j1 - j0 + 1);
+    for (int i = i0; i <= i1; i++) gx[i - i0] = expf(-((float)i - px) * ((float)i - px) * inv_r2);
+    for (int j = j0; j <= j1; j++) gy[j - j0] = expf(-((float)j - py) * ((float)j - py) * inv_r2);
+    for (int k = k0; k <= k1; k++) gz[k - k0] = amount * expf(-((float)k - pz) * ((float)k - pz) * inv_r2);
     for (int k = k0; k <= k1; k++)
-        for (int j = j0; j <= j1; j++)
-            for (int i = i0; i <= i1; i++) {
-                float dx = (float)i - px, dy = (float)j - py, dz = (float)k - pz;
-                float g = expf(-(dx * dx + dy * dy + dz * dz) * inv_r2);
-                a[i + (long)j * c->sx + (long)k * c->sxy] += amount * g;
-            }
+        for (int j = j0; j <= j1; j++) {
+            float w = gz[k - k0] * gy[j - j0];
+            float *row = a + (long)j * c->sx + (long)k * c->sxy;
+            for (int i = i0; i <= i1; i++) row[i] += w * gx[i - i0];
+        }
+    free(g);
 }
 
 static dg_result cpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
