@@ -1,10 +1,894 @@
-/* envmap effect: placeholder features (never enabled) until the effect lands. */
+/* Environment mapping: lat-long, sphere and cube maps (static or rendered
+ * from the scene every frame), reflection on both backends and a sky
+ * background from the same map. Conventions in include/dmgl/effect_envmap.h. */
 #include "shader/shader_backend.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
+#include "dmgl/effect_envmap.h"
 
-const dgi_shader_feature dgi_shader_feature_envmap = {.name = "envmap"};
+#include <math.h>
+#include <string.h>
+
+/* How the map is sampled on its context (may differ from the kind: the
+ * fixed backend samples lat-long images through a cube map). */
+typedef enum envmap_sample { SAMPLE_CUBE = 0, SAMPLE_LATLONG = 1, SAMPLE_SPHERE = 2 } envmap_sample;
+
+#define ENV_DEFAULT_DYNAMIC_SIZE 128
+#define ENV_FALLBACK_SPHERE_SIZE 256
+#define ENV_TWO_PI 6.28318530717958647692f
+
+/* State changed during draws through a const dg_envmap. */
+typedef struct envmap_scratch {
+    float *coords;        /* fixed: per-vertex sphere-map coordinates      */
+    size_t coords_cap;    /* floats                                        */
+    uint8_t *sphere_rgba; /* fixed fallback: resampled sphere map          */
+    float sphere_rot[9];  /* view rotation the sphere map was made for     */
+    bool sphere_valid;
+    dgi_program sky;      /* shader: background program                    */
+    bool sky_ready;
+} envmap_scratch;
+
+struct dg_envmap {
+    dg_context *ctx;
+    dg_envmap_kind kind;
+    envmap_sample sample;
+    dg_texture *tex;
+    bool owns_tex;
+    bool dynamic;
+    dg_render_target *rt;
+    dg_envmap_scene_fn draw_scene;
+    void *user;
+    float znear, zfar;
+    dg_vec4 clear_color;
+    float strength;
+    bool updating;
+    dg_image latlong; /* fixed without cube maps: kept to rebuild the sphere map */
+    envmap_scratch *scratch;
+};
+
+/* ---- mappings (GL-free) ------------------------------------------------- */
+
+static float clampf(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+void dg_envmap_latlong_coords(dg_vec3 d, float *u, float *v) {
+    float len = dg_vec3_length(d);
+    float uu = 0, vv = 0.5f;
+    if (len > 0 && dgi_finite(len)) {
+        d = dg_vec3_scale(d, 1.0f / len);
+        float phi = atan2f(d.z, d.x); /* Blinn-Newell in the map frame (X, Z, Y) */
+        float rho = acosf(clampf(d.y, -1.0f, 1.0f));
+        uu = phi / ENV_TWO_PI;
+        if (uu < 0) uu += 1.0f;
+        if (uu >= 1.0f) uu -= 1.0f;
+        vv = rho / DG_PI;
+    }
+    if (u) *u = uu;
+    if (v) *v = vv;
+}
+
+dg_vec3 dg_envmap_latlong_direction(float u, float v) {
+    float phi = u * ENV_TWO_PI, rho = v * DG_PI;
+    return dg_v3(sinf(rho) * cosf(phi), cosf(rho), sinf(rho) * sinf(phi));
+}
+
+void dg_envmap_sphere_coords(dg_vec3 r, float *s, float *t) {
+    float m = 2.0f * sqrtf(r.x * r.x + r.y * r.y + (r.z + 1.0f) * (r.z + 1.0f));
+    if (!(m > 1e-6f)) m = 1e-6f;
+    if (s) *s = r.x / m + 0.5f;
+    if (t) *t = r.y / m + 0.5f;
+}
+
+/* The OpenGL cube-map face selection and face coordinates. */
+dg_cube_face dg_envmap_cube_coords(dg_vec3 d, float *s, float *t) {
+    float ax = fabsf(d.x), ay = fabsf(d.y), az = fabsf(d.z);
+    dg_cube_face f;
+    float sc, tc, ma;
+    if (ax >= ay && ax >= az) {
+        f = d.x >= 0 ? DG_CUBE_POS_X : DG_CUBE_NEG_X;
+        ma = ax;
+        sc = d.x >= 0 ? -d.z : d.z;
+        tc = -d.y;
+    } else if (ay >= az) {
+        f = d.y >= 0 ? DG_CUBE_POS_Y : DG_CUBE_NEG_Y;
+        ma = ay;
+        sc = d.x;
+        tc = d.y >= 0 ? d.z : -d.z;
+    } else {
+        f = d.z >= 0 ? DG_CUBE_POS_Z : DG_CUBE_NEG_Z;
+        ma = az;
+        sc = d.z >= 0 ? d.x : -d.x;
+        tc = -d.y;
+    }
+    if (!(ma > 0)) ma = 1.0f;
+    if (s) *s = 0.5f * (sc / ma + 1.0f);
+    if (t) *t = 0.5f * (tc / ma + 1.0f);
+    return f;
+}
+
+/* Inverse of dg_envmap_cube_coords: the (unnormalised) direction of face
+ * coordinates s, t in 0..1. */
+static dg_vec3 cube_direction(int face, float s, float t) {
+    float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
+    switch (face) {
+    case DG_CUBE_POS_X: return dg_v3(1, -tc, -sc);
+    case DG_CUBE_NEG_X: return dg_v3(-1, -tc, sc);
+    case DG_CUBE_POS_Y: return dg_v3(sc, 1, tc);
+    case DG_CUBE_NEG_Y: return dg_v3(sc, -1, -tc);
+    case DG_CUBE_POS_Z: return dg_v3(sc, -tc, 1);
+    default: return dg_v3(-sc, -tc, -1);
+    }
+}
+
+dg_result dg_envmap_face_camera(dg_cube_face face, dg_vec3 c, float znear, float zfar, dg_mat4 *view, dg_mat4 *proj) {
+    DGI_CHECK_ARG((unsigned)face <= DG_CUBE_NEG_Z, "dg_envmap_face_camera", "face out of range");
+    DGI_CHECK_ARG(view || proj, "dg_envmap_face_camera", "view and proj are NULL");
+    DGI_CHECK_ARG(dgi_finite(c.x) && dgi_finite(c.y) && dgi_finite(c.z), "dg_envmap_face_camera",
+                  "centre has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite(znear) && dgi_finite(zfar) && znear > 0 && zfar > znear, "dg_envmap_face_camera",
+                  "need 0 < znear < zfar");
+    /* The GL spec's face orientation: the framebuffer of this camera (rows
+     * bottom to top) is the face's texel layout (t grows with row). */
+    static const float axis[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    static const float up[6][3] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+    dg_vec3 target = dg_v3(c.x + axis[face][0], c.y + axis[face][1], c.z + axis[face][2]);
+    if (view) *view = dg_mat4_look_at(c, target, dg_v3(up[face][0], up[face][1], up[face][2]));
+    if (proj) *proj = dg_mat4_perspective(0.5f * DG_PI, 1.0f, znear, zfar);
+    return DG_OK;
+}
+
+static bool image_ok(const dg_image *img) {
+    return img && img->pixels && img->width > 0 && img->height > 0 &&
+           (img->channels == 1 || img->channels == 3 || img->channels == 4);
+}
+
+/* Bilinear sample of a lat-long image at (u, v) (v from the top): u wraps,
+ * v clamps; out gets img->channels values 0..255. */
+static void latlong_sample(const dg_image *img, float u, float v, float *out) {
+    int w = img->width, h = img->height, c = img->channels;
+    float x = u * (float)w - 0.5f, y = v * (float)h - 0.5f;
+    float fx = floorf(x), fy = floorf(y);
+    float ax = x - fx, ay = y - fy;
+    int x0 = (int)fx, y0 = (int)fy;
+    int xs[2] = {((x0 % w) + w) % w, (((x0 + 1) % w) + w) % w};
+    int ys[2] = {y0 < 0 ? 0 : y0 >= h ? h - 1 : y0, y0 + 1 < 0 ? 0 : y0 + 1 >= h ? h - 1 : y0 + 1};
+    for (int k = 0; k < c; ++k) {
+        float p00 = dg_image_at(img, xs[0], ys[0])[k], p10 = dg_image_at(img, xs[1], ys[0])[k];
+        float p01 = dg_image_at(img, xs[0], ys[1])[k], p11 = dg_image_at(img, xs[1], ys[1])[k];
+        out[k] = (p00 * (1 - ax) + p10 * ax) * (1 - ay) + (p01 * (1 - ax) + p11 * ax) * ay;
+    }
+}
+
+/* Bilinear sample of the lat-long image in direction d. */
+static void latlong_sample_dir(const dg_image *img, dg_vec3 d, float *out) {
+    float u, v;
+    dg_envmap_latlong_coords(d, &u, &v);
+    latlong_sample(img, u, v, out);
+}
+
+static int next_pot(int v) {
+    int p = 1;
+    while (p < v && p < (1 << 24)) p <<= 1;
+    return p;
+}
+static bool is_pot(int v) { return v > 0 && (v & (v - 1)) == 0; }
+
+dg_result dg_envmap_cube_from_latlong(const dg_image *src, int size, dg_image faces[6]) {
+    DGI_CHECK_ARG(faces, "dg_envmap_cube_from_latlong", "faces is NULL");
+    for (int f = 0; f < 6; ++f) memset(&faces[f], 0, sizeof faces[f]);
+    DGI_CHECK_ARG(image_ok(src), "dg_envmap_cube_from_latlong", "lat-long image is NULL or empty");
+    DGI_CHECK_ARG(size > 0 && size <= 16384, "dg_envmap_cube_from_latlong", "size must be in 1..16384");
+    /* Supersample where one face texel spans several source texels (a face
+     * covers 90 degrees, a quarter of the image width). */
+    int k = (int)ceilf((float)src->width / 4.0f / (float)size);
+    k = k < 1 ? 1 : k > 4 ? 4 : k;
+    int c = src->channels;
+    for (int f = 0; f < 6; ++f) {
+        dg_result r = dg_image_alloc(size, size, c, &faces[f]);
+        if (r != DG_OK) {
+            for (int g = 0; g < f; ++g) dg_image_free(&faces[g]);
+            return r;
+        }
+        for (int j = 0; j < size; ++j)
+            for (int i = 0; i < size; ++i) {
+                float acc[4] = {0, 0, 0, 0}, px[4];
+                for (int sj = 0; sj < k; ++sj)
+                    for (int si = 0; si < k; ++si) {
+                        float s = ((float)i + ((float)si + 0.5f) / (float)k) / (float)size;
+                        float t = ((float)j + ((float)sj + 0.5f) / (float)k) / (float)size;
+                        latlong_sample_dir(src, cube_direction(f, s, t), px);
+                        for (int q = 0; q < c; ++q) acc[q] += px[q];
+                    }
+                /* Face images are stored as seen in dg_texture_cube_from_images:
+                 * row j is t = (j + 0.5) / size (t grows downwards). */
+                uint8_t *dst = dg_image_at(&faces[f], i, j);
+                for (int q = 0; q < c; ++q) dst[q] = (uint8_t)clampf(acc[q] / (float)(k * k) + 0.5f, 0, 255);
+            }
+    }
+    return DG_OK;
+}
+
+/* Bilinear resize of a lat-long image (u wraps) to w x h. */
+static dg_result latlong_resize(const dg_image *src, int w, int h, dg_image *out) {
+    dg_result r = dg_image_alloc(w, h, src->channels, out);
+    if (r != DG_OK) return r;
+    float px[4];
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            latlong_sample(src, ((float)x + 0.5f) / (float)w, ((float)y + 0.5f) / (float)h, px);
+            uint8_t *d = dg_image_at(out, x, y);
+            for (int q = 0; q < src->channels; ++q) d[q] = (uint8_t)clampf(px[q] + 0.5f, 0, 255);
+        }
+    return DG_OK;
+}
+
+/* ---- creation ----------------------------------------------------------- */
+
+static bool mip_ok(const dg_context *ctx, int w, int h) { return ctx->caps.npot || (is_pot(w) && is_pot(h)); }
+
+static dg_result make_cube_from_faces(dg_context *ctx, const dg_image *faces, dg_texture **out) {
+    dg_texture_desc td;
+    memset(&td, 0, sizeof td);
+    td.type = DG_TEXTURE_CUBE;
+    td.wrap = DG_WRAP_CLAMP;
+    td.mipmaps = mip_ok(ctx, faces[0].width, faces[0].width);
+    return dg_texture_cube_from_images(ctx, faces, &td, out);
+}
+
+static dg_result check_faces(const dg_image *faces) {
+    for (int f = 0; f < 6; ++f) {
+        if (!image_ok(&faces[f]))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: cube face %d is NULL, empty or has %d channels",
+                            f, faces[f].channels);
+        if (faces[f].width != faces[f].height)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: cube face %d is not square (%dx%d)", f,
+                            faces[f].width, faces[f].height);
+        if (faces[f].width != faces[0].width)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                            "dg_envmap_create: cube faces differ in size (face 0 is %d, face %d is %d)", faces[0].width,
+                            f, faces[f].width);
+    }
+    return DG_OK;
+}
+
+static dg_result create_cube(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *env) {
+    const dg_caps *caps = &ctx->caps;
+    bool cube_ok = caps->cube_map && (!dgi_is_fixed(ctx) || caps->cube_map_texgen);
+    if (!cube_ok)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_create: cube maps need %s on this context",
+                        dgi_is_fixed(ctx) ? "GL_OES_texture_cube_map (with its reflection texgen)" : "cube map textures");
+    int sources = (d->faces != NULL) + (d->image != NULL) + (d->texture != NULL) + (d->dynamic ? 1 : 0);
+    if (sources != 1)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                        "dg_envmap_create: a cube map needs exactly one of faces, image, texture or dynamic (%d given)",
+                        sources);
+    env->sample = SAMPLE_CUBE;
+    if (d->texture) {
+        if (d->texture->ctx != ctx)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: the texture belongs to another context");
+        if (d->texture->type != DG_TEXTURE_CUBE)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: a CUBE envmap needs a cube texture");
+        env->tex = d->texture;
+        return DG_OK;
+    }
+    env->owns_tex = true;
+    if (d->faces) {
+        dg_result r = check_faces(d->faces);
+        if (r != DG_OK) return r;
+        return make_cube_from_faces(ctx, d->faces, &env->tex);
+    }
+    int max = caps->max_cube_map_size;
+    if (d->image) {
+        if (!image_ok(d->image))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: lat-long image is NULL, empty or has a bad channel count");
+        int size = d->size;
+        if (size == 0) size = next_pot(d->image->width / 4 > 1 ? d->image->width / 4 : 1);
+        if (size > max) size = max;
+        if (size < 0 || size > max)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: cube size %d out of range 1..%d", d->size, max);
+        dg_image faces[6];
+        dg_result r = dg_envmap_cube_from_latlong(d->image, size, faces);
+        if (r != DG_OK) return r;
+        r = make_cube_from_faces(ctx, faces, &env->tex);
+        for (int f = 0; f < 6; ++f) dg_image_free(&faces[f]);
+        return r;
+    }
+    /* dynamic */
+    if (!d->draw_scene) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: a dynamic cube map needs draw_scene");
+    if (!caps->fbo)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_create: dynamic cube maps need framebuffer objects on this context");
+    int size = d->size ? d->size : ENV_DEFAULT_DYNAMIC_SIZE;
+    int rb_max = caps->max_renderbuffer_size > 0 && caps->max_renderbuffer_size < max ? caps->max_renderbuffer_size : max;
+    if (size <= 0 || size > rb_max)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: dynamic cube size %d out of range 1..%d", size, rb_max);
+    if (!caps->npot && !is_pot(size))
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_create: dynamic cube size %d is not a power of two (no NPOT here)",
+                        size);
+    float zn = d->znear != 0 ? d->znear : 0.05f, zf = d->zfar != 0 ? d->zfar : 100.0f;
+    if (!(dgi_finite(zn) && dgi_finite(zf) && zn > 0 && zf > zn))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: need 0 < znear < zfar (got %g, %g)", (double)zn,
+                        (double)zf);
+    if (!(dgi_finite(d->clear_color.x) && dgi_finite(d->clear_color.y) && dgi_finite(d->clear_color.z) &&
+          dgi_finite(d->clear_color.w)))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: clear_color has NaN or Inf");
+    env->dynamic = true;
+    env->draw_scene = d->draw_scene;
+    env->user = d->user;
+    env->znear = zn;
+    env->zfar = zf;
+    env->clear_color = d->clear_color;
+    dg_texture_desc td;
+    memset(&td, 0, sizeof td);
+    td.type = DG_TEXTURE_CUBE;
+    td.width = td.height = size;
+    td.wrap = DG_WRAP_CLAMP;
+    td.render_target = true;
+    dg_result r = dg_texture_create(ctx, &td, &env->tex);
+    if (r != DG_OK) return r;
+    dg_render_target_desc rd;
+    memset(&rd, 0, sizeof rd);
+    rd.cube = env->tex;
+    return dg_render_target_create(ctx, &rd, &env->rt);
+}
+
+static dg_result create_2d(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *env) {
+    bool latlong = d->kind == DG_ENVMAP_LATLONG;
+    if ((d->image != NULL) + (d->texture != NULL) != 1 || d->faces || d->dynamic)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: a %s map needs exactly one of image or texture",
+                        latlong ? "lat-long" : "sphere");
+    if (d->texture) {
+        if (d->texture->ctx != ctx)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: the texture belongs to another context");
+        if (d->texture->type != DG_TEXTURE_2D)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: a %s map needs a 2D texture",
+                            latlong ? "lat-long" : "sphere");
+        if (latlong && dgi_is_fixed(ctx))
+            return dgi_fail(DG_ERR_UNSUPPORTED,
+                            "dg_envmap_create: a lat-long texture needs the shader backend (the fixed backend converts "
+                            "lat-long images on the CPU: pass desc.image)");
+        env->tex = d->texture;
+        env->sample = latlong ? SAMPLE_LATLONG : SAMPLE_SPHERE;
+        return DG_OK;
+    }
+    const dg_image *img = d->image;
+    if (!image_ok(img))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: image is NULL, empty or has a bad channel count");
+    env->owns_tex = true;
+    if (latlong && dgi_is_fixed(ctx)) {
+        if (ctx->caps.cube_map && ctx->caps.cube_map_texgen) {
+            dg_envmap_desc cd = *d;
+            cd.kind = DG_ENVMAP_CUBE;
+            return create_cube(ctx, &cd, env);
+        }
+        /* No cube maps: an eye-space sphere map resampled when the camera turns. */
+        dg_result r = dg_image_copy(img, &env->latlong);
+        if (r != DG_OK) return r;
+        env->sample = SAMPLE_SPHERE;
+        env->scratch->sphere_rgba = malloc((size_t)ENV_FALLBACK_SPHERE_SIZE * ENV_FALLBACK_SPHERE_SIZE * 4);
+        if (!env->scratch->sphere_rgba) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_create: out of memory");
+        dg_texture_desc td;
+        memset(&td, 0, sizeof td);
+        td.width = td.height = ENV_FALLBACK_SPHERE_SIZE;
+        td.wrap = DG_WRAP_CLAMP;
+        return dg_texture_create(ctx, &td, &env->tex);
+    }
+    dg_texture_desc td;
+    memset(&td, 0, sizeof td);
+    if (latlong) {
+        env->sample = SAMPLE_LATLONG;
+        dg_image pot;
+        memset(&pot, 0, sizeof pot);
+        const dg_image *use = img;
+        if (!ctx->caps.npot && !(is_pot(img->width) && is_pot(img->height))) {
+            /* Repeat wrapping in u needs a power of two here: resample. */
+            dg_result r = latlong_resize(img, next_pot(img->width), next_pot(img->height), &pot);
+            if (r != DG_OK) return r;
+            use = &pot;
+        }
+        td.wrap = DG_WRAP_REPEAT;
+        /* Mipmaps only where the shader can pick a seam-free coordinate per
+         * quad (derivatives: GLSL ES 3.00). */
+        td.mipmaps = ctx->caps.es3;
+        dg_result r = dg_texture_from_image(ctx, use, &td, &env->tex);
+        dg_image_free(&pot);
+        if (r != DG_OK) return r;
+        glBindTexture(GL_TEXTURE_2D, env->tex->name);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE); /* rho clamps at the poles */
+        glBindTexture(GL_TEXTURE_2D, 0);
+        return dgi_gl_check_always(ctx, "dg_envmap_create");
+    }
+    env->sample = SAMPLE_SPHERE;
+    td.wrap = DG_WRAP_CLAMP;
+    td.mipmaps = mip_ok(ctx, img->width, img->height);
+    return dg_texture_from_image(ctx, img, &td, &env->tex);
+}
+
+dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envmap **out) {
+    DGI_CHECK_ARG(out, "dg_envmap_create", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_envmap_create");
+    DGI_CHECK_ARG(desc, "dg_envmap_create", "desc is NULL");
+    DGI_CHECK_ARG((unsigned)desc->kind <= DG_ENVMAP_SPHERE, "dg_envmap_create", "unknown kind");
+    DGI_CHECK_ARG(dgi_finite(desc->strength) && desc->strength >= 0 && desc->strength <= 1, "dg_envmap_create",
+                  "strength must be in 0..1");
+    DGI_CHECK_ARG(desc->size >= 0, "dg_envmap_create", "size must be >= 0 (0: default)");
+    if (desc->kind != DG_ENVMAP_CUBE && (desc->dynamic || desc->faces))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: faces and dynamic need kind DG_ENVMAP_CUBE");
+    dgi_ensure_current(ctx);
+    dg_envmap *env = calloc(1, sizeof *env);
+    envmap_scratch *scratch = calloc(1, sizeof *scratch);
+    if (!env || !scratch) {
+        free(env);
+        free(scratch);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_create: out of memory");
+    }
+    env->ctx = ctx;
+    env->kind = desc->kind;
+    env->scratch = scratch;
+    env->strength = desc->strength > 0 ? desc->strength : 1.0f;
+    dg_result r = desc->kind == DG_ENVMAP_CUBE ? create_cube(ctx, desc, env) : create_2d(ctx, desc, env);
+    if (r != DG_OK) {
+        if (!env->tex) env->owns_tex = false;
+        dg_envmap_destroy(env);
+        return r;
+    }
+    *out = env;
+    return DG_OK;
+}
+
+void dg_envmap_destroy(dg_envmap *env) {
+    if (!env) return;
+    dgi_ensure_current(env->ctx);
+    dg_render_target_destroy(env->rt);
+    if (env->owns_tex) dg_texture_destroy(env->tex);
+    if (env->scratch) {
+        if (env->scratch->sky_ready) dgi_program_destroy(&env->scratch->sky);
+        free(env->scratch->coords);
+        free(env->scratch->sphere_rgba);
+        free(env->scratch);
+    }
+    dg_image_free(&env->latlong);
+    free(env);
+}
+
+dg_result dg_envmap_set_strength(dg_envmap *env, float s) {
+    DGI_CHECK_ARG(env, "dg_envmap_set_strength", "envmap is NULL");
+    DGI_CHECK_ARG(dgi_finite(s) && s >= 0 && s <= 1, "dg_envmap_set_strength", "strength must be in 0..1");
+    env->strength = s;
+    return DG_OK;
+}
+
+float dg_envmap_get_strength(const dg_envmap *env) { return env ? env->strength : 0.0f; }
+dg_envmap_kind dg_envmap_get_kind(const dg_envmap *env) { return env ? env->kind : DG_ENVMAP_CUBE; }
+dg_texture *dg_envmap_texture(const dg_envmap *env) { return env ? env->tex : NULL; }
+
+/* ---- dynamic cube maps --------------------------------------------------- */
+
+dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
+    DGI_CHECK_ARG(env, "dg_envmap_update", "envmap is NULL");
+    if (!env->dynamic) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: the envmap is not dynamic");
+    if (env->updating) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: called from its own draw_scene");
+    DGI_CHECK_ARG(dgi_finite(centre.x) && dgi_finite(centre.y) && dgi_finite(centre.z), "dg_envmap_update",
+                  "centre has NaN or Inf");
+    dg_context *ctx = env->ctx;
+    dgi_ensure_current(ctx);
+    dgi_render_state saved = ctx->render;
+    GLuint saved_fbo = ctx->bound_fbo;
+    int saved_vp[4] = {ctx->viewport[0], ctx->viewport[1], ctx->viewport[2], ctx->viewport[3]};
+    int saved_format = ctx->bound_format;
+    dg_result r = dg_render_target_bind(env->rt);
+    env->updating = true;
+    for (int f = 0; f < 6 && r == DG_OK; ++f) {
+        dg_mat4 view, proj;
+        r = dg_envmap_face_camera((dg_cube_face)f, centre, env->znear, env->zfar, &view, &proj);
+        if (r == DG_OK) r = dg_render_target_set_face(env->rt, (dg_cube_face)f);
+        if (r == DG_OK) r = dg_set_camera(ctx, view, proj);
+        if (r != DG_OK) break;
+        dg_clear(ctx, env->clear_color.x, env->clear_color.y, env->clear_color.z, env->clear_color.w);
+        env->draw_scene(ctx, &view, &proj, env->user);
+    }
+    env->updating = false;
+    ctx->render.view = saved.view;
+    ctx->render.proj = saved.proj;
+    ctx->render.eye = saved.eye;
+    dgi_bind_framebuffer(ctx, saved_fbo, saved_vp[2], saved_vp[3]);
+    ctx->bound_format = saved_format;
+    if (r != DG_OK) return r;
+    return dgi_gl_check(ctx, "dg_envmap_update");
+}
+
+/* ---- shader backend ------------------------------------------------------ */
+
+/* GLSL lookups shared by the lit-shader feature and the sky program. */
+#define ENV_GLSL_LOOKUP                                                                          \
+    "vec3 dg_env_latlong(sampler2D map, vec3 d) {\n"                                             \
+    "    d = normalize(d);\n"                                                                    \
+    "    float u = atan(d.z, d.x) * 0.1591549431;  /* phi / 2pi: jumps at phi = +-pi */\n"       \
+    "    float v = acos(clamp(d.y, -1.0, 1.0)) * 0.3183098862;\n"                                \
+    "    vec2 uv = vec2(u, 1.0 - v);\n"                                                          \
+    "#ifdef DG_GLSL3\n"                                                                          \
+    "    /* Gradients from the direction's derivatives, which have no jump:\n"                  \
+    "     * d atan2(z, x) = (x dz - z dx) / (x^2 + z^2), times sin(rho) so the\n"               \
+    "     * mip level follows the angle a pixel spans (rows shrink towards the\n"              \
+    "     * poles; the plain gradient would blur rho there). */\n"                             \
+    "    vec3 ddx = dFdx(d), ddy = dFdy(d);\n"                                                   \
+    "    float q = 0.1591549431 / max(sqrt(d.x * d.x + d.z * d.z), 1e-4);\n"                    \
+    "    vec2 gx = vec2((d.x * ddx.z - d.z * ddx.x) * q, -dFdx(v));\n"                           \
+    "    vec2 gy = vec2((d.x * ddy.z - d.z * ddy.x) * q, -dFdy(v));\n"                           \
+    "    return textureGrad(map, uv, gx, gy).rgb;\n"                                             \
+    "#else\n"                                                                                    \
+    "    return texture2D(map, uv).rgb;\n"                                                       \
+    "#endif\n"                                                                                   \
+    "}\n"                                                                                        \
+    "vec3 dg_env_sphere(sampler2D map, vec3 re) {\n"                                      \
+    "    float m = 2.0 * sqrt(re.x * re.x + re.y * re.y + (re.z + 1.0) * (re.z + 1.0));\n" \
+    "    return texture2D(map, re.xy / max(m, 1e-4) + 0.5).rgb;\n"                        \
+    "}\n"
+
+#define ENV_FS_DECL \
+    "uniform float u_env_strength;\n"      \
+    "#if DG_ENVMAP_VARIANT == 0\n"         \
+    "uniform samplerCube u_env_cube;\n"    \
+    "#else\n"                              \
+    "uniform sampler2D u_env_map;\n"       \
+    "uniform mat3 u_env_view;\n"           \
+    "#endif\n" ENV_GLSL_LOOKUP
+
+#define ENV_FS_COLOR \
+    "    {\n" \
+    "        vec3 env_r = reflect(-view_dir, n);  /* e - 2(n.e)n, world space */\n" \
+    "#if DG_ENVMAP_VARIANT == 0\n" \
+    "        vec3 env_c = textureCube(u_env_cube, env_r).rgb;\n" \
+    "#elif DG_ENVMAP_VARIANT == 1\n" \
+    "        vec3 env_c = dg_env_latlong(u_env_map, env_r);\n" \
+    "#else\n" \
+    "        vec3 env_c = dg_env_sphere(u_env_map, u_env_view * env_r);\n" \
+    "#endif\n" \
+    "        color.rgb = mix(color.rgb, env_c, u_env_strength);\n" \
+    "    }\n"
+
+static bool env_enabled(dg_context *ctx, const dgi_draw_state *st) {
+    (void)ctx;
+    return st->desc->envmap != NULL;
+}
+
+static unsigned env_variant(dg_context *ctx, const dgi_draw_state *st) {
+    (void)ctx;
+    return (unsigned)st->desc->envmap->sample;
+}
+
+static dg_result env_check(dg_context *ctx, const dgi_draw_state *st) {
+    const dg_envmap *env = st->desc->envmap;
+    if (env->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the envmap belongs to another context");
+    if (env->updating)
+        return dgi_fail(DG_ERR_STATE, "dg_draw: the envmap is being updated (draw_scene must not draw what reflects it)");
+    if (!env->tex) return dgi_fail(DG_ERR_STATE, "dg_draw: the envmap has no texture");
+    return DG_OK;
+}
+
+static dg_mat3 view_rotation(const dg_mat4 *v) {
+    dg_mat3 m;
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k) m.m[c * 3 + k] = v->m[c * 4 + k];
+    return m;
+}
+
+static void env_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
+    (void)ctx;
+    const dg_envmap *env = st->desc->envmap;
+    dgi_set_float(p, "u_env_strength", env->strength);
+    if (env->sample == SAMPLE_CUBE) {
+        dgi_set_texture(p, "u_env_cube", env->tex, (*unit)++);
+    } else {
+        dg_mat3 rot = view_rotation(&st->view);
+        dgi_set_texture(p, "u_env_map", env->tex, (*unit)++);
+        dgi_set_mat3(p, "u_env_view", &rot);
+    }
+}
+
+const dgi_shader_feature dgi_shader_feature_envmap = {
+    .name = "envmap",
+    .fs_decl = ENV_FS_DECL,
+    .fs_color = ENV_FS_COLOR,
+    .enabled = env_enabled,
+    .variant = env_variant,
+    .check = env_check,
+    .bind = env_bind,
+};
+
+/* ---- sky background -------------------------------------------------------- */
+
+/* World-space view ray through NDC (x, y) for view and proj: the direction
+ * from the unprojected near point to the far point (right for perspective
+ * and orthographic cameras; translation drops out). */
+static bool inverse_rotation_proj(const dg_mat4 *view, const dg_mat4 *proj, dg_mat4 *out) {
+    dg_mat4 rot = *view;
+    rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
+    return dg_mat4_inverse(dg_mat4_mul(*proj, rot), out);
+}
+
+static dg_vec3 view_ray(const dg_mat4 *inv, float x, float y) {
+    dg_vec4 a = dg_mat4_mul_vec4(*inv, dg_v4(x, y, -1, 1)), b = dg_mat4_mul_vec4(*inv, dg_v4(x, y, 1, 1));
+    dg_vec3 pa = dg_v3(a.x / a.w, a.y / a.w, a.z / a.w), pb = dg_v3(b.x / b.w, b.y / b.w, b.z / b.w);
+    return dg_vec3_sub(pb, pa);
+}
+
+static const char *k_sky_vs =
+    "attribute vec2 a_position;\n"
+    "uniform mat4 u_inv_rot_proj;\n"
+    "varying vec4 v_near;\n"
+    "varying vec4 v_far;\n"
+    "void main() {\n"
+    "    v_near = u_inv_rot_proj * vec4(a_position, -1.0, 1.0);\n"
+    "    v_far = u_inv_rot_proj * vec4(a_position, 1.0, 1.0);\n"
+    "    gl_Position = vec4(a_position, 1.0, 1.0);  /* the far plane */\n"
+    "}\n";
+
+static const char *k_sky_fs =
+    "#if DG_ENVMAP_VARIANT == 0\n"
+    "uniform samplerCube u_env_cube;\n"
+    "#else\n"
+    "uniform sampler2D u_env_map;\n"
+    "#endif\n"
+    "varying vec4 v_near;\n"
+    "varying vec4 v_far;\n" ENV_GLSL_LOOKUP
+    "void main() {\n"
+    "    vec3 d = v_far.xyz / v_far.w - v_near.xyz / v_near.w;\n"
+    "#if DG_ENVMAP_VARIANT == 0\n"
+    "    gl_FragColor = vec4(textureCube(u_env_cube, d).rgb, 1.0);\n"
+    "#else\n"
+    "    gl_FragColor = vec4(dg_env_latlong(u_env_map, d), 1.0);\n"
+    "#endif\n"
+    "}\n";
+
+static dg_result sky_shader(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
+    envmap_scratch *sc = env->scratch;
+    if (!sc->sky_ready) {
+        const char *defines = env->sample == SAMPLE_CUBE ? "#define DG_ENVMAP_VARIANT 0\n" : "#define DG_ENVMAP_VARIANT 1\n";
+        dg_result r = dgi_program_build(ctx, "envmap background", k_sky_vs, k_sky_fs, defines, &sc->sky);
+        if (r != DG_OK) return r;
+        sc->sky_ready = true;
+    }
+    dgi_program *p = &sc->sky;
+    dgi_program_use(p);
+    dgi_set_mat4(p, "u_inv_rot_proj", inv);
+    dgi_set_texture(p, env->sample == SAMPLE_CUBE ? "u_env_cube" : "u_env_map", env->tex, 0);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    dgi_draw_fullscreen(ctx);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(env->sample == SAMPLE_CUBE ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, 0);
+    glUseProgram(0);
+    return dgi_gl_check(ctx, "dg_envmap_draw_background");
+}
+
 #if defined(DMGL_HAVE_FIXED)
-const dgi_fixed_feature dgi_fixed_feature_envmap = {.name = "envmap"};
+static dg_result sky_fixed(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
+    /* Corner rays interpolated across the screen are exact (the ray is
+     * linear in NDC); the cube lookup needs no normalisation. */
+    const float pos[12] = {-1, -1, 1, 1, -1, 1, -1, 1, 1, 1, 1, 1};
+    float dirs[12];
+    for (int i = 0; i < 4; ++i) {
+        dg_vec3 d = view_ray(inv, pos[i * 3], pos[i * 3 + 1]);
+        dirs[i * 3] = d.x;
+        dirs[i * 3 + 1] = d.y;
+        dirs[i * 3 + 2] = d.z;
+    }
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_LIGHTING);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glActiveTexture(GL_TEXTURE0);
+    glClientActiveTexture(GL_TEXTURE0);
+    glDisable(GL_TEXTURE_2D);
+    glEnable(GL_TEXTURE_CUBE_MAP_OES);
+    glBindTexture(GL_TEXTURE_CUBE_MAP_OES, env->tex->name);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    glColor4f(1, 1, 1, 1);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, pos);
+    glTexCoordPointer(3, GL_FLOAT, 0, dirs);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    glDisable(GL_TEXTURE_CUBE_MAP_OES);
+    glBindTexture(GL_TEXTURE_CUBE_MAP_OES, 0);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    return dgi_gl_check(ctx, "dg_envmap_draw_background");
+}
+#endif
+
+dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
+    DGI_CHECK_CTX(ctx, "dg_envmap_draw_background");
+    DGI_CHECK_ARG(env, "dg_envmap_draw_background", "envmap is NULL");
+    if (env->ctx != ctx)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_draw_background: the envmap belongs to another context");
+    if (env->updating)
+        return dgi_fail(DG_ERR_STATE, "dg_envmap_draw_background: the envmap is being updated");
+    if (env->sample == SAMPLE_SPHERE)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_draw_background: %s",
+                        env->kind == DG_ENVMAP_SPHERE
+                            ? "sphere maps cannot make a background (their singular point is the view centre)"
+                            : "lat-long backgrounds on the fixed backend need GL_OES_texture_cube_map");
+    dgi_ensure_current(ctx);
+    dg_mat4 inv;
+    if (!inverse_rotation_proj(&ctx->render.view, &ctx->render.proj, &inv))
+        return dgi_fail(DG_ERR_STATE, "dg_envmap_draw_background: the camera's projection is singular");
+#if defined(DMGL_HAVE_FIXED)
+    if (dgi_is_fixed(ctx)) return sky_fixed(ctx, env, &inv);
+#endif
+    return sky_shader(ctx, env, &inv);
+}
+
+/* ---- fixed backend --------------------------------------------------------- */
+
+#if defined(DMGL_HAVE_FIXED)
+static PFNGLTEXGENIOESPROC texgeni(void) {
+    static PFNGLTEXGENIOESPROC fn;
+    if (!fn) fn = (PFNGLTEXGENIOESPROC)eglGetProcAddress("glTexGeniOES");
+    return fn;
+}
+
+/* Rebuild the fallback sphere map from the lat-long image for the current
+ * view rotation: texel (s, t) is the mirror ball's reflection
+ * r_e = (2 n_z x, 2 n_z y, 2 n_z^2 - 1) with (x, y) = (2s-1, 2t-1),
+ * n_z = sqrt(1 - x^2 - y^2), looked up in world space R^T r_e. */
+static dg_result fallback_sphere_update(const dg_envmap *env, const dg_mat3 *rot) {
+    envmap_scratch *sc = env->scratch;
+    if (sc->sphere_valid && !memcmp(sc->sphere_rot, rot->m, sizeof sc->sphere_rot)) return DG_OK;
+    const int n = ENV_FALLBACK_SPHERE_SIZE;
+    const dg_image *img = &env->latlong;
+    float px[4];
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            float x = 2.0f * ((float)i + 0.5f) / (float)n - 1.0f, y = 2.0f * ((float)j + 0.5f) / (float)n - 1.0f;
+            float rr = x * x + y * y;
+            if (rr > 1.0f) { /* outside the ball: repeat the rim */
+                float k = 1.0f / sqrtf(rr);
+                x *= k;
+                y *= k;
+                rr = 1.0f;
+            }
+            float nz = sqrtf(fmaxf(0.0f, 1.0f - rr));
+            dg_vec3 re = dg_v3(2 * nz * x, 2 * nz * y, 2 * nz * nz - 1);
+            /* world = R^T re; R columns are the world axes' images */
+            dg_vec3 rw = dg_v3(rot->m[0] * re.x + rot->m[1] * re.y + rot->m[2] * re.z,
+                               rot->m[3] * re.x + rot->m[4] * re.y + rot->m[5] * re.z,
+                               rot->m[6] * re.x + rot->m[7] * re.y + rot->m[8] * re.z);
+            latlong_sample_dir(img, rw, px);
+            uint8_t *d = sc->sphere_rgba + ((size_t)j * (size_t)n + (size_t)i) * 4; /* GL rows: t = 0 first */
+            for (int q = 0; q < 3; ++q) d[q] = (uint8_t)clampf(px[img->channels == 1 ? 0 : q] + 0.5f, 0, 255);
+            d[3] = img->channels == 4 ? (uint8_t)clampf(px[3] + 0.5f, 0, 255) : 255;
+        }
+    dg_result r = dg_texture_update(env->tex, 0, sc->sphere_rgba);
+    if (r != DG_OK) return r;
+    memcpy(sc->sphere_rot, rot->m, sizeof sc->sphere_rot);
+    sc->sphere_valid = true;
+    return DG_OK;
+}
+
+/* Per-vertex eye-space sphere-map coordinates (dgTexGen). */
+static dg_result sphere_coords(const dg_envmap *env, const dgi_draw_state *st, const float **out) {
+    const dg_mesh_data *md = &st->mesh->data;
+    envmap_scratch *sc = env->scratch;
+    size_t need = (size_t)md->vertex_count * 2;
+    if (need > sc->coords_cap) {
+        float *c = realloc(sc->coords, need * sizeof *c);
+        if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: envmap coordinates: out of memory");
+        sc->coords = c;
+        sc->coords_cap = need;
+    }
+    const dg_mat4 *mv = &st->model_view;
+    dg_mat3 nrm = st->normal_matrix;
+    dg_mat3 rot = view_rotation(&st->view);
+    for (uint32_t i = 0; i < md->vertex_count; ++i) {
+        const dg_vertex *v = &md->vertices[i];
+        dg_vec3 pe = dg_mat4_transform_point(*mv, dg_v3(v->position[0], v->position[1], v->position[2]));
+        dg_vec3 nw = dg_mat3_mul_vec3(nrm, dg_v3(v->normal[0], v->normal[1], v->normal[2]));
+        dg_vec3 ne = dg_vec3_normalize(dg_mat3_mul_vec3(rot, nw));
+        dg_vec3 e = dg_vec3_normalize(pe);
+        dg_vec3 r = dg_vec3_sub(e, dg_vec3_scale(ne, 2.0f * dg_vec3_dot(ne, e)));
+        dg_envmap_sphere_coords(r, &sc->coords[i * 2], &sc->coords[i * 2 + 1]);
+    }
+    *out = sc->coords;
+    return DG_OK;
+}
+
+static dg_result env_fixed_check(dg_context *ctx, const dgi_draw_state *st) {
+    dg_result r = env_check(ctx, st);
+    if (r != DG_OK) return r;
+    const dg_envmap *env = st->desc->envmap;
+    if (env->sample == SAMPLE_CUBE && !(ctx->caps.cube_map_texgen && texgeni()))
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_draw: cube envmaps need GL_OES_texture_cube_map reflection texgen");
+    return DG_OK;
+}
+
+static dg_result env_fixed_begin(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd) {
+    const dg_envmap *env = st->desc->envmap;
+    int unit = fd->next_unit;
+    if (unit >= ctx->caps.max_texture_units)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_draw: no texture unit left for the envmap (%d in use)", unit);
+    fd->next_unit++;
+    GLenum tu = GL_TEXTURE0 + (GLenum)unit;
+    if (env->sample == SAMPLE_CUBE) {
+        glActiveTexture(tu);
+        glDisable(GL_TEXTURE_2D);
+        glEnable(GL_TEXTURE_CUBE_MAP_OES);
+        glBindTexture(GL_TEXTURE_CUBE_MAP_OES, env->tex->name);
+        texgeni()(GL_TEXTURE_GEN_STR_OES, GL_TEXTURE_GEN_MODE_OES, GL_REFLECTION_MAP_OES);
+        glEnable(GL_TEXTURE_GEN_STR_OES);
+        /* The texgen reflection is in eye space: the inverse view rotation
+         * turns it into the world-space direction the map is indexed by. */
+        dg_mat4 rot = st->view, inv;
+        rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
+        if (!dg_mat4_inverse(rot, &inv)) inv = dg_mat4_identity();
+        dgi_fixed_texture_matrix(unit, &inv);
+    } else {
+        if (env->latlong.pixels) {
+            dg_mat3 rot = view_rotation(&st->view);
+            dg_result r = fallback_sphere_update(env, &rot);
+            if (r != DG_OK) return r;
+        }
+        const float *coords = NULL;
+        dg_result r = sphere_coords(env, st, &coords);
+        if (r != DG_OK) return r;
+        glActiveTexture(tu);
+        glDisable(GL_TEXTURE_CUBE_MAP_OES);
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, env->tex->name);
+        glClientActiveTexture(tu);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+        glTexCoordPointer(2, GL_FLOAT, 0, coords);
+        glBindBuffer(GL_ARRAY_BUFFER, st->mesh->vbo); /* later features read the mesh buffer */
+        glClientActiveTexture(GL_TEXTURE0);
+    }
+    /* c = (1 - s) * previous + s * env: GL_INTERPOLATE with s in the
+     * constant colour's alpha (8 bits on most implementations). */
+    const float env_color[4] = {0, 0, 0, env->strength};
+    glActiveTexture(tu);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_INTERPOLATE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_RGB, GL_TEXTURE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC1_RGB, GL_PREVIOUS);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC2_RGB, GL_CONSTANT);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_RGB, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_ALPHA, GL_PREVIOUS);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, env_color);
+    glActiveTexture(GL_TEXTURE0);
+    return DG_OK;
+}
+
+static void env_fixed_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd) {
+    (void)ctx;
+    (void)st;
+    (void)fd; /* the draw disables every claimed unit (texgen, matrix, env mode) */
+}
+
+const dgi_fixed_feature dgi_fixed_feature_envmap = {
+    .name = "envmap",
+    .enabled = env_enabled,
+    .check = env_fixed_check,
+    .begin = env_fixed_begin,
+    .end = env_fixed_end,
+};
 #endif
