@@ -2,6 +2,12 @@
  * in dmgl/fluid2d.h, written for speed (planar float arrays, inner loops
  * without branches where the compiler can vectorise them, optional worker
  * threads over rows). The GPU engine's shaders follow these formulas. */
+/* The row loops are written for the vectoriser; GCC's -O2 default cost
+ * model ("very cheap") refuses loops that need a scalar epilogue, which is
+ * every loop over a grid row, so ask for the dynamic model here. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic")
+#endif
 #include "fluid/fluid2d_internal.h"
 #include "fluid/fluid2d_color.h"
 
@@ -55,12 +61,32 @@ typedef struct cpu_f2 {
     uint8_t *rgba;
     dgi_f2_pool *pool;
     int threads;
+    float *rowbuf[16];             /* per thread: ROW_FLOATS * w scratch for the row loops */
+    float *zero_row;               /* w zeros: the faces of a closed bottom wall */
     size_t host_bytes;
 } cpu_f2;
 
+#define ROW_FLOATS 8
+
 #define CPU(f) ((cpu_f2 *)(f)->impl)
 
-static inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+/* min/max that compile to single instructions (libm's fminf/fmaxf are
+ * calls), and a clamp built from them so that loops stay vectorisable. */
+static inline float minf(float a, float b) { return a < b ? a : b; }
+static inline float maxf(float a, float b) { return a > b ? a : b; }
+static inline float clampf(float x, float lo, float hi) { return minf(maxf(x, lo), hi); }
+
+/* Which coordinate of a face field has a zero wall face below sample 0:
+ * the u field in x behind a closed left wall, v in y behind a closed
+ * bottom wall. Samples between the wall (index -1) and sample 0 are
+ * interpolated towards zero. */
+enum { WALL_NONE = 0, WALL_X = 1, WALL_Y = 2 };
+static inline float wall_factor(int wall, float x, float y) {
+    if (wall == WALL_X) return clampf(1.0f + x, 0.0f, 1.0f);
+    if (wall == WALL_Y) return clampf(1.0f + y, 0.0f, 1.0f);
+    return 1.0f;
+}
+
 
 /* Bilinear sample of a w x h array at index-space (x, y) (sample (i, j) at
  * (i, j)), coordinates clamped to the samples: what GL's LINEAR filter
@@ -68,13 +94,19 @@ static inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (
 static inline float bil(const float *a, int w, int h, float x, float y) {
     x = clampf(x, 0.0f, (float)(w - 1));
     y = clampf(y, 0.0f, (float)(h - 1));
+    /* i0 <= w - 2 so that i0 + 1 is always a sample (fx = 1 at the edge). */
     int i0 = (int)x, j0 = (int)y;
+    i0 = i0 < w - 2 ? i0 : w - 2;
+    j0 = j0 < h - 2 ? j0 : h - 2;
     float fx = x - (float)i0, fy = y - (float)j0;
-    int i1 = i0 + (i0 < w - 1), j1 = j0 + (j0 < h - 1);
-    const float *r0 = a + (size_t)j0 * (size_t)w, *r1 = a + (size_t)j1 * (size_t)w;
-    float a0 = r0[i0] + fx * (r0[i1] - r0[i0]);
-    float a1 = r1[i0] + fx * (r1[i1] - r1[i0]);
+    const float *r0 = a + (size_t)j0 * (size_t)w + i0, *r1 = r0 + w;
+    float a0 = r0[0] + fx * (r0[1] - r0[0]);
+    float a1 = r1[0] + fx * (r1[1] - r1[0]);
     return a0 + fy * (a1 - a0);
+}
+
+static inline float bil_face(const float *a, int w, int h, float x, float y, int wall) {
+    return bil(a, w, h, x, y) * wall_factor(wall, x, y);
 }
 
 /* Bilinear weights and corner indices, shared by several arrays. */
@@ -88,13 +120,14 @@ static inline bw bil_weights(int w, int h, float x, float y) {
     x = clampf(x, 0.0f, (float)(w - 1));
     y = clampf(y, 0.0f, (float)(h - 1));
     int i0 = (int)x, j0 = (int)y;
+    i0 = i0 < w - 2 ? i0 : w - 2;
+    j0 = j0 < h - 2 ? j0 : h - 2;
     b.fx = x - (float)i0;
     b.fy = y - (float)j0;
-    int i1 = i0 + (i0 < w - 1), j1 = j0 + (j0 < h - 1);
     b.k00 = (size_t)j0 * (size_t)w + (size_t)i0;
-    b.k10 = (size_t)j0 * (size_t)w + (size_t)i1;
-    b.k01 = (size_t)j1 * (size_t)w + (size_t)i0;
-    b.k11 = (size_t)j1 * (size_t)w + (size_t)i1;
+    b.k10 = b.k00 + 1;
+    b.k01 = b.k00 + (size_t)w;
+    b.k11 = b.k01 + 1;
     return b;
 }
 
@@ -104,10 +137,72 @@ static inline float bil_at(const float *a, const bw *b) {
     return a0 + b->fy * (a1 - a0);
 }
 
+/* Bilinear samples of a at n points (x[k], y[k]) into out. The index and
+ * weight computation is a loop the compiler vectorises; the gathers that
+ * follow are independent of each other. The weights stay in fx/fy/idx for
+ * further arrays sampled at the same points (sample_row_again). */
+static void sample_row(const float *a, int w, int h, const float *x, const float *y, int n, float *out, float *fx,
+                       float *fy, int32_t *idx, int wall, float *fac) {
+    const float xmax = (float)(w - 1), ymax = (float)(h - 1), imax = (float)(w - 2), jmax = (float)(h - 2);
+    if (wall == WALL_X)
+        for (int k = 0; k < n; ++k) fac[k] = clampf(1.0f + x[k], 0.0f, 1.0f);
+    else if (wall == WALL_Y)
+        for (int k = 0; k < n; ++k) fac[k] = clampf(1.0f + y[k], 0.0f, 1.0f);
+    for (int k = 0; k < n; ++k) {
+        float xx = clampf(x[k], 0.0f, xmax), yy = clampf(y[k], 0.0f, ymax);
+        float i0 = minf((float)(int32_t)xx, imax), j0 = minf((float)(int32_t)yy, jmax);
+        fx[k] = xx - i0;
+        fy[k] = yy - j0;
+        idx[k] = (int32_t)j0 * w + (int32_t)i0;
+    }
+    for (int k = 0; k < n; ++k) {
+        const float *p = a + idx[k];
+        float a0 = p[0] + fx[k] * (p[1] - p[0]);
+        float a1 = p[w] + fx[k] * (p[w + 1] - p[w]);
+        out[k] = a0 + fy[k] * (a1 - a0);
+    }
+    if (wall != WALL_NONE)
+        for (int k = 0; k < n; ++k) out[k] *= fac[k];
+}
+
+static void sample_row_again(const float *a, int w, int n, const float *fx, const float *fy, const int32_t *idx,
+                             float *out) {
+    for (int k = 0; k < n; ++k) {
+        const float *p = a + idx[k];
+        float a0 = p[0] + fx[k] * (p[1] - p[0]);
+        float a1 = p[w] + fx[k] * (p[w + 1] - p[w]);
+        out[k] = a0 + fy[k] * (a1 - a0);
+    }
+}
+
 static inline void minmax4(const float *a, const bw *b, float *mn, float *mx) {
     float x0 = a[b->k00], x1 = a[b->k10], x2 = a[b->k01], x3 = a[b->k11];
-    *mn = fminf(fminf(x0, x1), fminf(x2, x3));
-    *mx = fmaxf(fmaxf(x0, x1), fmaxf(x2, x3));
+    *mn = minf(minf(x0, x1), minf(x2, x3));
+    *mx = maxf(maxf(x0, x1), maxf(x2, x3));
+}
+
+/* The staggered velocity where it is not stored: means of the nearest
+ * faces. The faces of a closed left or bottom wall (not stored) are zero;
+ * beyond the other edges and open edges indices are clamped to the grid.
+ * wl / wb: the left / bottom edge is a closed wall. */
+static inline float v_at_uface(const float *v, int w, int i, int j, bool wb) {
+    const float *r1 = v + (size_t)j * (size_t)w;
+    int i1 = i + 1 < w ? i + 1 : i;
+    float below = j > 0 ? r1[i - w] + r1[i1 - w] : (wb ? 0.0f : r1[i] + r1[i1]);
+    return 0.25f * (below + (r1[i] + r1[i1]));
+}
+static inline float u_at_vface(const float *u, int w, int h, int i, int j, bool wl) {
+    const float *r0 = u + (size_t)j * (size_t)w, *r1 = j + 1 < h ? r0 + w : r0;
+    float left = i > 0 ? r0[i - 1] + r1[i - 1] : (wl ? 0.0f : r0[0] + r1[0]);
+    return 0.25f * (left + (r0[i] + r1[i]));
+}
+static inline float u_at_centre(const float *u, int w, int i, int j, bool wl) {
+    const float *r = u + (size_t)j * (size_t)w;
+    return 0.5f * ((i > 0 ? r[i - 1] : (wl ? 0.0f : r[0])) + r[i]);
+}
+static inline float v_at_centre(const float *v, int w, int i, int j, bool wb) {
+    const float *r = v + (size_t)j * (size_t)w;
+    return 0.5f * ((j > 0 ? r[i - w] : (wb ? 0.0f : r[i])) + r[i]);
 }
 
 /* ---- Allocation ---------------------------------------------------------- */
@@ -149,6 +244,8 @@ static void cpu_free(cpu_f2 *c) {
         free(c->sh[k]);
     }
     for (int k = 0; k < 5; ++k) free(c->jm[k]);
+    for (int k = 0; k < 16; ++k) free(c->rowbuf[k]);
+    free(c->zero_row);
     free(c->solid);
     free(c->kind);
     free(c->msolid);
@@ -231,6 +328,7 @@ typedef struct step_ctx {
     float kv, kd, kt, kf;
     bool maccormack;
     bool vort;
+    bool wl, wb;     /* closed left / bottom wall (their faces are zero) */
     int iterations;
 } step_ctx;
 
@@ -305,14 +403,14 @@ static void predict_vel_task(void *arg, int index, int count) {
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
             float px = (float)i + 1.0f, py = (float)j + 0.5f;
-            float vv = bil(c->v, w, h, px - 0.5f, py - 1.0f);
-            c->uh[k] = bil(c->u, w, h, px - dt * c->u[k] - 1.0f, py - dt * vv - 0.5f);
+            float vv = v_at_uface(c->v, w, i, j, s->wb);
+            c->uh[k] = bil_face(c->u, w, h, px - dt * c->u[k] - 1.0f, py - dt * vv - 0.5f, s->wl ? WALL_X : WALL_NONE);
             px = (float)i + 0.5f;
             py = (float)j + 1.0f;
-            float uu = bil(c->u, w, h, px - 1.0f, py - 0.5f);
-            c->vh[k] = bil(c->v, w, h, px - dt * uu - 0.5f, py - dt * c->v[k] - 1.0f);
+            float uu = u_at_vface(c->u, w, h, i, j, s->wl);
+            c->vh[k] = bil_face(c->v, w, h, px - dt * uu - 0.5f, py - dt * c->v[k] - 1.0f, s->wb ? WALL_Y : WALL_NONE);
             py = (float)j + 0.5f;
-            float uc = bil(c->u, w, h, px - 1.0f, py - 0.5f), vc = bil(c->v, w, h, px - 0.5f, py - 1.0f);
+            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
             c->fh[k] = bil(c->fuel, w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
         }
 }
@@ -321,17 +419,22 @@ static void predict_vel_task(void *arg, int index, int count) {
  * clamped MacCormack value with the prediction `hat` sampled at the
  * forward point (fx, fy). */
 static inline float advect_value(const float *a, const float *hat, bool mc, int w, int h, float x, float y, float fx,
-                                 float fy, float here) {
-    if (!mc) return bil(a, w, h, x, y);
+                                 float fy, float here, int wall) {
+    if (!mc) return bil_face(a, w, h, x, y, wall);
     bw b = bil_weights(w, h, x, y);
-    float sl = bil_at(a, &b);
-    float back = bil(hat, w, h, fx, fy);
+    float fac = wall_factor(wall, x, y);
+    float sl = bil_at(a, &b) * fac;
+    float back = bil_face(hat, w, h, fx, fy, wall);
     float mn, mx;
     minmax4(a, &b, &mn, &mx);
+    if (fac < 1.0f) { /* the wall's zero is one of the interpolated values */
+        mn = minf(mn, 0.0f);
+        mx = maxf(mx, 0.0f);
+    }
     return clampf(sl + 0.5f * (here - back), mn, mx);
 }
 
-static void velocity_task(void *arg, int index, int count) {
+static void velocity_task_cells(void *arg, int index, int count) {
     step_ctx *s = arg;
     dg_fluid2d *f = s->f;
     cpu_f2 *c = s->c;
@@ -360,10 +463,10 @@ static void velocity_task(void *arg, int index, int count) {
                 un = sv;
             } else {
                 float px = (float)i + 1.0f, py = (float)j + 0.5f;
-                float vv = bil(v, w, h, px - 0.5f, py - 1.0f);
+                float vv = v_at_uface(v, w, i, j, s->wb);
                 float bx = px - dt * u[k], by = py - dt * vv;
                 un = advect_value(u, c->uh, mc, w, h, bx - 1.0f, by - 0.5f, px + dt * u[k] - 1.0f,
-                                  py + dt * vv - 0.5f, u[k]);
+                                  py + dt * vv - 0.5f, u[k], s->wl ? WALL_X : WALL_NONE);
                 float force = gx;
                 if (vort) {
                     size_t q = (size_t)j * (size_t)(w + 1) + (size_t)i;
@@ -379,10 +482,10 @@ static void velocity_task(void *arg, int index, int count) {
                 vn = sv;
             } else {
                 float px = (float)i + 0.5f, py = (float)j + 1.0f;
-                float uu = bil(u, w, h, px - 1.0f, py - 0.5f);
+                float uu = u_at_vface(u, w, h, i, j, s->wl);
                 float bx = px - dt * uu, by = py - dt * v[k];
                 vn = advect_value(v, c->vh, mc, w, h, bx - 0.5f, by - 1.0f, px + dt * uu - 0.5f,
-                                  py + dt * v[k] - 1.0f, v[k]);
+                                  py + dt * v[k] - 1.0f, v[k], s->wb ? WALL_Y : WALL_NONE);
                 float force = gy;
                 if (beta != 0.0f || alpha != 0.0f) {
                     /* Temperature and smoke at the face: mean of the two cells. */
@@ -404,11 +507,11 @@ static void velocity_task(void *arg, int index, int count) {
             float fn = 0.0f;
             if (!(c->any_solid && c->solid[k])) {
                 float px = (float)i + 0.5f, py = (float)j + 0.5f;
-                float uc = bil(u, w, h, px - 1.0f, py - 0.5f), vc = bil(v, w, h, px - 0.5f, py - 1.0f);
+                float uc = u_at_centre(u, w, i, j, s->wl), vc = v_at_centre(v, w, i, j, s->wb);
                 float fa = advect_value(fu, c->fh, mc, w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f,
-                                        px + dt * uc - 0.5f, py + dt * vc - 0.5f, fu[k]);
-                float burned = (burn_prev > 0.0f && T[k] > ign_prev) ? fminf(fu[k], burn_prev) : 0.0f;
-                fn = fmaxf(fa - burned, 0.0f) * kf;
+                                        px + dt * uc - 0.5f, py + dt * vc - 0.5f, fu[k], WALL_NONE);
+                float burned = (burn_prev > 0.0f && T[k] > ign_prev) ? minf(fu[k], burn_prev) : 0.0f;
+                fn = maxf(fa - burned, 0.0f) * kf;
             }
             c->fuel2[k] = fn;
         }
@@ -420,6 +523,126 @@ static void velocity_task(void *arg, int index, int count) {
         for (int i = 0; i < w; ++i)
             if (cold || kr[i] != DGI_F2_FLUID) qr[i] = 0.0f;
     }
+}
+
+/* The semi-Lagrangian velocity step in row loops (the common case). */
+static void velocity_task_rows(void *arg, int index, int count) {
+    step_ctx *s = arg;
+    dg_fluid2d *f = s->f;
+    cpu_f2 *c = s->c;
+    const int w = c->w, h = c->h;
+    const float dt = s->dt, kv = s->kv, kf = s->kf;
+    const dg_fluid2d_params *p = &f->params;
+    const unsigned open = p->open_edges;
+    const bool right_open = (open & DG_FLUID2D_OPEN_RIGHT) != 0, top_open = (open & DG_FLUID2D_OPEN_TOP) != 0;
+    const float gx = p->gravity.x, gy = p->gravity.y;
+    const float beta = p->buoyancy_temperature, alpha = p->buoyancy_density * (1.0f / 3.0f);
+    const bool buoy = beta != 0.0f || alpha != 0.0f;
+    const float burn_prev = f->prev_burn_amount, ign_prev = f->prev_ignition;
+    const bool vort = s->vort, cold = p->cold_start;
+    const float *u = c->u, *v = c->v, *fu = c->fuel, *T = c->sc[3];
+    float *buf = c->rowbuf[index];
+    float *bx = buf, *by = buf + w, *fx = buf + 2 * w, *fy = buf + 3 * w, *out = buf + 4 * w, *fac = buf + 6 * w;
+    int32_t *idx = (int32_t *)(void *)(buf + 5 * w);
+    int j0, j1;
+    rows_of(h, index, count, &j0, &j1);
+    for (int j = j0; j < j1; ++j) {
+        const size_t o = (size_t)j * (size_t)w;
+        const float *ur = u + o, *vr = v + o;
+        /* Rows below and above, clamped; below row 0 a closed wall's zero faces. */
+        const float *vb = j > 0 ? vr - w : (s->wb ? c->zero_row : vr);
+        const float *ut = j + 1 < h ? ur + w : ur;
+        const float fj = (float)j;
+        float *un = c->u2 + o, *vn = c->v2 + o, *fn = c->fuel2 + o;
+        const float u_left = s->wl ? 0.0f : 1.0f; /* weight of u(-1) = u(0) when open */
+        /* u faces: back-trace from (i+1, j+0.5); index space x - 1, y - 0.5. */
+        for (int i = 0; i < w - 1; ++i) {
+            float vv = 0.25f * ((vb[i] + vb[i + 1]) + (vr[i] + vr[i + 1]));
+            bx[i] = (float)i - dt * ur[i];
+            by[i] = fj - dt * vv;
+        }
+        {
+            int i = w - 1;
+            float vv = 0.25f * ((vb[i] + vb[i]) + (vr[i] + vr[i]));
+            bx[i] = (float)i - dt * ur[i];
+            by[i] = fj - dt * vv;
+        }
+        sample_row(u, w, h, bx, by, w, out, fx, fy, idx, s->wl ? WALL_X : WALL_NONE, fac);
+        if (vort) {
+            const float *f0 = c->fcx + (size_t)j * (size_t)(w + 1);
+            for (int i = 0; i < w; ++i) un[i] = out[i] * kv + dt * (gx + 0.5f * (f0[i] + f0[i + 1]));
+        } else {
+            for (int i = 0; i < w; ++i) un[i] = out[i] * kv + dt * gx;
+        }
+        if (!right_open) un[w - 1] = 0.0f;
+        /* v faces: from (i+0.5, j+1); index space x - 0.5, y - 1. */
+        bx[0] = 0.0f - dt * (0.25f * (u_left * (ur[0] + ut[0]) + (ur[0] + ut[0])));
+        by[0] = fj - dt * vr[0];
+        for (int i = 1; i < w; ++i) {
+            float uu = 0.25f * ((ur[i - 1] + ut[i - 1]) + (ur[i] + ut[i]));
+            bx[i] = (float)i - dt * uu;
+            by[i] = fj - dt * vr[i];
+        }
+        sample_row(v, w, h, bx, by, w, out, fx, fy, idx, s->wb ? WALL_Y : WALL_NONE, fac);
+        {
+            const float *tt = j + 1 < h ? T + o + w : T + o, *tr = T + o;
+            const float *r0 = c->sc[0] + o, *g0 = c->sc[1] + o, *b0 = c->sc[2] + o;
+            const float *r1 = j + 1 < h ? r0 + w : r0, *g1 = j + 1 < h ? g0 + w : g0, *b1 = j + 1 < h ? b0 + w : b0;
+            const float *f0 = vort ? c->fcy + (size_t)j * (size_t)(w + 1) : NULL;
+            for (int i = 0; i < w; ++i) {
+                float force = gy;
+                if (buoy)
+                    force += beta * (0.5f * (tr[i] + tt[i])) -
+                             alpha * (0.5f * ((r0[i] + g0[i] + b0[i]) + (r1[i] + g1[i] + b1[i])));
+                if (vort) force += 0.5f * (f0[i] + f0[i + (w + 1)]);
+                vn[i] = out[i] * kv + dt * force;
+            }
+        }
+        if (j == h - 1 && !top_open)
+            for (int i = 0; i < w; ++i) vn[i] = 0.0f;
+        /* fuel at centres: index space x - 0.5, y - 0.5. */
+        bx[0] = 0.0f - dt * (0.5f * (u_left * ur[0] + ur[0]));
+        by[0] = fj - dt * (0.5f * (vb[0] + vr[0]));
+        for (int i = 1; i < w; ++i) {
+            bx[i] = (float)i - dt * (0.5f * (ur[i - 1] + ur[i]));
+            by[i] = fj - dt * (0.5f * (vb[i] + vr[i]));
+        }
+        sample_row(fu, w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, fac);
+        {
+            const float *fr = fu + o, *tr = T + o;
+            if (burn_prev > 0.0f) {
+                for (int i = 0; i < w; ++i) {
+                    float burned = tr[i] > ign_prev ? minf(fr[i], burn_prev) : 0.0f;
+                    fn[i] = maxf(out[i] - burned, 0.0f) * kf;
+                }
+            } else {
+                for (int i = 0; i < w; ++i) fn[i] = maxf(out[i], 0.0f) * kf;
+            }
+        }
+        /* Solids: faces take their velocity, cells hold no fuel. */
+        if (c->any_solid) {
+            const uint8_t *sr = c->solid + o, *st = j + 1 < h ? sr + w : NULL;
+            float sv;
+            for (int i = 0; i < w; ++i) {
+                size_t k = o + (size_t)i;
+                if (solid_face(c, k, k + 1, i + 1 < w, c->ox, &sv) && !(i == w - 1 && !right_open)) un[i] = sv;
+                if (solid_face(c, k, k + (size_t)w, st != NULL, c->oy, &sv) && !(j == h - 1 && !top_open)) vn[i] = sv;
+                if (sr[i]) fn[i] = 0.0f;
+            }
+        }
+    }
+    for (int j = j0; j < j1; ++j) {
+        float *qr = c->q + (size_t)(j + 1) * (size_t)c->P + 1;
+        const uint8_t *kr = c->kind + (size_t)j * (size_t)w;
+        for (int i = 0; i < w; ++i)
+            if (cold || kr[i] != DGI_F2_FLUID) qr[i] = 0.0f;
+    }
+}
+
+static void velocity_task(void *arg, int index, int count) {
+    step_ctx *s = arg;
+    if (s->maccormack) velocity_task_cells(arg, index, count);
+    else velocity_task_rows(arg, index, count);
 }
 
 /* Add the splats' velocity (faces) and fuel (centres) where the solver
@@ -782,7 +1005,7 @@ static float residual_max(cpu_f2 *c) {
     if (!c->mg_ready || L->kind == NULL) return 0.0f;
     float mx = 0.0f;
     for (int j = 0; j < L->h; ++j)
-        for (int i = 0; i < L->w; ++i) mx = fmaxf(mx, fabsf(residual_at(L, i, j)));
+        for (int i = 0; i < L->w; ++i) mx = maxf(mx, fabsf(residual_at(L, i, j)));
     return mx;
 }
 
@@ -824,7 +1047,7 @@ static dg_result solve_pressure(dg_fluid2d *f) {
 
 /* ---- Step 3: scalars ---------------------------------------------------------- */
 
-static void scalar_task(void *arg, int index, int count) {
+static void scalar_task_cells(void *arg, int index, int count) {
     step_ctx *s = arg;
     cpu_f2 *c = s->c;
     const int w = c->w, h = c->h;
@@ -840,7 +1063,7 @@ static void scalar_task(void *arg, int index, int count) {
                 continue;
             }
             float px = (float)i + 0.5f, py = (float)j + 0.5f;
-            float uc = bil(c->u, w, h, px - 1.0f, py - 0.5f), vc = bil(c->v, w, h, px - 0.5f, py - 1.0f);
+            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
             bw b = bil_weights(w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
             for (int ch = 0; ch < 4; ++ch) {
                 float val = bil_at(c->sc[ch], &b);
@@ -855,6 +1078,50 @@ static void scalar_task(void *arg, int index, int count) {
         }
 }
 
+static void scalar_task_rows(void *arg, int index, int count) {
+    step_ctx *s = arg;
+    cpu_f2 *c = s->c;
+    const int w = c->w, h = c->h;
+    const float dt = s->dt, kd = s->kd, kt = s->kt;
+    float *buf = c->rowbuf[index];
+    float *bx = buf, *by = buf + w, *fx = buf + 2 * w, *fy = buf + 3 * w, *out = buf + 4 * w;
+    int32_t *idx = (int32_t *)(void *)(buf + 5 * w);
+    int j0, j1;
+    rows_of(h, index, count, &j0, &j1);
+    for (int j = j0; j < j1; ++j) {
+        const size_t o = (size_t)j * (size_t)w;
+        const float *ur = c->u + o, *vr = c->v + o, *vb = j > 0 ? vr - w : (s->wb ? c->zero_row : vr);
+        const float fj = (float)j;
+        bx[0] = 0.0f - dt * (0.5f * ((s->wl ? 0.0f : ur[0]) + ur[0]));
+        by[0] = fj - dt * (0.5f * (vb[0] + vr[0]));
+        for (int i = 1; i < w; ++i) {
+            bx[i] = (float)i - dt * (0.5f * (ur[i - 1] + ur[i]));
+            by[i] = fj - dt * (0.5f * (vb[i] + vr[i]));
+        }
+        sample_row(c->sc[0], w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, NULL);
+        float *d0 = c->sc2[0] + o;
+        for (int i = 0; i < w; ++i) d0[i] = out[i] * kd;
+        for (int ch = 1; ch < 4; ++ch) {
+            float *d = c->sc2[ch] + o;
+            sample_row_again(c->sc[ch], w, w, fx, fy, idx, d);
+            const float k = ch < 3 ? kd : kt;
+            for (int i = 0; i < w; ++i) d[i] *= k;
+        }
+        if (c->any_solid) {
+            const uint8_t *sr = c->solid + o;
+            for (int i = 0; i < w; ++i)
+                if (sr[i])
+                    for (int ch = 0; ch < 4; ++ch) c->sc2[ch][o + (size_t)i] = 0.0f;
+        }
+    }
+}
+
+static void scalar_task(void *arg, int index, int count) {
+    step_ctx *s = arg;
+    if (s->maccormack) scalar_task_cells(arg, index, count);
+    else scalar_task_rows(arg, index, count);
+}
+
 static void predict_scalar_task(void *arg, int index, int count) {
     step_ctx *s = arg;
     cpu_f2 *c = s->c;
@@ -866,7 +1133,7 @@ static void predict_scalar_task(void *arg, int index, int count) {
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
             float px = (float)i + 0.5f, py = (float)j + 0.5f;
-            float uc = bil(c->u, w, h, px - 1.0f, py - 0.5f), vc = bil(c->v, w, h, px - 0.5f, py - 1.0f);
+            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
             bw b = bil_weights(w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
             for (int ch = 0; ch < 4; ++ch) c->sh[ch][k] = bil_at(c->sc[ch], &b);
         }
@@ -902,7 +1169,7 @@ static void combustion(dg_fluid2d *f, float dt) {
     float *T = c->sc2[3], *r = c->sc2[0], *g = c->sc2[1], *b = c->sc2[2];
     const float *fu = c->fuel;
     for (size_t k = 0; k < c->n; ++k) {
-        float burn = T[k] > ign ? fminf(fu[k], amount) : 0.0f;
+        float burn = T[k] > ign ? minf(fu[k], amount) : 0.0f;
         T[k] += heat * burn;
         r[k] += sr * burn;
         g[k] += sg * burn;
@@ -963,6 +1230,8 @@ static dg_result cpu_step(dg_fluid2d *f, float dt) {
     s.kf = dgi_f2_decay(p->fuel_dissipation, dt);
     s.maccormack = p->advection == DG_FLUID2D_ADVECT_MACCORMACK;
     s.vort = p->vorticity > 0.0f;
+    s.wl = !(p->open_edges & DG_FLUID2D_OPEN_LEFT);
+    s.wb = !(p->open_edges & DG_FLUID2D_OPEN_BOTTOM);
     dg_result r;
     if (s.maccormack && (r = ensure_mc(c)) != DG_OK) return r;
     if (s.vort && (r = ensure_vort(c)) != DG_OK) return r;
@@ -1089,7 +1358,7 @@ static dg_result cpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *ou
             float vb = j > 0 ? c->v[k - (size_t)w] : ((open & DG_FLUID2D_OPEN_BOTTOM) ? c->v[k] : 0.0f);
             float d = (c->u[k] - ul) + (c->v[k] - vb);
             sum += (double)d * (double)d;
-            mx = fmaxf(mx, fabsf(d));
+            mx = maxf(mx, fabsf(d));
             cells++;
         }
     out->rms = cells ? (float)sqrt(sum / (double)cells) : 0.0f;
@@ -1182,6 +1451,7 @@ dg_result dgi_fluid2d_cpu_init(dg_fluid2d *f) {
     ok &= (c->div = falloc(c, c->np)) != NULL;
     ok &= (c->solid = balloc(c, c->n)) != NULL;
     ok &= (c->kind = balloc(c, c->n)) != NULL;
+    ok &= (c->zero_row = falloc(c, (size_t)c->w)) != NULL;
     if (!ok) {
         cpu_free(c);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_create: out of memory for a %d x %d grid", f->w, f->h);
@@ -1197,6 +1467,11 @@ dg_result dgi_fluid2d_cpu_init(dg_fluid2d *f) {
         }
         c->threads = dgi_f2_pool_threads(c->pool);
     }
+    for (int t = 0; t < c->threads; ++t)
+        if (!(c->rowbuf[t] = falloc(c, (size_t)ROW_FLOATS * (size_t)c->w))) {
+            cpu_free(c);
+            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_create: out of memory");
+        }
     f->impl = c;
     f->engine = &cpu_engine;
     build_kinds(f, false);
