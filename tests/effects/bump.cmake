@@ -1,0 +1,3 @@
+# Bump mapping: normal-map generation on the CPU, rendering on every profile.
+dmgl_test(test_bump_gen SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_bump_gen.c)
+dmgl_test(test_bump SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_bump.c PROFILES ${DMGL_ALL_PROFILES})
