@@ -8,7 +8,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + OpenGL ES 1.1/2/3 (Mesa llvmpipe)
   libstb-dev                                            # image load/save
   libassimp-dev                                         # OBJ / glTF models (optional module)
-  libglfw3-dev xvfb xauth                               # window contexts, the viewer and its test
+  libglfw3-dev xvfb xauth xdotool                       # window contexts, the viewer and its test
 )
 if [ "${DMGL_WITH_WEB:-0}" = "1" ]; then
   packages+=(emscripten nodejs chromium)                # web build and its browser test

@@ -5,3 +5,14 @@ if(NOT EMSCRIPTEN AND NOT DMGL_SANITIZE)
                    ${CMAKE_BINARY_DIR}/test-package)
   set_tests_properties(test_package PROPERTIES LABELS "es3" TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
+
+# The viewer in a real window under Xvfb, driven by X input events.
+if(TARGET dmgl-viewer AND NOT DMGL_SANITIZE)
+  add_executable(check_viewer_shots check_viewer_shots.c)
+  target_link_libraries(check_viewer_shots PRIVATE dmgl_static m)
+  add_test(NAME test_viewer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.sh $<TARGET_FILE:dmgl-viewer>
+                   ${CMAKE_BINARY_DIR}/test-out/viewer $<TARGET_FILE:check_viewer_shots>)
+  set_tests_properties(test_viewer PROPERTIES LABELS "es3" TIMEOUT 120 RUN_SERIAL TRUE
+    ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
+endif()

@@ -53,6 +53,13 @@ dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out) 
 }
 
 void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pitch, float distance) {
+    if (p->controls) {
+        yaw += p->controls->yaw;
+        pitch += p->controls->pitch;
+        if (p->controls->zoom > 0) distance *= p->controls->zoom;
+        if (pitch > 1.5f) pitch = 1.5f;
+        if (pitch < -1.5f) pitch = -1.5f;
+    }
     dg_vec3 eye = dg_v3(distance * cosf(pitch) * sinf(yaw), distance * sinf(pitch), distance * cosf(pitch) * cosf(yaw));
     float aspect = p->height > 0 ? (float)p->width / (float)p->height : 1.0f;
     dg_set_camera_look_at(ctx, eye, dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45.0f, aspect, 0.1f, 100.0f);

@@ -18,6 +18,23 @@
 #define DGS_ALL (DGS_ES1 | DGS_ES2 | DGS_ES3)
 #define DGS_SHADER (DGS_ES2 | DGS_ES3)
 
+/* Live controls from the viewer (zero when run by the gallery or bench).
+ * Scenes honour what applies to them; zero fields mean "scene default". */
+typedef struct dgs_controls {
+    float yaw, pitch;        /* orbit offsets added by dgs_orbit_camera (radians) */
+    float zoom;              /* distance factor for dgs_orbit_camera (0 = 1)      */
+    bool pointer_down;       /* dragging to push smoke                            */
+    float pointer_x, pointer_y;   /* pointer in 0..1, y up                        */
+    float pointer_dx, pointer_dy; /* motion since the last frame, same units      */
+    bool add_fire;           /* key held: add fire/heat at the pointer            */
+    int pressure_iterations; /* fluids                                           */
+    int grid_size;           /* fluids: cells along the longer side               */
+    int solver;              /* fluids: 0 Jacobi, 1 multigrid                    */
+    int fog_mode;            /* 0 scene default, 1 linear, 2 exp, 3 exp2          */
+    float projector_fov;     /* degrees, 0 = scene default                        */
+    int generation;          /* increases when any discrete setting changes       */
+} dgs_controls;
+
 typedef struct dgs_params {
     int width, height;   /* output size                                   */
     int frame;           /* frame index, 0-based                           */
@@ -26,6 +43,7 @@ typedef struct dgs_params {
     float dt;            /* scene seconds per frame (1/30 by default)      */
     const char *shared_dir; /* ../shared, for models                      */
     const char *arg;     /* optional case argument (bench variants), may be NULL */
+    const dgs_controls *controls; /* viewer input, NULL in the gallery and bench */
 } dgs_params;
 
 typedef struct dgs_scene {

@@ -1,0 +1,6 @@
+if(DMGL_WITH_GLFW)
+  add_executable(dmgl-viewer viewer.c)
+  target_link_libraries(dmgl-viewer PRIVATE dmgl_tools_common PkgConfig::GLFW)
+  target_compile_options(dmgl-viewer PRIVATE ${DMGL_WARNINGS})
+  install(TARGETS dmgl-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
