@@ -1,0 +1,1154 @@
+/* Billboards: single billboard matrices and batches drawn with one draw call.
+ *
+ * A batch keeps its billboards in host memory in the layout the shader
+ * pipelines read (bb_rec), and tracks which of them changed since the last
+ * upload. Three drawing paths:
+ *   BB_INSTANCED  ES 3: bb_rec per instance, a 4-vertex corner strip.
+ *   BB_EXPANDED   ES 2: bb_rec written four times with a corner attribute;
+ *                 the vertex shader builds the corners; sorting rewrites
+ *                 only the index buffer.
+ *   BB_FIXED      ES 1.1: corners computed on the CPU (they depend on the
+ *                 camera) into a vertex buffer in draw order.
+ * The shader and the CPU compute the same corners (bb_basis mirrors the
+ * vertex shader); see include/dmgl/effect_billboard.h for the formulas. */
+#include "shader/shader_backend.h"
+#if defined(DMGL_HAVE_FIXED)
+#include "fixed/fixed_backend.h"
+#endif
+#include "dmgl/effect_billboard.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* The fog feature's snippets and uniforms are reused so billboards fog with
+ * exactly the formula meshes use. */
+extern const dgi_shader_feature dgi_shader_feature_fog;
+#if defined(DMGL_HAVE_FIXED)
+extern const dgi_fixed_feature dgi_fixed_feature_fog;
+#endif
+
+enum { BB_INSTANCED = 0, BB_EXPANDED, BB_FIXED };
+
+/* One billboard as the shaders read it (48 bytes). */
+typedef struct bb_rec {
+    float pos[3];
+    float shape[4]; /* width, height, cos(rotation), sin(rotation) */
+    float uv[4];    /* u0, v0, u1, v1 */
+    uint8_t color[4];
+} bb_rec;
+
+/* ES 2 vertex: the billboard plus which corner this vertex is. */
+typedef struct bb_vert_expanded {
+    bb_rec rec;
+    uint8_t corner[4]; /* (0|1, 0|1, 0, 0) */
+} bb_vert_expanded;
+
+/* ES 1.1 vertex: the finished corner. */
+typedef struct bb_vert_fixed {
+    float pos[3];
+    float uv[2];
+    uint8_t color[4];
+} bb_vert_fixed;
+
+#define BB_PROGRAMS 32
+#define BB_USHORT_QUADS 16384 /* 4 * 16384 vertices fit 16-bit indices */
+
+/* What the corners depend on, per draw. */
+typedef struct bb_camera {
+    dg_mat4 view, proj;
+    dg_vec3 eye;
+    dg_vec3 right, up;      /* world directions of eye-space x and y (inverse view columns) */
+    dg_vec3 right_unit;     /* normalised right: fallback axis                              */
+    dg_vec3 axial_fallback; /* right made perpendicular to the axial axis                   */
+    float w_row[4];         /* row 3 of proj * view: clip w of a world point                */
+    float kx, ky;           /* pixels to eye units at w = 1: 2 / (P00 * W), 2 / (P11 * H)  */
+    float px_to_ndc[2];     /* 2 / W, 2 / H                                                 */
+} bb_camera;
+
+struct dg_billboard_batch {
+    dg_context *ctx;
+    dg_billboard_style style; /* axis normalised */
+    int capacity, count;
+    int path;
+    bool index32;
+    bb_rec *recs;
+    int dirty_lo, dirty_hi; /* [lo, hi): changed since the last upload */
+    uint64_t version;       /* bumped by every change of the data      */
+
+    /* Sorting: order of the last sort and what it was computed for. */
+    uint32_t *order, *order_new, *keys, *keys_tmp, *idx_tmp;
+    bool order_valid;
+    float order_row[4];
+    uint64_t order_version;
+    int order_count;
+
+    /* What the GPU buffers hold. */
+    GLuint vbo, ibo, corner_vbo, sorted_ibo;
+    bool gpu_sorted;        /* instances / ES 1.1 vertices / ES 2 indices in sorted order */
+    uint64_t gpu_order_id;  /* which sorted order (order_id at upload)                   */
+    uint64_t order_id;      /* bumped whenever the sorted order changes                   */
+    float gpu_camera[24];   /* ES 1.1: the camera the corners were computed for           */
+    bool gpu_camera_valid;
+
+    void *staging;
+    size_t staging_size;
+
+    dgi_program programs[BB_PROGRAMS];
+    bool program_ready[BB_PROGRAMS];
+    dg_billboard_stats stats;
+    bool last_sorted;       /* the last draw used `order` */
+    int last_drawn;
+};
+
+/* ---- small helpers -------------------------------------------------------- */
+
+static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
+
+static inline dg_vec3 v3_madd(dg_vec3 a, dg_vec3 b, float s) { return dg_v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
+
+static uint8_t unorm8(float x) {
+    x = x < 0 ? 0 : x > 1 ? 1 : x;
+    return (uint8_t)(x * 255.0f + 0.5f);
+}
+
+static dg_result resolve_style(const dg_billboard_style *in, dg_billboard_style *out, const char *fn) {
+    dg_billboard_style s;
+    memset(&s, 0, sizeof s);
+    if (in) s = *in;
+    if ((unsigned)s.mode > DG_BILLBOARD_AXIAL) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown billboard mode", fn);
+    if (!vec3_finite(s.axis)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: style.axis has NaN or Inf", fn);
+    if (!dgi_finite(s.pivot.x) || !dgi_finite(s.pivot.y) || fabsf(s.pivot.x) > 1e6f || fabsf(s.pivot.y) > 1e6f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: style.pivot must be finite", fn);
+    if (s.size_in_pixels && s.mode != DG_BILLBOARD_SCREEN)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: sizes in pixels need the screen-aligned mode", fn);
+    float len = dg_vec3_length(s.axis);
+    if (!(len > 0) || !dgi_finite(len)) s.axis = dg_v3(0, 1, 0);
+    else s.axis = dg_vec3_scale(s.axis, 1.0f / len);
+    *out = s;
+    return DG_OK;
+}
+
+/* Everything the corners of this frame depend on. */
+static dg_result camera_init(const dg_context *ctx, const dg_billboard_style *style, bb_camera *c, const char *fn) {
+    memset(c, 0, sizeof *c);
+    c->view = ctx->render.view;
+    c->proj = ctx->render.proj;
+    c->eye = ctx->render.eye;
+    dg_mat4 inv;
+    if (!dg_mat4_inverse(c->view, &inv)) return dgi_fail(DG_ERR_STATE, "%s: the camera's view matrix is singular", fn);
+    c->right = dg_v3(inv.m[0], inv.m[1], inv.m[2]);
+    c->up = dg_v3(inv.m[4], inv.m[5], inv.m[6]);
+    c->right_unit = dg_vec3_normalize(c->right);
+    dg_vec3 a = style->axis;
+    dg_vec3 f = v3_madd(c->right_unit, a, -dg_vec3_dot(c->right_unit, a));
+    if (dg_vec3_length(f) < 1e-4f) f = dg_vec3_cross(a, dg_vec3_normalize(dg_v3(inv.m[8], inv.m[9], inv.m[10])));
+    c->axial_fallback = dg_vec3_normalize(f);
+    dg_mat4 pv = dg_mat4_mul(c->proj, c->view);
+    for (int i = 0; i < 4; ++i) c->w_row[i] = pv.m[i * 4 + 3];
+    int vw = ctx->viewport[2] > 0 ? ctx->viewport[2] : 1, vh = ctx->viewport[3] > 0 ? ctx->viewport[3] : 1;
+    c->px_to_ndc[0] = 2.0f / (float)vw;
+    c->px_to_ndc[1] = 2.0f / (float)vh;
+    if (style->size_in_pixels) {
+        float p00 = c->proj.m[0], p11 = c->proj.m[5];
+        if (!(fabsf(p00) > 0) || !(fabsf(p11) > 0))
+            return dgi_fail(DG_ERR_STATE, "%s: pixel sizes need a projection with non-zero scale", fn);
+        c->kx = c->px_to_ndc[0] / p00;
+        c->ky = c->px_to_ndc[1] / p11;
+    }
+    return DG_OK;
+}
+
+/* Local vector helpers (inlined in the per-billboard loops). */
+static inline dg_vec3 v3(float x, float y, float z) { dg_vec3 v = {x, y, z}; return v; }
+static inline dg_vec3 v3_sub(dg_vec3 a, dg_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline dg_vec3 v3_scale(dg_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline float v3_dot(dg_vec3 a, dg_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline dg_vec3 v3_cross(dg_vec3 a, dg_vec3 b) {
+    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+/* The billboard's right and up axes at p (before its rotation), scaled so
+ * that corner = p + R * lx + U * ly for quad-local offsets (lx, ly), and
+ * its unit normal. Mirrors the vertex shader, fallbacks included. */
+static inline void bb_basis(const bb_camera *c, const dg_billboard_style *s, dg_vec3 p, dg_vec3 *R, dg_vec3 *U,
+                            dg_vec3 *N) {
+    switch (s->mode) {
+    case DG_BILLBOARD_SCREEN:
+        if (s->size_in_pixels) {
+            float w = c->w_row[0] * p.x + c->w_row[1] * p.y + c->w_row[2] * p.z + c->w_row[3];
+            *R = v3_scale(c->right, w * c->kx);
+            *U = v3_scale(c->up, w * c->ky);
+        } else {
+            *R = c->right;
+            *U = c->up;
+        }
+        if (N) *N = dg_vec3_normalize(v3_cross(c->right, c->up));
+        return;
+    case DG_BILLBOARD_WORLD: {
+        dg_vec3 t = v3_sub(c->eye, p);
+        float tt = v3_dot(t, t);
+        dg_vec3 n = v3_scale(t, 1.0f / sqrtf(tt > 1e-30f ? tt : 1e-30f));
+        dg_vec3 r = v3_cross(s->axis, n);
+        float rr = v3_dot(r, r);
+        if (rr > 1e-8f) {
+            r = v3_scale(r, 1.0f / sqrtf(rr));
+        } else {
+            dg_vec3 alt = v3_madd(c->right_unit, n, -v3_dot(c->right_unit, n));
+            float aa = v3_dot(alt, alt);
+            r = v3_scale(alt, 1.0f / sqrtf(aa > 1e-30f ? aa : 1e-30f));
+        }
+        *R = r;
+        *U = v3_cross(n, r);
+        if (N) *N = n;
+        return;
+    }
+    default: {
+        dg_vec3 t = v3_sub(c->eye, p);
+        dg_vec3 r = v3_cross(s->axis, t);
+        float rr = v3_dot(r, r);
+        if (rr > 1e-8f * v3_dot(t, t) && rr > 0) r = v3_scale(r, 1.0f / sqrtf(rr));
+        else r = c->axial_fallback;
+        *R = r;
+        *U = s->axis;
+        if (N) *N = v3_cross(r, s->axis);
+        return;
+    }
+    }
+}
+
+/* ---- single billboards ------------------------------------------------------ */
+
+dg_result dg_billboard_matrix(const dg_context *ctx, const dg_billboard_style *style, dg_vec3 position, dg_vec2 size,
+                              float rotation, dg_mat4 *out) {
+    static const char *fn = "dg_billboard_matrix";
+    DGI_CHECK_CTX(ctx, fn);
+    DGI_CHECK_ARG(out, fn, "out is NULL");
+    *out = dg_mat4_identity();
+    DGI_CHECK_ARG(vec3_finite(position), fn, "position has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite(size.x) && dgi_finite(size.y) && size.x > 0 && size.y > 0, fn,
+                  "size must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(rotation), fn, "rotation has NaN or Inf");
+    dg_billboard_style s;
+    dg_result r = resolve_style(style, &s, fn);
+    if (r != DG_OK) return r;
+    bb_camera cam;
+    r = camera_init(ctx, &s, &cam, fn);
+    if (r != DG_OK) return r;
+    dg_vec3 R, U, N;
+    bb_basis(&cam, &s, position, &R, &U, &N);
+    float c = s.mode == DG_BILLBOARD_AXIAL ? 1.0f : cosf(rotation);
+    float sn = s.mode == DG_BILLBOARD_AXIAL ? 0.0f : sinf(rotation);
+    dg_vec3 A = dg_vec3_scale(dg_vec3_add(dg_vec3_scale(R, c), dg_vec3_scale(U, sn)), size.x);
+    dg_vec3 B = dg_vec3_scale(dg_vec3_add(dg_vec3_scale(R, -sn), dg_vec3_scale(U, c)), size.y);
+    dg_vec3 T = v3_madd(v3_madd(position, A, -s.pivot.x), B, -s.pivot.y);
+    dg_mat4 m = dg_mat4_identity();
+    m.m[0] = A.x; m.m[1] = A.y; m.m[2] = A.z;
+    m.m[4] = B.x; m.m[5] = B.y; m.m[6] = B.z;
+    m.m[8] = N.x; m.m[9] = N.y; m.m[10] = N.z;
+    m.m[12] = T.x; m.m[13] = T.y; m.m[14] = T.z;
+    if (!dg_mat4_is_finite(&m) || dg_mat4_determinant(m) == 0.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the billboard is degenerate (eye at its position?)", fn);
+    *out = m;
+    return DG_OK;
+}
+
+dg_result dg_billboard_quad_data(dg_mesh_data *out) {
+    DGI_CHECK_ARG(out, "dg_billboard_quad_data", "out is NULL");
+    memset(out, 0, sizeof *out);
+    out->vertices = dgi_calloc(4, sizeof(dg_vertex));
+    out->indices = dgi_calloc(6, sizeof(uint32_t));
+    if (!out->vertices || !out->indices) {
+        dg_mesh_data_free(out);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_quad_data: out of memory");
+    }
+    for (int k = 0; k < 4; ++k) {
+        dg_vertex *v = &out->vertices[k];
+        float u = (float)(k & 1), t = (float)(k >> 1);
+        v->position[0] = u - 0.5f;
+        v->position[1] = t - 0.5f;
+        v->normal[2] = 1.0f;
+        v->uv[0] = u;
+        v->uv[1] = t;
+        v->tangent[0] = 1.0f;
+        v->tangent[3] = 1.0f;
+    }
+    static const uint32_t idx[6] = {0, 1, 2, 2, 1, 3};
+    memcpy(out->indices, idx, sizeof idx);
+    out->vertex_count = 4;
+    out->index_count = 6;
+    return DG_OK;
+}
+
+dg_result dg_billboard_atlas_cell(int columns, int rows, int index, dg_vec4 *out) {
+    static const char *fn = "dg_billboard_atlas_cell";
+    DGI_CHECK_ARG(out, fn, "out is NULL");
+    *out = dg_v4(0, 0, 1, 1);
+    DGI_CHECK_ARG(columns >= 1 && rows >= 1 && columns <= 65536 && rows <= 65536, fn,
+                  "columns and rows must be 1..65536");
+    DGI_CHECK_ARG(index >= 0 && (long long)index < (long long)columns * rows, fn, "index outside the atlas");
+    int col = index % columns, row = index / columns;
+    /* Row 0 is the image's top, which dg_texture_from_image puts at v = 1. */
+    *out = dg_v4((float)col / (float)columns, 1.0f - (float)(row + 1) / (float)rows, (float)(col + 1) / (float)columns,
+                 1.0f - (float)row / (float)rows);
+    return DG_OK;
+}
+
+/* ---- batch data ------------------------------------------------------------- */
+
+static void destroy_gl(dg_billboard_batch *b) {
+    dgi_ensure_current(b->ctx);
+    if (b->vbo) glDeleteBuffers(1, &b->vbo);
+    if (b->ibo) glDeleteBuffers(1, &b->ibo);
+    if (b->corner_vbo) glDeleteBuffers(1, &b->corner_vbo);
+    if (b->sorted_ibo) glDeleteBuffers(1, &b->sorted_ibo);
+    for (int i = 0; i < BB_PROGRAMS; ++i)
+        if (b->program_ready[i]) dgi_program_destroy(&b->programs[i]);
+}
+
+void dg_billboard_batch_destroy(dg_billboard_batch *b) {
+    if (!b) return;
+    destroy_gl(b);
+    free(b->recs);
+    free(b->order);
+    free(b->order_new);
+    free(b->keys);
+    free(b->keys_tmp);
+    free(b->idx_tmp);
+    free(b->staging);
+    free(b);
+}
+
+static void write_natural_indices(void *dst, int first, int count, bool index32) {
+    for (int q = first; q < first + count; ++q) {
+        uint32_t v = (uint32_t)q * 4u;
+        uint32_t i6[6] = {v, v + 1, v + 2, v + 2, v + 1, v + 3};
+        if (index32) memcpy((uint32_t *)dst + (size_t)(q - first) * 6, i6, sizeof i6);
+        else
+            for (int k = 0; k < 6; ++k) ((uint16_t *)dst)[(size_t)(q - first) * 6 + (size_t)k] = (uint16_t)i6[k];
+    }
+}
+
+/* Indices of the quads in `order` (ES 2 and ES 1.1 draw indexed). */
+static void write_order_indices(void *dst, const uint32_t *order, int count, bool index32) {
+    for (int i = 0; i < count; ++i) {
+        uint32_t v = order[i] * 4u;
+        uint32_t i6[6] = {v, v + 1, v + 2, v + 2, v + 1, v + 3};
+        if (index32) memcpy((uint32_t *)dst + (size_t)i * 6, i6, sizeof i6);
+        else
+            for (int k = 0; k < 6; ++k) ((uint16_t *)dst)[(size_t)i * 6 + (size_t)k] = (uint16_t)i6[k];
+    }
+}
+
+static bool ensure_staging(dg_billboard_batch *b, size_t bytes) {
+    if (b->staging_size >= bytes) return true;
+    void *p = realloc(b->staging, bytes);
+    if (!p) return false;
+    b->staging = p;
+    b->staging_size = bytes;
+    return true;
+}
+
+dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_desc *desc, dg_billboard_batch **out) {
+    static const char *fn = "dg_billboard_batch_create";
+    DGI_CHECK_ARG(out, fn, "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, fn);
+    DGI_CHECK_ARG(desc, fn, "desc is NULL");
+    DGI_CHECK_ARG(desc->capacity >= 1 && desc->capacity <= DG_BILLBOARD_MAX_COUNT, fn,
+                  "capacity must be 1..DG_BILLBOARD_MAX_COUNT (1048576)");
+    dg_billboard_style style;
+    dg_result r = resolve_style(&desc->style, &style, fn);
+    if (r != DG_OK) return r;
+    int path = dgi_is_fixed(ctx) ? BB_FIXED : (dgi_es3(ctx) && ctx->caps.instancing) ? BB_INSTANCED : BB_EXPANDED;
+#if !defined(DMGL_HAVE_FIXED)
+    if (path == BB_FIXED) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: DMGL was built without the ES 1.1 backend", fn);
+#endif
+    bool index32 = desc->capacity > BB_USHORT_QUADS;
+    if (path != BB_INSTANCED && index32 && !ctx->caps.uint_index)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: batches above 16384 billboards need 32-bit indices (OES_element_index_uint) on this context",
+                        fn);
+    dg_billboard_batch *b = calloc(1, sizeof *b);
+    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    b->ctx = ctx;
+    b->style = style;
+    b->capacity = desc->capacity;
+    b->path = path;
+    b->index32 = index32;
+    b->recs = dgi_calloc((size_t)b->capacity, sizeof(bb_rec));
+    if (!b->recs) {
+        free(b);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for %d billboards", fn, desc->capacity);
+    }
+    dgi_ensure_current(ctx);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    size_t cap = (size_t)b->capacity;
+    size_t vbytes = path == BB_INSTANCED ? cap * sizeof(bb_rec)
+                    : path == BB_EXPANDED ? cap * 4 * sizeof(bb_vert_expanded)
+                                          : cap * 4 * sizeof(bb_vert_fixed);
+    glGenBuffers(1, &b->vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)vbytes, NULL, GL_DYNAMIC_DRAW);
+    if (path == BB_INSTANCED) {
+        static const uint8_t corners[16] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0};
+        glGenBuffers(1, &b->corner_vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
+        glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    } else {
+        size_t ibytes = cap * 6 * (index32 ? 4 : 2);
+        if (!ensure_staging(b, ibytes)) {
+            glBindBuffer(GL_ARRAY_BUFFER, 0);
+            dg_billboard_batch_destroy(b);
+            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+        }
+        write_natural_indices(b->staging, 0, b->capacity, index32);
+        glGenBuffers(1, &b->ibo);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->ibo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)ibytes, b->staging, GL_DYNAMIC_DRAW);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    r = dgi_gl_check_always(ctx, fn);
+    if (r != DG_OK) {
+        dg_billboard_batch_destroy(b);
+        return r;
+    }
+    *out = b;
+    return DG_OK;
+}
+
+static dg_result check_data(const dg_billboard_batch *b, int count, const dg_billboard_data *d, const char *fn) {
+    DGI_CHECK_ARG(d, fn, "data is NULL");
+    DGI_CHECK_ARG(d->positions, fn, "data.positions is NULL");
+    bool uniform_size = !d->sizes;
+    if (uniform_size)
+        DGI_CHECK_ARG(dgi_finite(d->size.x) && dgi_finite(d->size.y) && d->size.x > 0 && d->size.y > 0, fn,
+                      "data.sizes is NULL and data.size is not finite and > 0");
+    for (int i = 0; i < count; ++i) {
+        if (!vec3_finite(d->positions[i]))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: position %d has NaN or Inf", fn, i);
+        if (!uniform_size) {
+            dg_vec2 s = d->sizes[i];
+            if (!(dgi_finite(s.x) && dgi_finite(s.y) && s.x > 0 && s.y > 0))
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: size %d must be finite and > 0", fn, i);
+        }
+        if (d->rotations && !dgi_finite(d->rotations[i]))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: rotation %d has NaN or Inf", fn, i);
+        if (d->colors) {
+            dg_vec4 c = d->colors[i];
+            if (!(dgi_finite(c.x) && dgi_finite(c.y) && dgi_finite(c.z) && dgi_finite(c.w)))
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: colour %d has NaN or Inf", fn, i);
+        }
+        if (d->uv_rects) {
+            dg_vec4 u = d->uv_rects[i];
+            if (!(dgi_finite(u.x) && dgi_finite(u.y) && dgi_finite(u.z) && dgi_finite(u.w)))
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: uv rectangle %d has NaN or Inf", fn, i);
+        }
+    }
+    (void)b;
+    return DG_OK;
+}
+
+static void store_data(dg_billboard_batch *b, int first, int count, const dg_billboard_data *d) {
+    bool axial = b->style.mode == DG_BILLBOARD_AXIAL;
+    for (int i = 0; i < count; ++i) {
+        bb_rec *r = &b->recs[first + i];
+        dg_vec3 p = d->positions[i];
+        dg_vec2 s = d->sizes ? d->sizes[i] : d->size;
+        float rot = (d->rotations && !axial) ? d->rotations[i] : 0.0f;
+        r->pos[0] = p.x;
+        r->pos[1] = p.y;
+        r->pos[2] = p.z;
+        r->shape[0] = s.x;
+        r->shape[1] = s.y;
+        r->shape[2] = rot != 0.0f ? cosf(rot) : 1.0f;
+        r->shape[3] = rot != 0.0f ? sinf(rot) : 0.0f;
+        if (d->uv_rects) {
+            dg_vec4 u = d->uv_rects[i];
+            r->uv[0] = u.x;
+            r->uv[1] = u.y;
+            r->uv[2] = u.z;
+            r->uv[3] = u.w;
+        } else {
+            r->uv[0] = r->uv[1] = 0.0f;
+            r->uv[2] = r->uv[3] = 1.0f;
+        }
+        if (d->colors) {
+            dg_vec4 c = d->colors[i];
+            r->color[0] = unorm8(c.x);
+            r->color[1] = unorm8(c.y);
+            r->color[2] = unorm8(c.z);
+            r->color[3] = unorm8(c.w);
+        } else {
+            memset(r->color, 255, 4);
+        }
+    }
+    if (b->dirty_hi <= b->dirty_lo) {
+        b->dirty_lo = first;
+        b->dirty_hi = first + count;
+    } else {
+        if (first < b->dirty_lo) b->dirty_lo = first;
+        if (first + count > b->dirty_hi) b->dirty_hi = first + count;
+    }
+    b->version++;
+}
+
+dg_result dg_billboard_batch_set(dg_billboard_batch *b, int count, const dg_billboard_data *data) {
+    static const char *fn = "dg_billboard_batch_set";
+    DGI_CHECK_ARG(b, fn, "batch is NULL");
+    if (count < 1 || count > b->capacity)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: count %d outside 1..capacity (%d)", fn, count, b->capacity);
+    dg_result r = check_data(b, count, data, fn);
+    if (r != DG_OK) return r;
+    store_data(b, 0, count, data);
+    b->count = count;
+    return DG_OK;
+}
+
+dg_result dg_billboard_batch_update(dg_billboard_batch *b, int first, int count, const dg_billboard_data *data) {
+    static const char *fn = "dg_billboard_batch_update";
+    DGI_CHECK_ARG(b, fn, "batch is NULL");
+    if (first < 0 || count < 1 || count > b->capacity || first > b->capacity - count)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: range %d..%d+%d outside the capacity (%d)", fn, first, first, count,
+                        b->capacity);
+    if (first > b->count)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: first (%d) leaves a gap after the last billboard (%d)", fn, first,
+                        b->count);
+    dg_result r = check_data(b, count, data, fn);
+    if (r != DG_OK) return r;
+    store_data(b, first, count, data);
+    if (first + count > b->count) b->count = first + count;
+    return DG_OK;
+}
+
+void dg_billboard_batch_clear(dg_billboard_batch *b) {
+    if (!b) return;
+    b->count = 0;
+    b->dirty_lo = b->dirty_hi = 0;
+    b->version++;
+}
+
+int dg_billboard_batch_count(const dg_billboard_batch *b) { return b ? b->count : 0; }
+
+dg_result dg_billboard_batch_stats(const dg_billboard_batch *b, dg_billboard_stats *out) {
+    DGI_CHECK_ARG(b, "dg_billboard_batch_stats", "batch is NULL");
+    DGI_CHECK_ARG(out, "dg_billboard_batch_stats", "out is NULL");
+    *out = b->stats;
+    return DG_OK;
+}
+
+dg_result dg_billboard_batch_order(const dg_billboard_batch *b, uint32_t *out, int count) {
+    static const char *fn = "dg_billboard_batch_order";
+    DGI_CHECK_ARG(b, fn, "batch is NULL");
+    DGI_CHECK_ARG(out, fn, "out is NULL");
+    if (count < 0 || count > b->last_drawn)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: count %d outside 0..billboards drawn last (%d)", fn, count,
+                        b->last_drawn);
+    for (int i = 0; i < count; ++i) out[i] = b->last_sorted ? b->order[i] : (uint32_t)i;
+    return DG_OK;
+}
+
+/* ---- sorting ------------------------------------------------------------------ */
+
+/* Float to an unsigned key with the same order. */
+static inline uint32_t float_key(float f) {
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+/* Stable LSD radix sort of idx by keys, three 11-bit digits; passes whose
+ * digit is the same for every key are skipped. Result in keys/idx. */
+static void radix_sort(uint32_t *keys, uint32_t *idx, uint32_t *ktmp, uint32_t *itmp, int n) {
+    static const int shift[3] = {0, 11, 22};
+    uint32_t hist[3][2048];
+    memset(hist, 0, sizeof hist);
+    for (int i = 0; i < n; ++i) {
+        uint32_t k = keys[i];
+        hist[0][k & 2047u]++;
+        hist[1][(k >> 11) & 2047u]++;
+        hist[2][k >> 22]++;
+    }
+    uint32_t *sk = keys, *si = idx, *dk = ktmp, *di = itmp;
+    for (int p = 0; p < 3; ++p) {
+        uint32_t *h = hist[p];
+        if (h[(sk[0] >> shift[p]) & 2047u] == (uint32_t)n) continue;
+        uint32_t sum = 0;
+        for (int d = 0; d < 2048; ++d) {
+            uint32_t c = h[d];
+            h[d] = sum;
+            sum += c;
+        }
+        for (int i = 0; i < n; ++i) {
+            uint32_t k = sk[i];
+            uint32_t at = h[(k >> shift[p]) & 2047u]++;
+            dk[at] = k;
+            di[at] = si[i];
+        }
+        uint32_t *t = sk; sk = dk; dk = t;
+        t = si; si = di; di = t;
+    }
+    if (sk != keys) {
+        memcpy(keys, sk, (size_t)n * sizeof *keys);
+        memcpy(idx, si, (size_t)n * sizeof *idx);
+    }
+}
+
+/* Sort back to front (ascending z_eye: farthest first) if the camera's depth
+ * row or the data changed since the last sort. */
+static dg_result ensure_sorted(dg_billboard_batch *b, const bb_camera *cam) {
+    const dg_mat4 *v = &cam->view;
+    float row[4] = {v->m[2], v->m[6], v->m[10], v->m[14]};
+    int n = b->count;
+    if (b->order_valid && b->order_version == b->version && b->order_count == n && !memcmp(row, b->order_row, sizeof row))
+        return DG_OK;
+    if (!b->order) {
+        size_t cap = (size_t)b->capacity;
+        b->order = dgi_calloc(cap, sizeof(uint32_t));
+        b->order_new = dgi_calloc(cap, sizeof(uint32_t));
+        b->keys = dgi_calloc(cap, sizeof(uint32_t));
+        b->keys_tmp = dgi_calloc(cap, sizeof(uint32_t));
+        b->idx_tmp = dgi_calloc(cap, sizeof(uint32_t));
+        if (!b->order || !b->order_new || !b->keys || !b->keys_tmp || !b->idx_tmp) {
+            free(b->order); free(b->order_new); free(b->keys); free(b->keys_tmp); free(b->idx_tmp);
+            b->order = b->order_new = b->keys = b->keys_tmp = b->idx_tmp = NULL;
+            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory for sorting");
+        }
+    }
+    const bb_rec *r = b->recs;
+    for (int i = 0; i < n; ++i) {
+        float z = row[0] * r[i].pos[0] + row[1] * r[i].pos[1] + row[2] * r[i].pos[2] + row[3];
+        b->keys[i] = float_key(z);
+        b->order_new[i] = (uint32_t)i;
+    }
+    radix_sort(b->keys, b->order_new, b->keys_tmp, b->idx_tmp, n);
+    bool same = b->order_valid && b->order_count == n && !memcmp(b->order, b->order_new, (size_t)n * sizeof(uint32_t));
+    uint32_t *t = b->order;
+    b->order = b->order_new;
+    b->order_new = t;
+    if (!same) b->order_id++;
+    b->order_valid = true;
+    b->order_version = b->version;
+    b->order_count = n;
+    memcpy(b->order_row, row, sizeof row);
+    return DG_OK;
+}
+
+/* ---- shader pipelines ---------------------------------------------------------- */
+
+static const char *k_bb_vs =
+    "attribute vec3 a_position;  /* pivot, world */\n"
+    "attribute vec4 a_extra0;    /* width, height, cos, sin */\n"
+    "attribute vec4 a_extra1;    /* u0, v0, u1, v1 */\n"
+    "attribute vec4 a_color;\n"
+    "attribute vec2 a_uv;        /* corner, 0 or 1 */\n"
+    "uniform mat4 u_view;\n"
+    "uniform mat4 u_proj;\n"
+    "uniform vec3 u_eye;\n"
+    "uniform vec3 u_axis;\n"
+    "uniform vec3 u_cam_right;   /* unit */\n"
+    "uniform vec3 u_fallback;    /* axial: right when looking along the axis */\n"
+    "uniform vec2 u_pivot;\n"
+    "uniform vec2 u_px_to_ndc;\n"
+    "varying vec2 v_uv;\n"
+    "varying vec4 v_color;\n"
+    "varying vec3 v_eye_pos;\n"
+    "void main() {\n"
+    "    vec2 l = (a_uv - 0.5 - u_pivot) * a_extra0.xy;\n"
+    "    vec2 rl = vec2(a_extra0.z * l.x - a_extra0.w * l.y, a_extra0.w * l.x + a_extra0.z * l.y);\n"
+    "    v_uv = mix(a_extra1.xy, a_extra1.zw, a_uv);\n"
+    "    v_color = a_color;\n"
+    "#if DG_BB_MODE == 0\n"
+    "    vec4 eye = u_view * vec4(a_position, 1.0);\n"
+    "#ifdef DG_BB_PIXELS\n"
+    "    vec4 clip = u_proj * eye;\n"
+    "    clip.xy += rl * u_px_to_ndc * clip.w;\n"
+    "    gl_Position = clip;\n"
+    "#else\n"
+    "    eye.xy += rl;\n"
+    "    gl_Position = u_proj * eye;\n"
+    "#endif\n"
+    "    v_eye_pos = eye.xyz;\n"
+    "#else\n"
+    "    vec3 to_eye = u_eye - a_position;\n"
+    "#if DG_BB_MODE == 1\n"
+    "    vec3 n = to_eye * inversesqrt(max(dot(to_eye, to_eye), 1e-30));\n"
+    "    vec3 r = cross(u_axis, n);\n"
+    "    float rr = dot(r, r);\n"
+    "    vec3 alt = u_cam_right - dot(u_cam_right, n) * n;\n"
+    "    r = rr > 1e-8 ? r * inversesqrt(rr) : alt * inversesqrt(max(dot(alt, alt), 1e-30));\n"
+    "    vec3 u = cross(n, r);\n"
+    "#else\n"
+    "    vec3 r = cross(u_axis, to_eye);\n"
+    "    float rr = dot(r, r);\n"
+    "    r = (rr > 1e-8 * dot(to_eye, to_eye) && rr > 0.0) ? r * inversesqrt(max(rr, 1e-30)) : u_fallback;\n"
+    "    vec3 u = u_axis;\n"
+    "#endif\n"
+    "    vec4 eye = u_view * vec4(a_position + r * rl.x + u * rl.y, 1.0);\n"
+    "    v_eye_pos = eye.xyz;\n"
+    "    gl_Position = u_proj * eye;\n"
+    "#endif\n"
+    "}\n";
+
+static const char *k_bb_fs_head =
+    "varying vec2 v_uv;\n"
+    "varying vec4 v_color;\n"
+    "varying vec3 v_eye_pos;\n"
+    "#ifdef DG_BB_TEXTURE\n"
+    "uniform sampler2D u_texture;\n"
+    "#endif\n"
+    "#ifdef DG_BB_ALPHA_TEST\n"
+    "uniform float u_alpha_ref;\n"
+    "#endif\n";
+static const char *k_bb_fs_main =
+    "void main() {\n"
+    "    vec4 color = v_color;\n"
+    "#ifdef DG_BB_TEXTURE\n"
+    "    color *= texture2D(u_texture, v_uv);\n"
+    "#endif\n"
+    "#ifdef DG_BB_ALPHA_TEST\n"
+    "    if (color.a < u_alpha_ref) discard;\n"
+    "#endif\n";
+
+/* Program slot: fog variant + 1 (0: no fog) in bits 0..2, texture bit 3,
+ * alpha test bit 4. */
+static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool texture, bool alpha_test, dgi_program **out) {
+    int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0);
+    if (slot >= BB_PROGRAMS || fog_variant > 6) return dgi_fail(DG_ERR_STATE, "dg_billboard_batch_draw: unknown fog variant");
+    if (!b->program_ready[slot]) {
+        char defines[256];
+        snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s", (int)b->style.mode,
+                 b->style.size_in_pixels ? "#define DG_BB_PIXELS 1\n" : "", texture ? "#define DG_BB_TEXTURE 1\n" : "",
+                 alpha_test ? "#define DG_BB_ALPHA_TEST 1\n" : "");
+        char fog_defines[96] = "";
+        if (fog_variant >= 0)
+            snprintf(fog_defines, sizeof fog_defines, "#define DG_FEATURE_FOG 1\n#define DG_FOG_VARIANT %d\n", fog_variant);
+        strncat(defines, fog_defines, sizeof defines - strlen(defines) - 1);
+        const dgi_shader_feature *fog = &dgi_shader_feature_fog;
+        size_t len = strlen(k_bb_fs_head) + strlen(k_bb_fs_main) + 64 +
+                     (fog_variant >= 0 ? strlen(fog->fs_decl ? fog->fs_decl : "") + strlen(fog->fs_final ? fog->fs_final : "") : 0);
+        char *fs = malloc(len);
+        if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+        strcpy(fs, k_bb_fs_head);
+        if (fog_variant >= 0 && fog->fs_decl) strcat(fs, fog->fs_decl);
+        strcat(fs, k_bb_fs_main);
+        if (fog_variant >= 0 && fog->fs_final) strcat(fs, fog->fs_final);
+        strcat(fs, "    gl_FragColor = color;\n}\n");
+        dg_result r = dgi_program_build(b->ctx, "billboard shader", k_bb_vs, fs, defines, &b->programs[slot]);
+        free(fs);
+        if (r != DG_OK) return r;
+        b->program_ready[slot] = true;
+    }
+    *out = &b->programs[slot];
+    return DG_OK;
+}
+
+static void bind_rec_attributes(const void *base, GLsizei stride, bool instanced) {
+    const char *o = (const char *)base;
+    glEnableVertexAttribArray(DGI_ATTR_POSITION);
+    glEnableVertexAttribArray(DGI_ATTR_EXTRA0);
+    glEnableVertexAttribArray(DGI_ATTR_EXTRA1);
+    glEnableVertexAttribArray(DGI_ATTR_COLOR);
+    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, stride, o + offsetof(bb_rec, pos));
+    glVertexAttribPointer(DGI_ATTR_EXTRA0, 4, GL_FLOAT, GL_FALSE, stride, o + offsetof(bb_rec, shape));
+    glVertexAttribPointer(DGI_ATTR_EXTRA1, 4, GL_FLOAT, GL_FALSE, stride, o + offsetof(bb_rec, uv));
+    glVertexAttribPointer(DGI_ATTR_COLOR, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, o + offsetof(bb_rec, color));
+    if (instanced) {
+        glVertexAttribDivisor(DGI_ATTR_POSITION, 1);
+        glVertexAttribDivisor(DGI_ATTR_EXTRA0, 1);
+        glVertexAttribDivisor(DGI_ATTR_EXTRA1, 1);
+        glVertexAttribDivisor(DGI_ATTR_COLOR, 1);
+    }
+}
+
+static void unbind_attributes(bool instanced) {
+    if (instanced) {
+        glVertexAttribDivisor(DGI_ATTR_POSITION, 0);
+        glVertexAttribDivisor(DGI_ATTR_EXTRA0, 0);
+        glVertexAttribDivisor(DGI_ATTR_EXTRA1, 0);
+        glVertexAttribDivisor(DGI_ATTR_COLOR, 0);
+    }
+    glDisableVertexAttribArray(DGI_ATTR_POSITION);
+    glDisableVertexAttribArray(DGI_ATTR_EXTRA0);
+    glDisableVertexAttribArray(DGI_ATTR_EXTRA1);
+    glDisableVertexAttribArray(DGI_ATTR_COLOR);
+    glDisableVertexAttribArray(DGI_ATTR_UV);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+}
+
+/* Buffers keep their full capacity; a write covering all of it replaces
+ * the storage (no wait for draws still reading the old contents). */
+static void upload(GLenum target, size_t offset, size_t bytes, size_t capacity_bytes, const void *data) {
+    if (offset == 0 && bytes >= capacity_bytes) glBufferData(target, (GLsizeiptr)bytes, data, GL_DYNAMIC_DRAW);
+    else glBufferSubData(target, (GLintptr)offset, (GLsizeiptr)bytes, data);
+}
+
+static void expand_recs(const bb_rec *recs, int first, int count, bb_vert_expanded *dst) {
+    static const uint8_t corner[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+    for (int i = 0; i < count; ++i) {
+        const bb_rec *r = &recs[first + i];
+        for (int k = 0; k < 4; ++k) {
+            dst->rec = *r;
+            dst->corner[0] = corner[k][0];
+            dst->corner[1] = corner[k][1];
+            dst->corner[2] = dst->corner[3] = 0;
+            ++dst;
+        }
+    }
+}
+
+/* Bring the GPU copy up to date for the shader pipelines; returns the number
+ * of billboards whose vertex/instance data was rewritten. */
+static dg_result shader_upload(dg_billboard_batch *b, bool sorted, int *rewritten) {
+    int n = b->count;
+    size_t cap = (size_t)b->capacity;
+    bool dirty = b->dirty_hi > b->dirty_lo;
+    int lo = b->dirty_lo, hi = b->dirty_hi < n ? b->dirty_hi : n;
+    *rewritten = 0;
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    if (b->path == BB_INSTANCED) {
+        size_t whole = (size_t)n * sizeof(bb_rec), cap_bytes = cap * sizeof(bb_rec);
+        if (sorted) {
+            if (!b->gpu_sorted || b->gpu_order_id != b->order_id || dirty) {
+                if (!ensure_staging(b, whole)) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+                bb_rec *dst = b->staging;
+                const uint32_t *order = b->order;
+                for (int i = 0; i < n; ++i) dst[i] = b->recs[order[i]];
+                upload(GL_ARRAY_BUFFER, 0, whole, cap_bytes, dst);
+                *rewritten = n;
+                b->gpu_sorted = true;
+                b->gpu_order_id = b->order_id;
+            }
+        } else if (b->gpu_sorted) {
+            upload(GL_ARRAY_BUFFER, 0, whole, cap_bytes, b->recs);
+            *rewritten = n;
+            b->gpu_sorted = false;
+        } else if (dirty && hi > lo) {
+            upload(GL_ARRAY_BUFFER, (size_t)lo * sizeof(bb_rec), (size_t)(hi - lo) * sizeof(bb_rec), cap_bytes,
+                   b->recs + lo);
+            *rewritten = hi - lo;
+        }
+    } else {
+        /* Vertices stay in index order; sorting writes a second index buffer. */
+        if (dirty && hi > lo) {
+            size_t per = 4 * sizeof(bb_vert_expanded);
+            if (!ensure_staging(b, (size_t)(hi - lo) * per))
+                return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+            expand_recs(b->recs, lo, hi - lo, b->staging);
+            upload(GL_ARRAY_BUFFER, (size_t)lo * per, (size_t)(hi - lo) * per, cap * per, b->staging);
+            *rewritten = hi - lo;
+        }
+        if (sorted && (!b->gpu_sorted || b->gpu_order_id != b->order_id)) {
+            size_t bytes = (size_t)n * 6 * (b->index32 ? 4 : 2);
+            if (!ensure_staging(b, bytes)) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+            write_order_indices(b->staging, b->order, n, b->index32);
+            if (!b->sorted_ibo) glGenBuffers(1, &b->sorted_ibo);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->sorted_ibo);
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)bytes, b->staging, GL_STREAM_DRAW);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+            b->gpu_order_id = b->order_id;
+        }
+        b->gpu_sorted = sorted;
+    }
+    b->dirty_lo = b->dirty_hi = 0;
+    return DG_OK;
+}
+
+static void set_vec2(dgi_program *p, const char *name, float x, float y) {
+    GLint l = dgi_uniform(p, name);
+    if (l >= 0) glUniform2f(l, x, y);
+}
+
+/* Fog colour that makes the blend mode fade correctly: additive batches
+ * must add nothing in dense fog, multiplicative ones multiply by white. */
+static dg_vec3 fog_color_for(dg_blend blend, dg_vec3 fog) {
+    if (blend == DG_BLEND_ADD) return dg_v3(0, 0, 0);
+    if (blend == DG_BLEND_MULTIPLY) return dg_v3(1, 1, 1);
+    return fog;
+}
+
+static void apply_depth_blend(const dg_billboard_draw_desc *d) {
+    if (d->no_depth_test) glDisable(GL_DEPTH_TEST);
+    else glEnable(GL_DEPTH_TEST);
+    glDepthMask(d->no_depth_write ? GL_FALSE : GL_TRUE);
+    glDisable(GL_CULL_FACE); /* billboards are seen from both sides */
+    dgi_apply_blend(d->blend);
+}
+
+static void restore_depth_blend(void) {
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+}
+
+static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc *d, const bb_camera *cam, bool fog) {
+    dg_context *ctx = b->ctx;
+    dgi_draw_state st;
+    memset(&st, 0, sizeof st);
+    st.render = &ctx->render;
+    st.fog = fog;
+    const dgi_shader_feature *ff = &dgi_shader_feature_fog;
+    int fog_variant = -1;
+    if (fog) fog_variant = ff->variant ? (int)ff->variant(ctx, &st) : 0;
+    dgi_program *prog = NULL;
+    dg_result r = get_program(b, fog_variant, d->texture != NULL, d->alpha_test > 0, &prog);
+    if (r != DG_OK) return r;
+    int rewritten = 0;
+    r = shader_upload(b, d->sort, &rewritten);
+    if (r != DG_OK) {
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+        return r;
+    }
+    b->stats.rewritten = rewritten;
+
+    dgi_program_use(prog);
+    dgi_set_mat4(prog, "u_view", &cam->view);
+    dgi_set_mat4(prog, "u_proj", &cam->proj);
+    dgi_set_vec3(prog, "u_eye", cam->eye);
+    dgi_set_vec3(prog, "u_axis", b->style.axis);
+    dgi_set_vec3(prog, "u_cam_right", cam->right_unit);
+    dgi_set_vec3(prog, "u_fallback", cam->axial_fallback);
+    set_vec2(prog, "u_pivot", b->style.pivot.x, b->style.pivot.y);
+    set_vec2(prog, "u_px_to_ndc", cam->px_to_ndc[0], cam->px_to_ndc[1]);
+    int unit = 0;
+    if (d->texture) dgi_set_texture(prog, "u_texture", d->texture, unit++);
+    if (d->alpha_test > 0) dgi_set_float(prog, "u_alpha_ref", d->alpha_test);
+    if (fog && ff->bind) {
+        ff->bind(ctx, prog, &st, &unit);
+        dgi_set_vec3(prog, "u_fog_color", fog_color_for(d->blend, ctx->render.fog.color));
+    }
+    apply_depth_blend(d);
+    int n = b->count;
+    if (b->path == BB_INSTANCED) {
+        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+        bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), true);
+        glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
+        glEnableVertexAttribArray(DGI_ATTR_UV);
+        glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, 4, NULL);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+    } else {
+        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+        bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)sizeof(bb_vert_expanded), false);
+        glEnableVertexAttribArray(DGI_ATTR_UV);
+        glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, (GLsizei)sizeof(bb_vert_expanded),
+                              (const void *)offsetof(bb_vert_expanded, corner));
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->gpu_sorted ? b->sorted_ibo : b->ibo);
+        glDrawElements(GL_TRIANGLES, n * 6, b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT, NULL);
+    }
+    b->stats.draw_calls = 1;
+    unbind_attributes(b->path == BB_INSTANCED);
+    for (int u = unit - 1; u >= 0; --u) {
+        glActiveTexture(GL_TEXTURE0 + (GLenum)u);
+        glBindTexture(GL_TEXTURE_2D, 0);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    restore_depth_blend();
+    glUseProgram(0);
+    return DG_OK;
+}
+
+/* ---- fixed pipeline ---------------------------------------------------------------- */
+#if defined(DMGL_HAVE_FIXED)
+
+/* The part of the camera the ES 1.1 corners depend on. */
+static void fixed_camera_key(const dg_billboard_batch *b, const bb_camera *c, float key[24]) {
+    memset(key, 0, 24 * sizeof(float));
+    if (b->style.mode == DG_BILLBOARD_SCREEN) {
+        /* world-size screen billboards do not move with the camera's position */
+        const float k[6] = {c->right.x, c->right.y, c->right.z, c->up.x, c->up.y, c->up.z};
+        memcpy(key, k, sizeof k);
+        if (b->style.size_in_pixels) {
+            memcpy(key + 6, c->w_row, sizeof c->w_row);
+            key[10] = c->kx;
+            key[11] = c->ky;
+        }
+    } else {
+        const float k[9] = {c->eye.x, c->eye.y, c->eye.z, c->right_unit.x, c->right_unit.y, c->right_unit.z,
+                            c->axial_fallback.x, c->axial_fallback.y, c->axial_fallback.z};
+        memcpy(key, k, sizeof k);
+    }
+}
+
+/* Corners of billboards first..first+count-1 of the draw order (order NULL:
+ * index order) into dst, four vertices each: (0,0), (1,0), (0,1), (1,1). */
+static void fixed_write(const dg_billboard_batch *b, const bb_camera *c, const uint32_t *order, int first, int count,
+                        bb_vert_fixed *dst) {
+    const dg_billboard_style *s = &b->style;
+    const float ox = 0.5f + s->pivot.x, oy = 0.5f + s->pivot.y;
+    const bool constant_basis = s->mode == DG_BILLBOARD_SCREEN && !s->size_in_pixels;
+    dg_vec3 R = c->right, U = c->up;
+    for (int i = first; i < first + count; ++i) {
+        const bb_rec *r = &b->recs[order ? order[i] : (uint32_t)i];
+        dg_vec3 p = v3(r->pos[0], r->pos[1], r->pos[2]);
+        if (!constant_basis) bb_basis(c, s, p, &R, &U, NULL);
+        const float w = r->shape[0], h = r->shape[1], cs = r->shape[2], sn = r->shape[3];
+        /* rotated, scaled axes: corner = base + A * cx + B * cy */
+        const float ax = (cs * R.x + sn * U.x) * w, ay = (cs * R.y + sn * U.y) * w, az = (cs * R.z + sn * U.z) * w;
+        const float bx = (cs * U.x - sn * R.x) * h, by = (cs * U.y - sn * R.y) * h, bz = (cs * U.z - sn * R.z) * h;
+        const float x0 = p.x - ax * ox - bx * oy, y0 = p.y - ay * ox - by * oy, z0 = p.z - az * ox - bz * oy;
+        const float u0 = r->uv[0], v0 = r->uv[1], u1 = r->uv[2], v1 = r->uv[3];
+        bb_vert_fixed *q = dst + (size_t)(i - first) * 4;
+        q[0].pos[0] = x0;           q[0].pos[1] = y0;           q[0].pos[2] = z0;
+        q[1].pos[0] = x0 + ax;      q[1].pos[1] = y0 + ay;      q[1].pos[2] = z0 + az;
+        q[2].pos[0] = x0 + bx;      q[2].pos[1] = y0 + by;      q[2].pos[2] = z0 + bz;
+        q[3].pos[0] = x0 + ax + bx; q[3].pos[1] = y0 + ay + by; q[3].pos[2] = z0 + az + bz;
+        q[0].uv[0] = u0; q[0].uv[1] = v0;
+        q[1].uv[0] = u1; q[1].uv[1] = v0;
+        q[2].uv[0] = u0; q[2].uv[1] = v1;
+        q[3].uv[0] = u1; q[3].uv[1] = v1;
+        memcpy(q[0].color, r->color, 4);
+        memcpy(q[1].color, r->color, 4);
+        memcpy(q[2].color, r->color, 4);
+        memcpy(q[3].color, r->color, 4);
+    }
+}
+
+static dg_result fixed_upload(dg_billboard_batch *b, const bb_camera *cam, bool sorted, int *rewritten) {
+    int n = b->count;
+    float key[24];
+    fixed_camera_key(b, cam, key);
+    bool camera_same = b->gpu_camera_valid && !memcmp(key, b->gpu_camera, sizeof key);
+    bool order_same = sorted ? (b->gpu_sorted && b->gpu_order_id == b->order_id) : !b->gpu_sorted;
+    bool dirty = b->dirty_hi > b->dirty_lo;
+    int lo = b->dirty_lo, hi = b->dirty_hi < n ? b->dirty_hi : n;
+    size_t cap_bytes = (size_t)b->capacity * 4 * sizeof(bb_vert_fixed);
+    *rewritten = 0;
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    if (!camera_same || !order_same || (sorted && dirty)) {
+        size_t bytes = (size_t)n * 4 * sizeof(bb_vert_fixed);
+        if (!ensure_staging(b, bytes)) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+        fixed_write(b, cam, sorted ? b->order : NULL, 0, n, b->staging);
+        upload(GL_ARRAY_BUFFER, 0, bytes, cap_bytes, b->staging);
+        *rewritten = n;
+    } else if (dirty && hi > lo) {
+        size_t per = 4 * sizeof(bb_vert_fixed);
+        if (!ensure_staging(b, (size_t)(hi - lo) * per))
+            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
+        fixed_write(b, cam, NULL, lo, hi - lo, b->staging);
+        upload(GL_ARRAY_BUFFER, (size_t)lo * per, (size_t)(hi - lo) * per, cap_bytes, b->staging);
+        *rewritten = hi - lo;
+    }
+    memcpy(b->gpu_camera, key, sizeof key);
+    b->gpu_camera_valid = true;
+    b->gpu_sorted = sorted;
+    b->gpu_order_id = b->order_id;
+    b->dirty_lo = b->dirty_hi = 0;
+    return DG_OK;
+}
+
+static dg_result fixed_draw(dg_billboard_batch *b, const dg_billboard_draw_desc *d, const bb_camera *cam, bool fog) {
+    dg_context *ctx = b->ctx;
+    int rewritten = 0;
+    dg_result r = fixed_upload(b, cam, d->sort, &rewritten);
+    if (r != DG_OK) {
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+        return r;
+    }
+    b->stats.rewritten = rewritten;
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(cam->proj.m);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixf(cam->view.m);
+    glDisable(GL_LIGHTING);
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->ibo);
+    const GLsizei stride = (GLsizei)sizeof(bb_vert_fixed);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, stride, (const void *)offsetof(bb_vert_fixed, pos));
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(4, GL_UNSIGNED_BYTE, stride, (const void *)offsetof(bb_vert_fixed, color));
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glActiveTexture(GL_TEXTURE0);
+    glClientActiveTexture(GL_TEXTURE0);
+    if (d->texture) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, d->texture->name);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, stride, (const void *)offsetof(bb_vert_fixed, uv));
+    } else {
+        glDisable(GL_TEXTURE_2D);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    if (d->alpha_test > 0) {
+        glEnable(GL_ALPHA_TEST);
+        glAlphaFunc(GL_GEQUAL, d->alpha_test);
+    }
+    dgi_draw_state st;
+    memset(&st, 0, sizeof st);
+    st.render = &ctx->render;
+    st.fog = fog;
+    dgi_fixed_pass fd;
+    memset(&fd, 0, sizeof fd);
+    fd.next_unit = 1;
+    const dgi_fixed_feature *ff = &dgi_fixed_feature_fog;
+    if (fog && ff->begin) {
+        r = ff->begin(ctx, &st, &fd);
+        dg_vec3 fc = fog_color_for(d->blend, ctx->render.fog.color);
+        const float col[4] = {fc.x, fc.y, fc.z, 1.0f};
+        glFogfv(GL_FOG_COLOR, col);
+    }
+    if (r == DG_OK) {
+        apply_depth_blend(d);
+        glDrawElements(GL_TRIANGLES, b->count * 6, b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT, NULL);
+        b->stats.draw_calls = 1;
+    }
+    if (fog && ff->end) ff->end(ctx, &st, &fd);
+    glDisable(GL_ALPHA_TEST);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    glDisable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    glColor4f(1, 1, 1, 1);
+    restore_depth_blend();
+    return r;
+}
+#endif
+
+dg_result dg_billboard_batch_draw(dg_billboard_batch *b, const dg_billboard_draw_desc *desc) {
+    static const char *fn = "dg_billboard_batch_draw";
+    DGI_CHECK_ARG(b, fn, "batch is NULL");
+    dg_billboard_draw_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    DGI_CHECK_ARG((unsigned)d.blend <= DG_BLEND_MULTIPLY, fn, "unknown blend mode");
+    DGI_CHECK_ARG(dgi_finite(d.alpha_test) && d.alpha_test >= 0 && d.alpha_test <= 1, fn, "alpha_test must be in 0..1");
+    dg_context *ctx = b->ctx;
+    if (d.texture) {
+        DGI_CHECK_ARG(d.texture->ctx == ctx, fn, "the texture belongs to another context");
+        DGI_CHECK_ARG(d.texture->type == DG_TEXTURE_2D, fn, "the texture must be 2D");
+    }
+    bb_camera cam;
+    dg_result r = camera_init(ctx, &b->style, &cam, fn);
+    if (r != DG_OK) return r;
+    dgi_ensure_current(ctx);
+    b->stats.draw_calls = 0;
+    b->stats.billboards = b->count;
+    b->stats.rewritten = 0;
+    b->stats.sorted = false;
+    b->last_drawn = 0;
+    b->last_sorted = false;
+    if (b->count == 0) return DG_OK;
+    if (d.sort) {
+        r = ensure_sorted(b, &cam);
+        if (r != DG_OK) return r;
+    }
+    bool fog = ctx->render.fog_enabled && !d.no_fog;
+#if defined(DMGL_HAVE_FIXED)
+    if (b->path == BB_FIXED) r = fixed_draw(b, &d, &cam, fog);
+    else
+#endif
+        r = shader_draw(b, &d, &cam, fog);
+    if (r != DG_OK) return r;
+    b->stats.sorted = d.sort;
+    b->stats.total_draw_calls += b->stats.draw_calls;
+    b->last_drawn = b->count;
+    b->last_sorted = d.sort;
+    return dgi_gl_check(ctx, fn);
+}
