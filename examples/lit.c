@@ -1,0 +1,35 @@
+/* The reference scene: a lit Suzanne, the same code on ES 1.1, 2.0 and 3.x.
+ * usage: example_lit [es1|es2|es3] [out.png] */
+#include <dmgl/dmgl.h>
+#include <stdio.h>
+
+int main(int argc, char **argv) {
+    dg_context_desc cd = {.width = 320, .height = 240};
+    if (argc > 1) dg_profile_parse(argv[1], &cd.profile);
+    dg_context *ctx;
+    if (dg_context_create(&cd, &ctx) != DG_OK) return fprintf(stderr, "%s\n", dg_last_error()), 1;
+
+    dg_mesh_data data;
+    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true, .z_up = true},
+                      &data) != DG_OK)
+        dg_mesh_data_sphere(1.0f, 48, 32, &data); /* no model: a sphere will do */
+    dg_mesh *mesh;
+    dg_mesh_create(ctx, &data, &mesh);
+    dg_mesh_data_free(&data);
+
+    dg_set_camera_look_at(ctx, dg_v3(0, 0.5f, 3), dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45, 320.0f / 240, 0.1f, 50);
+    dg_set_light(ctx, &(dg_light){.direction = {-0.5f, -0.6f, -0.7f}, .ambient = {0.15f, 0.15f, 0.15f}});
+    dg_material gold = {.diffuse = {0.85f, 0.6f, 0.25f, 1}, .specular = {0.6f, 0.6f, 0.5f}, .shininess = 40};
+
+    for (int frame = 0; frame < 30; ++frame) {
+        dg_clear(ctx, 0.1f, 0.1f, 0.15f, 1);
+        dg_draw(ctx, &(dg_draw_desc){.mesh = mesh, .material = &gold,
+                                     .model = dg_mat4_rotate(dg_v3(0, 1, 0), frame * 0.05f)});
+        dg_context_finish_frame(ctx);
+    }
+    dg_save_framebuffer_png(ctx, argc > 2 ? argv[2] : "lit.png");
+    printf("%s backend on %s\n", dg_backend_name(dg_context_backend(ctx)), dg_context_caps(ctx)->renderer);
+    dg_mesh_destroy(mesh);
+    dg_context_destroy(ctx);
+    return 0;
+}

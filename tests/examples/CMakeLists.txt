@@ -1,0 +1,15 @@
+# Every example builds and runs headless on every profile, and writes a
+# non-empty image that is not a single flat colour.
+if(DMGL_BUILD_EXAMPLES)
+  add_executable(check_example_image check_example_image.c)
+  target_link_libraries(check_example_image PRIVATE dmgl_static m)
+  foreach(tgt ${DMGL_EXAMPLE_TARGETS})
+    foreach(p ${DMGL_ALL_PROFILES})
+      set(png ${CMAKE_BINARY_DIR}/test-out/${tgt}.${p}.png)
+      add_test(NAME ${tgt}.${p}
+               COMMAND sh -c "$<TARGET_FILE:${tgt}> ${p} ${png} && $<TARGET_FILE:check_example_image> ${png}"
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples)
+      set_tests_properties(${tgt}.${p} PROPERTIES LABELS "${p}" TIMEOUT 120 ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
+    endforeach()
+  endforeach()
+endif()
