@@ -1,4 +1,517 @@
-/* shadow mapping: placeholder feature (never enabled) until the effect lands. */
+/* Shadow mapping on the shader backend: depth from the light into a depth
+ * texture (or packed into RGBA8 without one), looked up with PCF in the lit
+ * shader through the `shadowmap` feature (fs_shadow hook).
+ *
+ * The shadow map is context state kept here, in a small registry keyed by
+ * context (dg_set_shadow_map), because dg_draw_desc has no field for it.
+ *
+ * PCF: a box of `width` texels centred on the lookup point, integrated
+ * exactly over the texels it overlaps: (width+1)^2 nearest comparisons
+ * weighted by the overlap (1 - frac, 1, ..., 1, frac per axis), which is
+ * what bilinear PCF generalises to; the result is a linear ramp across the
+ * edge rather than the stipple of point taps.
+ *
+ * Depth comparison happens in linear light-space depth (world units), so
+ * one bias formula serves orthographic and perspective light cameras:
+ *   bias = texel * bias_scale * (1 + 0.75 (width + 1) tan(theta))
+ * with texel the world size of a shadow-map texel at that depth and theta
+ * the angle between the geometric normal and the light: a texel whose
+ * centre is k texels away on a surface sloped by theta holds the surface
+ * k*texel*tan(theta) nearer, and the box reaches (width+1)/2 texels each
+ * way (sqrt(2) times that diagonally). */
 #include "shader/shader_backend.h"
+#include "dmgl/effect_shadow.h"
 
-const dgi_shader_feature dgi_shader_feature_shadowmap = {.name = "shadowmap"};
+#include <math.h>
+#include <pthread.h>
+#include <string.h>
+
+struct dg_shadow_map {
+    dg_context *ctx;
+    int size, width; /* width 0: hard edges */
+    dg_shadow_map_storage storage;
+    float darkness, bias_scale;
+    GLuint fbo, tex, depth_rb;
+    dgi_program depth_prog;
+    bool rendered, perspective;
+    dg_mat4 view, proj, tex_proj;
+    float znear, zfar;
+    float texel_const, texel_per_depth, texel_world;
+};
+
+/* ---- Registry: the shadow map of each context ---------------------------- */
+
+#define DGI_MAX_SHADOW_CONTEXTS 64
+static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct {
+    const dg_context *ctx;
+    dg_shadow_map *map;
+} g_active[DGI_MAX_SHADOW_CONTEXTS];
+
+static dg_shadow_map *registry_get(const dg_context *ctx) {
+    dg_shadow_map *m = NULL;
+    pthread_mutex_lock(&g_lock);
+    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
+        if (g_active[i].ctx == ctx) m = g_active[i].map;
+    pthread_mutex_unlock(&g_lock);
+    return m;
+}
+
+/* map NULL removes ctx's entry. False when the table is full. */
+static bool registry_set(const dg_context *ctx, dg_shadow_map *map) {
+    bool ok = false;
+    pthread_mutex_lock(&g_lock);
+    int free_slot = -1;
+    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i) {
+        if (g_active[i].ctx == ctx) {
+            g_active[i].ctx = map ? ctx : NULL;
+            g_active[i].map = map;
+            ok = true;
+            break;
+        }
+        if (!g_active[i].ctx && free_slot < 0) free_slot = i;
+    }
+    if (!ok && !map) ok = true;
+    if (!ok && free_slot >= 0) {
+        g_active[free_slot].ctx = ctx;
+        g_active[free_slot].map = map;
+        ok = true;
+    }
+    pthread_mutex_unlock(&g_lock);
+    return ok;
+}
+
+static void registry_forget_map(const dg_shadow_map *map) {
+    pthread_mutex_lock(&g_lock);
+    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
+        if (g_active[i].map == map) g_active[i].ctx = NULL, g_active[i].map = NULL;
+    pthread_mutex_unlock(&g_lock);
+}
+
+/* ---- Depth pass program ---------------------------------------------------- */
+
+static const char *k_depth_vs = "attribute vec3 a_position;\n"
+                                "uniform mat4 u_mvp;\n"
+                                "varying vec2 v_zw;\n"
+                                "void main() {\n"
+                                "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
+                                "    v_zw = gl_Position.zw;\n"
+                                "}\n";
+/* Packed: window depth z in [0,1) split into three exact base-255 digits
+ * (floor, not fract tricks, so 8-bit rounding cannot carry). The depth
+ * texture path writes no colour (there is no colour attachment). */
+static const char *k_depth_fs = "varying vec2 v_zw;\n"
+                                "void main() {\n"
+                                "#ifdef DG_SM_PACKED\n"
+                                "    float z = clamp(v_zw.x / v_zw.y * 0.5 + 0.5, 0.0, 0.99999);\n"
+                                "    float v = z * 255.0;\n"
+                                "    float r = floor(v);\n"
+                                "    v = (v - r) * 255.0;\n"
+                                "    float g = floor(v);\n"
+                                "    v = (v - g) * 255.0;\n"
+                                "    float b = floor(v);\n"
+                                "    gl_FragColor = vec4(r, g, b, 255.0) / 255.0;\n"
+                                "#else\n"
+                                "    gl_FragColor = vec4(1.0);\n"
+                                "#endif\n"
+                                "}\n";
+
+/* ---- Lit shader feature ---------------------------------------------------- */
+
+static bool sm_enabled(dg_context *ctx, const dgi_draw_state *st) {
+    if (!st->lit) return false;
+    dg_shadow_map *m = registry_get(ctx);
+    return m && m->rendered;
+}
+
+/* Variant: box width (1..7, 0 = hard edges) + 8 if packed + 16 if perspective. */
+static unsigned sm_variant(dg_context *ctx, const dgi_draw_state *st) {
+    (void)st;
+    dg_shadow_map *m = registry_get(ctx);
+    if (!m) return 0;
+    return (unsigned)m->width + (m->storage == DG_SHADOW_MAP_PACKED_RGBA8 ? 8u : 0u) + (m->perspective ? 16u : 0u);
+}
+
+static void sm_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
+    (void)st;
+    dg_shadow_map *m = registry_get(ctx);
+    if (!m) return;
+    glActiveTexture(GL_TEXTURE0 + (GLenum)*unit);
+    glBindTexture(GL_TEXTURE_2D, m->tex);
+    glActiveTexture(GL_TEXTURE0);
+    dgi_set_int(p, "u_shadow_map", *unit);
+    (*unit)++;
+    dgi_set_mat4(p, "u_shadow_view", &m->view);
+    dgi_set_mat4(p, "u_shadow_proj", &m->tex_proj);
+    dgi_set_vec4(p, "u_shadow_params", dg_v4(m->znear, m->zfar, (float)m->size, m->darkness));
+    float slope = m->bias_scale * (m->width ? 0.75f * (float)(m->width + 1) : 1.0f);
+    dgi_set_vec4(p, "u_shadow_bias", dg_v4(m->texel_const, m->texel_per_depth, slope, m->bias_scale));
+}
+
+const dgi_shader_feature dgi_shader_feature_shadowmap = {
+    .name = "shadowmap",
+    .fs_decl =
+        "#if DG_SHADOWMAP_VARIANT >= 16\n"
+        "#define DG_SM_PERSPECTIVE 1\n"
+        "#define DG_SM_V1 (DG_SHADOWMAP_VARIANT - 16)\n"
+        "#else\n"
+        "#define DG_SM_V1 DG_SHADOWMAP_VARIANT\n"
+        "#endif\n"
+        "#if DG_SM_V1 >= 8\n"
+        "#define DG_SM_PACKED 1\n"
+        "#define DG_SM_WIDTH (DG_SM_V1 - 8)\n"
+        "#else\n"
+        "#define DG_SM_WIDTH DG_SM_V1\n"
+        "#endif\n"
+        "#if defined(DG_GLSL3) || defined(DG_HIGHP)\n"
+        "uniform highp sampler2D u_shadow_map;\n"
+        "#else\n"
+        "uniform mediump sampler2D u_shadow_map;\n"
+        "#endif\n"
+        "uniform mat4 u_shadow_view;   /* world -> light view */\n"
+        "uniform mat4 u_shadow_proj;   /* light view -> shadow texture (xy in 0..1 after /w) */\n"
+        "uniform vec4 u_shadow_params; /* near, far, size, darkness */\n"
+        "uniform vec4 u_shadow_bias;   /* texel world size: const, per unit depth; slope, constant factor */\n"
+        "float dg_shadow_linear(vec2 uv) {\n"
+        "#ifdef DG_SM_PACKED\n"
+        "    float z = dot(texture2D(u_shadow_map, uv).rgb, vec3(1.0, 1.0 / 255.0, 1.0 / 65025.0));\n"
+        "#else\n"
+        "    float z = texture2D(u_shadow_map, uv).r;\n"
+        "#endif\n"
+        "    float zn = u_shadow_params.x, zf = u_shadow_params.y;\n"
+        "#ifdef DG_SM_PERSPECTIVE\n"
+        "    return 2.0 * zn * zf / (zf + zn - (2.0 * z - 1.0) * (zf - zn));\n"
+        "#else\n"
+        "    return zn + z * (zf - zn);\n"
+        "#endif\n"
+        "}\n"
+        "float dg_shadow_lit(vec3 to_light) {\n"
+        "    vec4 lv = u_shadow_view * vec4(v_world_pos, 1.0);\n"
+        "    float ref = -lv.z;\n"
+        "    vec4 sc = u_shadow_proj * lv;\n"
+        "    if (sc.w <= 0.0 || ref > u_shadow_params.y) return 1.0;\n"
+        "    vec2 uv = sc.xy / sc.w;\n"
+        "    if (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0) return 1.0;\n"
+        "    float c = clamp(dot(normalize(v_world_normal), to_light), 0.05, 1.0);\n"
+        "    float tan_t = min(sqrt(1.0 - c * c) / c, 10.0);\n"
+        "    float texel = u_shadow_bias.x + u_shadow_bias.y * ref;\n"
+        "    float test = ref - texel * (u_shadow_bias.w + u_shadow_bias.z * tan_t);\n"
+        "#if DG_SM_WIDTH == 0\n"
+        "    return test <= dg_shadow_linear(uv) ? 1.0 : 0.0;\n"
+        "#else\n"
+        "    /* texel i covers [i - 0.5, i + 0.5] in tc; the box [tc - w/2, tc + w/2] */\n"
+        "    vec2 start = uv * u_shadow_params.z - 0.5 * float(DG_SM_WIDTH);\n"
+        "    vec2 first = floor(start);\n"
+        "    vec2 fr = start - first;\n"
+        "    float lit = 0.0;\n"
+        "    for (int j = 0; j <= DG_SM_WIDTH; ++j) {\n"
+        "        float wy = j == 0 ? 1.0 - fr.y : (j == DG_SM_WIDTH ? fr.y : 1.0);\n"
+        "        for (int i = 0; i <= DG_SM_WIDTH; ++i) {\n"
+        "            float wx = i == 0 ? 1.0 - fr.x : (i == DG_SM_WIDTH ? fr.x : 1.0);\n"
+        "            vec2 t = (first + vec2(float(i), float(j)) + 0.5) / u_shadow_params.z;\n"
+        "            lit += test <= dg_shadow_linear(t) ? wx * wy : 0.0;\n"
+        "        }\n"
+        "    }\n"
+        "    return lit / float(DG_SM_WIDTH * DG_SM_WIDTH);\n"
+        "#endif\n"
+        "}\n",
+    .fs_shadow = "#ifdef DG_LIT\n"
+                 "    if (ndl > 0.0) shadow *= 1.0 - u_shadow_params.w * (1.0 - dg_shadow_lit(l));\n"
+                 "#endif\n",
+    .enabled = sm_enabled,
+    .variant = sm_variant,
+    .bind = sm_bind,
+};
+
+/* ---- Objects ------------------------------------------------------------------- */
+
+typedef struct fbo_save {
+    GLuint fbo;
+    int viewport[4];
+    int format;
+} fbo_save;
+
+static fbo_save fbo_push(dg_context *ctx) {
+    fbo_save s;
+    s.fbo = ctx->bound_fbo;
+    memcpy(s.viewport, ctx->viewport, sizeof s.viewport);
+    s.format = ctx->bound_format;
+    return s;
+}
+
+static void fbo_pop(dg_context *ctx, const fbo_save *s) {
+    dgi_bind_framebuffer(ctx, s->fbo, s->viewport[2], s->viewport[3]);
+    memcpy(ctx->viewport, s->viewport, sizeof s->viewport);
+    glViewport(s->viewport[0], s->viewport[1], s->viewport[2], s->viewport[3]);
+    ctx->bound_format = s->format;
+}
+
+static void release_gl(dg_shadow_map *m) {
+    dg_context *ctx = m->ctx;
+    if (m->fbo) ctx->fbo.delete_framebuffers(1, &m->fbo);
+    if (m->depth_rb) ctx->fbo.delete_renderbuffers(1, &m->depth_rb);
+    if (m->tex) glDeleteTextures(1, &m->tex);
+    m->fbo = m->depth_rb = m->tex = 0;
+}
+
+/* Texture + framebuffer for the storage; false (GL objects released) when
+ * the framebuffer is incomplete. */
+static bool make_targets(dg_shadow_map *m) {
+    dg_context *ctx = m->ctx;
+    const dgi_fbo_api *f = &ctx->fbo;
+    bool depth_tex = m->storage == DG_SHADOW_MAP_DEPTH_TEXTURE;
+    glGenTextures(1, &m->tex);
+    glBindTexture(GL_TEXTURE_2D, m->tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    if (depth_tex)
+        glTexImage2D(GL_TEXTURE_2D, 0, dgi_es3(ctx) ? GL_DEPTH_COMPONENT24 : GL_DEPTH_COMPONENT, m->size, m->size, 0,
+                     GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, NULL);
+    else
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m->size, m->size, 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    f->gen_framebuffers(1, &m->fbo);
+    f->bind_framebuffer(GL_FRAMEBUFFER, m->fbo);
+    if (depth_tex) {
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m->tex, 0);
+    } else {
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m->tex, 0);
+        f->gen_renderbuffers(1, &m->depth_rb);
+        f->bind_renderbuffer(GL_RENDERBUFFER, m->depth_rb);
+        f->renderbuffer_storage(GL_RENDERBUFFER, ctx->caps.fbo_depth24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16,
+                                m->size, m->size);
+        f->bind_renderbuffer(GL_RENDERBUFFER, 0);
+        f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m->depth_rb);
+    }
+    bool ok = f->check_framebuffer_status(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    while (glGetError() != GL_NO_ERROR) ok = false;
+    if (!ok) release_gl(m);
+    return ok;
+}
+
+dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, dg_shadow_map **out) {
+    const char *fn = "dg_shadow_map_create";
+    DGI_CHECK_ARG(out, fn, "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, fn);
+    if (!dgi_is_shader(ctx))
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: shadow maps need the shader backend (ES 2.0+); on ES 1.1 use dg_draw_planar_shadows", fn);
+    dg_shadow_map_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if (d.size == 0) d.size = 1024;
+    if (d.pcf_width == 0) d.pcf_width = 3;
+    DGI_CHECK_ARG((unsigned)d.storage <= DG_SHADOW_MAP_PACKED_RGBA8, fn, "unknown storage");
+    DGI_CHECK_ARG(d.size >= 16 && d.size <= ctx->caps.max_texture_size && d.size <= ctx->caps.max_renderbuffer_size, fn,
+                  "size must be 16..the context's maximum texture size");
+    DGI_CHECK_ARG(d.pcf_width >= 1 && d.pcf_width <= 7, fn, "pcf_width must be 1..7 texels");
+    DGI_CHECK_ARG(dgi_finite(d.darkness) && d.darkness >= 0 && d.darkness <= 1, fn, "darkness must be in 0..1");
+    DGI_CHECK_ARG(dgi_finite(d.bias_scale) && d.bias_scale >= 0 && d.bias_scale <= 1000, fn,
+                  "bias_scale must be in 0..1000");
+    if (!ctx->caps.fbo) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the context has no framebuffer objects", fn);
+    if (d.storage == DG_SHADOW_MAP_DEPTH_TEXTURE && !ctx->caps.depth_texture)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: depth textures need ES 3 or GL_OES_depth_texture (use DG_SHADOW_MAP_AUTO or PACKED_RGBA8)", fn);
+    dg_shadow_map *m = calloc(1, sizeof *m);
+    if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    m->ctx = ctx;
+    m->size = d.size;
+    m->width = d.hard_edges ? 0 : d.pcf_width;
+    m->darkness = d.darkness > 0 ? d.darkness : 1.0f;
+    m->bias_scale = d.bias_scale > 0 ? d.bias_scale : 1.0f;
+    m->storage = d.storage == DG_SHADOW_MAP_AUTO
+                     ? (ctx->caps.depth_texture ? DG_SHADOW_MAP_DEPTH_TEXTURE : DG_SHADOW_MAP_PACKED_RGBA8)
+                     : d.storage;
+    dgi_ensure_current(ctx);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    fbo_save saved = fbo_push(ctx);
+    bool ok = make_targets(m);
+    if (!ok && d.storage == DG_SHADOW_MAP_AUTO && m->storage == DG_SHADOW_MAP_DEPTH_TEXTURE) {
+        m->storage = DG_SHADOW_MAP_PACKED_RGBA8; /* a depth-only framebuffer some drivers refuse */
+        ok = make_targets(m);
+    }
+    fbo_pop(ctx, &saved);
+    if (!ok) {
+        free(m);
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the shadow-map framebuffer (%dx%d) is incomplete on this context", fn,
+                        d.size, d.size);
+    }
+    dg_result r = dgi_program_build(ctx, "shadow map depth", k_depth_vs, k_depth_fs,
+                                    m->storage == DG_SHADOW_MAP_PACKED_RGBA8 ? "#define DG_SM_PACKED 1\n" : NULL,
+                                    &m->depth_prog);
+    if (r != DG_OK) {
+        release_gl(m);
+        free(m);
+        return r;
+    }
+    *out = m;
+    return DG_OK;
+}
+
+void dg_shadow_map_destroy(dg_shadow_map *m) {
+    if (!m) return;
+    registry_forget_map(m);
+    dgi_ensure_current(m->ctx);
+    dgi_program_destroy(&m->depth_prog);
+    release_gl(m);
+    free(m);
+}
+
+static bool v3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
+
+static bool mat_is_zero(const dg_mat4 *m) {
+    for (int i = 0; i < 16; ++i)
+        if (m->m[i] != 0.0f) return false;
+    return true;
+}
+
+/* Light camera fitted to the view sphere. */
+static dg_result light_camera(dg_shadow_map *m, const dg_light *l, dg_vec3 c, float r) {
+    const char *fn = "dg_shadow_map_render";
+    if ((unsigned)l->type > DG_LIGHT_POINT) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown light type", fn);
+    dg_vec3 axis;
+    dg_vec3 eye;
+    if (l->type == DG_LIGHT_DIRECTIONAL) {
+        if (!v3_finite(l->direction) || !(dg_vec3_length(l->direction) > 0))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction is zero, NaN or Inf", fn);
+        axis = dg_vec3_normalize(l->direction);
+        eye = dg_vec3_sub(c, dg_vec3_scale(axis, 2.0f * r));
+    } else {
+        if (!v3_finite(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
+        dg_vec3 to = dg_vec3_sub(c, l->position);
+        float dist = dg_vec3_length(to);
+        if (!(dist > r * 1.001f))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                            "%s: the point light lies inside the view sphere (distance %g, radius %g); a point light "
+                            "needs what it shadows in front of it",
+                            fn, (double)dist, (double)r);
+        axis = dg_vec3_scale(to, 1.0f / dist);
+        eye = l->position;
+    }
+    dg_vec3 up = fabsf(axis.y) < 0.99f ? dg_v3(0, 1, 0) : dg_v3(0, 0, 1);
+    m->view = dg_mat4_look_at(eye, c, up);
+    if (l->type == DG_LIGHT_DIRECTIONAL) {
+        m->perspective = false;
+        m->znear = r;
+        m->zfar = 3.0f * r;
+        m->proj = dg_mat4_ortho(-r, r, -r, r, m->znear, m->zfar);
+        m->texel_const = 2.0f * r / (float)m->size;
+        m->texel_per_depth = 0.0f;
+        m->texel_world = m->texel_const;
+    } else {
+        float dist = dg_vec3_length(dg_vec3_sub(c, eye));
+        float half = asinf(r / dist);
+        m->perspective = true;
+        m->znear = fmaxf(dist - r, dist * 1e-3f);
+        m->zfar = dist + r;
+        m->proj = dg_mat4_perspective(2.0f * half, 1.0f, m->znear, m->zfar);
+        m->texel_const = 0.0f;
+        m->texel_per_depth = 2.0f * tanf(half) / (float)m->size;
+        m->texel_world = m->texel_per_depth * dist;
+    }
+    dg_mat4 bias = dg_mat4_identity();
+    bias.m[0] = bias.m[5] = 0.5f;
+    bias.m[12] = bias.m[13] = 0.5f;
+    m->tex_proj = dg_mat4_mul(bias, m->proj);
+    return DG_OK;
+}
+
+dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, const dg_shadow_caster *casters,
+                               int count) {
+    const char *fn = "dg_shadow_map_render";
+    DGI_CHECK_ARG(m, fn, "shadow map is NULL");
+    DGI_CHECK_ARG(view, fn, "view is NULL");
+    DGI_CHECK_ARG(casters && count >= 1 && count <= 1 << 20, fn, "needs casters and 1 <= count <= 2^20");
+    DGI_CHECK_ARG(v3_finite(view->center) && dgi_finite(view->radius) && view->radius > 0, fn,
+                  "view needs a finite center and radius > 0");
+    dg_context *ctx = m->ctx;
+    for (int i = 0; i < count; ++i) {
+        if (!casters[i].mesh) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].mesh is NULL", fn, i);
+        if (casters[i].mesh->ctx != ctx)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].mesh belongs to another context", fn, i);
+        if (!dg_mat4_is_finite(&casters[i].model))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].model has NaN or Inf", fn, i);
+    }
+    const dg_light *light = view->light;
+    if (!light) {
+        if (!ctx->render.light_set)
+            return dgi_fail(DG_ERR_STATE, "%s: view.light is NULL and the context has no light (dg_set_light)", fn);
+        light = &ctx->render.light;
+    }
+    dg_shadow_map tmp = *m; /* compute into a copy: a failed call leaves the map as it was */
+    dg_result r = light_camera(&tmp, light, view->center, view->radius);
+    if (r != DG_OK) return r;
+    *m = tmp;
+
+    dgi_ensure_current(ctx);
+    fbo_save saved = fbo_push(ctx);
+    GLfloat clear[4];
+    glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
+    dgi_bind_framebuffer(ctx, m->fbo, m->size, m->size);
+    bool packed = m->storage == DG_SHADOW_MAP_PACKED_RGBA8;
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_TRUE);
+    glColorMask(packed, packed, packed, packed);
+    glClearColor(1, 1, 1, 1);
+    glClear(GL_DEPTH_BUFFER_BIT | (packed ? GL_COLOR_BUFFER_BIT : 0));
+    dgi_program_use(&m->depth_prog);
+    dg_mat4 vp = dg_mat4_mul(m->proj, m->view);
+    glEnableVertexAttribArray(DGI_ATTR_POSITION);
+    for (int i = 0; i < count; ++i) {
+        const dg_mesh *mesh = casters[i].mesh;
+        dg_mat4 model = mat_is_zero(&casters[i].model) ? dg_mat4_identity() : casters[i].model;
+        dg_mat4 mvp = dg_mat4_mul(vp, model);
+        dgi_set_mat4(&m->depth_prog, "u_mvp", &mvp);
+        glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
+        glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
+        glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+    }
+    glDisableVertexAttribArray(DGI_ATTR_POSITION);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    glUseProgram(0);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(clear[0], clear[1], clear[2], clear[3]);
+    fbo_pop(ctx, &saved);
+    m->rendered = true;
+    return dgi_gl_check(ctx, fn);
+}
+
+dg_result dg_set_shadow_map(dg_context *ctx, dg_shadow_map *map) {
+    DGI_CHECK_CTX(ctx, "dg_set_shadow_map");
+    if (map && map->ctx != ctx)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_set_shadow_map: the shadow map belongs to another context");
+    if (map && !dgi_is_shader(ctx))
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_set_shadow_map: shadow maps need the shader backend (ES 2.0+)");
+    if (!registry_set(ctx, map))
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_set_shadow_map: more than %d contexts with a shadow map",
+                        DGI_MAX_SHADOW_CONTEXTS);
+    return DG_OK;
+}
+
+dg_shadow_map *dg_get_shadow_map(const dg_context *ctx) { return ctx ? registry_get(ctx) : NULL; }
+
+dg_result dg_shadow_map_get_info(const dg_shadow_map *m, dg_shadow_map_info *out) {
+    DGI_CHECK_ARG(m, "dg_shadow_map_get_info", "shadow map is NULL");
+    DGI_CHECK_ARG(out, "dg_shadow_map_get_info", "out is NULL");
+    memset(out, 0, sizeof *out);
+    out->size = m->size;
+    out->pcf_width = m->width;
+    out->storage = m->storage;
+    out->rendered = m->rendered;
+    out->perspective = m->perspective;
+    out->light_view = m->view;
+    out->light_proj = m->proj;
+    out->texel_world = m->texel_world;
+    return DG_OK;
+}

@@ -1,0 +1,409 @@
+/* Projected planar shadows: the shadow matrix and the stencil-bounded
+ * shadow pass, on both backends. The two backends run the same passes; only
+ * how a mesh is sent with a matrix and a flat colour differs (a tiny GLSL
+ * program on ES 2/3, matrices + glColor on ES 1.1). */
+#include "shader/shader_backend.h"
+#if defined(DMGL_HAVE_FIXED)
+#include "fixed/fixed_backend.h"
+#endif
+#include "dmgl/effect_shadow.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static bool v3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
+static bool v4_finite(dg_vec4 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z) && dgi_finite(v.w); }
+
+static bool mat_is_zero(const dg_mat4 *m) {
+    for (int i = 0; i < 16; ++i)
+        if (m->m[i] != 0.0f) return false;
+    return true;
+}
+
+dg_vec4 dg_plane_from_point_normal(dg_vec3 point, dg_vec3 normal) {
+    dg_vec3 n = dg_vec3_normalize(normal);
+    return dg_v4(n.x, n.y, n.z, -dg_vec3_dot(n, point));
+}
+
+/* Plane scaled to a unit normal; false if the normal is (near) zero. */
+static bool plane_normalize(dg_vec4 p, dg_vec4 *out) {
+    double len = sqrt((double)p.x * p.x + (double)p.y * p.y + (double)p.z * p.z);
+    if (!(len > 1e-20) || !dgi_finite((float)(1.0 / len))) return false;
+    *out = dg_v4((float)(p.x / len), (float)(p.y / len), (float)(p.z / len), (float)(p.w / len));
+    return true;
+}
+
+/* Homogeneous light: (position, 1) or (towards the light, 0). */
+static dg_result light_homogeneous(const dg_light *l, const char *fn, double out[4]) {
+    if ((unsigned)l->type > DG_LIGHT_POINT) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown light type", fn);
+    if (l->type == DG_LIGHT_POINT) {
+        if (!v3_finite(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
+        out[0] = l->position.x, out[1] = l->position.y, out[2] = l->position.z, out[3] = 1.0;
+        return DG_OK;
+    }
+    if (!v3_finite(l->direction)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction has NaN or Inf", fn);
+    double len = sqrt((double)l->direction.x * l->direction.x + (double)l->direction.y * l->direction.y +
+                      (double)l->direction.z * l->direction.z);
+    if (!(len > 1e-20)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: directional light has a zero direction", fn);
+    out[0] = -l->direction.x / len, out[1] = -l->direction.y / len, out[2] = -l->direction.z / len, out[3] = 0.0;
+    return DG_OK;
+}
+
+/* Signed P.L of the normalised plane and homogeneous light, with the
+ * degenerate cases (light on the plane / parallel to it) rejected. */
+static dg_result plane_light_dot(dg_vec4 pn, const double L[4], const char *fn, const char *what, double *dot) {
+    double d = pn.x * L[0] + pn.y * L[1] + pn.z * L[2] + pn.w * L[3];
+    /* Relative tolerance: a point light within 1e-6 of the plane (scaled by
+     * the scene's magnitude) or a direction within ~1e-6 rad of parallel. */
+    double scale = L[3] != 0.0 ? 1.0 + fabs(L[0]) + fabs(L[1]) + fabs(L[2]) + fabs(pn.w) : 1.0;
+    if (fabs(d) <= 1e-6 * scale) {
+        if (L[3] != 0.0) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the point light lies on %s", fn, what);
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the directional light is parallel to %s", fn, what);
+    }
+    *dot = d;
+    return DG_OK;
+}
+
+static void shadow_matrix_from(dg_vec4 pn, const double L[4], double dot, dg_mat4 *out) {
+    const double P[4] = {pn.x, pn.y, pn.z, pn.w};
+    double s = dot < 0 ? -1.0 : 1.0; /* w > 0 between the light and the plane */
+    for (int col = 0; col < 4; ++col)
+        for (int row = 0; row < 4; ++row)
+            out->m[col * 4 + row] = (float)(s * ((row == col ? dot : 0.0) - L[row] * P[col]));
+}
+
+dg_result dg_shadow_matrix_make(dg_vec4 plane, const dg_light *light, dg_mat4 *out) {
+    DGI_CHECK_ARG(out, "dg_shadow_matrix", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_ARG(light, "dg_shadow_matrix", "light is NULL");
+    DGI_CHECK_ARG(v4_finite(plane), "dg_shadow_matrix", "plane has NaN or Inf");
+    dg_vec4 pn;
+    if (!plane_normalize(plane, &pn))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_shadow_matrix: degenerate plane (zero normal)");
+    double L[4], dot;
+    dg_result r = light_homogeneous(light, "dg_shadow_matrix", L);
+    if (r != DG_OK) return r;
+    r = plane_light_dot(pn, L, "dg_shadow_matrix", "the plane", &dot);
+    if (r != DG_OK) return r;
+    shadow_matrix_from(pn, L, dot, out);
+    return DG_OK;
+}
+
+dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
+    dg_mat4 m;
+    if (dg_shadow_matrix_make(plane, light, &m) != DG_OK) memset(&m, 0, sizeof m);
+    return m;
+}
+
+/* ---- The shadow pass ---------------------------------------------------- */
+
+/* The flat-colour program lives in the shader backend's program cache
+ * (destroyed with the context) under a key no lit-shader key uses: lit keys
+ * use bits 0..52 only. Looked up every call because the cache may evict. */
+#define SHADOW_FLAT_KEY (0x8000000000000000ull | 0x53484457ull)
+
+static const char *k_flat_vs = "attribute vec3 a_position;\n"
+                               "uniform mat4 u_mvp;\n"
+                               "void main() { gl_Position = u_mvp * vec4(a_position, 1.0); }\n";
+static const char *k_flat_fs = "uniform vec4 u_color;\n"
+                               "void main() { gl_FragColor = u_color; }\n";
+
+static dg_result flat_program(dg_context *ctx, dgi_program **out) {
+    struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
+    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
+    for (int i = 0; i < b->lit_count; ++i)
+        if (b->lit[i].key == SHADOW_FLAT_KEY) {
+            *out = &b->lit[i].prog;
+            return DG_OK;
+        }
+    if (b->lit_count == DGI_MAX_LIT_PROGRAMS) { /* evict the oldest, as the lit cache does */
+        dgi_program_destroy(&b->lit[0].prog);
+        memmove(&b->lit[0], &b->lit[1], sizeof b->lit[0] * (DGI_MAX_LIT_PROGRAMS - 1));
+        b->lit_count--;
+    }
+    dgi_lit_program *slot = &b->lit[b->lit_count];
+    dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, NULL, &slot->prog);
+    if (r != DG_OK) return r;
+    slot->key = SHADOW_FLAT_KEY;
+    b->lit_count++;
+    *out = &slot->prog;
+    return DG_OK;
+}
+
+typedef struct flat_pass {
+    dg_context *ctx;
+    bool fixed;
+    dgi_program *prog;
+    dg_mat4 view, proj, view_proj;
+} flat_pass;
+
+static void flat_color(flat_pass *fp, float r, float g, float b, float a) {
+#if defined(DMGL_HAVE_FIXED)
+    if (fp->fixed) {
+        glColor4f(r, g, b, a);
+        return;
+    }
+#endif
+    dgi_set_vec4(fp->prog, "u_color", dg_v4(r, g, b, a));
+}
+
+/* world: the object-to-world transform (shadow matrix included). */
+static void flat_draw_mesh(flat_pass *fp, const dg_mesh *mesh, dg_mat4 world) {
+    glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
+#if defined(DMGL_HAVE_FIXED)
+    if (fp->fixed) {
+        dg_mat4 mv = dg_mat4_mul(fp->view, world);
+        glMatrixMode(GL_MODELVIEW);
+        glLoadMatrixf(mv.m);
+        glVertexPointer(3, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
+        glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+        return;
+    }
+#endif
+    dg_mat4 mvp = dg_mat4_mul(fp->view_proj, world);
+    dgi_set_mat4(fp->prog, "u_mvp", &mvp);
+    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
+    glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+}
+
+static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {
+    dg_vec3 c[4] = {o, dg_vec3_add(o, u), dg_vec3_add(o, v), dg_vec3_add(dg_vec3_add(o, u), v)};
+    float xyz[12];
+    for (int i = 0; i < 4; ++i) xyz[3 * i] = c[i].x, xyz[3 * i + 1] = c[i].y, xyz[3 * i + 2] = c[i].z;
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+#if defined(DMGL_HAVE_FIXED)
+    if (fp->fixed) {
+        glMatrixMode(GL_MODELVIEW);
+        glLoadMatrixf(fp->view.m);
+        glVertexPointer(3, GL_FLOAT, 0, xyz);
+        glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        return;
+    }
+#endif
+    dgi_set_mat4(fp->prog, "u_mvp", &fp->view_proj);
+    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0, xyz);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+}
+
+typedef struct receiver_plan {
+    dg_mat4 shadow;      /* world -> flattened world           */
+    dg_mat4 model;       /* receiver mesh model                */
+    bool skip;           /* light behind the receiving side    */
+} receiver_plan;
+
+static dg_result validate(dg_context *ctx, const dg_planar_shadow_desc *d, const dg_light **light_out) {
+    const char *fn = "dg_draw_planar_shadows";
+    DGI_CHECK_ARG(d, fn, "desc is NULL");
+    DGI_CHECK_ARG(d->casters && d->caster_count >= 1, fn, "needs casters and caster_count >= 1");
+    DGI_CHECK_ARG(d->receivers && d->receiver_count >= 1, fn, "needs receivers and receiver_count >= 1");
+    DGI_CHECK_ARG(d->caster_count <= 1 << 20 && d->receiver_count <= 1 << 16, fn, "caster or receiver count is huge");
+    DGI_CHECK_ARG(v3_finite(d->color), fn, "color has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite(d->opacity) && d->opacity >= 0.0f && d->opacity <= 1.0f, fn, "opacity must be in 0..1");
+    DGI_CHECK_ARG(dgi_finite(d->offset_factor) && dgi_finite(d->offset_units), fn, "polygon offset has NaN or Inf");
+    for (int i = 0; i < d->caster_count; ++i) {
+        const dg_shadow_caster *c = &d->casters[i];
+        if (!c->mesh) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].mesh is NULL", fn, i);
+        if (c->mesh->ctx != ctx)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].mesh belongs to another context", fn, i);
+        if (!dg_mat4_is_finite(&c->model))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: casters[%d].model has NaN or Inf", fn, i);
+    }
+    const dg_light *light = d->light;
+    if (!light) {
+        if (!ctx->render.light_set)
+            return dgi_fail(DG_ERR_STATE, "%s: desc.light is NULL and the context has no light (dg_set_light)", fn);
+        light = &ctx->render.light;
+    }
+    *light_out = light;
+    return DG_OK;
+}
+
+static dg_result plan_receiver(dg_context *ctx, const dg_shadow_receiver *rc, int i, const double L[4],
+                               receiver_plan *plan) {
+    const char *fn = "dg_draw_planar_shadows";
+    char what[64];
+    snprintf(what, sizeof what, "receivers[%d].plane", i);
+    if (!v4_finite(rc->plane)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s has NaN or Inf", fn, what);
+    dg_vec4 pn;
+    if (!plane_normalize(rc->plane, &pn))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s is degenerate (zero normal)", fn, what);
+    double dot;
+    dg_result r = plane_light_dot(pn, L, fn, what, &dot);
+    if (r != DG_OK) return r;
+    plan->skip = dot < 0; /* the light is behind the receiving side */
+    shadow_matrix_from(pn, L, dot, &plan->shadow);
+    plan->model = mat_is_zero(&rc->model) ? dg_mat4_identity() : rc->model;
+    bool has_rect = dg_vec3_length(rc->edge_u) > 0 || dg_vec3_length(rc->edge_v) > 0;
+    if (rc->mesh) {
+        if (has_rect)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d] sets both a mesh and a rectangle", fn, i);
+        if (rc->mesh->ctx != ctx)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d].mesh belongs to another context", fn, i);
+        if (!dg_mat4_is_finite(&plan->model))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d].model has NaN or Inf", fn, i);
+    } else if (has_rect || dg_vec3_length(rc->origin) > 0) {
+        if (!v3_finite(rc->origin) || !v3_finite(rc->edge_u) || !v3_finite(rc->edge_v))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d] rectangle has NaN or Inf", fn, i);
+        float area = dg_vec3_length(dg_vec3_cross(rc->edge_u, rc->edge_v));
+        float size = dg_vec3_length(rc->edge_u) + dg_vec3_length(rc->edge_v);
+        if (!(area > 1e-12f * size * size) || !(size > 0))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d] rectangle is degenerate (zero or parallel edges)",
+                            fn, i);
+        /* The corners must lie on the plane (relative tolerance 1e-3). */
+        dg_vec3 corners[3] = {rc->origin, dg_vec3_add(rc->origin, rc->edge_u), dg_vec3_add(rc->origin, rc->edge_v)};
+        float tol = 1e-3f * (size + fabsf(pn.w) + 1.0f);
+        for (int k = 0; k < 3; ++k) {
+            float dist = pn.x * corners[k].x + pn.y * corners[k].y + pn.z * corners[k].z + pn.w;
+            if (fabsf(dist) > tol)
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                                "%s: receivers[%d] rectangle does not lie on its plane (corner %d is %g away)", fn, i, k,
+                                (double)dist);
+        }
+    }
+    return DG_OK;
+}
+
+static bool receiver_bounded(const dg_shadow_receiver *rc) {
+    return rc->mesh || dg_vec3_length(rc->edge_u) > 0 || dg_vec3_length(rc->edge_v) > 0;
+}
+
+dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *desc) {
+    DGI_CHECK_CTX(ctx, "dg_draw_planar_shadows");
+    const dg_light *light = NULL;
+    dg_result r = validate(ctx, desc, &light);
+    if (r != DG_OK) return r;
+    double L[4];
+    r = light_homogeneous(light, "dg_draw_planar_shadows", L);
+    if (r != DG_OK) return r;
+    receiver_plan *plans = dgi_calloc((size_t)desc->receiver_count, sizeof *plans);
+    if (!plans) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
+    for (int i = 0; i < desc->receiver_count && r == DG_OK; ++i)
+        r = plan_receiver(ctx, &desc->receivers[i], i, L, &plans[i]);
+    if (r != DG_OK) {
+        free(plans);
+        return r;
+    }
+
+    dgi_ensure_current(ctx);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    GLint stencil_bits = 0;
+    glGetIntegerv(GL_STENCIL_BITS, &stencil_bits);
+    if (stencil_bits < 1) {
+        free(plans);
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "dg_draw_planar_shadows: the bound framebuffer has no stencil buffer (create the render "
+                        "target with stencil = true)");
+    }
+    flat_pass fp;
+    memset(&fp, 0, sizeof fp);
+    fp.ctx = ctx;
+    fp.fixed = dgi_is_fixed(ctx);
+    fp.view = ctx->render.view;
+    fp.proj = ctx->render.proj;
+    fp.view_proj = dg_mat4_mul(fp.proj, fp.view);
+#if defined(DMGL_HAVE_FIXED)
+    if (fp.fixed) {
+        glMatrixMode(GL_PROJECTION);
+        glLoadMatrixf(fp.proj.m);
+        glDisable(GL_LIGHTING);
+        glDisable(GL_FOG);
+        glActiveTexture(GL_TEXTURE0);
+        glClientActiveTexture(GL_TEXTURE0);
+        glDisable(GL_TEXTURE_2D);
+        glDisableClientState(GL_NORMAL_ARRAY);
+        glDisableClientState(GL_COLOR_ARRAY);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glEnableClientState(GL_VERTEX_ARRAY);
+    } else
+#endif
+    {
+        r = flat_program(ctx, &fp.prog);
+        if (r != DG_OK) {
+            free(plans);
+            return r;
+        }
+        dgi_program_use(fp.prog);
+        glEnableVertexAttribArray(DGI_ATTR_POSITION);
+    }
+
+    const float opacity = desc->opacity > 0 ? desc->opacity : 0.5f;
+    const float factor = desc->offset_factor != 0 ? desc->offset_factor : -1.0f;
+    const float units = desc->offset_units != 0 ? desc->offset_units : -2.0f;
+    const GLuint max_value = stencil_bits >= 8 ? 255u : (1u << stencil_bits) - 1u;
+
+    glStencilMask(0xFF);
+    glClearStencil(0);
+    glClear(GL_STENCIL_BUFFER_BIT);
+    glEnable(GL_STENCIL_TEST);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(factor, units);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+
+    GLuint value = 0;
+    for (int i = 0; i < desc->receiver_count; ++i) {
+        const dg_shadow_receiver *rc = &desc->receivers[i];
+        if (plans[i].skip) continue;
+        if (++value > max_value) { /* out of distinct marks: start over */
+            glClear(GL_STENCIL_BUFFER_BIT);
+            value = 1;
+        }
+        if (receiver_bounded(rc)) {
+            /* Mark the receiver's visible pixels with `value`. */
+            glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+            glDisable(GL_BLEND);
+            glStencilFunc(GL_ALWAYS, (GLint)value, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+            if (rc->mesh) flat_draw_mesh(&fp, rc->mesh, plans[i].model);
+            else flat_draw_rect(&fp, rc->origin, rc->edge_u, rc->edge_v);
+            /* Darken marked pixels once: the first shadow fragment clears the mark. */
+            glStencilFunc(GL_EQUAL, (GLint)value, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+        } else {
+            /* Whole plane: the first shadow fragment sets the mark, later ones skip. */
+            glStencilFunc(GL_NOTEQUAL, (GLint)value, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        }
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE); /* keep destination alpha */
+        glEnable(GL_BLEND);
+        flat_color(&fp, desc->color.x, desc->color.y, desc->color.z, opacity);
+        for (int c = 0; c < desc->caster_count; ++c) {
+            const dg_shadow_caster *cs = &desc->casters[c];
+            dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+            flat_draw_mesh(&fp, cs->mesh, dg_mat4_mul(plans[i].shadow, model));
+        }
+    }
+
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(0, 0);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LEQUAL);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+#if defined(DMGL_HAVE_FIXED)
+    if (fp.fixed) {
+        glDisableClientState(GL_VERTEX_ARRAY);
+        glColor4f(1, 1, 1, 1);
+        glMatrixMode(GL_MODELVIEW);
+        glLoadIdentity();
+    } else
+#endif
+    {
+        glDisableVertexAttribArray(DGI_ATTR_POSITION);
+        glUseProgram(0);
+    }
+    free(plans);
+    return dgi_gl_check(ctx, "dg_draw_planar_shadows");
+}
