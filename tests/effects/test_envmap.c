@@ -12,6 +12,8 @@
  * per-vertex reflections (texgen or CPU), so its tolerances are wider. */
 #include "dgtest.h"
 
+#include "core/context_internal.h"
+
 #include <string.h>
 
 #define W 128
@@ -455,10 +457,21 @@ int main(int argc, char **argv) {
     test_cube_mirror(ctx, sphere);
     /* Tolerances (degrees): the shader decodes within 8-bit quantisation
      * and tessellation (2); the fixed backend adds the cube conversion
-     * (128-texel faces) and per-vertex interpolation (5); its sky is a
+     * (64-texel faces, the default for a 256-wide map) and per-vertex
+     * interpolation (5; 3 measured); its sky is a
      * per-pixel cube lookup (2). */
     test_latlong(ctx, sphere, "map", g_fixed ? 5.0f : 2.0f, 2.0f);
     test_sphere_map(ctx, sphere, g_fixed ? 6.0f : 3.0f);
+    if (g_fixed) {
+        /* A fixed context without GL_OES_texture_cube_map (switched off
+         * through the internal caps): the lat-long image goes through a CPU
+         * sphere map rebuilt for each view and per-vertex coordinates. The
+         * sphere map's 256 texels and per-vertex interpolation: 6 degrees. */
+        dg_caps saved = *dg_context_caps(ctx);
+        ctx->caps.cube_map = ctx->caps.cube_map_texgen = false;
+        test_latlong(ctx, sphere, "fallback", 6.0f, 0);
+        ctx->caps = saved;
+    }
 
     dg_mesh_destroy(sphere);
     dg_context_destroy(ctx);
