@@ -1,0 +1,715 @@
+/* GPU ray marching on the shader backend.
+ *
+ * One full-screen pass: per pixel the ray is clipped to the volume's box
+ * (and to the scene's depth), then marched front to back at a fixed step
+ * with early termination. Each sample reads the density (and temperature)
+ * with hardware trilinear filtering from a 3D texture (ES 3) or, on ES 2,
+ * from the slices tiled in a 2D atlas (bilinear within a slice, linear
+ * between the two nearest slices); the transfer function is a small 2-row
+ * texture (density -> colour and extinction, temperature -> emission); the
+ * opacity of a step of length h is 1 - exp(-sigma h), as on the CPU.
+ * Optional light march: a few samples towards the light give each sample
+ * its transmittance to the light (self-shadowing).
+ *
+ * Scene depth: a depth texture (given, or on ES 3 blitted from the bound
+ * framebuffer) ends each ray at the scene. ES 2 cannot copy a depth buffer
+ * into a texture, so there the march is split into view-aligned slabs drawn
+ * back to front, each at its front depth with the depth test on: the scene
+ * hides what lies behind it to within one slab (documented fallback).
+ */
+#include "volume/volume_gl_internal.h"
+
+#include "core/texture_internal.h"
+#include "shader/shader_backend.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define TF_WIDTH 256
+#define MAX_PROGRAMS 48
+
+enum {
+    KEY_ATLAS = 1,
+    KEY_EMISSION = 2,
+    KEY_LIGHT = 4,
+    KEY_DEPTH_TEX = 8,
+    KEY_SLAB = 16,
+    KEY_STEPS_SHIFT = 5 /* bucket index of MAX_STEPS */
+};
+
+typedef struct march_program {
+    unsigned key;
+    dgi_program prog;
+} march_program;
+
+struct dgi_ray_march {
+    march_program programs[MAX_PROGRAMS];
+    int program_count;
+    /* volume textures */
+    GLuint vol_tex, temp_tex;
+    bool atlas;
+    int n[3], tiles[2];
+    float vol_scale, temp_scale; /* texel value * scale = field value (8-bit fallback) */
+    const dg_volume *vol_src;
+    uint64_t vol_version;
+    bool vol_has_temp;
+    float *staging;
+    size_t staging_cap;
+    /* transfer function */
+    GLuint tf_tex;
+    const dg_transfer_function *tf_src;
+    uint64_t tf_version;
+    float sigma_max, emit_max;
+    /* depth copy (ES 3) */
+    GLuint depth_tex, depth_fbo;
+    int depth_w, depth_h;
+    GLenum depth_internal;
+    bool blit_warned;
+};
+
+static const char *k_vs =
+    "attribute vec2 a_position;\n"
+    "uniform float u_ndc_z;\n"
+    "void main() { gl_Position = vec4(a_position, u_ndc_z, 1.0); }\n";
+
+/* The fragment shader, in parts (ISO C caps string literals at 4095). */
+static const char *k_fs_decl =
+    "uniform mat4 u_inv;\n"          /* clip -> texture space [0,1]^3 */
+    "uniform vec4 u_viewport;\n"
+    "uniform vec3 u_dims;\n"
+    "uniform vec3 u_extent;\n"       /* object size of the box */
+    "uniform float u_step;\n"        /* voxels */
+    "uniform float u_term;\n"
+    "uniform float u_dscale;\n"      /* texel -> normalised density */
+    "uniform float u_sigma_max;\n"
+    "uniform sampler2D u_tf;\n"
+    "#ifdef DG_EMISSION\n"
+    "uniform float u_emit_max;\n"
+    "uniform vec2 u_tnorm;\n"        /* texel -> normalised temperature: t * x + y */
+    "#endif\n"
+    "#ifdef DG_ATLAS\n"
+    "uniform sampler2D u_vol;\n"
+    "uniform sampler2D u_temp;\n"
+    "uniform vec2 u_tiles;\n"
+    "float field(sampler2D s, vec3 p) {\n"
+    "    float zc = clamp(p.z * u_dims.z - 0.5, 0.0, u_dims.z - 1.0);\n"
+    "    float z0 = floor(zc);\n"
+    "    float z1 = min(z0 + 1.0, u_dims.z - 1.0);\n"
+    "    vec2 xy = clamp(p.xy, 0.5 / u_dims.xy, 1.0 - 0.5 / u_dims.xy);\n"
+    "    float r0 = floor((z0 + 0.5) / u_tiles.x), r1 = floor((z1 + 0.5) / u_tiles.x);\n"
+    "    vec2 a = (vec2(z0 - r0 * u_tiles.x, r0) + xy) / u_tiles;\n"
+    "    vec2 b = (vec2(z1 - r1 * u_tiles.x, r1) + xy) / u_tiles;\n"
+    "    return mix(texture2D(s, a).r, texture2D(s, b).r, zc - z0);\n"
+    "}\n"
+    "float density(vec3 p) { return field(u_vol, p); }\n"
+    "float temperature(vec3 p) { return field(u_temp, p); }\n"
+    "#else\n"
+    "uniform highp sampler3D u_vol;\n"
+    "uniform highp sampler3D u_temp;\n"
+    "float density(vec3 p) { return texture(u_vol, p).r; }\n"
+    "float temperature(vec3 p) { return texture(u_temp, p).r; }\n"
+    "#endif\n"
+    "#ifdef DG_DEPTH_TEX\n"
+    "uniform sampler2D u_depth;\n"
+    "#endif\n"
+    "#ifdef DG_SLAB\n"
+    "uniform vec4 u_eye_row;\n"      /* eye depth of a texture-space point */
+    "uniform vec2 u_slab;\n"
+    "#endif\n"
+    "vec4 tf_density(float d) {\n"
+    "    float x = clamp(d * u_dscale, 0.0, 1.0);\n"
+    "    return texture2D(u_tf, vec2(x * (255.0 / 256.0) + 0.5 / 256.0, 0.25));\n"
+    "}\n"
+    "float opacity(float tau) { return tau < 1e-3 ? tau * (1.0 - 0.5 * tau) : 1.0 - exp(-tau); }\n"
+    "#ifdef DG_LIGHT\n"
+    "uniform vec3 u_light_tex;\n"    /* towards the light, texture space per object unit */
+    "uniform vec3 u_light_color;\n"
+    "uniform vec3 u_ambient;\n"
+    "uniform float u_light_steps;\n"
+    "vec3 shade(vec3 p) {\n"
+    "    vec3 l = u_light_tex;\n"
+    "    vec3 il = 1.0 / (sign(l) * max(abs(l), vec3(1e-8)));\n"
+    "    vec3 tb = max((vec3(0.0) - p) * il, (vec3(1.0) - p) * il);\n"
+    "    float texit = min(min(tb.x, tb.y), tb.z);\n"  /* object units to leave the box */
+    "    float dl = texit / u_light_steps;\n"
+    "    float tau = 0.0;\n"
+    "    for (int k = 0; k < 64; ++k) {\n"
+    "        if (float(k) >= u_light_steps) break;\n"
+    "        tau += tf_density(density(p + l * ((float(k) + 0.5) * dl))).a;\n"
+    "    }\n"
+    "    return u_ambient + u_light_color * exp(-tau * u_sigma_max * dl);\n"
+    "}\n"
+    "#endif\n";
+
+static const char *k_fs_main =
+    "void main() {\n"
+    "    vec2 ndc = (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * 2.0 - 1.0;\n"
+    "    vec4 a = u_inv * vec4(ndc, -1.0, 1.0);\n"
+    "    vec4 b = u_inv * vec4(ndc, 1.0, 1.0);\n"
+    "    vec3 p0 = a.xyz / a.w, p1 = b.xyz / b.w, d = p1 - p0;\n"
+    "    vec3 id = 1.0 / (sign(d) * max(abs(d), vec3(1e-8)));\n"
+    "    vec3 ta = (vec3(0.0) - p0) * id, tb = (vec3(1.0) - p0) * id;\n"
+    "    vec3 tn = min(ta, tb), tx = max(ta, tb);\n"
+    "    float t0 = max(max(max(tn.x, tn.y), tn.z), 0.0);\n"
+    "    float t1 = min(min(min(tx.x, tx.y), tx.z), 1.0);\n"
+    "#ifdef DG_DEPTH_TEX\n"
+    "    float zw = texture2D(u_depth, (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw).r;\n"
+    "    vec4 s = u_inv * vec4(ndc, zw * 2.0 - 1.0, 1.0);\n"
+    "    t1 = min(t1, dot(s.xyz / s.w - p0, d) / dot(d, d));\n"
+    "#endif\n"
+    "#ifdef DG_SLAB\n"
+    "    float e0 = dot(u_eye_row, vec4(p0, 1.0)), e1 = dot(u_eye_row, vec4(p1, 1.0));\n"
+    "    float sa = (u_slab.x - e0) / (e1 - e0), sb = (u_slab.y - e0) / (e1 - e0);\n"
+    "    t0 = max(t0, min(sa, sb));\n"
+    "    t1 = min(t1, max(sa, sb));\n"
+    "#endif\n"
+    "    if (t1 <= t0) discard;\n"
+    "    float n = clamp(ceil(length(d * u_dims) * (t1 - t0) / u_step), 1.0, float(DG_MAX_STEPS));\n"
+    "    float dt = (t1 - t0) / n;\n"
+    "    float h = length(d * u_extent) * dt;\n"
+    "    vec3 c = vec3(0.0);\n"
+    "    float T = 1.0;\n"
+    "    for (int i = 0; i < DG_MAX_STEPS; ++i) {\n"
+    "        if (float(i) >= n) break;\n"
+    "        vec3 p = p0 + d * (t0 + (float(i) + 0.5) * dt);\n"
+    "        vec4 m = tf_density(density(p));\n"
+    "        float sigma = m.a * u_sigma_max;\n"
+    "        float alpha = opacity(sigma * h);\n"
+    "        vec3 col = m.rgb;\n"
+    "#ifdef DG_LIGHT\n"
+    "        if (alpha > 0.0) col *= shade(p);\n"
+    "#endif\n"
+    "        vec3 add = alpha * col;\n"
+    "#ifdef DG_EMISSION\n"
+    "        float tn01 = clamp(temperature(p) * u_tnorm.x + u_tnorm.y, 0.0, 1.0);\n"
+    "        vec3 e = texture2D(u_tf, vec2(tn01 * (255.0 / 256.0) + 0.5 / 256.0, 0.75)).rgb * u_emit_max;\n"
+    "        add += (sigma * h > 1e-6 ? alpha / sigma : h) * e;\n"
+    "#endif\n"
+    "        c += T * add;\n"
+    "        T *= 1.0 - alpha;\n"
+    "        if (T <= 1.0 - u_term) break;\n"
+    "    }\n"
+    "    gl_FragColor = vec4(c, 1.0 - T);\n"
+    "}\n";
+
+static const int k_step_buckets[] = {128, 256, 512, 1024, 2048, 4096};
+
+dg_result dgi_ray_march_create(dg_volume_renderer *r, dgi_ray_march **out) {
+    (void)r;
+    dgi_ray_march *m = dgi_calloc(1, sizeof *m);
+    if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_volume_renderer_create: out of memory");
+    *out = m;
+    return DG_OK;
+}
+
+void dgi_ray_march_destroy(dg_context *ctx, dgi_ray_march *m) {
+    if (!m) return;
+    (void)ctx;
+    for (int i = 0; i < m->program_count; ++i) dgi_program_destroy(&m->programs[i].prog);
+    GLuint tex[4] = {m->vol_tex, m->temp_tex, m->tf_tex, m->depth_tex};
+    for (int i = 0; i < 4; ++i)
+        if (tex[i]) glDeleteTextures(1, &tex[i]);
+    if (m->depth_fbo) glDeleteFramebuffers(1, &m->depth_fbo);
+    free(m->staging);
+    free(m);
+}
+
+static dg_result get_program(dg_context *ctx, dgi_ray_march *m, unsigned key, dgi_program **out) {
+    for (int i = 0; i < m->program_count; ++i)
+        if (m->programs[i].key == key) {
+            *out = &m->programs[i].prog;
+            return DG_OK;
+        }
+    if (m->program_count == MAX_PROGRAMS) {
+        dgi_program_destroy(&m->programs[0].prog);
+        memmove(&m->programs[0], &m->programs[1], sizeof m->programs[0] * (MAX_PROGRAMS - 1));
+        m->program_count--;
+    }
+    char defs[256];
+    snprintf(defs, sizeof defs, "#define DG_MAX_STEPS %d\n%s%s%s%s%s", k_step_buckets[key >> KEY_STEPS_SHIFT],
+             key & KEY_ATLAS ? "#define DG_ATLAS 1\n" : "", key & KEY_EMISSION ? "#define DG_EMISSION 1\n" : "",
+             key & KEY_LIGHT ? "#define DG_LIGHT 1\n" : "", key & KEY_DEPTH_TEX ? "#define DG_DEPTH_TEX 1\n" : "",
+             key & KEY_SLAB ? "#define DG_SLAB 1\n" : "");
+    march_program *p = &m->programs[m->program_count];
+    size_t la = strlen(k_fs_decl), lb = strlen(k_fs_main);
+    char *fs = malloc(la + lb + 1);
+    if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "volume ray march: out of memory");
+    memcpy(fs, k_fs_decl, la);
+    memcpy(fs + la, k_fs_main, lb + 1);
+    dg_result r = dgi_program_build(ctx, "volume ray march", k_vs, fs, defs, &p->prog);
+    free(fs);
+    if (r != DG_OK) return r;
+    p->key = key;
+    m->program_count++;
+    *out = &p->prog;
+    return DG_OK;
+}
+
+static void set_filtering(GLenum target, GLint filter) {
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+    glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+/* ---- volume upload -------------------------------------------------------- */
+
+static bool staging(dgi_ray_march *m, size_t floats) {
+    if (floats <= m->staging_cap) return true;
+    float *p = malloc(dgi_mul_size(floats, sizeof(float)));
+    if (!p) return false;
+    free(m->staging);
+    m->staging = p;
+    m->staging_cap = floats;
+    return true;
+}
+
+static float field_max(const float *f, size_t count) {
+    float mx = 0.0f;
+    for (size_t i = 0; i < count; ++i) mx = f[i] > mx ? f[i] : mx;
+    return mx;
+}
+
+/* ES 2: tile the slices into one 2D texture. Formats by preference: 32F
+ * and 16F luminance with linear filtering, else 8-bit (documented loss:
+ * the field is quantised to 1/255 of its maximum). */
+static dg_result upload_atlas(dg_context *ctx, dgi_ray_march *m, const float *field, GLuint *tex, float *scale,
+                              bool realloc_tex, const char *fn) {
+    const int nx = m->n[0], ny = m->n[1], nz = m->n[2];
+    const int tx = m->tiles[0], ty = m->tiles[1];
+    const int aw = tx * nx, ah = ty * ny;
+    const size_t count = (size_t)aw * (size_t)ah;
+    const dg_caps *c = &ctx->caps;
+    bool use_float = c->float_texture && c->float_linear;
+    bool use_half = !use_float && c->half_float_texture && c->half_float_linear;
+    if (!staging(m, count)) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for the slice atlas", fn);
+    float *a = m->staging;
+    memset(a, 0, count * sizeof(float));
+    float mx = 1.0f;
+    if (!use_float && !use_half) {
+        mx = field_max(field, (size_t)nx * ny * nz);
+        if (!(mx > 0.0f)) mx = 1.0f;
+    }
+    for (int z = 0; z < nz; ++z) {
+        int ox = (z % tx) * nx, oy = (z / tx) * ny;
+        for (int y = 0; y < ny; ++y)
+            memcpy(a + (size_t)(oy + y) * aw + ox, field + ((size_t)z * ny + y) * nx, (size_t)nx * sizeof(float));
+    }
+    if (!*tex) {
+        glGenTextures(1, tex);
+        realloc_tex = true;
+    }
+    glBindTexture(GL_TEXTURE_2D, *tex);
+    set_filtering(GL_TEXTURE_2D, GL_LINEAR);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (use_float) {
+        if (realloc_tex)
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, aw, ah, 0, GL_LUMINANCE, GL_FLOAT, a);
+        else
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, aw, ah, GL_LUMINANCE, GL_FLOAT, a);
+        *scale = 1.0f;
+    } else if (use_half) {
+        uint16_t *h = (uint16_t *)a; /* in place: halves are narrower */
+        for (size_t i = 0; i < count; ++i) {
+            float v = a[i];
+            h[i] = dgi_float_to_half(v);
+        }
+        if (realloc_tex)
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, aw, ah, 0, GL_LUMINANCE, GL_HALF_FLOAT_OES, h);
+        else
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, aw, ah, GL_LUMINANCE, GL_HALF_FLOAT_OES, h);
+        *scale = 1.0f;
+    } else {
+        uint8_t *b = (uint8_t *)a;
+        for (size_t i = 0; i < count; ++i) {
+            float v = a[i] / mx;
+            v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
+            b[i] = (uint8_t)(v * 255.0f + 0.5f);
+        }
+        if (realloc_tex)
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, aw, ah, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, b);
+        else
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, aw, ah, GL_LUMINANCE, GL_UNSIGNED_BYTE, b);
+        *scale = mx;
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return dgi_gl_check_always(ctx, fn);
+}
+
+static dg_result upload_3d(dg_context *ctx, dgi_ray_march *m, const float *field, GLuint *tex, bool realloc_tex,
+                           const char *fn) {
+    if (!*tex) {
+        glGenTextures(1, tex);
+        realloc_tex = true;
+    }
+    glBindTexture(GL_TEXTURE_3D, *tex);
+    set_filtering(GL_TEXTURE_3D, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    /* R16F is filterable in core ES 3; uploading floats converts them */
+    if (realloc_tex)
+        glTexImage3D(GL_TEXTURE_3D, 0, GL_R16F, m->n[0], m->n[1], m->n[2], 0, GL_RED, GL_FLOAT, field);
+    else
+        glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, 0, m->n[0], m->n[1], m->n[2], GL_RED, GL_FLOAT, field);
+    glBindTexture(GL_TEXTURE_3D, 0);
+    return dgi_gl_check_always(ctx, fn);
+}
+
+static dg_result upload_volume(dg_context *ctx, dgi_ray_march *m, const dg_volume *vol, bool want_temp, const char *fn) {
+    const bool same = m->vol_src == vol && m->vol_version == vol->version && (m->vol_has_temp || !want_temp);
+    if (same && (m->vol_tex != 0)) return DG_OK;
+    const size_t count = (size_t)vol->n[0] * vol->n[1] * vol->n[2];
+    if (!dgi_field_finite(vol->density, count))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
+    if (want_temp && !dgi_field_finite(vol->temperature, count))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
+    const dg_caps *c = &ctx->caps;
+    bool atlas = !c->texture_3d;
+    int tiles[2] = {1, 1};
+    if (!atlas) {
+        for (int a = 0; a < 3; ++a)
+            if (vol->n[a] > c->max_3d_texture_size)
+                return dgi_fail(DG_ERR_UNSUPPORTED, "%s: volume %dx%dx%d exceeds the 3D texture limit %d", fn,
+                                vol->n[0], vol->n[1], vol->n[2], c->max_3d_texture_size);
+    } else {
+        const int nx = vol->n[0], ny = vol->n[1], nz = vol->n[2], mt = c->max_texture_size;
+        int per_row = mt / nx, rows = mt / ny;
+        if (per_row < 1 || rows < 1 || (long)per_row * rows < nz)
+            return dgi_fail(DG_ERR_UNSUPPORTED,
+                            "%s: volume %dx%dx%d does not fit a 2D slice atlas within the texture limit %d", fn, nx,
+                            ny, nz, mt);
+        int tx = (int)ceil(sqrt((double)nz * ny / nx));
+        if (tx < 1) tx = 1;
+        if (tx > per_row) tx = per_row;
+        if (tx > nz) tx = nz;
+        int ty = (nz + tx - 1) / tx;
+        tiles[0] = tx;
+        tiles[1] = ty;
+    }
+    bool realloc_tex = m->atlas != atlas || memcmp(m->n, vol->n, sizeof m->n) != 0 || tiles[0] != m->tiles[0] ||
+                       tiles[1] != m->tiles[1];
+    m->atlas = atlas;
+    memcpy(m->n, vol->n, sizeof m->n);
+    m->tiles[0] = tiles[0];
+    m->tiles[1] = tiles[1];
+    dg_result r;
+    bool realloc_temp = realloc_tex || !m->vol_has_temp;
+    if (atlas) {
+        r = upload_atlas(ctx, m, vol->density, &m->vol_tex, &m->vol_scale, realloc_tex, fn);
+        if (r == DG_OK && want_temp) r = upload_atlas(ctx, m, vol->temperature, &m->temp_tex, &m->temp_scale, realloc_temp, fn);
+    } else {
+        m->vol_scale = m->temp_scale = 1.0f;
+        r = upload_3d(ctx, m, vol->density, &m->vol_tex, realloc_tex, fn);
+        if (r == DG_OK && want_temp) r = upload_3d(ctx, m, vol->temperature, &m->temp_tex, realloc_temp, fn);
+    }
+    if (r != DG_OK) {
+        m->vol_src = NULL;
+        return r;
+    }
+    m->vol_src = vol;
+    m->vol_version = vol->version;
+    m->vol_has_temp = want_temp;
+    return DG_OK;
+}
+
+/* ---- transfer function ---------------------------------------------------- */
+
+static dg_result upload_tf(dg_context *ctx, dgi_ray_march *m, const dg_transfer_function *tf, const char *fn) {
+    if (m->tf_src == tf && m->tf_version == tf->version && m->tf_tex) return DG_OK;
+    const dg_transfer_function_desc *d = &tf->desc;
+    float rows[2][TF_WIDTH][4];
+    float smax = 0.0f, emax = 0.0f;
+    dg_tf_sample s[2][TF_WIDTH];
+    for (int e = 0; e < TF_WIDTH; ++e) {
+        float x = (float)e / (TF_WIDTH - 1);
+        s[0][e] = dg_transfer_function_eval(tf, x * d->density_max, 0.0f);
+        s[1][e] = dg_transfer_function_eval(tf, 0.0f, d->temperature_min + x * (d->temperature_max - d->temperature_min));
+        smax = fmaxf(smax, s[0][e].extinction);
+        emax = fmaxf(emax, fmaxf(s[1][e].er, fmaxf(s[1][e].eg, s[1][e].eb)));
+    }
+    if (!(smax > 0.0f)) smax = 1.0f;
+    if (!(emax > 0.0f)) emax = 1.0f;
+    for (int e = 0; e < TF_WIDTH; ++e) {
+        rows[0][e][0] = s[0][e].r;
+        rows[0][e][1] = s[0][e].g;
+        rows[0][e][2] = s[0][e].b;
+        rows[0][e][3] = s[0][e].extinction / smax;
+        rows[1][e][0] = s[1][e].er / emax;
+        rows[1][e][1] = s[1][e].eg / emax;
+        rows[1][e][2] = s[1][e].eb / emax;
+        rows[1][e][3] = 1.0f;
+    }
+    const dg_caps *c = &ctx->caps;
+    if (!m->tf_tex) glGenTextures(1, &m->tf_tex);
+    glBindTexture(GL_TEXTURE_2D, m->tf_tex);
+    set_filtering(GL_TEXTURE_2D, GL_LINEAR);
+    if (c->es3) {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, TF_WIDTH, 2, 0, GL_RGBA, GL_FLOAT, rows);
+    } else if (c->float_texture && c->float_linear) {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, TF_WIDTH, 2, 0, GL_RGBA, GL_FLOAT, rows);
+    } else if (c->half_float_texture && c->half_float_linear) {
+        uint16_t h[2][TF_WIDTH][4];
+        for (int i = 0; i < 2 * TF_WIDTH * 4; ++i) (&h[0][0][0])[i] = dgi_float_to_half((&rows[0][0][0])[i]);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, TF_WIDTH, 2, 0, GL_RGBA, GL_HALF_FLOAT_OES, h);
+    } else {
+        uint8_t b[2][TF_WIDTH][4];
+        for (int i = 0; i < 2 * TF_WIDTH * 4; ++i) {
+            float v = (&rows[0][0][0])[i];
+            (&b[0][0][0])[i] = (uint8_t)(fminf(fmaxf(v, 0.0f), 1.0f) * 255.0f + 0.5f);
+        }
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, TF_WIDTH, 2, 0, GL_RGBA, GL_UNSIGNED_BYTE, b);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    dg_result r = dgi_gl_check_always(ctx, fn);
+    if (r != DG_OK) return r;
+    m->tf_src = tf;
+    m->tf_version = tf->version;
+    m->sigma_max = smax;
+    m->emit_max = emax;
+    return DG_OK;
+}
+
+/* ---- scene depth ---------------------------------------------------------- */
+
+/* ES 3: copy the bound framebuffer's depth (viewport region) into a depth
+ * texture of the same format. False (with a warning once) when the copy is
+ * impossible; the caller then uses the slab fallback. */
+static bool copy_depth(dg_context *ctx, dgi_ray_march *m, const int vp[4], const char *fn) {
+    GLuint src = ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, src);
+    GLenum att = src ? GL_DEPTH_ATTACHMENT : GL_DEPTH;
+    GLint type = GL_NONE, dbits = 0, sbits = 0, ctype = GL_NONE;
+    glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER, att, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+    if (type != GL_NONE) {
+        glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER, att, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &dbits);
+        glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER, att, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &ctype);
+        GLint stype = GL_NONE;
+        GLenum satt = src ? GL_STENCIL_ATTACHMENT : GL_STENCIL;
+        glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER, satt, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &stype);
+        if (stype != GL_NONE)
+            glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER, satt, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE,
+                                                  &sbits);
+    }
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    if (type == GL_NONE || dbits == 0) {
+        if (!m->blit_warned)
+            dgi_log(DG_LOG_WARN, "%s: the bound framebuffer has no depth buffer: no depth compositing", fn);
+        m->blit_warned = true;
+        glBindFramebuffer(GL_FRAMEBUFFER, src);
+        return false;
+    }
+    GLenum internal, format, gtype, attach = GL_DEPTH_ATTACHMENT;
+    if (sbits > 0 && dbits == 24) {
+        internal = GL_DEPTH24_STENCIL8;
+        format = GL_DEPTH_STENCIL;
+        gtype = GL_UNSIGNED_INT_24_8;
+        attach = GL_DEPTH_STENCIL_ATTACHMENT;
+    } else if (sbits > 0) {
+        internal = GL_DEPTH32F_STENCIL8;
+        format = GL_DEPTH_STENCIL;
+        gtype = GL_FLOAT_32_UNSIGNED_INT_24_8_REV;
+        attach = GL_DEPTH_STENCIL_ATTACHMENT;
+    } else if (ctype == GL_FLOAT) {
+        internal = GL_DEPTH_COMPONENT32F;
+        format = GL_DEPTH_COMPONENT;
+        gtype = GL_FLOAT;
+    } else if (dbits == 16) {
+        internal = GL_DEPTH_COMPONENT16;
+        format = GL_DEPTH_COMPONENT;
+        gtype = GL_UNSIGNED_SHORT;
+    } else {
+        internal = GL_DEPTH_COMPONENT24;
+        format = GL_DEPTH_COMPONENT;
+        gtype = GL_UNSIGNED_INT;
+    }
+    const int w = vp[2], h = vp[3];
+    if (!m->depth_tex || m->depth_w != w || m->depth_h != h || m->depth_internal != internal) {
+        if (!m->depth_tex) glGenTextures(1, &m->depth_tex);
+        if (!m->depth_fbo) glGenFramebuffers(1, &m->depth_fbo);
+        glBindTexture(GL_TEXTURE_2D, m->depth_tex);
+        glTexImage2D(GL_TEXTURE_2D, 0, (GLint)internal, w, h, 0, format, gtype, NULL);
+        set_filtering(GL_TEXTURE_2D, GL_NEAREST);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m->depth_fbo);
+        glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+        glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+        glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, attach, GL_TEXTURE_2D, m->depth_tex, 0);
+        m->depth_w = w;
+        m->depth_h = h;
+        m->depth_internal = internal;
+    }
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m->depth_fbo);
+    bool ok = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (ok) {
+        glBlitFramebuffer(vp[0], vp[1], vp[0] + w, vp[1] + h, 0, 0, w, h, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+        ok = glGetError() == GL_NO_ERROR;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, src);
+    if (!ok) {
+        while (glGetError() != GL_NO_ERROR) {
+        }
+        if (!m->blit_warned)
+            dgi_log(DG_LOG_WARN, "%s: cannot copy the scene depth (format mismatch): falling back to depth slabs", fn);
+        m->blit_warned = true;
+    }
+    return ok;
+}
+
+/* ---- draw ------------------------------------------------------------------ */
+
+static void mat4_to_double(const dg_mat4 *m, double out[16]) {
+    for (int i = 0; i < 16; ++i) out[i] = m->m[i];
+}
+
+dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+                             const dgi_volume_frame *fr) {
+    static const char *fn = "dg_volume_renderer_draw";
+    dg_context *ctx = r->ctx;
+    dgi_ray_march *m = r->march;
+    const bool emit = tf->has_emission && vol->temperature != NULL;
+    dg_result res = upload_volume(ctx, m, vol, emit, fn);
+    if (res != DG_OK) return res;
+    res = upload_tf(ctx, m, tf, fn);
+    if (res != DG_OK) return res;
+
+    /* texture space [0,1]^3 -> clip, and its inverse in double */
+    dg_vec3 ext = dg_volume_extent(vol);
+    dg_mat4 tex_to_obj = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f * ext.x, -0.5f * ext.y, -0.5f * ext.z)),
+                                     dg_mat4_scale(ext));
+    dg_mat4 model_view = dg_mat4_mul(fr->view, dg_mat4_mul(fr->model, tex_to_obj));
+    dg_mat4 tex_to_clip = dg_mat4_mul(fr->proj, model_view);
+    double md[16], inv[16];
+    mat4_to_double(&tex_to_clip, md);
+    if (!dgi_inverse4d(md, inv))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (the view matrices are singular)", fn);
+    dg_mat4 invf;
+    for (int i = 0; i < 16; ++i) invf.m[i] = (float)inv[i];
+
+    const dg_volume_draw_desc *dd = &fr->draw;
+    bool depth_tex = false, slabs = false;
+    GLuint depth_name = 0;
+    if (dd->depth == DG_VOLUME_DEPTH_TEXTURE) {
+        depth_tex = true;
+        depth_name = dd->depth_texture;
+    } else if (dd->depth == DG_VOLUME_DEPTH_FRAMEBUFFER) {
+        if (ctx->caps.es3 && copy_depth(ctx, m, fr->viewport, fn)) {
+            depth_tex = true;
+            depth_name = m->depth_tex;
+        } else if (!ctx->caps.es3 || m->blit_warned) {
+            slabs = true;
+        }
+    }
+    const bool light = dg_vec3_length(dd->light_dir) > 0.0f;
+    double diag = sqrt((double)vol->n[0] * vol->n[0] + (double)vol->n[1] * vol->n[1] + (double)vol->n[2] * vol->n[2]);
+    int need = (int)ceil(diag / r->desc.step) + 2, bucket = 0;
+    while (bucket < 5 && k_step_buckets[bucket] < need) ++bucket;
+    unsigned key = (m->atlas ? KEY_ATLAS : 0u) | (emit ? KEY_EMISSION : 0u) | (light ? KEY_LIGHT : 0u) |
+                   (depth_tex ? KEY_DEPTH_TEX : 0u) | (slabs ? KEY_SLAB : 0u) | ((unsigned)bucket << KEY_STEPS_SHIFT);
+    dgi_program *p = NULL;
+    res = get_program(ctx, m, key, &p);
+    if (res != DG_OK) return res;
+
+    dgi_program_use(p);
+    dgi_set_mat4(p, "u_inv", &invf);
+    dgi_set_vec4(p, "u_viewport",
+                 dg_v4((float)fr->viewport[0], (float)fr->viewport[1], (float)fr->viewport[2], (float)fr->viewport[3]));
+    dgi_set_vec3(p, "u_dims", dg_v3((float)vol->n[0], (float)vol->n[1], (float)vol->n[2]));
+    dgi_set_vec3(p, "u_extent", ext);
+    dgi_set_float(p, "u_step", r->desc.step);
+    dgi_set_float(p, "u_term", r->desc.termination);
+    dgi_set_float(p, "u_dscale", m->vol_scale / tf->desc.density_max);
+    dgi_set_float(p, "u_sigma_max", m->sigma_max);
+    int unit = 0;
+    GLenum vtarget = m->atlas ? GL_TEXTURE_2D : GL_TEXTURE_3D;
+    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    glBindTexture(vtarget, m->vol_tex);
+    dgi_set_int(p, "u_vol", unit++);
+    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    glBindTexture(GL_TEXTURE_2D, m->tf_tex);
+    dgi_set_int(p, "u_tf", unit++);
+    if (emit) {
+        glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+        glBindTexture(vtarget, m->temp_tex);
+        dgi_set_int(p, "u_temp", unit++);
+        float span = tf->desc.temperature_max - tf->desc.temperature_min;
+        dgi_set_float(p, "u_emit_max", m->emit_max);
+        GLint l = dgi_uniform(p, "u_tnorm");
+        if (l >= 0) glUniform2f(l, m->temp_scale / span, -tf->desc.temperature_min / span);
+    }
+    if (m->atlas) {
+        GLint l = dgi_uniform(p, "u_tiles");
+        if (l >= 0) glUniform2f(l, (float)m->tiles[0], (float)m->tiles[1]);
+    }
+    if (depth_tex) {
+        glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+        glBindTexture(GL_TEXTURE_2D, depth_name);
+        dgi_set_int(p, "u_depth", unit++);
+    }
+    if (light) {
+        /* towards the light, world -> object -> texture space, per object unit */
+        dg_vec3 to_light = dg_vec3_normalize(dg_vec3_scale(dd->light_dir, -1.0f));
+        dg_mat4 inv_model;
+        if (!dg_mat4_inverse(fr->model, &inv_model)) inv_model = dg_mat4_identity();
+        dg_vec3 lo = dg_vec3_normalize(dg_mat4_transform_dir(inv_model, to_light));
+        dgi_set_vec3(p, "u_light_tex", dg_v3(lo.x / ext.x, lo.y / ext.y, lo.z / ext.z));
+        dgi_set_vec3(p, "u_light_color", dd->light_color);
+        dgi_set_vec3(p, "u_ambient", dd->ambient);
+        dgi_set_float(p, "u_light_steps", (float)dd->light_steps);
+    }
+    glActiveTexture(GL_TEXTURE0);
+
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_FALSE);
+    if (!slabs) {
+        glDisable(GL_DEPTH_TEST);
+        dgi_set_float(p, "u_ndc_z", 0.0f);
+        dgi_draw_fullscreen(ctx);
+    } else {
+        /* eye-depth range of the box, split into slabs drawn back to front */
+        double zmin = INFINITY, zmax = -INFINITY;
+        for (int c = 0; c < 8; ++c) {
+            dg_vec3 q = dg_mat4_transform_point(model_view, dg_v3((float)(c & 1), (float)((c >> 1) & 1), (float)(c >> 2)));
+            zmin = fmin(zmin, -q.z);
+            zmax = fmax(zmax, -q.z);
+        }
+        dg_mat4 inv_proj;
+        double znear = 0.0;
+        if (dg_mat4_inverse(fr->proj, &inv_proj)) {
+            dg_vec4 nq = dg_mat4_mul_vec4(inv_proj, dg_v4(0, 0, -1, 1));
+            if (nq.w != 0.0f) znear = -nq.z / nq.w;
+        }
+        zmin = fmax(zmin, znear + 1e-6 * fabs(znear));
+        const dg_mat4 *mv = &model_view;
+        dgi_set_vec4(p, "u_eye_row", dg_v4(-mv->m[2], -mv->m[6], -mv->m[10], -mv->m[14]));
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LEQUAL);
+        const int K = dd->depth_slabs;
+        for (int k = K - 1; k >= 0 && zmax > zmin; --k) {
+            double a = zmin + (zmax - zmin) * k / K, b = zmin + (zmax - zmin) * (k + 1) / K;
+            dg_vec4 cq = dg_mat4_mul_vec4(fr->proj, dg_v4(0, 0, (float)-a, 1));
+            float ndc_z = cq.w != 0.0f ? cq.z / cq.w : 0.0f;
+            ndc_z = ndc_z < -1.0f ? -1.0f : (ndc_z > 1.0f ? 1.0f : ndc_z);
+            dgi_set_float(p, "u_ndc_z", ndc_z);
+            GLint l = dgi_uniform(p, "u_slab");
+            if (l >= 0) glUniform2f(l, (float)a, (float)b);
+            dgi_draw_fullscreen(ctx);
+        }
+        glDepthFunc(GL_LESS);
+    }
+    /* leave the state as the rest of DMGL expects it */
+    for (int u = unit - 1; u >= 0; --u) {
+        glActiveTexture(GL_TEXTURE0 + (GLenum)u);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        if (ctx->caps.es3) glBindTexture(GL_TEXTURE_3D, 0);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    glUseProgram(0);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+    return dgi_gl_check(ctx, fn);
+}

@@ -1,0 +1,227 @@
+/* dg_volume_renderer: the GL volume renderers behind one call, and the CPU
+ * shear-warp drawn as a textured quad. */
+#include "volume/volume_gl_internal.h"
+
+#include "core/texture_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+const char *dg_volume_method_name(dg_volume_method m) {
+    switch (m) {
+    case DG_VOLUME_AUTO: return "auto";
+    case DG_VOLUME_SHEAR_WARP_CPU: return "shear_warp_cpu";
+    case DG_VOLUME_SHEAR_WARP_FIXED: return "shear_warp_fixed";
+    case DG_VOLUME_RAY_MARCH: return "ray_march";
+    }
+    return "unknown";
+}
+
+void dgi_fb_save(dg_context *ctx, dgi_fb_state *s) {
+    s->fbo = ctx->bound_fbo;
+    memcpy(s->viewport, ctx->viewport, sizeof s->viewport);
+    s->format = ctx->bound_format;
+}
+
+void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s) {
+    GLuint target = s->fbo ? s->fbo : ctx->default_fbo;
+    if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
+    ctx->bound_fbo = s->fbo;
+    ctx->bound_format = s->format;
+    memcpy(ctx->viewport, s->viewport, sizeof s->viewport);
+    glViewport(s->viewport[0], s->viewport[1], s->viewport[2], s->viewport[3]);
+}
+
+dg_volume_method dg_volume_renderer_method(const dg_volume_renderer *r) { return r ? r->method : DG_VOLUME_AUTO; }
+
+dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_desc *desc, dg_volume_renderer **out) {
+    static const char *fn = "dg_volume_renderer_create";
+    DGI_CHECK_ARG(out != NULL, fn, "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, fn);
+    dg_volume_renderer_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if ((unsigned)d.method > DG_VOLUME_RAY_MARCH)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown method %d", fn, (int)d.method);
+    if (d.step == 0.0f) d.step = 0.5f;
+    if (d.termination == 0.0f) d.termination = 0.99f;
+    if (!dgi_finite(d.step) || d.step < 0.05f || d.step > 4.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: step %g out of range [0.05,4] voxels", fn, (double)d.step);
+    if (!dgi_finite(d.termination) || d.termination <= 0.0f || d.termination > 1.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: termination %g out of range (0,1]", fn, (double)d.termination);
+    dg_volume_method m = d.method;
+    if (m == DG_VOLUME_AUTO) m = dgi_is_shader(ctx) ? DG_VOLUME_RAY_MARCH : DG_VOLUME_SHEAR_WARP_FIXED;
+    if (m == DG_VOLUME_RAY_MARCH && !dgi_is_shader(ctx))
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: ray marching needs the shader backend (ES 2.0+); this is %s", fn,
+                        dg_backend_name(ctx->backend));
+    if (m == DG_VOLUME_SHEAR_WARP_FIXED && !dgi_is_fixed(ctx))
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: the fixed-pipeline shear-warp runs on the fixed backend (ES 1.1); use ray marching or "
+                        "the CPU shear-warp here",
+                        fn);
+#if !defined(DMGL_HAVE_FIXED)
+    if (m == DG_VOLUME_SHEAR_WARP_FIXED)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: DMGL was built without the fixed backend", fn);
+#endif
+    dg_volume_renderer *r = dgi_calloc(1, sizeof *r);
+    if (!r) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    r->ctx = ctx;
+    r->desc = d;
+    r->method = m;
+    dg_result res = DG_OK;
+    dgi_ensure_current(ctx);
+    if (m == DG_VOLUME_SHEAR_WARP_CPU) res = dg_shear_warp_create(&d.shear_warp, &r->sw);
+#if defined(DMGL_HAVE_FIXED)
+    if (res == DG_OK && m == DG_VOLUME_SHEAR_WARP_FIXED) res = dgi_fixed_sw_create(r, &r->fixed);
+#endif
+    if (res == DG_OK && m == DG_VOLUME_RAY_MARCH) res = dgi_ray_march_create(r, &r->march);
+    if (res != DG_OK) {
+        dg_volume_renderer_destroy(r);
+        return res;
+    }
+    *out = r;
+    return DG_OK;
+}
+
+void dg_volume_renderer_destroy(dg_volume_renderer *r) {
+    if (!r) return;
+    dgi_ensure_current(r->ctx);
+#if defined(DMGL_HAVE_FIXED)
+    dgi_fixed_sw_destroy(r->ctx, r->fixed);
+#endif
+    dgi_ray_march_destroy(r->ctx, r->march);
+    dg_shear_warp_destroy(r->sw);
+    dg_texture_destroy(r->image_tex);
+    dg_volume_image_free(&r->image);
+    free(r->image_bytes);
+    free(r);
+}
+
+static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
+
+static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, const dg_volume_view *view,
+                               const dg_volume_draw_desc *draw, const char *fn, dgi_volume_frame *fr) {
+    dg_context *ctx = r->ctx;
+    memset(fr, 0, sizeof *fr);
+    DGI_CHECK_ARG(view != NULL, fn, "view is NULL");
+    dg_mat4 cam_view, cam_proj;
+    dg_get_camera(ctx, &cam_view, &cam_proj);
+    dg_volume_view v = *view;
+    if (dgi_mat4_is_zero(&v.view)) v.view = cam_view;
+    if (dgi_mat4_is_zero(&v.projection)) v.projection = cam_proj;
+    dg_result res = dgi_volume_mvp(vol, &v, fn, &fr->voxel_to_clip);
+    if (res != DG_OK) return res;
+    fr->model = dgi_mat4_is_zero(&v.model) ? dg_mat4_identity() : v.model;
+    fr->view = v.view;
+    fr->proj = v.projection;
+    memcpy(fr->viewport, ctx->viewport, sizeof fr->viewport);
+    if (fr->viewport[2] <= 0 || fr->viewport[3] <= 0)
+        return dgi_fail(DG_ERR_STATE, "%s: the viewport is empty (%dx%d)", fn, fr->viewport[2], fr->viewport[3]);
+    dg_volume_draw_desc d;
+    memset(&d, 0, sizeof d);
+    if (draw) d = *draw;
+    if (!vec3_finite(d.light_dir) || !vec3_finite(d.light_color) || !vec3_finite(d.ambient))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction or colours are not finite", fn);
+    if (d.light_color.x == 0.0f && d.light_color.y == 0.0f && d.light_color.z == 0.0f) d.light_color = dg_v3(1, 1, 1);
+    if (d.ambient.x == 0.0f && d.ambient.y == 0.0f && d.ambient.z == 0.0f) d.ambient = dg_v3(0.25f, 0.25f, 0.25f);
+    if (d.light_steps == 0) d.light_steps = 8;
+    if (d.depth_slabs == 0) d.depth_slabs = 8;
+    if (d.light_steps < 1 || d.light_steps > 64)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light_steps %d out of range 1..64", fn, d.light_steps);
+    if (d.depth_slabs < 1 || d.depth_slabs > 64)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: depth_slabs %d out of range 1..64", fn, d.depth_slabs);
+    if ((unsigned)d.depth > DG_VOLUME_DEPTH_TEXTURE)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown depth mode %d", fn, (int)d.depth);
+    if (d.depth == DG_VOLUME_DEPTH_TEXTURE && (d.depth_texture == 0 || !glIsTexture(d.depth_texture)))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: depth_texture %u is not a texture", fn, d.depth_texture);
+    fr->draw = d;
+    return DG_OK;
+}
+
+/* CPU shear-warp into an image of the viewport's size, drawn as one quad. */
+static dg_result draw_cpu(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+                          const dgi_volume_frame *fr, const char *fn) {
+    dg_context *ctx = r->ctx;
+    const int w = fr->viewport[2], h = fr->viewport[3];
+    if (r->image.width != w || r->image.height != h) {
+        dg_volume_image_free(&r->image);
+        dg_texture_destroy(r->image_tex);
+        r->image_tex = NULL;
+        free(r->image_bytes);
+        r->image_bytes = NULL;
+        dg_result res = dg_volume_image_alloc(w, h, &r->image);
+        if (res != DG_OK) return res;
+    }
+    dg_volume_view v = {fr->model, fr->view, fr->proj};
+    dg_result res = dg_shear_warp_render_cpu(r->sw, vol, tf, &v, &r->image);
+    if (res != DG_OK) return res;
+    if (!r->image_tex) {
+        dg_texture_desc td;
+        memset(&td, 0, sizeof td);
+        td.width = w;
+        td.height = h;
+        td.wrap = DG_WRAP_CLAMP;
+        td.filter = DG_FILTER_NEAREST;
+        /* float opacity where the context has float textures */
+        r->image_float = ctx->caps.float_texture;
+        td.format = r->image_float ? DG_FORMAT_RGBA32F : DG_FORMAT_RGBA8;
+        if (!r->image_float) {
+            r->image_bytes = dgi_calloc((size_t)w * (size_t)h, 4);
+            if (!r->image_bytes) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+        }
+        res = dg_texture_create(ctx, &td, &r->image_tex);
+        if (res != DG_OK) return res;
+    }
+    const void *data = r->image.rgba;
+    if (!r->image_float) {
+        size_t n = (size_t)w * (size_t)h * 4;
+        for (size_t i = 0; i < n; ++i) {
+            float c = r->image.rgba[i];
+            c = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
+            r->image_bytes[i] = (uint8_t)(c * 255.0f + 0.5f);
+        }
+        data = r->image_bytes;
+    }
+    res = dg_texture_update(r->image_tex, 0, data);
+    if (res != DG_OK) return res;
+    static const float white[4] = {1, 1, 1, 1};
+    return dg_draw_texture_rect(ctx, r->image_tex, -1, -1, 1, 1, white, DG_BLEND_PREMULTIPLIED);
+}
+
+dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+                                  const dg_volume_view *view, const dg_volume_draw_desc *draw) {
+    static const char *fn = "dg_volume_renderer_draw";
+    DGI_CHECK_ARG(r != NULL, fn, "renderer is NULL");
+    DGI_CHECK_ARG(tf != NULL, fn, "transfer function is NULL");
+    dg_result res = dgi_volume_check(vol, fn);
+    if (res != DG_OK) return res;
+    dgi_ensure_current(r->ctx);
+    dgi_volume_frame fr;
+    res = resolve_frame(r, vol, view, draw, fn, &fr);
+    if (res != DG_OK) return res;
+    switch (r->method) {
+    case DG_VOLUME_SHEAR_WARP_CPU: return draw_cpu(r, vol, tf, &fr, fn);
+#if defined(DMGL_HAVE_FIXED)
+    case DG_VOLUME_SHEAR_WARP_FIXED: return dgi_fixed_sw_draw(r, vol, tf, &fr);
+#endif
+    case DG_VOLUME_RAY_MARCH: return dgi_ray_march_draw(r, vol, tf, &fr);
+    default: break;
+    }
+    return dgi_fail(DG_ERR_STATE, "%s: method %s unavailable", fn, dg_volume_method_name(r->method));
+}
+
+dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, float y0, float x1, float y1) {
+    static const char *fn = "dg_volume_renderer_draw_intermediate";
+    DGI_CHECK_ARG(r != NULL, fn, "renderer is NULL");
+    DGI_CHECK_ARG(dgi_finite(x0) && dgi_finite(y0) && dgi_finite(x1) && dgi_finite(y1), fn,
+                  "rectangle is not finite");
+    dgi_ensure_current(r->ctx);
+    const float rect[4] = {x0, y0, x1, y1};
+#if defined(DMGL_HAVE_FIXED)
+    if (r->method == DG_VOLUME_SHEAR_WARP_FIXED) return dgi_fixed_sw_draw_intermediate(r, rect);
+#endif
+    (void)rect;
+    return dgi_fail(DG_ERR_UNSUPPORTED, "%s: only the fixed shear-warp keeps its intermediate image on the GPU "
+                    "(the CPU one: dg_shear_warp_copy_intermediate)", fn);
+}
