@@ -13,6 +13,12 @@
  *      - polygon offset pulls both passes towards the eye (no z-fighting).
  *    The stencil buffer of the bound framebuffer is overwritten (left 0 or
  *    at receiver marks); destination alpha is left as it was.
+ *    Fog: the shadow colour is fogged as the receiver under it is, so a
+ *    shadow on a fogged receiver equals fog(receiver darkened), exactly, on
+ *    the shader backend, and on ES 1.1 for directional lights. ES 1.1 with
+ *    a point light draws the shadow unfogged (glFog takes the eye z of the
+ *    flattened vertex before the division by its w, which the point-light
+ *    matrix makes vary), so in fog it darkens the fog colour too.
  *
  * 2. Shadow maps (shader backend only; ES 1.1 returns DG_ERR_UNSUPPORTED:
  *    use planar shadows there). Casters' depth is rendered from the light
@@ -45,8 +51,9 @@ DG_API dg_vec4 dg_plane_from_point_normal(dg_vec3 point, dg_vec3 normal);
  *  ray from the light through p meets the plane (point light), or where
  *  the line through p along the light's direction meets it (directional).
  *  M = (P.L) I - L P^T with P the normalised plane and L = (position, 1)
- *  or (-direction, 0); the sign is chosen so that w > 0 for points between
- *  the light and the plane (homogeneous clipping then removes the rest).
+ *  or (-direction, 0), scaled so that w > 0 for points between the light
+ *  and the plane (homogeneous clipping then removes the rest); for a
+ *  directional light the scale makes w = 1 (M is affine).
  *  Errors (DG_ERR_INVALID_ARGUMENT): NULL light or out, NaN/Inf, a plane
  *  with zero normal, a point light on the plane, a directional light
  *  parallel to it, a zero direction. */
@@ -86,6 +93,7 @@ typedef struct dg_planar_shadow_desc {
     dg_vec3 color;                      /**< shadow colour, default black          */
     float opacity;                      /**< 0..1 blend weight of the colour; 0 means the default 0.5 */
     float offset_factor, offset_units;  /**< glPolygonOffset; 0 means the default -1, -2 */
+    bool no_fog;                        /**< ignore the context's fog (see below)   */
 } dg_planar_shadow_desc;
 
 /** Draw the casters' shadows on the receivers (drawn before, with depth),

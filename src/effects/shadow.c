@@ -67,7 +67,11 @@ static dg_result plane_light_dot(dg_vec4 pn, const double L[4], const char *fn, 
 
 static void shadow_matrix_from(dg_vec4 pn, const double L[4], double dot, dg_mat4 *out) {
     const double P[4] = {pn.x, pn.y, pn.z, pn.w};
-    double s = dot < 0 ? -1.0 : 1.0; /* w > 0 between the light and the plane */
+    /* w > 0 between the light and the plane; for a directional light w is
+     * the constant |P.L|, scaled to 1 (an affine matrix, which fixed-function
+     * fog needs). */
+    double s = dot < 0 ? -1.0 : 1.0;
+    if (L[3] == 0.0) s /= fabs(dot);
     for (int col = 0; col < 4; ++col)
         for (int row = 0; row < 4; ++row)
             out->m[col * 4 + row] = (float)(s * ((row == col ? dot : 0.0) - L[row] * P[col]));
@@ -103,11 +107,36 @@ dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
  * use bits 0..52 only. Looked up every call because the cache may evict. */
 #define SHADOW_FLAT_KEY (0x8000000000000000ull | 0x53484457ull)
 
+/* Fog: the shadow colour is fogged like the receiver under it (the
+ * flattened point lies on the receiver, so it has the receiver's fog
+ * distance); blending c_fogged over fog(receiver) with alpha a gives
+ * exactly fog(receiver*(1-a) + c*a). The eye position stays homogeneous
+ * (the shadow matrix makes w != 1) and is divided per fragment. */
 static const char *k_flat_vs = "attribute vec3 a_position;\n"
-                               "uniform mat4 u_mvp;\n"
-                               "void main() { gl_Position = u_mvp * vec4(a_position, 1.0); }\n";
+                               "uniform mat4 u_model_view;\n"
+                               "uniform mat4 u_proj;\n"
+                               "varying vec4 v_eyeh;\n"
+                               "void main() {\n"
+                               "    v_eyeh = u_model_view * vec4(a_position, 1.0);\n"
+                               "    gl_Position = u_proj * v_eyeh;\n"
+                               "}\n";
 static const char *k_flat_fs = "uniform vec4 u_color;\n"
-                               "void main() { gl_FragColor = u_color; }\n";
+                               "uniform vec3 u_fog_color;\n"
+                               "uniform vec4 u_fog; /* mode (-1 none, 0 linear, 1 exp, 2 exp2), density or start, end, radial */\n"
+                               "varying vec4 v_eyeh;\n"
+                               "void main() {\n"
+                               "    vec3 c = u_color.rgb;\n"
+                               "    if (u_fog.x >= 0.0) {\n"
+                               "        vec3 e = v_eyeh.xyz / v_eyeh.w;\n"
+                               "        float d = u_fog.w > 0.5 ? length(e) : abs(e.z);\n"
+                               "        float f;\n"
+                               "        if (u_fog.x < 0.5) f = (u_fog.z - d) / (u_fog.z - u_fog.y);\n"
+                               "        else if (u_fog.x < 1.5) f = exp(-u_fog.y * d);\n"
+                               "        else { float x = u_fog.y * d; f = exp(-x * x); }\n"
+                               "        c = mix(u_fog_color, c, clamp(f, 0.0, 1.0));\n"
+                               "    }\n"
+                               "    gl_FragColor = vec4(c, u_color.a);\n"
+                               "}\n";
 
 static dg_result flat_program(dg_context *ctx, dgi_program **out) {
     struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
@@ -135,7 +164,7 @@ typedef struct flat_pass {
     dg_context *ctx;
     bool fixed;
     dgi_program *prog;
-    dg_mat4 view, proj, view_proj;
+    dg_mat4 view, proj;
 } flat_pass;
 
 static void flat_color(flat_pass *fp, float r, float g, float b, float a) {
@@ -162,8 +191,8 @@ static void flat_draw_mesh(flat_pass *fp, const dg_mesh *mesh, dg_mat4 world) {
         return;
     }
 #endif
-    dg_mat4 mvp = dg_mat4_mul(fp->view_proj, world);
-    dgi_set_mat4(fp->prog, "u_mvp", &mvp);
+    dg_mat4 mv = dg_mat4_mul(fp->view, world);
+    dgi_set_mat4(fp->prog, "u_model_view", &mv);
     glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
     glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
 }
@@ -183,10 +212,27 @@ static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {
         return;
     }
 #endif
-    dgi_set_mat4(fp->prog, "u_mvp", &fp->view_proj);
+    dgi_set_mat4(fp->prog, "u_model_view", &fp->view);
     glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0, xyz);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
 }
+
+#if defined(DMGL_HAVE_FIXED)
+/* glFog uses the eye-space z of each vertex without dividing by its w,
+ * so it is only right where the shadow matrix keeps w constant: for
+ * directional lights, whose matrix shadow_matrix_from scales to w = 1. */
+static void fixed_fog_on(const dg_fog *f) {
+    const float col[4] = {f->color.x, f->color.y, f->color.z, 1.0f};
+    static const GLint modes[3] = {GL_LINEAR, GL_EXP, GL_EXP2};
+    glFogf(GL_FOG_MODE, (GLfloat)modes[f->mode]);
+    glFogfv(GL_FOG_COLOR, col);
+    glFogf(GL_FOG_START, f->start);
+    glFogf(GL_FOG_END, f->end);
+    glFogf(GL_FOG_DENSITY, f->density);
+    glHint(GL_FOG_HINT, GL_NICEST);
+    glEnable(GL_FOG);
+}
+#endif
 
 typedef struct receiver_plan {
     dg_mat4 shadow;      /* world -> flattened world           */
@@ -304,7 +350,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     fp.fixed = dgi_is_fixed(ctx);
     fp.view = ctx->render.view;
     fp.proj = ctx->render.proj;
-    fp.view_proj = dg_mat4_mul(fp.proj, fp.view);
+    const dg_fog *fog = ctx->render.fog_enabled && !desc->no_fog ? &ctx->render.fog : NULL;
 #if defined(DMGL_HAVE_FIXED)
     if (fp.fixed) {
         glMatrixMode(GL_PROJECTION);
@@ -327,6 +373,15 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
             return r;
         }
         dgi_program_use(fp.prog);
+        dgi_set_mat4(fp.prog, "u_proj", &fp.proj);
+        if (fog) {
+            dgi_set_vec3(fp.prog, "u_fog_color", fog->color);
+            float a = fog->mode == DG_FOG_LINEAR ? fog->start : fog->density;
+            float b = fog->mode == DG_FOG_LINEAR ? fog->end : 0.0f;
+            dgi_set_vec4(fp.prog, "u_fog", dg_v4((float)fog->mode, a, b, fog->distance == DG_FOG_DISTANCE_RADIAL ? 1.0f : 0.0f));
+        } else {
+            dgi_set_vec4(fp.prog, "u_fog", dg_v4(-1, 0, 0, 0));
+        }
         glEnableVertexAttribArray(DGI_ATTR_POSITION);
     }
 
@@ -374,11 +429,17 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE); /* keep destination alpha */
         glEnable(GL_BLEND);
         flat_color(&fp, desc->color.x, desc->color.y, desc->color.z, opacity);
+#if defined(DMGL_HAVE_FIXED)
+        if (fp.fixed && fog && L[3] == 0.0) fixed_fog_on(fog);
+#endif
         for (int c = 0; c < desc->caster_count; ++c) {
             const dg_shadow_caster *cs = &desc->casters[c];
             dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
             flat_draw_mesh(&fp, cs->mesh, dg_mat4_mul(plans[i].shadow, model));
         }
+#if defined(DMGL_HAVE_FIXED)
+        if (fp.fixed) glDisable(GL_FOG);
+#endif
     }
 
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);

@@ -336,6 +336,22 @@ int main(int argc, char **argv) {
         dgt_pixel(&img, 4, 4, px);
         DGT_CHECK_NEAR(px[1], kAmbient * kKd + kKd, 2.0 / 255);
         dg_image_free(&img);
+        /* combines with fog in one draw: linear 0..10 at eye depth 5 halves
+         * the shadowed colour towards red */
+        dg_fog fog;
+        memset(&fog, 0, sizeof fog);
+        fog.mode = DG_FOG_LINEAR;
+        fog.color = dg_v3(1, 0, 0);
+        fog.end = 10.0f;
+        DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+        dg_clear(ctx, 0, 0, 0, 1);
+        DGT_CHECK_OK(dg_draw(ctx, &d));
+        DGT_CHECK_OK(dg_set_fog(ctx, NULL));
+        img = dgt_read(ctx);
+        dgt_pixel(&img, W / 2, H / 2, px);
+        DGT_CHECK_NEAR(px[1], 0.5f * (kAmbient * kKd + 0.5f * kKd), 2.0 / 255);
+        DGT_CHECK_NEAR(px[0], 0.5f * (kAmbient * kKd + 0.5f * kKd) + 0.5f, 2.0 / 255);
+        dg_image_free(&img);
         /* unlit draws ignore the shadow map */
         d.unlit = true;
         dg_clear(ctx, 0, 0, 0, 1);

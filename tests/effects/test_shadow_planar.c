@@ -417,7 +417,79 @@ int main(int argc, char **argv) {
         dg_image_free(&img);
     }
 
-    /* ---- 5. Bad input and missing stencil ------------------------------------------------ */
+    /* ---- 5. Fog: the shadow is fogged like its receiver --------------------------------- */
+    {
+        DGT_CHECK_OK(dg_set_camera_look_at(ctx, eye, dg_v3(0, 0, -0.2f), dg_v3(0, 1, 0), 50.0f, 1.0f, 0.5f, 20.0f));
+        dg_get_camera(ctx, &g_view, &g_proj);
+        dg_mat4 inv;
+        DGT_CHECK(dg_mat4_inverse(dg_mat4_mul(g_proj, g_view), &inv));
+        dg_fog fog;
+        memset(&fog, 0, sizeof fog);
+        fog.mode = DG_FOG_LINEAR;
+        fog.color = dg_v3(0.2f, 0.4f, 0.9f);
+        /* every floor vertex between start and end: ES 1.1 fogs per vertex,
+         * and clamped vertex factors would not interpolate to the formula */
+        fog.start = 0.5f;
+        fog.end = 16.0f;
+        DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+        /* ES 1.1 fogs the shadow only for directional lights (see effect_shadow.h) */
+        int nlights = dg_context_backend(ctx) == DG_BACKEND_FIXED ? 1 : 2;
+        const int order[2] = {1, 0};
+        for (int k = 0; k < nlights; ++k) {
+            int li = order[k];
+            dg_clear(ctx, background.x, background.y, background.z, 1);
+            draw_unlit(ctx, unit_plane, floor_model, floor_color);
+            dg_shadow_caster caster = {cube, cube_model};
+            dg_shadow_receiver recv;
+            memset(&recv, 0, sizeof recv);
+            recv.plane = floor_plane;
+            recv.mesh = unit_plane;
+            recv.model = floor_model;
+            dg_planar_shadow_desc sd;
+            memset(&sd, 0, sizeof sd);
+            sd.casters = &caster;
+            sd.caster_count = 1;
+            sd.receivers = &recv;
+            sd.receiver_count = 1;
+            sd.light = &lights[li];
+            sd.color = dg_v3(0.3f, 0.0f, 0.0f);
+            DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
+            dg_image img = dgt_read(ctx);
+            dgt_save(&img, li ? "shadow_planar_fog_directional" : "shadow_planar_fog_point");
+            poly sil;
+            DGT_CHECK(shadow_poly(cv, 8, floor_plane, &lights[li], &sil));
+            int inside = 0, bad = 0;
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x) {
+                    /* the floor point under the pixel centre and its fog factor */
+                    float nx = (x + 0.5f) / W * 2 - 1, ny = 1 - (y + 0.5f) / H * 2;
+                    dg_vec4 a = dg_mat4_mul_vec4(inv, dg_v4(nx, ny, -1, 1)), b = dg_mat4_mul_vec4(inv, dg_v4(nx, ny, 1, 1));
+                    dg_vec3 pa = dg_v3(a.x / a.w, a.y / a.w, a.z / a.w), pb = dg_v3(b.x / b.w, b.y / b.w, b.z / b.w);
+                    if (!(pa.y > 0 && pb.y < 0)) continue;
+                    dg_vec3 hit = dg_vec3_lerp(pa, pb, pa.y / (pa.y - pb.y));
+                    if (fabsf(hit.x) > 5.9f || fabsf(hit.z) > 5.9f) continue;
+                    float f = dg_fog_factor(&fog, dg_mat4_transform_point(g_view, hit).z);
+                    float d = poly_dist(&sil, x + 0.5f, y + 0.5f);
+                    dg_vec3 base;
+                    if (d > 1) base = blend(floor_color, sd.color, 0.5f), ++inside;
+                    else if (d < -1) base = floor_color;
+                    else continue;
+                    dg_vec3 expect = dg_vec3_lerp(fog.color, base, f);
+                    float px[4];
+                    dgt_pixel(&img, x, y, px);
+                    if (!near_color(px, expect, 3.0f / 255.0f) && bad++ < 5)
+                        DGT_CHECK_MSG(0, "fog, light %d: pixel %d,%d is %.3f %.3f %.3f, expected %.3f %.3f %.3f", li, x, y,
+                                      px[0], px[1], px[2], expect.x, expect.y, expect.z);
+                }
+            /* 3/255: the receiver's fog (glFog per vertex or the lit shader per
+             * pixel) and the shadow's are separately rounded. */
+            DGT_CHECK_MSG(bad == 0 && inside > 150, "fog, light %d: %d wrong pixels, %d inside", li, bad, inside);
+            dg_image_free(&img);
+        }
+        DGT_CHECK_OK(dg_set_fog(ctx, NULL));
+    }
+
+    /* ---- 6. Bad input and missing stencil ------------------------------------------------ */
     {
         dg_shadow_caster caster = {cube, cube_model};
         dg_shadow_receiver recv;
