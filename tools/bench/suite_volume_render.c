@@ -1,4 +1,254 @@
-/* Bench suite rows of this area. */
+/* Suite "volume", rendering half: time per frame of each volume renderer on
+ * each backend for 32^3, 64^3 and 128^3 procedural smoke that changes every
+ * frame (new density and a new view each frame, so classification and
+ * uploads are included), at 256x256 and 512x512 output:
+ *   cpu  shear_warp_cpu    (one core; its targets at 256x256 are 1 / 5 / 35 ms)
+ *   es1  shear_warp_fixed  (ES 1.1 fixed pipeline)
+ *   es2  ray_march         (slice atlas)
+ *   es3  ray_march         (3D texture)
+ * plus the CPU shear-warp's stage times and its RMSE against a converged
+ * ray cast (step 0.1 voxel) of the same frame. Plots: frame time against
+ * volume size, one PNG per output size. */
 #include "bench.h"
 
-void dgb_suite_volume_render(dgb_bench *b) { (void)b; }
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NSIZES 3
+#define NOUT 2
+#define NFRAMES_SRC 3
+#define NREND 4
+
+static const int k_sizes[NSIZES] = {32, 64, 128};
+static const int k_out[NOUT] = {256, 512};
+static const double k_target_ms[NSIZES] = {1.0, 5.0, 35.0};
+static const char *const k_rend_label[NREND] = {"cpu shear_warp_cpu", "es1 shear_warp_fixed", "es2 ray_march",
+                                                "es3 ray_march"};
+
+/* A camera turning around the volume, a step per frame. */
+static dg_volume_view frame_view(int frame, bool perspective) {
+    dg_volume_view v;
+    v.model = dg_mat4_identity();
+    float yaw = 0.35f + 0.11f * (float)frame, pitch = 0.3f + 0.15f * sinf(0.2f * (float)frame);
+    dg_vec3 eye = dg_v3(2.6f * cosf(pitch) * sinf(yaw), 2.6f * sinf(pitch), 2.6f * cosf(pitch) * cosf(yaw));
+    v.view = dg_mat4_look_at(eye, dg_v3(0, 0, 0), dg_v3(0, 1, 0));
+    v.projection = perspective ? dg_mat4_perspective(40.0f * DG_PI / 180.0f, 1.0f, 0.1f, 20.0f)
+                               : dg_mat4_ortho(-0.9f, 0.9f, -0.9f, 0.9f, 0.1f, 20.0f);
+    return v;
+}
+
+typedef struct src_frames {
+    int n;
+    float *frames[NFRAMES_SRC];
+} src_frames;
+
+static bool make_frames(src_frames *s, int n) {
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    dg_volume_desc d = {n, n, n, {0, 0, 0}, false};
+    dg_volume *tmp = NULL;
+    if (dg_volume_create(&d, &tmp) != DG_OK) return false;
+    size_t count = (size_t)n * n * n;
+    for (int f = 0; f < NFRAMES_SRC; ++f) {
+        dg_volume_fill_smoke(tmp, 0.25f * (float)f);
+        s->frames[f] = malloc(count * sizeof(float));
+        if (!s->frames[f]) {
+            dg_volume_destroy(tmp);
+            return false;
+        }
+        memcpy(s->frames[f], dg_volume_density(tmp), count * sizeof(float));
+    }
+    dg_volume_destroy(tmp);
+    return true;
+}
+
+static void free_frames(src_frames *s) {
+    for (int f = 0; f < NFRAMES_SRC; ++f) free(s->frames[f]);
+}
+
+/* Frames to time: the bench's count, fewer when one frame is slow (the
+ * software rasteriser takes seconds for the largest cases). */
+static int frames_for(dgb_bench *b, double first_frame_s) {
+    int n = dgb_frames(b);
+    if (first_frame_s > 0.5 && n > 3) n = 3;
+    else if (first_frame_s > 0.1 && n > 8) n = 8;
+    return n;
+}
+
+static void case_name(char *out, size_t cap, int n, int w, const char *renderer) {
+    snprintf(out, cap, "smoke %d^3 %dx%d %s", n, w, w, renderer);
+}
+
+/* CPU shear-warp: frame time and stages; returns the median in ms. */
+static double bench_cpu(dgb_bench *b, const src_frames *src, dg_volume *vol, const dg_transfer_function *tf, int w) {
+    dg_shear_warp *sw = NULL;
+    dg_volume_image img;
+    if (dg_shear_warp_create(NULL, &sw) != DG_OK || dg_volume_image_alloc(w, w, &img) != DG_OK) {
+        dg_shear_warp_destroy(sw);
+        return -1.0;
+    }
+    int total = dgb_warmup(b) + dgb_frames(b);
+    double t[256], enc[256], comp[256], warp[256];
+    int timed = 0;
+    for (int f = 0; f < total && timed < 256; ++f) {
+        dg_volume_set_density(vol, src->frames[f % NFRAMES_SRC]); /* not timed: the solver's part */
+        dg_volume_view view = frame_view(f, false);
+        double t0 = dg_time_seconds();
+        dg_result r = dg_shear_warp_render_cpu(sw, vol, tf, &view, &img);
+        double t1 = dg_time_seconds();
+        if (r != DG_OK) break;
+        if (f < dgb_warmup(b)) continue;
+        dg_shear_warp_info info;
+        dg_shear_warp_get_info(sw, &info);
+        t[timed] = (t1 - t0) * 1e3;
+        enc[timed] = info.encode_ms;
+        comp[timed] = info.composite_ms;
+        warp[timed] = info.warp_ms;
+        ++timed;
+    }
+    double med = -1.0;
+    char cname[96];
+    case_name(cname, sizeof cname, src->n, w, "shear_warp_cpu");
+    if (timed > 0) {
+        med = dgb_median(t, timed);
+        dgb_row(b, "volume", cname, "cpu", "frame_time", med, "ms");
+        dgb_row(b, "volume", cname, "cpu", "fps", 1e3 / med, "frames/s");
+        dgb_row(b, "volume", cname, "cpu", "encode_time", dgb_median(enc, timed), "ms");
+        dgb_row(b, "volume", cname, "cpu", "composite_time", dgb_median(comp, timed), "ms");
+        dgb_row(b, "volume", cname, "cpu", "warp_time", dgb_median(warp, timed), "ms");
+    }
+    /* accuracy against the converged ray cast of one frame (256x256 only) */
+    if (w == 256 && (!dgb_quick(b) || src->n <= 64)) {
+        dg_volume_image ref;
+        if (dg_volume_image_alloc(w, w, &ref) == DG_OK) {
+            dg_volume_view view = frame_view(7, false);
+            dg_volume_set_density(vol, src->frames[1]);
+            dg_raycast_desc rd = {0.1f, 1.0f};
+            double rmse = -1.0;
+            if (dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK &&
+                dg_volume_raycast_cpu(vol, tf, &view, &rd, &ref) == DG_OK && dg_volume_image_rmse(&img, &ref, &rmse) == DG_OK)
+                dgb_row(b, "volume", cname, "cpu", "rmse_vs_raycast", rmse, "0..1");
+            view = frame_view(7, true);
+            if (dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK &&
+                dg_volume_raycast_cpu(vol, tf, &view, &rd, &ref) == DG_OK && dg_volume_image_rmse(&img, &ref, &rmse) == DG_OK)
+                dgb_row(b, "volume", cname, "cpu", "rmse_vs_raycast_perspective", rmse, "0..1");
+            dg_volume_image_free(&ref);
+        }
+    }
+    dg_volume_image_free(&img);
+    dg_shear_warp_destroy(sw);
+    return med;
+}
+
+/* A GL renderer drawing into the context's default framebuffer. */
+static double bench_gl(dgb_bench *b, dg_profile prof, const src_frames *src, dg_volume *vol,
+                       const dg_transfer_function *tf, int w) {
+    dg_context *ctx = dgb_context_sized(b, prof, w, w);
+    if (!ctx) return -1.0;
+    dg_volume_renderer *r = NULL;
+    if (dg_volume_renderer_create(ctx, NULL, &r) != DG_OK) return -1.0;
+    const char *rname = dg_volume_method_name(dg_volume_renderer_method(r));
+    dg_context_bind_default(ctx);
+    double t[256];
+    int timed = 0, total = dgb_warmup(b) + dgb_frames(b);
+    dg_result res = DG_OK;
+    for (int f = 0; f < total && timed < 256 && res == DG_OK; ++f) {
+        dg_volume_set_density(vol, src->frames[f % NFRAMES_SRC]);
+        dg_volume_view view = frame_view(f, false);
+        dg_clear(ctx, 0.1f, 0.1f, 0.12f, 1.0f);
+        dg_context_finish_frame(ctx);
+        double t0 = dg_time_seconds();
+        res = dg_volume_renderer_draw(r, vol, tf, &view, NULL);
+        dg_context_finish_frame(ctx);
+        double dt = dg_time_seconds() - t0;
+        if (f == 0) total = dgb_warmup(b) + frames_for(b, dt);
+        if (f >= dgb_warmup(b)) t[timed++] = dt * 1e3;
+    }
+    double med = -1.0;
+    if (res != DG_OK) fprintf(stderr, "  %s %s: %s\n", dg_profile_name(prof), rname, dg_last_error());
+    if (timed > 0 && res == DG_OK) {
+        char cname[96];
+        case_name(cname, sizeof cname, src->n, w, rname);
+        med = dgb_median(t, timed);
+        dgb_row(b, "volume", cname, dg_profile_name(prof), "frame_time", med, "ms");
+        dgb_row(b, "volume", cname, dg_profile_name(prof), "fps", 1e3 / med, "frames/s");
+    }
+    dg_volume_renderer_destroy(r);
+    return med;
+}
+
+void dgb_suite_volume_render(dgb_bench *b) {
+    dg_transfer_function_desc td = dg_transfer_function_smoke(8.0f);
+    dg_transfer_function *tf = NULL;
+    if (dg_transfer_function_create(&td, &tf) != DG_OK) return;
+    /* [output][renderer][size] */
+    double ms[NOUT][NREND][NSIZES], xs[NSIZES];
+    for (int o = 0; o < NOUT; ++o)
+        for (int k = 0; k < NREND; ++k)
+            for (int s = 0; s < NSIZES; ++s) ms[o][k][s] = 0.0;
+    int nsizes = dgb_quick(b) ? 2 : NSIZES;
+    for (int s = 0; s < nsizes; ++s) {
+        int n = k_sizes[s];
+        xs[s] = n;
+        src_frames src;
+        dg_volume_desc vd = {n, n, n, {0, 0, 0}, false};
+        dg_volume *vol = NULL;
+        if (!make_frames(&src, n) || dg_volume_create(&vd, &vol) != DG_OK) {
+            free_frames(&src);
+            continue;
+        }
+        for (int o = 0; o < NOUT; ++o) {
+            int w = k_out[o];
+            dgb_progress(b, "volume render %d^3 %dx%d cpu shear-warp", n, w, w);
+            ms[o][0][s] = bench_cpu(b, &src, vol, tf, w);
+            if (w == 256 && ms[o][0][s] > 0) {
+                char cname[96];
+                case_name(cname, sizeof cname, n, w, "shear_warp_cpu");
+                dgb_row(b, "volume", cname, "cpu", "target_frame_time", k_target_ms[s], "ms");
+                dgb_row(b, "volume", cname, "cpu", "within_target", ms[o][0][s] <= k_target_ms[s] ? 1.0 : 0.0, "bool");
+            }
+            for (int p = 0; p < 3; ++p) {
+                dg_profile prof = (dg_profile)(DG_PROFILE_ES1 + p);
+                dgb_progress(b, "volume render %d^3 %dx%d %s", n, w, w, dg_profile_name(prof));
+                ms[o][1 + p][s] = bench_gl(b, prof, &src, vol, tf, w);
+            }
+        }
+        free_frames(&src);
+        dg_volume_destroy(vol);
+    }
+    for (int o = 0; o < NOUT; ++o) {
+        /* series with holes (a renderer that failed) are cut at the hole */
+        double ys[NREND][NSIZES];
+        dgb_series series[NREND];
+        int ns = 0;
+        for (int k = 0; k < NREND; ++k) {
+            int c = 0;
+            while (c < nsizes && ms[o][k][c] > 0) {
+                ys[k][c] = ms[o][k][c];
+                ++c;
+            }
+            if (c == 0) continue;
+            series[ns].label = k_rend_label[k];
+            series[ns].x = xs;
+            series[ns].y = ys[k];
+            series[ns].count = c;
+            ++ns;
+        }
+        if (ns == 0) continue;
+        char title[128], path[4096];
+        snprintf(title, sizeof title, "Volume rendering, %dx%d, smoke changing every frame (%s)", k_out[o], k_out[o],
+                 dgb_cpu_name());
+        snprintf(path, sizeof path, "%s/volume_render_%dx%d.png", dgb_out_dir(b), k_out[o], k_out[o]);
+        dgb_plot_desc d;
+        memset(&d, 0, sizeof d);
+        d.title = title;
+        d.x_label = "volume side (voxels)";
+        d.y_label = "frame time (ms, log)";
+        d.log_x = true;
+        d.log_y = true;
+        dgb_plot_png(path, &d, series, ns);
+    }
+    dg_transfer_function_destroy(tf);
+}
