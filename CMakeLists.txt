@@ -22,8 +22,14 @@ option(DMGL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(DMGL_GL_CHECKS "Check glGetError after each GL operation (default in Debug)" OFF)
 
 if(EMSCRIPTEN)
+  # The web: WebGL has no fixed-function pipeline; no assimp, GLFW windows,
+  # shared libraries or tests (the browser test drives the page instead).
   set(DMGL_WITH_FIXED OFF)
   set(DMGL_WITH_MODELS OFF)
+  set(DMGL_WITH_GLFW OFF)
+  set(DMGL_BUILD_TESTS OFF)
+  set(DMGL_BUILD_EXAMPLES OFF)
+  set(DMGL_STB_INCLUDE_DIR /usr/include/stb CACHE PATH "stb headers for the web build")
 endif()
 
 if(DMGL_SANITIZE)
@@ -95,7 +101,9 @@ function(dmgl_configure_target tgt)
     $<$<BOOL:${DMGL_WITH_MODELS}>:DMGL_HAVE_MODELS=1>
     $<$<BOOL:${DMGL_WITH_GLFW}>:DMGL_HAVE_GLFW=1>
     $<$<OR:$<CONFIG:Debug>,$<BOOL:${DMGL_GL_CHECKS}>>:DMGL_GL_CHECKS=1>)
-  if(NOT EMSCRIPTEN)
+  if(EMSCRIPTEN)
+    target_include_directories(${tgt} PRIVATE ${DMGL_STB_INCLUDE_DIR})
+  else()
     target_link_libraries(${tgt} PRIVATE PkgConfig::EGL PkgConfig::GLESV2 PkgConfig::STB)
     if(DMGL_WITH_FIXED)
       target_link_libraries(${tgt} PRIVATE PkgConfig::GLESV1)
@@ -111,11 +119,13 @@ function(dmgl_configure_target tgt)
   set_target_properties(${tgt} PROPERTIES C_VISIBILITY_PRESET hidden OUTPUT_NAME dmgl)
 endfunction()
 
-add_library(dmgl SHARED ${DMGL_SOURCES})
-dmgl_configure_target(dmgl)
-target_compile_definitions(dmgl PRIVATE DMGL_SHARED_BUILD=1)
-set_target_properties(dmgl PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-add_library(dmgl::dmgl ALIAS dmgl)
+if(NOT EMSCRIPTEN)
+  add_library(dmgl SHARED ${DMGL_SOURCES})
+  dmgl_configure_target(dmgl)
+  target_compile_definitions(dmgl PRIVATE DMGL_SHARED_BUILD=1)
+  set_target_properties(dmgl PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  add_library(dmgl::dmgl ALIAS dmgl)
+endif()
 
 add_library(dmgl_static STATIC ${DMGL_SOURCES})
 dmgl_configure_target(dmgl_static)
@@ -132,6 +142,11 @@ endif()
 if(DMGL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(EMSCRIPTEN)
+  add_subdirectory(web)
+  return()
 endif()
 
 # Install: headers, both libraries, CMake package and pkg-config file.

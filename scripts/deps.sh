@@ -10,8 +10,8 @@ packages=(
   libassimp-dev                                         # OBJ / glTF models (optional module)
   libglfw3-dev xvfb xauth xdotool                       # window contexts, the viewer and its test
 )
-if [ "${DMGL_WITH_WEB:-0}" = "1" ]; then
-  packages+=(emscripten nodejs chromium)                # web build and its browser test
+if [ "${DMGL_WITH_WEB:-1}" = "1" ]; then
+  packages+=(emscripten nodejs chromium curl python3)  # web build and its browser test (DMGL_WITH_WEB=0 skips)
 fi
 
 missing=()

@@ -4,10 +4,15 @@ add_library(dmgl_tools_common STATIC
   common/scene.c common/scene_registry.c common/apng.c common/plot.c ${DMGL_SCENE_SOURCES})
 target_include_directories(dmgl_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(dmgl_tools_common PUBLIC dmgl_static m)
-if(NOT EMSCRIPTEN)
+if(EMSCRIPTEN)
+  target_include_directories(dmgl_tools_common PRIVATE ${DMGL_STB_INCLUDE_DIR})
+else()
   target_link_libraries(dmgl_tools_common PUBLIC PkgConfig::STB)
 endif()
 target_compile_options(dmgl_tools_common PRIVATE ${DMGL_WARNINGS})
+if(EMSCRIPTEN)
+  return()  # the web page (web/) uses the scenes; the command-line tools are native
+endif()
 
 file(GLOB DMGL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)
 add_executable(dmgl-gallery gallery/gallery.c)

@@ -435,7 +435,7 @@ static dg_result try_platform(dg_context *ctx, dg_platform platform, int es_majo
     case DG_PLATFORM_SURFACELESS:
         if (!dgi_has_extension(client_exts, "EGL_MESA_platform_surfaceless"))
             return dgi_fail(DG_ERR_NO_CONTEXT, "EGL_MESA_platform_surfaceless not available");
-        dpy = platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY);
+        dpy = platform_display(EGL_PLATFORM_SURFACELESS_MESA, NULL);
         ctx->platform_name = "surfaceless";
         break;
     case DG_PLATFORM_DEVICE:

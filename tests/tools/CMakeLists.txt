@@ -16,3 +16,13 @@ if(TARGET dmgl-viewer AND NOT DMGL_SANITIZE)
   set_tests_properties(test_viewer PROPERTIES LABELS "es3" TIMEOUT 120 RUN_SERIAL TRUE
     ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
 endif()
+
+# The web build (Emscripten) in headless Chromium, WebGL 1 and WebGL 2.
+find_program(DMGL_EMCMAKE emcmake)
+find_program(DMGL_CHROMIUM chromium)
+if(NOT DMGL_EMCMAKE OR NOT DMGL_CHROMIUM)
+  message(STATUS "emscripten or chromium missing: the web test is not registered (scripts/deps.sh installs them)")
+elseif(NOT DMGL_SANITIZE)
+  add_test(NAME test_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_web.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-web)
+  set_tests_properties(test_web PROPERTIES LABELS "es2;es3" TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
