@@ -176,3 +176,13 @@ endif()
 file(RELATIVE_PATH DMGL_PC_PREFIX_REL "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(cmake/dmgl.pc.in ${CMAKE_CURRENT_BINARY_DIR}/dmgl.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dmgl.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# API reference from the header comments: cmake --build build --target docs
+find_program(DMGL_DOXYGEN doxygen)
+if(DMGL_DOXYGEN)
+  set(DMGL_DOCS_OUT ${CMAKE_BINARY_DIR}/docs)
+  configure_file(docs/Doxyfile.in ${CMAKE_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND ${CMAKE_COMMAND} -E make_directory ${DMGL_DOCS_OUT}
+                    COMMAND ${DMGL_DOXYGEN} ${CMAKE_BINARY_DIR}/Doxyfile
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} COMMENT "API reference into ${DMGL_DOCS_OUT}/html")
+endif()

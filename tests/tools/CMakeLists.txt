@@ -26,3 +26,9 @@ elseif(NOT DMGL_SANITIZE)
   add_test(NAME test_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_web.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-web)
   set_tests_properties(test_web PROPERTIES LABELS "es2;es3" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+
+# The API reference is generated from the headers without warnings.
+if(DMGL_DOXYGEN)
+  add_test(NAME test_docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_docs PROPERTIES LABELS "cpu" TIMEOUT 300)
+endif()
