@@ -24,23 +24,32 @@
  *    normal of the lit shader's Blinn-Phong model, specular included. So
  *    bump mapping combines with fog, projectors and environment maps
  *    (reflections use the bumped normal).
- *  - Fixed backend (ES 1.1): per vertex light vector, per pixel N.L. The
+ *  - Fixed backend (ES 1.1): per-vertex light vector, per-pixel N.L. The
  *    vector to the light is computed on the CPU for every vertex in its
- *    tangent frame and sent as the primary colour; texture stage 0 computes
- *    N.L = DOT3_RGB(normal map, primary colour) (classic dgCombineImage),
- *    further stages multiply by Ld*Kd, add La*Kd + Ke (GL_TEXTURE_ENV_COLOR
- *    constants), apply point-light attenuation carried in the primary alpha,
- *    and modulate by the base texture. Fixed-function lighting is off for
- *    such a draw. There is no specular term (DOT3 gives diffuse only), and
- *    each stage clamps to 0..1 as the combiner does. Attenuation above 1
- *    (constant attenuation < 1) is clamped to 1. The chain uses 1 to 6
- *    texture units depending on the material and light, plus one unit kept
- *    free for each attached projector or environment map; when the context
- *    has fewer, point-light attenuation is folded into the light vector and
- *    the ambient term is attenuated once per draw at the mesh's centre; if
- *    that still does not fit the draw fails with DG_ERR_UNSUPPORTED. A
- *    context without DOT3 combine (caps.texture_dot3) returns
- *    DG_ERR_UNSUPPORTED.
+ *    tangent frame and sent as the primary colour (c = 127.5 + 127.5 L);
+ *    texture stage 0 computes s = N.L = DOT3_RGB(normal map, primary colour)
+ *    (classic dgCombineImage) and the following stages finish
+ *      clamp(Ke + att * (La*Kd + Ld*Kd*s)) * base texture:
+ *    a grey Ld*Kd scales the light vector; a coloured one is applied with
+ *    the ambient in one stage, INTERPOLATE(Ld*Kd + La*Kd, La*Kd, s), whose
+ *    constant is GL_TEXTURE_ENV_COLOR and whose second colour is a cached
+ *    1x1 texture (or, when Ld*Kd + La*Kd exceeds 1, MODULATE by Ld*Kd then
+ *    ADD La*Kd); a directional light adds Ke in the same term; a point
+ *    light's attenuation travels per vertex in the primary alpha and is
+ *    applied by a MODULATE stage (the stages before carry half the value,
+ *    that stage doubles it with GL_RGB_SCALE, so nothing clamps early),
+ *    then Ke is added; the last stage modulates by the base texture.
+ *    Fixed-function lighting is off for such a draw. There is no specular
+ *    term (DOT3 gives diffuse only). Attenuation above 1 (constant
+ *    attenuation < 1) is clamped to 1. The chain takes 1 to 6 texture units
+ *    depending on the material and light (e.g. 2 for a coloured material
+ *    with ambient under a directional light, 3 with a base texture), and
+ *    keeps one unit free for each attached projector or environment map;
+ *    when the context has fewer, a point light's attenuation is folded into
+ *    the light vector and the ambient term attenuated once per draw at the
+ *    mesh's centre; if that still does not fit, the draw fails with
+ *    DG_ERR_UNSUPPORTED. A context without DOT3 combine (caps.texture_dot3)
+ *    returns DG_ERR_UNSUPPORTED.
  *
  * Bump maps change lit draws; on ES 1.1 an unlit draw (or one with no light
  * set) ignores the bump map; on the shader backend it only changes the

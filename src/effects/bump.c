@@ -20,6 +20,13 @@ struct dg_bumpmap {
     dg_texture *owned; /* generated from a height map */
     bool no_base_texture;
     GLuint color_vbo;  /* ES 1.1: per-vertex light vectors, refilled per draw */
+    GLuint unit_tex;   /* ES 1.1: 1x1 texture that keeps constant-only stages enabled */
+    /* ES 1.1: 1x1 textures holding the ambient colour of the one-stage
+     * multiply-add, a few colours cached so that draws alternating between
+     * materials do not rewrite a texture still in use */
+    GLuint mad_tex[4];
+    uint8_t mad_rgba[4][4];
+    int mad_next;
 };
 
 dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bumpmap **out) {
@@ -53,8 +60,18 @@ dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bum
     b->normal_map = nm;
     if (dgi_is_fixed(ctx)) {
         glGenBuffers(1, &b->color_vbo);
+        /* A stage runs only with a complete texture bound. Constant-only
+         * stages get this 1x1 nearest-filtered one: sampling it is far
+         * cheaper than a trilinear fetch of the normal map. */
+        static const uint8_t white[4] = {255, 255, 255, 255};
+        glGenTextures(1, &b->unit_tex);
+        glBindTexture(GL_TEXTURE_2D, b->unit_tex);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+        glBindTexture(GL_TEXTURE_2D, 0);
         dg_result r = dgi_gl_check_always(ctx, fn);
-        if (r != DG_OK || !b->color_vbo) {
+        if (r != DG_OK || !b->color_vbo || !b->unit_tex) {
             dg_bumpmap_destroy(b);
             return r != DG_OK ? r : dgi_fail(DG_ERR_GL, "%s: no buffer object", fn);
         }
@@ -67,6 +84,9 @@ void dg_bumpmap_destroy(dg_bumpmap *b) {
     if (!b) return;
     dgi_ensure_current(b->ctx);
     if (b->color_vbo) glDeleteBuffers(1, &b->color_vbo);
+    if (b->unit_tex) glDeleteTextures(1, &b->unit_tex);
+    for (int i = 0; i < 4; ++i)
+        if (b->mad_tex[i]) glDeleteTextures(1, &b->mad_tex[i]);
     dg_texture_destroy(b->owned);
     free(b);
 }
@@ -147,13 +167,16 @@ typedef enum bump_op {
     BUMP_MUL_CONST, /* rgb = previous * constant                                     */
     BUMP_ADD_CONST, /* rgb = previous + constant                                     */
     BUMP_MUL_ALPHA, /* rgb = previous * previous alpha (attenuation); alpha = Kd.a   */
-    BUMP_MUL_TEX    /* rgba = previous * base texture                                */
+    BUMP_MUL_TEX,   /* rgba = previous * base texture                                */
+    BUMP_MAD        /* rgb = constant * previous + tex * (1 - previous), tex a 1x1
+                     * texture of colour t: with constant = D + t that is D * previous + t */
 } bump_op;
 
 typedef struct bump_stage {
     bump_op op;
     float c[4];
-    int scale; /* GL_RGB_SCALE: 1, or 2 to undo a halving of the stages before */
+    uint8_t t[4]; /* BUMP_MAD: the 1x1 texture's colour */
+    int scale;    /* GL_RGB_SCALE: 1, or 2 to undo a halving of the stages before */
 } bump_stage;
 
 #define BUMP_MAX_STAGES 6
@@ -207,22 +230,40 @@ static void plan_chain(const dgi_draw_state *st, bool fold_attenuation, bump_pla
      * value and the attenuation stage doubles it (GL_RGB_SCALE 2), so the
      * chain clamps only where fixed-function lighting does. */
     float k = p->att_in_alpha ? 0.5f : 1.0f;
-    p->vec_scale = grey ? k * d[0] : k;
-    add_stage(p, BUMP_DOT3, 0, 0, 0, m->diffuse.w);
-    if (!grey) add_stage(p, BUMP_MUL_CONST, d[0], d[1], d[2], 1);
+    /* what is added to Ld*Kd*N.L before the attenuation stage (att_in_alpha)
+     * or as the last lighting stage (emission included, attenuated once) */
+    float amb[3];
     if (p->att_in_alpha) {
-        add_stage(p, BUMP_ADD_CONST, k * a[0], k * a[1], k * a[2], 0);
-        add_stage(p, BUMP_MUL_ALPHA, 0, 0, 0, m->diffuse.w);
-        p->stage[p->count - 1].scale = 2;
-        if (has_e) add_stage(p, BUMP_ADD_CONST, e[0], e[1], e[2], 0);
+        for (int c = 0; c < 3; ++c) amb[c] = k * a[c];
     } else {
         float att = 1.0f;
         if (point && has_a) { /* one attenuation for the ambient term: at the mesh's centre */
             dg_vec3 c = dg_vec3_scale(dg_vec3_add(st->mesh->bounds_min, st->mesh->bounds_max), 0.5f);
             att = attenuation(l, dg_vec3_length(dg_vec3_sub(l->position, dg_mat4_transform_point(st->model, c))));
         }
-        float s[3] = {e[0] + att * a[0], e[1] + att * a[1], e[2] + att * a[2]};
-        if (s[0] > 0 || s[1] > 0 || s[2] > 0) add_stage(p, BUMP_ADD_CONST, s[0], s[1], s[2], 0);
+        for (int c = 0; c < 3; ++c) amb[c] = clamp01(e[c] + att * a[c]);
+    }
+    bool has_amb = amb[0] > 0 || amb[1] > 0 || amb[2] > 0;
+    add_stage(p, BUMP_DOT3, 0, 0, 0, m->diffuse.w);
+    float mad[3] = {k * d[0] + amb[0], k * d[1] + amb[1], k * d[2] + amb[2]};
+    if (grey) { /* the diffuse colour scales the light vector */
+        p->vec_scale = k * d[0];
+        if (has_amb) add_stage(p, BUMP_ADD_CONST, amb[0], amb[1], amb[2], 0);
+    } else if (has_amb && mad[0] <= 1.0f && mad[1] <= 1.0f && mad[2] <= 1.0f) {
+        /* D*s + A in one stage: INTERPOLATE(D + A, A, s) = (D + A) s + A (1 - s) */
+        p->vec_scale = 1.0f;
+        add_stage(p, BUMP_MAD, mad[0], mad[1], mad[2], 0);
+        for (int c = 0; c < 3; ++c) p->stage[p->count - 1].t[c] = (uint8_t)(255.0f * amb[c] + 0.5f);
+        p->stage[p->count - 1].t[3] = 255;
+    } else {
+        p->vec_scale = k;
+        add_stage(p, BUMP_MUL_CONST, d[0], d[1], d[2], 1);
+        if (has_amb) add_stage(p, BUMP_ADD_CONST, amb[0], amb[1], amb[2], 0);
+    }
+    if (p->att_in_alpha) {
+        add_stage(p, BUMP_MUL_ALPHA, 0, 0, 0, m->diffuse.w);
+        p->stage[p->count - 1].scale = 2;
+        if (has_e) add_stage(p, BUMP_ADD_CONST, e[0], e[1], e[2], 0);
     }
     if (p->base) add_stage(p, BUMP_MUL_TEX, 0, 0, 0, 0);
 }
@@ -258,45 +299,69 @@ static dg_result bump_fixed_check(dg_context *ctx, const dgi_draw_state *st) {
     return plan_fixed(ctx, st, &p);
 }
 
+/* v in -1..1 to 0..255, rounded (c = 127.5 + 127.5 v, as DOT3 decodes) */
 static uint8_t to_byte(float v) {
-    float c = roundf(127.5f + 127.5f * v);
+    float c = 128.0f + 127.5f * v; /* +0.5 for rounding by truncation */
     return (uint8_t)(c < 0.0f ? 0.0f : c > 255.0f ? 255.0f : c);
 }
 
+static float inv_len3(float x, float y, float z) {
+    float l2 = x * x + y * y + z * z;
+    return l2 > 0.0f ? 1.0f / sqrtf(l2) : 0.0f;
+}
+
 /* Per vertex: the world-space tangent frame and the vector to the light in
- * it, encoded as a colour (and the attenuation as alpha where planned). */
+ * it, encoded as a colour (and the attenuation as alpha where planned).
+ * Plain scalar code: this runs for every vertex of every bump-mapped draw. */
 static void light_vectors(const dgi_draw_state *st, const bump_plan *p, uint8_t *rgba) {
     const dg_mesh_data *md = &st->mesh->data;
     const dg_light *l = &st->render->light;
-    const dg_mat4 *m = &st->model;
-    const dg_mat3 *nm = &st->normal_matrix;
-    bool point = l->type == DG_LIGHT_POINT;
-    dg_vec3 dir = dgi_light_direction_to_light(l);
-    float hand = handedness(m);
+    const float *m = st->model.m, *nm = st->normal_matrix.m;
+    const bool point = l->type == DG_LIGHT_POINT;
+    const dg_vec3 dir = dgi_light_direction_to_light(l);
+    const float hand = handedness(&st->model);
+    const float lpx = l->position.x, lpy = l->position.y, lpz = l->position.z;
     for (uint32_t i = 0; i < md->vertex_count; ++i) {
         const dg_vertex *v = &md->vertices[i];
-        dg_vec3 n = dg_vec3_normalize(dg_mat3_mul_vec3(*nm, dg_v3(v->normal[0], v->normal[1], v->normal[2])));
-        dg_vec3 t0 = dg_mat4_transform_dir(*m, dg_v3(v->tangent[0], v->tangent[1], v->tangent[2]));
-        dg_vec3 t = dg_vec3_sub(t0, dg_vec3_scale(n, dg_vec3_dot(n, t0)));
-        if (dg_vec3_dot(t, t) <= 1e-6f * dg_vec3_dot(t0, t0))
-            t = dg_vec3_cross(fabsf(n.x) < 0.9f ? dg_v3(1, 0, 0) : dg_v3(0, 1, 0), n);
-        t = dg_vec3_normalize(t);
-        dg_vec3 b = dg_vec3_scale(dg_vec3_cross(n, t), v->tangent[3] < 0.0f ? -hand : hand);
-        dg_vec3 lv = dir;
-        float att = 1.0f;
+        const float *on = v->normal, *ot = v->tangent, *op = v->position;
+        float nx = nm[0] * on[0] + nm[3] * on[1] + nm[6] * on[2];
+        float ny = nm[1] * on[0] + nm[4] * on[1] + nm[7] * on[2];
+        float nz = nm[2] * on[0] + nm[5] * on[1] + nm[8] * on[2];
+        float k = inv_len3(nx, ny, nz);
+        nx *= k, ny *= k, nz *= k;
+        /* tangents follow the surface: model matrix, then Gram-Schmidt */
+        float ux = m[0] * ot[0] + m[4] * ot[1] + m[8] * ot[2];
+        float uy = m[1] * ot[0] + m[5] * ot[1] + m[9] * ot[2];
+        float uz = m[2] * ot[0] + m[6] * ot[1] + m[10] * ot[2];
+        float u2 = ux * ux + uy * uy + uz * uz, nu = nx * ux + ny * uy + nz * uz;
+        float tx = ux - nx * nu, ty = uy - ny * nu, tz = uz - nz * nu;
+        if (tx * tx + ty * ty + tz * tz <= 1e-6f * u2) { /* cross(axis, n), as compute_tangents */
+            if (fabsf(nx) < 0.9f) tx = 0.0f, ty = -nz, tz = ny;
+            else tx = nz, ty = 0.0f, tz = -nx;
+        }
+        k = inv_len3(tx, ty, tz);
+        tx *= k, ty *= k, tz *= k;
+        float w = ot[3] < 0.0f ? -hand : hand;
+        float bx = w * (ny * tz - nz * ty), by = w * (nz * tx - nx * tz), bz = w * (nx * ty - ny * tx);
+        float lx = dir.x, ly = dir.y, lz = dir.z, att = 1.0f;
         if (point) {
-            dg_vec3 to = dg_vec3_sub(l->position, dg_mat4_transform_point(*m, dg_v3(v->position[0], v->position[1],
-                                                                                     v->position[2])));
-            float dist = dg_vec3_length(to);
-            lv = dist > 1e-12f ? dg_vec3_scale(to, 1.0f / dist) : n;
+            lx = lpx - (m[0] * op[0] + m[4] * op[1] + m[8] * op[2] + m[12]);
+            ly = lpy - (m[1] * op[0] + m[5] * op[1] + m[9] * op[2] + m[13]);
+            lz = lpz - (m[2] * op[0] + m[6] * op[1] + m[10] * op[2] + m[14]);
+            float dist = sqrtf(lx * lx + ly * ly + lz * lz);
+            if (dist > 1e-12f) {
+                lx /= dist, ly /= dist, lz /= dist;
+            } else {
+                lx = nx, ly = ny, lz = nz;
+            }
             att = attenuation(l, dist);
         }
         float s = p->vec_scale * (p->att_in_vector ? att : 1.0f);
         uint8_t *c = rgba + 4 * (size_t)i;
-        c[0] = to_byte(s * dg_vec3_dot(t, lv));
-        c[1] = to_byte(s * dg_vec3_dot(b, lv));
-        c[2] = to_byte(s * dg_vec3_dot(n, lv));
-        c[3] = (uint8_t)roundf(255.0f * (p->att_in_alpha ? att : 1.0f));
+        c[0] = to_byte(s * (tx * lx + ty * ly + tz * lz));
+        c[1] = to_byte(s * (bx * lx + by * ly + bz * lz));
+        c[2] = to_byte(s * (nx * lx + ny * ly + nz * lz));
+        c[3] = p->att_in_alpha ? to_byte(2.0f * att - 1.0f) : 255;
     }
 }
 
@@ -316,14 +381,36 @@ static void env_sources(GLenum combine_rgb, GLenum s0, GLenum o0, GLenum s1, GLe
     glTexEnvi(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1);
 }
 
-static void setup_stage(const dgi_draw_state *st, const bump_plan *p, int unit) {
+/* The cached 1x1 texture of colour rgba (created or rewritten as needed). */
+static GLuint mad_texture(dg_bumpmap *b, const uint8_t rgba[4]) {
+    for (int i = 0; i < 4; ++i)
+        if (b->mad_tex[i] && !memcmp(b->mad_rgba[i], rgba, 4)) return b->mad_tex[i];
+    int i = b->mad_next;
+    b->mad_next = (b->mad_next + 1) % 4;
+    if (!b->mad_tex[i]) {
+        glGenTextures(1, &b->mad_tex[i]);
+        glBindTexture(GL_TEXTURE_2D, b->mad_tex[i]);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    } else {
+        glBindTexture(GL_TEXTURE_2D, b->mad_tex[i]);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    }
+    memcpy(b->mad_rgba[i], rgba, 4);
+    return b->mad_tex[i];
+}
+
+static void setup_stage(const dgi_draw_state *st, const bump_plan *p, int unit, GLuint mad_name) {
     const bump_stage *s = &p->stage[unit];
     const dg_mesh *mesh = st->mesh;
     glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
     glEnable(GL_TEXTURE_2D);
-    /* a stage only runs with a complete texture bound; constant-only stages
-     * bind the normal map and ignore it */
-    glBindTexture(GL_TEXTURE_2D, s->op == BUMP_MUL_TEX ? p->base->name : st->desc->bump->normal_map->name);
+    const dg_bumpmap *bump = st->desc->bump;
+    glBindTexture(GL_TEXTURE_2D, s->op == BUMP_MUL_TEX ? p->base->name
+                                 : s->op == BUMP_DOT3  ? bump->normal_map->name
+                                 : s->op == BUMP_MAD   ? mad_name
+                                                       : bump->unit_tex);
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
     glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, s->c);
     switch (s->op) {
@@ -339,6 +426,12 @@ static void setup_stage(const dgi_draw_state *st, const bump_plan *p, int unit) 
         break;
     case BUMP_MUL_ALPHA:
         env_sources(GL_MODULATE, GL_PREVIOUS, GL_SRC_COLOR, GL_PREVIOUS, GL_SRC_ALPHA, GL_REPLACE, GL_CONSTANT, GL_PREVIOUS, s->scale);
+        break;
+    case BUMP_MAD:
+        env_sources(GL_INTERPOLATE, GL_CONSTANT, GL_SRC_COLOR, GL_TEXTURE, GL_SRC_COLOR, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS,
+                    s->scale);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SRC2_RGB, GL_PREVIOUS);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_RGB, GL_SRC_COLOR);
         break;
     case BUMP_MUL_TEX:
         env_sources(GL_MODULATE, GL_PREVIOUS, GL_SRC_COLOR, GL_TEXTURE, GL_SRC_COLOR, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE, s->scale);
@@ -371,7 +464,13 @@ static dg_result bump_prepare(dg_context *ctx, const dgi_draw_state *st, dgi_fix
     glColorPointer(4, GL_UNSIGNED_BYTE, 0, (const void *)0);
     glBindBuffer(GL_ARRAY_BUFFER, st->mesh->vbo);
     glDisable(GL_LIGHTING);
-    for (int u = 0; u < p.count; ++u) setup_stage(st, &p, u);
+    /* first, as updating them binds textures on the active unit; the bump
+     * map's texture cache is mutable state of an object the caller created
+     * non-const */
+    GLuint mad[BUMP_MAX_STAGES] = {0};
+    for (int u = 0; u < p.count; ++u)
+        if (p.stage[u].op == BUMP_MAD) mad[u] = mad_texture((dg_bumpmap *)bump, p.stage[u].t);
+    for (int u = 0; u < p.count; ++u) setup_stage(st, &p, u, mad[u]);
     fd->next_unit = p.count;
     fd->lighting_done = true;
     fd->base_texture_done = true;
@@ -388,6 +487,8 @@ static void bump_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *
     for (int u = 0; u < p.count; ++u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
         env_sources(GL_MODULATE, GL_TEXTURE, GL_SRC_COLOR, GL_PREVIOUS, GL_SRC_COLOR, GL_MODULATE, GL_TEXTURE, GL_PREVIOUS, 1);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SRC2_RGB, GL_CONSTANT);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_RGB, GL_SRC_ALPHA);
         glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, zero);
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     }

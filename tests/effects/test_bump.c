@@ -214,21 +214,35 @@ int main(int argc, char **argv) {
      * value, Gouraud each vertex), so 99% of pixels within 3/255 and none
      * over 12/255. The point light exercises attenuation (per vertex on both
      * pipelines; products of interpolants differ slightly on es1). */
+    /* A grey, emissive material: on es1 its diffuse colour is folded into
+     * the light vector and the emission added by its own stage. A darker
+     * coloured one fits the one-stage multiply-add. */
+    dg_material grey_em = dg_material_default();
+    grey_em.diffuse = dg_v4(0.7f, 0.7f, 0.7f, 1.0f);
+    grey_em.emission = dg_v3(0.1f, 0.05f, 0.0f);
+    grey_em.specular = dg_v3(0.3f, 0.3f, 0.3f);
+    dg_material dark = mat;
+    dark.diffuse = dg_v4(0.6f, 0.5f, 0.3f, 1.0f);
     const struct {
         const char *name;
         dg_mesh *mesh;
         dg_mat4 model;
         const dg_light *light;
         bool textured;
+        const dg_material *mat;
     } flat_cases[] = {
-        {"plane_directional", plane, face_camera, &dir, false},
-        {"plane_point_textured", plane, face_camera, &pt, true},
-        {"sphere_directional_textured", sphere, dg_mat4_rotate(dg_v3(0, 1, 0), 0.7f), &dir, true},
-        {"sphere_point", sphere, dg_mat4_identity(), &pt, false},
+        {"plane_directional", plane, face_camera, &dir, false, &mat},
+        {"plane_point_textured", plane, face_camera, &pt, true, &mat},
+        {"plane_point_grey_emissive", plane, face_camera, &pt, false, &grey_em},
+        {"plane_directional_grey_emissive", plane, face_camera, &dir, true, &grey_em},
+        {"plane_directional_dark", plane, face_camera, &dir, true, &dark},
+        {"sphere_directional_textured", sphere, dg_mat4_rotate(dg_v3(0, 1, 0), 0.7f), &dir, true, &mat},
+        {"sphere_point", sphere, dg_mat4_identity(), &pt, false, &mat},
     };
     for (size_t i = 0; i < sizeof flat_cases / sizeof flat_cases[0]; ++i) {
         DGT_CHECK_OK(dg_set_light(ctx, flat_cases[i].light));
-        dg_material m = mat, mr = mat_ref;
+        dg_material m = *flat_cases[i].mat, mr = m;
+        if (g_fixed) mr.specular = dg_v3(0, 0, 0);
         m.texture = mr.texture = flat_cases[i].textured ? base : NULL;
         memset(&d, 0, sizeof d);
         d.mesh = flat_cases[i].mesh;
@@ -380,17 +394,17 @@ int main(int argc, char **argv) {
         dg_mesh_destroy(bare);
     }
 
-    /* 5. ES 1.1 with few texture units: point light + ambient + coloured
-     * diffuse + base texture needs DOT3, x Kd, + ambient, x attenuation,
-     * x texture = 5 stages. With 4 units the attenuation is folded into the
-     * light vector and the ambient attenuated once at the mesh centre (an
-     * approximation: within 8/255 of the exact chain here, where the
-     * attenuation varies by 20% over the plane and ambient is 0.2); with 1
-     * unit the draw fails with DG_ERR_UNSUPPORTED and the library stays
-     * usable. */
+    /* 5. ES 1.1 with few texture units: a point light with ambient, a
+     * coloured diffuse colour and a base texture need DOT3, multiply-add
+     * (Ld*Kd N.L + La*Kd), x attenuation, x texture = 4 stages. With 3
+     * units the attenuation is folded into the light vector and the ambient
+     * attenuated once at the mesh centre (an approximation: within 6/255 of
+     * the exact chain here, where the attenuation varies by 20% over the
+     * plane and La*Kd is up to 0.15); with 2 units the draw fails with
+     * DG_ERR_UNSUPPORTED and the library stays usable. */
     if (g_fixed) {
         DGT_CHECK_OK(dg_set_light(ctx, &pt));
-        dg_material m = mat;
+        dg_material m = dark;
         m.texture = base;
         memset(&d, 0, sizeof d);
         d.mesh = plane;
@@ -398,15 +412,18 @@ int main(int argc, char **argv) {
         d.material = &m;
         d.bump = flat;
         dg_image exact = render(ctx, &d);
-        dgi_bump_set_unit_limit(4);
+        dgi_bump_set_unit_limit(3);
         dg_image folded = render(ctx, &d);
-        int e = max_diff(&exact, &folded, 8, NULL);
-        DGT_CHECK_MSG(e <= 8, "4-unit fallback vs exact chain: %d/255 (tol 8)", e);
-        dgi_bump_set_unit_limit(1);
+        double frac = 0;
+        int e = max_diff(&exact, &folded, 1, &frac);
+        DGT_CHECK_MSG(e <= 6 && frac > 0.1, "3-unit fallback vs exact chain: %d/255 (tol 6), %.0f%% differ", e,
+                      frac * 100);
+        dgi_bump_set_unit_limit(2);
         dg_clear(ctx, 0, 0, 0, 1);
         DGT_CHECK_ERR(dg_draw(ctx, &d), DG_ERR_UNSUPPORTED);
         /* an untextured grey material under a directional light without
          * ambient fits in one unit: DOT3 alone */
+        dgi_bump_set_unit_limit(1);
         dg_light bare_l = dir;
         bare_l.ambient = dg_v3(0, 0, 0);
         DGT_CHECK_OK(dg_set_light(ctx, &bare_l));
