@@ -384,7 +384,7 @@ static void test_behind(dg_context *ctx, dg_mesh *floor_mesh, dg_mesh *small, bo
     DGT_CHECK_OK(dg_draw(ctx, &d));
     dg_image out = dgt_read(ctx);
     char name[64];
-    snprintf(name, sizeof name, "projector_behind_%s", tag);
+    snprintf(name, sizeof name, "projector_behind_%s_%s", add_mode ? "add" : "modulate", tag);
     dgt_save(&out, name);
     const float base_add[3] = {0.2f, 0.2f, 0.2f}, base_mod[3] = {0, 0, 0};
     int lit = check_region(&out, &s, &p, add_mode ? base_add : base_mod, add_mode ? 0.3f : 0.3f, name);
@@ -411,6 +411,8 @@ typedef struct color_case {
     bool attenuation;
     bool fog;
     bool base_texture;
+    bool bump; /* a flat bump map (constant height): must change nothing */
+    bool envmap; /* a uniform cube map E at strength 0.4: (1 - 0.4) c + 0.4 E */
 } color_case;
 
 static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *cc, const char *tag) {
@@ -465,8 +467,42 @@ static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *
     fog.start = 2.0f;
     fog.end = 12.0f;
     if (cc->fog) DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+    dg_bumpmap *bump = NULL;
+    if (cc->bump) {
+        dg_image flat;
+        DGT_CHECK_OK(dg_image_alloc(8, 8, 1, &flat));
+        memset(flat.pixels, 128, 64);
+        dg_bumpmap_desc bd;
+        memset(&bd, 0, sizeof bd);
+        bd.height_map = &flat;
+        DGT_CHECK_OK(dg_bumpmap_create(ctx, &bd, &bump));
+        dg_image_free(&flat);
+    }
+    dg_envmap *env = NULL;
+    const float env_rgb[3] = {51 / 255.0f, 77 / 255.0f, 26 / 255.0f}, env_s = 0.4f;
+    if (cc->envmap) {
+        dg_image faces[6];
+        for (int i = 0; i < 6; ++i) {
+            DGT_CHECK_OK(dg_image_alloc(4, 4, 4, &faces[i]));
+            for (int t = 0; t < 16; ++t) {
+                faces[i].pixels[t * 4 + 0] = 51;
+                faces[i].pixels[t * 4 + 1] = 77;
+                faces[i].pixels[t * 4 + 2] = 26;
+                faces[i].pixels[t * 4 + 3] = 255;
+            }
+        }
+        dg_envmap_desc ed;
+        memset(&ed, 0, sizeof ed);
+        ed.kind = DG_ENVMAP_CUBE;
+        ed.faces = faces;
+        ed.strength = env_s;
+        DGT_CHECK_OK(dg_envmap_create(ctx, &ed, &env));
+        for (int i = 0; i < 6; ++i) dg_image_free(&faces[i]);
+    }
     dg_clear(ctx, 0, 0, 0, 1);
     dg_draw_desc d = plain_draw(floor_mesh, &m, dg_mat4_identity(), proj);
+    d.bump = bump;
+    d.envmap = env;
     DGT_CHECK_OK(dg_draw(ctx, &d));
     dg_image out = dgt_read(ctx);
     char name[96];
@@ -481,8 +517,10 @@ static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *
     /* Tolerance 4/255: 8-bit slide and base texels are exact inside
      * quadrants; the ES 1.1 copy holds tint/scale in 8 bits (scale up to
      * 4: +-2/255), the attenuation ramp 8 bits and linear interpolation
-     * (+-1/255), fog and lighting +-1/255. */
-    const float tol = 4.0f / 255;
+     * (+-1/255), fog and lighting +-1/255. ES 1.1 bump mapping lights
+     * through DOT3 with the light vector in an 8-bit vertex colour and
+     * clamps per stage: 6/255 there. */
+    const float tol = (cc->bump && dg_context_backend(ctx) == DG_BACKEND_FIXED ? 6.0f : 4.0f) / 255;
     int checked = 0;
     for (int k = 0; k < 4; ++k)
         for (int j = 0; j < 2; ++j) {
@@ -502,6 +540,7 @@ static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *
             float e[3];
             for (int ch = 0; ch < 3; ++ch) {
                 float surface = fminf(lit[ch], 1.0f) * (cc->base_texture ? base_rgb[ch] : 1.0f);
+                if (cc->envmap) surface = (1 - env_s) * surface + env_s * env_rgb[ch];
                 float light_ = tint[ch] * k_colors[k][ch] / 255.0f * att;
                 float col = cc->mode == DG_PROJECTOR_ADD ? surface + light_ : surface * light_;
                 col = fminf(col, 1.0f);
@@ -524,6 +563,7 @@ static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *
         dgt_pixel(&out, px, py, c);
         for (int ch = 0; ch < 3; ++ch) {
             float surface = fminf(lit[ch], 1.0f) * (cc->base_texture ? base_rgb[ch] : 1.0f);
+            if (cc->envmap) surface = (1 - env_s) * surface + env_s * env_rgb[ch];
             float col = cc->mode == DG_PROJECTOR_ADD ? surface : 0.0f;
             if (cc->fog) col = f * col + (1 - f) * (ch == 0 ? fog.color.x : ch == 1 ? fog.color.y : fog.color.z);
             DGT_CHECK_MSG(fabsf(c[ch] - col) <= tol, "%s: outside pixel channel %d is %.4f, expected %.4f", name, ch,
@@ -534,6 +574,8 @@ static void test_colors(dg_context *ctx, dg_mesh *floor_mesh, const color_case *
     dg_set_fog(ctx, NULL);
     dg_set_light(ctx, NULL);
     dg_texture_destroy(base);
+    dg_bumpmap_destroy(bump);
+    dg_envmap_destroy(env);
     dg_projector_destroy(proj);
     dg_texture_destroy(slide);
 }
@@ -737,15 +779,21 @@ int main(int argc, char **argv) {
     dg_mesh *floor_mesh = make_plane(ctx, 8.0f), *tile = make_plane(ctx, 1.8f), *tile2 = make_plane(ctx, 2.2f);
 
     static const color_case cases[] = {
-        {"modulate", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.0f, false, false, false},
-        {"modulate_tint_x1.5", DG_PROJECTOR_MODULATE, {1.0f, 0.8f, 0.6f}, 1.5f, false, false, false},
-        {"modulate_att", DG_PROJECTOR_MODULATE, {1, 1, 1}, 2.0f, true, false, false},
-        {"add", DG_PROJECTOR_ADD, {0.5f, 0.4f, 0.3f}, 1.0f, false, false, false},
-        {"add_x2.5", DG_PROJECTOR_ADD, {0.6f, 0.3f, 0.15f}, 2.5f, false, false, false},
-        {"add_att", DG_PROJECTOR_ADD, {0.8f, 0.6f, 0.4f}, 1.0f, true, false, false},
-        {"add_att_fog_tex", DG_PROJECTOR_ADD, {0.8f, 0.6f, 0.4f}, 1.0f, true, true, true},
-        {"modulate_fog_tex", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.2f, false, true, true},
-        {"add_fog", DG_PROJECTOR_ADD, {0.3f, 0.3f, 0.3f}, 1.0f, false, true, false},
+        {"modulate", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.0f, false, false, false, false, false},
+        {"modulate_tint_x1.5", DG_PROJECTOR_MODULATE, {1.0f, 0.8f, 0.6f}, 1.5f, false, false, false, false, false},
+        {"modulate_att", DG_PROJECTOR_MODULATE, {1, 1, 1}, 2.0f, true, false, false, false, false},
+        {"add", DG_PROJECTOR_ADD, {0.5f, 0.4f, 0.3f}, 1.0f, false, false, false, false, false},
+        {"add_x2.5", DG_PROJECTOR_ADD, {0.6f, 0.3f, 0.15f}, 2.5f, false, false, false, false, false},
+        {"add_att", DG_PROJECTOR_ADD, {0.8f, 0.6f, 0.4f}, 1.0f, true, false, false, false, false},
+        {"add_att_fog_tex", DG_PROJECTOR_ADD, {0.8f, 0.6f, 0.4f}, 1.0f, true, true, true, false, false},
+        {"modulate_fog_tex", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.2f, false, true, true, false, false},
+        {"add_fog", DG_PROJECTOR_ADD, {0.3f, 0.3f, 0.3f}, 1.0f, false, true, false, false, false},
+        {"add_bump_fog_tex", DG_PROJECTOR_ADD, {0.3f, 0.3f, 0.3f}, 1.0f, false, true, true, true, false},
+        {"modulate_att_bump_fog_tex", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.8f, true, true, true, true, false},
+        {"add_att_bump", DG_PROJECTOR_ADD, {0.5f, 0.4f, 0.3f}, 1.0f, true, false, false, true, false},
+        {"modulate_env", DG_PROJECTOR_MODULATE, {1, 1, 1}, 1.5f, false, false, false, false, true},
+        {"add_env_bump_fog_tex", DG_PROJECTOR_ADD, {0.3f, 0.3f, 0.3f}, 1.0f, false, true, true, true, true},
+        {"add_att_env_bump_fog_tex", DG_PROJECTOR_ADD, {0.3f, 0.3f, 0.3f}, 1.0f, true, true, true, true, true},
     };
     const int ncases = (int)(sizeof cases / sizeof cases[0]);
     /* ES 1.1 runs everything twice: the cube-map path, then the fallback
