@@ -22,7 +22,8 @@ typedef struct dg_model_load_desc {
 /** Load every mesh of the file, merged into one triangle list, with normals,
  *  uvs (spherical when the file has none) and tangents. desc may be NULL. */
 DG_API dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out);
-/** True when DMGL was built with model loading. */
+/** True when DMGL was built with assimp (every format). Without it,
+ *  dg_model_load still reads Wavefront OBJ with its own small reader. */
 DG_API bool dg_model_loading_available(void);
 
 #ifdef __cplusplus

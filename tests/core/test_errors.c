@@ -160,19 +160,23 @@ int main(int argc, char **argv) {
 
     /* models */
     DGT_CHECK_ERR(dg_model_load(NULL, NULL, &md), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_ERR(dg_model_load("/nonexistent.obj", NULL, &md), DG_ERR_IO);
+    snprintf(path, sizeof path, "%s/corrupt.obj", dgt_out_dir());
+    const char *obj = "v 0 0 0\nv 1 0 0\nf 1 2 9\nthis is not obj\n";
+    write_file(path, obj, strlen(obj));
+    DGT_CHECK_ERR(dg_model_load(path, NULL, &md), DG_ERR_FORMAT);
+    snprintf(path, sizeof path, "%s/nan.obj", dgt_out_dir());
+    const char *nan_obj = "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+    write_file(path, nan_obj, strlen(nan_obj));
+    DGT_CHECK_ERR(dg_model_load(path, NULL, &md), DG_ERR_FORMAT);
     if (dg_model_loading_available()) {
-        DGT_CHECK_ERR(dg_model_load("/nonexistent.obj", NULL, &md), DG_ERR_IO);
-        snprintf(path, sizeof path, "%s/corrupt.obj", dgt_out_dir());
-        const char *obj = "v 0 0 0\nv 1 0 0\nf 1 2 9\nthis is not obj\n";
-        write_file(path, obj, strlen(obj));
-        DGT_CHECK_ERR(dg_model_load(path, NULL, &md), DG_ERR_FORMAT);
         snprintf(path, sizeof path, "%s/corrupt.glb", dgt_out_dir());
         const char glb[] = "glTF\x02\0\0\0\xff\xff\0\0garbage";
         write_file(path, glb, sizeof glb);
         DGT_CHECK_ERR(dg_model_load(path, NULL, &md), DG_ERR_FORMAT);
         DGT_CHECK(md.vertices == NULL);
     } else {
-        DGT_CHECK_ERR(dg_model_load(path, NULL, &md), DG_ERR_UNSUPPORTED);
+        DGT_CHECK_ERR(dg_model_load("model.glb", NULL, &md), DG_ERR_UNSUPPORTED);
     }
 
     /* camera, light, draw */

@@ -172,8 +172,8 @@ int main(int argc, char **argv) {
     dg_texture_destroy(tex);
     dg_image_free(&noise);
 
-    /* a loaded model */
-    if (dg_model_loading_available()) {
+    /* a loaded model: OBJ always (assimp, or DMGL's own OBJ reader without it) */
+    {
         dg_model_load_desc ld;
         memset(&ld, 0, sizeof ld);
         ld.center_and_scale = true;
@@ -189,9 +189,13 @@ int main(int argc, char **argv) {
         DGT_CHECK(dg_mesh_get_data(gm)->vertex_count == m.vertex_count);
         dg_mesh_destroy(gm);
         dg_mesh_data_free(&m);
-        DGT_CHECK_OK(dg_model_load(dgt_shared_path("models/suzanne.glb"), NULL, &m));
-        DGT_CHECK(m.index_count / 3 == 3872);
-        dg_mesh_data_free(&m);
+        if (dg_model_loading_available()) {
+            DGT_CHECK_OK(dg_model_load(dgt_shared_path("models/suzanne.glb"), NULL, &m));
+            DGT_CHECK(m.index_count / 3 == 3872);
+            dg_mesh_data_free(&m);
+        } else {
+            DGT_CHECK_ERR(dg_model_load(dgt_shared_path("models/suzanne.glb"), NULL, &m), DG_ERR_UNSUPPORTED);
+        }
     }
     dg_context_destroy(ctx);
     return dgt_end();
