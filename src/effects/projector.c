@@ -224,11 +224,36 @@ dg_result dg_projector_texture_matrix(const dg_projector *p, dg_mat4 model, dg_m
     return DG_OK;
 }
 
+bool dgi_projector_misses(const dg_projector *p, const dg_mesh *mesh, const dg_mat4 *model) {
+    dg_mat4 a = dg_mat4_mul(p->proj, dg_mat4_mul(p->view, *model));
+    unsigned all = 31u;
+    for (int i = 0; i < 8 && all; ++i) {
+        dg_vec4 c = dg_v4(i & 1 ? mesh->bounds_max.x : mesh->bounds_min.x, i & 2 ? mesh->bounds_max.y : mesh->bounds_min.y,
+                          i & 4 ? mesh->bounds_max.z : mesh->bounds_min.z, 1.0f);
+        dg_vec4 k = dg_mat4_mul_vec4(a, c);
+        /* The frustum is |x| <= w, |y| <= w, w > 0: five half-spaces. The
+         * mesh lies in the box, so if every corner is outside one of them,
+         * so is every point of the mesh. */
+        unsigned out = (k.x > k.w ? 1u : 0u) | (k.x < -k.w ? 2u : 0u) | (k.y > k.w ? 4u : 0u) |
+                       (k.y < -k.w ? 8u : 0u) | (k.w <= 0 ? 16u : 0u);
+        all &= out;
+    }
+    return all != 0;
+}
+
+bool dgi_projector_applies(const dgi_draw_state *st) {
+    const dg_projector *p = st->desc->projector;
+    if (!p) return false;
+    if (p->desc.mode == DG_PROJECTOR_ADD && p->ctx == st->mesh->ctx && dgi_projector_misses(p, st->mesh, &st->model))
+        return false;
+    return true;
+}
+
 /* ---- shader backend ---------------------------------------------------- */
 
 static bool proj_enabled(dg_context *ctx, const dgi_draw_state *st) {
     (void)ctx;
-    return st->desc->projector != NULL;
+    return dgi_projector_applies(st);
 }
 
 /* Variant: 1 for add mode, + 2 with attenuation. */

@@ -194,11 +194,13 @@ static float attenuation(const dg_projector *p, float d) {
     return a < 0 ? 0 : a;
 }
 
-/* att(d) sampled at texel centres of u = d / (d + d0). */
+/* att(d) sampled at texel centres of u = d / (d + d0). d0 is the throw
+ * distance when the factors were set; moving the projector keeps the ramp
+ * (no upload per frame), d0 only spreads the texels. */
 static dg_result sync_ramp(dg_projector *p) {
     const float key[4] = {p->desc.constant_attenuation, p->desc.linear_attenuation, p->desc.quadratic_attenuation,
                           p->throw_distance};
-    if (p->ramp_valid && !memcmp(key, p->ramp_key, sizeof key)) return DG_OK;
+    if (p->ramp_valid && !memcmp(key, p->ramp_key, 3 * sizeof key[0])) return DG_OK;
     uint8_t data[DGI_RAMP_SIZE];
     for (int j = 0; j < DGI_RAMP_SIZE; ++j) {
         double u = (j + 0.5) / DGI_RAMP_SIZE;
@@ -366,7 +368,7 @@ static int setup_units(const dg_projector *p, const dgi_draw_state *st, int firs
     dg_mat4 a = dg_mat4_mul(p->proj, dg_mat4_mul(p->view, st->model));
     int u = first;
     if (p->desc.attenuation) {
-        dg_mat4 m = ramp_matrix(&a, p->throw_distance);
+        dg_mat4 m = ramp_matrix(&a, p->ramp_key[3]);
         setup_unit(st, u++, p->ramp, &m, GL_MODULATE, 1.0f);
     }
     if (!p->use_cube) {
@@ -387,7 +389,7 @@ static int units_needed(const dg_projector *p) { return 1 + (p->desc.attenuation
 
 static bool fx_enabled(dg_context *ctx, const dgi_draw_state *st) {
     (void)ctx;
-    return st->desc->projector != NULL;
+    return dgi_projector_applies(st);
 }
 
 static dg_result fx_check(dg_context *ctx, const dgi_draw_state *st) {

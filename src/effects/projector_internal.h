@@ -41,6 +41,13 @@ struct dg_projector {
  * path (bordered 2D slide plus q step) even where cube maps exist. */
 extern bool dgi_projector_force_planar;
 
+/* True when the mesh's bounds under `model` lie wholly outside the
+ * projector's frustum (or behind it): then L = 0 on the whole draw. */
+bool dgi_projector_misses(const dg_projector *p, const dg_mesh *mesh, const dg_mat4 *model);
+/* Whether a draw needs the projector at all: add mode adds nothing to a
+ * mesh the frustum misses (modulate still blackens it). */
+bool dgi_projector_applies(const dgi_draw_state *st);
+
 /* The combiner scale for a tint: the smallest of 1, 2, 4 covering it. */
 float dgi_projector_scale_for(dg_vec3 tint);
 /* Whether this projector's fixed-pipeline draw needs the second, additive
