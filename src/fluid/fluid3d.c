@@ -234,6 +234,8 @@ dg_result dg_fluid3d_set_params(dg_fluid3d *fluid, const dg_fluid3d_params *para
     DGI_CHECK_ARG(params, fn, "params is NULL");
     dg_result r = check_params(fn, params);
     if (r != DG_OK) return r;
+    /* New open faces change the walls' flags: rebuild them with the obstacles. */
+    if (params->open_faces != fluid->params.open_faces) fluid->obstacles_dirty = true;
     fluid->params = dgi_fluid3d_resolve_params(params);
     return DG_OK;
 }

@@ -911,9 +911,10 @@ static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *ve
                 c->sv[q] = s && velocity ? velocity[3 * e + 1] : 0.0f;
                 c->sw[q] = s && velocity ? velocity[3 * e + 2] : 0.0f;
                 if (s) {
+                    /* Pressure must be 0 in solids for the Jacobi form; the
+                     * scalars are emptied after the next advection. */
                     solid_cells++;
                     c->p[q] = 0.0f;
-                    c->d[q] = c->t[q] = c->fu[q] = 0.0f;
                 }
             }
     level_flags(&c->lv[0], open);
