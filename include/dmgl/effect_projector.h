@@ -27,9 +27,11 @@
  *     modulate:  clamp(color * L)   (the slide lets the scene be seen)
  *     add:       clamp(color + L)   (the slide adds light on top)
  * per channel; alpha is unchanged; fog then applies to the result. The
- * slide is sampled with linear filtering and edges clamped (as
- * CLAMP_TO_EDGE) whatever the slide texture's own wrap mode, and without
- * its mip levels on ES 1.1. The projector throws no shadows: surfaces
+ * slide's edges are clamped (as CLAMP_TO_EDGE) whatever the slide
+ * texture's own wrap mode. The shader backend samples the slide with its
+ * own filtering; ES 1.1 samples a linear, unmipmapped copy. An add-mode
+ * projector whose frustum misses a draw's mesh bounds is skipped for that
+ * draw (it would add nothing). The projector throws no shadows: surfaces
  * behind others, or facing away, get the slide too (as in the classic
  * technique); combine with the shadow effect for occlusion.
  *
@@ -51,12 +53,14 @@
  *    The intensity (up to 4) uses the combiner's RGB scale. Attenuation
  *    uses a second unit: a 256-texel ramp of att(d) looked up at
  *    d / (d + d0) (projective, so it covers 0..infinity; d0 = the distance
- *    from position to target). Modulate is one combiner stage; add without
+ *    from position to target when the factors were set, so moving the
+ *    projector uploads nothing). Modulate is one combiner stage; add without
  *    attenuation is one stage (the slide copy then holds
  *    min(1, intensity*color*slide)); add with attenuation needs the
  *    product L before the sum, which one stage cannot form, so L is drawn
  *    as a second, additive pass over the same depth (fogged towards black,
- *    so fog(color) + f*L = fog(color + L)); with DG_BLEND_ALPHA that pass
+ *    so fog(color) + f*L = fog(color + L), clamped after fog rather than
+ *    before where color + L saturates); with DG_BLEND_ALPHA that pass
  *    uses the material alpha only, and DG_BLEND_MULTIPLY is unsupported
  *    there. Without cube maps the fallback is a 2D copy of the slide with a
  *    one-texel black border, clamped, plus a second unit holding a
@@ -94,8 +98,8 @@ typedef struct dg_projector_desc {
     dg_vec3 up;            /**< up of the slide (default (0,1,0)); not along the axis  */
     float fovy_deg;        /**< vertical field of view, required, in (0, 180) degrees  */
     float aspect;          /**< width / height of the projected image, required, > 0   */
-    dg_texture *slide;     /**< 2D slide image (not owned); NULL in dg_projector_update
-                                keeps the current one                                   */
+    dg_texture *slide;     /**< 2D slide image (not owned: it must outlive the projector);
+                                NULL in dg_projector_update keeps the current one        */
     dg_projector_mode mode;
     dg_vec3 color;         /**< tint, each channel 0..1 (all zero means white)          */
     float intensity;       /**< 0..4, scales the tint (0 means 1)                        */
@@ -125,7 +129,9 @@ DG_API void dg_projector_destroy(dg_projector *proj);
 
 /** The current parameters (slide: the slide in use, possibly owned). */
 DG_API dg_result dg_projector_get_desc(const dg_projector *proj, dg_projector_desc *out);
-/** The projector's view (look-at) and projection (perspective) matrices. */
+/** The projector's view (look-at) and projection (perspective) matrices.
+ *  The projection's near and far planes (0.05 and 20 times the distance
+ *  from position to target) do not matter: only s, t and q are used. */
 DG_API dg_result dg_projector_matrices(const dg_projector *proj, dg_mat4 *view, dg_mat4 *projection);
 /** B * P * V * model: object positions to projective slide coordinates
  *  (s, t, r, q); (s/q, t/q) is the slide position when q > 0. */
