@@ -9,10 +9,13 @@
  * stays that of the plain draw.
  *
  * Map conventions (all directions in WORLD space unless said otherwise):
- *  - Cube map (Greene): the OpenGL convention, faces +X,-X,+Y,-Y,+Z,-Z as
- *    seen from the centre (dg_texture_cube_from_images). Face f is what a
- *    camera at the centre sees looking along its axis with up -Y (+-X, +-Z
- *    faces), +Z (+Y face) or -Z (-Y face); see dg_envmap_face_camera.
+ *  - Cube map (Greene): the OpenGL convention. A direction selects the
+ *    face of its largest component, and the face coordinates (s, t) of the
+ *    GL specification's table (dg_envmap_cube_coords); face images are
+ *    stored as in dg_texture_cube_from_images (row 0 is t = 0). The face
+ *    camera of dg_envmap_face_camera (looking along the face's axis with up
+ *    -Y for the X and Z faces, +Z for +Y, -Z for -Y) renders exactly that
+ *    layout into a framebuffer (GL rows bottom to top = t).
  *  - Lat-long (Blinn & Newell): the map's POLE IS WORLD +Y. Blinn and
  *    Newell's formulas rho = acos(r_z), phi = atan2(r_y, r_x) are applied
  *    in the map frame (x, y, z) = (world X, world Z, world Y), that is
@@ -32,15 +35,17 @@
  * Backends:
  *  - Shader (ES 2/3): r per pixel from the interpolated normal (after bump
  *    mapping, if any) and the true eye direction. Lat-long lookups compute
- *    u = atan2(...)/2pi per pixel; that u passes continuously through the
- *    image seam (phi = 0; the texture repeats in u, so bilinear filtering
+ *    u = atan2(...)/2pi per pixel. That u passes continuously through the
+ *    image seam (phi = 0: the texture repeats in u, so bilinear filtering
  *    wraps) and jumps only at phi = +-pi, atan2's branch cut, where the
- *    2x2-quad derivatives would pick the smallest mip level along a line.
- *    On ES 3 the shader also forms fract(u), which jumps at phi = 0
- *    instead, and samples with whichever of the two has the smaller
- *    fwidth in the quad (Tarini's method), so mipmapped maps have no seam.
- *    Without derivatives (ES 2 profile) lat-long textures are not
- *    mipmapped, which makes the branch cut invisible.
+ *    implicit 2x2-quad derivatives would pick the smallest mip level along
+ *    a line. On ES 3 the shader therefore samples with explicit gradients
+ *    (textureGrad) computed from the derivatives of the reflection vector,
+ *    which has no jump: du = (x dz - z dx) / (2pi (x^2 + z^2)), scaled by
+ *    sin(rho) so the mip level follows the angle a pixel spans (the plain
+ *    gradient would blur towards the poles). On the ES 2 profile (no
+ *    derivatives) lat-long textures are not mipmapped, which makes the
+ *    branch cut invisible.
  *  - Fixed (ES 1.1): cube maps through GL_OES_texture_cube_map with
  *    GL_REFLECTION_MAP_OES texgen (per-vertex eye-space reflection,
  *    interpolated, looked up per pixel) and the inverse view rotation on
@@ -115,8 +120,10 @@ DG_API dg_envmap_kind dg_envmap_get_kind(const dg_envmap *env);
 DG_API dg_texture *dg_envmap_texture(const dg_envmap *env);
 
 /** Render the six faces of a dynamic cube map from `centre` (classic
- *  dgComputationCubemap). Call it every frame, or only when the scene
- *  changed. The bound framebuffer, viewport and camera are restored. */
+ *  dgComputationCubemap): each face is cleared to clear_color, the face
+ *  camera set (dg_envmap_face_camera) and draw_scene called. Call it every
+ *  frame, or only when the scene changed. The bound framebuffer, viewport,
+ *  camera, light and fog are restored afterwards. */
 DG_API dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre);
 
 /** Fill the background with the map as seen along each pixel's view ray

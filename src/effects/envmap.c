@@ -488,9 +488,7 @@ dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
         env->draw_scene(ctx, &view, &proj, env->user);
     }
     env->updating = false;
-    ctx->render.view = saved.view;
-    ctx->render.proj = saved.proj;
-    ctx->render.eye = saved.eye;
+    ctx->render = saved; /* camera, light and fog as before */
     dgi_bind_framebuffer(ctx, saved_fbo, saved_vp[2], saved_vp[3]);
     ctx->bound_format = saved_format;
     if (r != DG_OK) return r;
