@@ -1,4 +1,5 @@
 /* The reference scene: a lit Suzanne, the same code on ES 1.1, 2.0 and 3.x.
+ * Run from the repository root (the model is in ../shared/models).
  * usage: example_lit [es1|es2|es3] [out.png] */
 #include <dmgl/dmgl.h>
 #include <stdio.h>

@@ -8,7 +8,7 @@ if(DMGL_BUILD_EXAMPLES)
       set(png ${CMAKE_BINARY_DIR}/test-out/${tgt}.${p}.png)
       add_test(NAME ${tgt}.${p}
                COMMAND sh -c "$<TARGET_FILE:${tgt}> ${p} ${png} && $<TARGET_FILE:check_example_image> ${png}"
-               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples)
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # examples find ../shared from the repository root
       set_tests_properties(${tgt}.${p} PROPERTIES LABELS "${p}" TIMEOUT 120 ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
     endforeach()
   endforeach()

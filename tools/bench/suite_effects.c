@@ -1,6 +1,9 @@
 /* Suite "effects": every bench scene of group "effects" on every profile at
- * 320x240 and 1280x720: fps, frame time and the ratio of its frame time to
- * the plain lit Suzanne ("lit_suzanne") on the same backend and size. */
+ * 320x240 and 1280x720: fps, frame time, and the ratio of its frame time to
+ * the plain lit version of the same scene (the scene run with
+ * DGS_ARG_BASELINE: same geometry and lighting, effect off) on the same
+ * backend and size, measured back to back in one run. Scenes without a
+ * baseline are compared with the plain lit Suzanne ("lit_suzanne"). */
 #include "bench.h"
 #include "scene.h"
 
@@ -35,12 +38,16 @@ void dgb_suite_effects(dgb_bench *b) {
                 dgb_progress(b, "effects %s %dx%d %s", s->name, w, h, dg_profile_name(prof));
                 double t = s == base ? base_t : dgb_time_scene(b, ctx, s, w, h, NULL);
                 if (t <= 0) continue;
+                double ref_t = s->has_baseline ? dgb_time_scene(b, ctx, s, w, h, DGS_ARG_BASELINE) : base_t;
                 char cname[96];
                 snprintf(cname, sizeof cname, "%s %dx%d", s->name, w, h);
                 fps[p][c] = 1.0 / t;
                 dgb_row(b, "effects", cname, dg_profile_name(prof), "fps", 1.0 / t, "frames/s");
                 dgb_row(b, "effects", cname, dg_profile_name(prof), "frame_time", t * 1000.0, "ms");
-                if (base_t > 0) dgb_row(b, "effects", cname, dg_profile_name(prof), "ratio_to_lit", t / base_t, "x");
+                if (ref_t > 0) {
+                    dgb_row(b, "effects", cname, dg_profile_name(prof), "ratio_to_lit", t / ref_t, "x");
+                    dgb_row(b, "effects", cname, dg_profile_name(prof), "lit_fps", 1.0 / ref_t, "frames/s");
+                }
             }
         }
         if (n > 0) {

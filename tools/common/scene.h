@@ -12,11 +12,16 @@
 
 #include "dmgl/dmgl.h"
 
+#include <string.h>
+
 #define DGS_ES1 (1u << 0)
 #define DGS_ES2 (1u << 1)
 #define DGS_ES3 (1u << 2)
 #define DGS_ALL (DGS_ES1 | DGS_ES2 | DGS_ES3)
 #define DGS_SHADER (DGS_ES2 | DGS_ES3)
+#define DGS_ARG_BASELINE "baseline"
+/* True when the bench asks the scene to render without its effect. */
+#define DGS_IS_BASELINE(p) ((p)->arg && !strcmp((p)->arg, DGS_ARG_BASELINE))
 
 /* Live controls from the viewer (zero when run by the gallery or bench).
  * Scenes honour what applies to them; zero fields mean "scene default". */
@@ -42,7 +47,9 @@ typedef struct dgs_params {
     float time;          /* seconds of scene time at this frame            */
     float dt;            /* scene seconds per frame (1/30 by default)      */
     const char *shared_dir; /* ../shared, for models                      */
-    const char *arg;     /* optional case argument (bench variants), may be NULL */
+    const char *arg;     /* optional case argument (bench variants), may be NULL;
+                            DGS_ARG_BASELINE asks for the same scene with its
+                            effect turned off, the reference of the bench ratio */
     const dgs_controls *controls; /* viewer input, NULL in the gallery and bench */
 } dgs_params;
 
@@ -55,6 +62,7 @@ typedef struct dgs_scene {
     int gallery_save_every; /* save every Nth frame (0/1: each); last always saved */
     bool animate;        /* gallery also writes an animated PNG of the saved frames */
     bool bench;          /* part of the bench suite named by group         */
+    bool has_baseline;   /* honours DGS_ARG_BASELINE (effect off, same scene) */
     size_t state_size;   /* bytes of zeroed state handed to the callbacks  */
     dg_result (*init)(dg_context *ctx, void *state, const dgs_params *p);
     dg_result (*frame)(dg_context *ctx, void *state, const dgs_params *p);

@@ -37,7 +37,7 @@ static dg_result fog_draw(dg_context *ctx, fog_state *s, const dgs_params *p, dg
     fog.start = 2.0f;
     fog.end = 22.0f;
     fog.density = mode == DG_FOG_EXP ? 0.12f : 0.09f;
-    dg_result r = dg_set_fog(ctx, &fog);
+    dg_result r = DGS_IS_BASELINE(p) ? dg_set_fog(ctx, NULL) : dg_set_fog(ctx, &fog);
     dg_material m = dg_material_default();
     m.diffuse = dg_v4(0.8f, 0.35f, 0.25f, 1.0f);
     m.specular = dg_v3(0.4f, 0.4f, 0.4f);
@@ -73,7 +73,7 @@ static void fog_destroy(dg_context *ctx, void *state) {
 
 #define FOG_SCENE(id, fn, title_)                                                                           \
     static const dgs_scene id = {.name = #id, .title = title_, .group = "effects", .profiles = DGS_ALL,     \
-                                 .gallery_frames = 1, .bench = true, .state_size = sizeof(fog_state),       \
+                                 .gallery_frames = 1, .bench = true, .has_baseline = true, .state_size = sizeof(fog_state),       \
                                  .init = fog_init, .frame = fn, .destroy = fog_destroy}
 FOG_SCENE(fog_linear_scene, fog_linear, "Fog, linear (start 2, end 22)");
 FOG_SCENE(fog_exp_scene, fog_exp, "Fog, exp (density 0.12)");
