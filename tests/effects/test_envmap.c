@@ -264,6 +264,58 @@ static void test_cube_mirror(dg_context *ctx, dg_mesh *sphere) {
     dg_envmap_destroy(env);
 }
 
+/* ---- combined with fog and bump mapping ------------------------------------ */
+
+/* Strength 1 under linear fog (start 0, end 10): the centre pixel of the
+ * sphere reflects straight back (+Z, the blue face) at depth 2.5, so it is
+ * 0.75 blue + 0.25 fog colour (3/255). A flat (constant) height map on the
+ * same draw changes nothing: within 2/255 of the draw without it. */
+static void test_combined(dg_context *ctx, dg_mesh *sphere) {
+    dg_envmap *env = make_face_cube(ctx, 64);
+    if (!env) return;
+    const dg_vec3 centre = dg_v3(0.3f, -0.2f, 0.1f);
+    make_cam(ctx, dg_v3(0.3f, -0.2f, 3.6f), centre);
+    dg_fog fog;
+    memset(&fog, 0, sizeof fog);
+    fog.mode = DG_FOG_LINEAR;
+    fog.color = dg_v3(0.5f, 0.5f, 0.5f);
+    fog.start = 0;
+    fog.end = 10;
+    DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+    dg_clear(ctx, 0, 0, 0, 1);
+    draw_sphere(ctx, sphere, centre, env, NULL, false);
+    dg_image plain = dgt_read(ctx);
+    float px4[4], rgb[3];
+    dgt_pixel(&plain, W / 2, H / 2, px4);
+    face_rgb(DG_CUBE_POS_Z, rgb);
+    for (int k = 0; k < 3; ++k) DGT_CHECK_NEAR(px4[k], 0.75f * rgb[k] + 0.25f * 0.5f, 3.0 / 255);
+
+    dg_image flat;
+    DGT_CHECK_OK(dg_image_alloc(16, 16, 1, &flat));
+    memset(flat.pixels, 128, 16 * 16);
+    dg_bumpmap_desc bd;
+    memset(&bd, 0, sizeof bd);
+    bd.height_map = &flat;
+    dg_bumpmap *bump = NULL;
+    DGT_CHECK_OK(dg_bumpmap_create(ctx, &bd, &bump));
+    dg_image_free(&flat);
+    dg_draw_desc dd;
+    memset(&dd, 0, sizeof dd);
+    dd.mesh = sphere;
+    dd.model = dg_mat4_translate(centre);
+    dd.envmap = env;
+    dd.bump = bump;
+    dg_clear(ctx, 0, 0, 0, 1);
+    DGT_CHECK_OK(dg_draw(ctx, &dd));
+    dg_image bumped = dgt_read(ctx);
+    dgt_check_similar(&bumped, &plain, "envmap_fog_bump", 2, 0.0);
+    dg_image_free(&bumped);
+    dg_image_free(&plain);
+    DGT_CHECK_OK(dg_set_fog(ctx, NULL));
+    dg_bumpmap_destroy(bump);
+    dg_envmap_destroy(env);
+}
+
 /* ---- lat-long map encoding phi and rho ------------------------------------ */
 
 /* R, G = 0.5 + 0.5 (cos phi, sin phi), B = rho / pi at texel centres: the
@@ -455,6 +507,7 @@ int main(int argc, char **argv) {
     DGT_CHECK_OK(dg_set_light(ctx, &light));
 
     test_cube_mirror(ctx, sphere);
+    test_combined(ctx, sphere);
     /* Tolerances (degrees): the shader decodes within 8-bit quantisation
      * and tessellation (2); the fixed backend adds the cube conversion
      * (64-texel faces, the default for a 256-wide map) and per-vertex

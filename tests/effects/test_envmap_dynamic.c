@@ -59,6 +59,8 @@ static void draw_scene(dg_context *ctx, const dg_mat4 *view, const dg_mat4 *proj
         d.envmap = s->self;
         s->self_draw = dg_draw(ctx, &d);
         s->self_update = dg_envmap_update(s->self_mut, dg_v3(0, 0, 0));
+        dg_set_light(ctx, NULL); /* restored by the update */
+        dg_set_fog(ctx, NULL);
     }
 }
 
@@ -215,6 +217,8 @@ int main(int argc, char **argv) {
     DGT_CHECK_OK(dg_envmap_update(env, kCentre));
     DGT_CHECK(s.self_draw == DG_ERR_STATE);
     DGT_CHECK(s.self_update == DG_ERR_STATE);
+    dg_light back;
+    DGT_CHECK(dg_get_light(ctx, &back) && fabsf(back.direction.x + 0.4f) < 1e-6f);
     s.self = NULL;
 
     /* A mirror cube at the centre reflects its surroundings. */
