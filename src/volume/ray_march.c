@@ -60,6 +60,12 @@ struct dgi_ray_march {
     GLuint tf_tex;
     const dg_transfer_function *tf_src;
     uint64_t tf_version;
+    /* bounding box (texture space) of the voxels that are not empty under
+     * the transfer function: rays are clipped to it (empty-space skipping) */
+    float box[6];
+    const dg_transfer_function *box_tf;
+    uint64_t box_tf_version, box_vol_version;
+    const dg_volume *box_vol;
     float sigma_max, emit_max;
     /* depth copy (ES 3) */
     GLuint depth_tex, depth_fbo;
@@ -76,6 +82,8 @@ static const char *k_vs =
 /* The fragment shader, in parts (ISO C caps string literals at 4095). */
 static const char *k_fs_decl =
     "uniform mat4 u_inv;\n"          /* clip -> texture space [0,1]^3 */
+    "uniform vec3 u_box_min;\n"      /* the occupied part of it */
+    "uniform vec3 u_box_max;\n"
     "uniform vec4 u_viewport;\n"
     "uniform vec3 u_dims;\n"
     "uniform vec3 u_extent;\n"       /* object size of the box */
@@ -149,7 +157,7 @@ static const char *k_fs_main =
     "    vec4 b = u_inv * vec4(ndc, 1.0, 1.0);\n"
     "    vec3 p0 = a.xyz / a.w, p1 = b.xyz / b.w, d = p1 - p0;\n"
     "    vec3 id = 1.0 / (sign(d) * max(abs(d), vec3(1e-8)));\n"
-    "    vec3 ta = (vec3(0.0) - p0) * id, tb = (vec3(1.0) - p0) * id;\n"
+    "    vec3 ta = (u_box_min - p0) * id, tb = (u_box_max - p0) * id;\n"
     "    vec3 tn = min(ta, tb), tx = max(ta, tb);\n"
     "    float t0 = max(max(max(tn.x, tn.y), tn.z), 0.0);\n"
     "    float t1 = min(min(min(tx.x, tx.y), tx.z), 1.0);\n"
@@ -470,6 +478,53 @@ static dg_result upload_tf(dg_context *ctx, dgi_ray_march *m, const dg_transfer_
     return DG_OK;
 }
 
+/* Occupied box: voxels whose density has non-zero extinction (or whose
+ * temperature emits), grown by one voxel for the trilinear reach. */
+static void update_box(dgi_ray_march *m, const dg_volume *vol, const dg_transfer_function *tf, bool emit) {
+    if (m->box_vol == vol && m->box_vol_version == vol->version && m->box_tf == tf && m->box_tf_version == tf->version)
+        return;
+    const dg_transfer_function_desc *d = &tf->desc;
+    /* largest density (and temperature) the tables map to zero */
+    float dthr = tf->zero_density_entries > 0
+                     ? (float)(tf->zero_density_entries - 1) / (DGI_TF_N - 1) * d->density_max
+                     : -INFINITY;
+    float tthr = tf->zero_emission_entries > 0
+                     ? d->temperature_min + (float)(tf->zero_emission_entries - 1) / (DGI_TF_N - 1) *
+                                                (d->temperature_max - d->temperature_min)
+                     : -INFINITY;
+    const int nx = vol->n[0], ny = vol->n[1], nz = vol->n[2];
+    int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
+    for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y) {
+            const size_t row = ((size_t)z * ny + y) * nx;
+            const float *dr = vol->density + row, *tr = emit ? vol->temperature + row : NULL;
+            int a = 0, b = nx - 1;
+            while (a < nx && !(dr[a] > dthr) && !(tr && tr[a] > tthr)) ++a;
+            if (a == nx) continue;
+            while (b > a && !(dr[b] > dthr) && !(tr && tr[b] > tthr)) --b;
+            if (a < lo[0]) lo[0] = a;
+            if (b > hi[0]) hi[0] = b;
+            if (y < lo[1]) lo[1] = y;
+            if (y > hi[1]) hi[1] = y;
+            if (z < lo[2]) lo[2] = z;
+            if (z > hi[2]) hi[2] = z;
+        }
+    for (int a = 0; a < 3; ++a) {
+        if (hi[a] < 0) { /* empty: a box no ray enters */
+            m->box[a] = 0.5f;
+            m->box[3 + a] = 0.5f;
+            continue;
+        }
+        int l = lo[a] - 1, h = hi[a] + 2;
+        m->box[a] = l <= 0 ? 0.0f : (float)l / (float)vol->n[a];
+        m->box[3 + a] = h >= vol->n[a] ? 1.0f : (float)h / (float)vol->n[a];
+    }
+    m->box_vol = vol;
+    m->box_vol_version = vol->version;
+    m->box_tf = tf;
+    m->box_tf_version = tf->version;
+}
+
 /* ---- scene depth ---------------------------------------------------------- */
 
 /* ES 3: copy the bound framebuffer's depth (viewport region) into a depth
@@ -573,6 +628,7 @@ dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const 
     if (res != DG_OK) return res;
     res = upload_tf(ctx, m, tf, fn);
     if (res != DG_OK) return res;
+    update_box(m, vol, tf, emit);
 
     /* texture space [0,1]^3 -> clip, and its inverse in double */
     dg_vec3 ext = dg_volume_extent(vol);
@@ -613,6 +669,8 @@ dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const 
 
     dgi_program_use(p);
     dgi_set_mat4(p, "u_inv", &invf);
+    dgi_set_vec3(p, "u_box_min", dg_v3(m->box[0], m->box[1], m->box[2]));
+    dgi_set_vec3(p, "u_box_max", dg_v3(m->box[3], m->box[4], m->box[5]));
     dgi_set_vec4(p, "u_viewport",
                  dg_v4((float)fr->viewport[0], (float)fr->viewport[1], (float)fr->viewport[2], (float)fr->viewport[3]));
     dgi_set_vec3(p, "u_dims", dg_v3((float)vol->n[0], (float)vol->n[1], (float)vol->n[2]));

@@ -238,13 +238,14 @@ void dgb_suite_volume_render(dgb_bench *b) {
         }
         if (ns == 0) continue;
         char title[128], path[4096];
-        snprintf(title, sizeof title, "Volume rendering, %dx%d, smoke changing every frame (%s)", k_out[o], k_out[o],
-                 dgb_cpu_name());
+        snprintf(title, sizeof title, "Volume rendering %dx%d, smoke changing every frame", k_out[o], k_out[o]);
         snprintf(path, sizeof path, "%s/volume_render_%dx%d.png", dgb_out_dir(b), k_out[o], k_out[o]);
         dgb_plot_desc d;
         memset(&d, 0, sizeof d);
         d.title = title;
-        d.x_label = "volume side (voxels)";
+        char xl[160];
+        snprintf(xl, sizeof xl, "volume side (voxels); %s, GL: llvmpipe or the machine's driver", dgb_cpu_name());
+        d.x_label = xl;
         d.y_label = "frame time (ms, log)";
         d.log_x = true;
         d.log_y = true;
