@@ -357,6 +357,102 @@ int main(int argc, char **argv) {
         dg_bumpmap_destroy(flat_nb);
     }
 
+    /* 3b. All shading effects on one draw: bump map + projector (modulate)
+     * + environment map (half strength) + fog. A flat map changes nothing
+     * (tolerances as in 1: shader 1/255; es1 3/255 against the same
+     * combination without bump map and without specular). On the shader
+     * backend the roof map must also change the reflection, not only the
+     * diffuse term: with the light off (Kd = 0, no specular) the image
+     * still differs between the roof halves through the envmap alone. */
+    {
+        dg_image faces[6];
+        static const uint8_t face_rgb[6][3] = {{230, 40, 40}, {40, 200, 40}, {40, 40, 230},
+                                               {220, 220, 40}, {40, 210, 210}, {210, 40, 210}};
+        for (int f = 0; f < 6; ++f) {
+            DGT_CHECK_OK(dg_image_alloc(16, 16, 3, &faces[f]));
+            for (int i = 0; i < 16 * 16; ++i) memcpy(faces[f].pixels + 3 * i, face_rgb[f], 3);
+        }
+        dg_envmap_desc ed;
+        memset(&ed, 0, sizeof ed);
+        ed.kind = DG_ENVMAP_CUBE;
+        ed.faces = faces;
+        ed.strength = 0.5f;
+        dg_envmap *env = NULL;
+        DGT_CHECK_OK(dg_envmap_create(ctx, &ed, &env));
+        for (int f = 0; f < 6; ++f) dg_image_free(&faces[f]);
+        dg_image slide;
+        uint8_t sa[4] = {255, 255, 255, 255}, sb[4] = {120, 200, 255, 255};
+        DGT_CHECK_OK(dg_image_checker(32, 32, 4, sa, sb, &slide));
+        dg_texture *slide_tex = NULL;
+        DGT_CHECK_OK(dg_texture_from_image(ctx, &slide, NULL, &slide_tex));
+        dg_image_free(&slide);
+        dg_projector_desc pd;
+        memset(&pd, 0, sizeof pd);
+        pd.position = dg_v3(0.5f, 0.5f, 3.0f);
+        pd.target = dg_v3(0, 0, 0);
+        pd.fovy_deg = 25.0f;
+        pd.aspect = 1.0f;
+        pd.slide = slide_tex;
+        dg_projector *proj = NULL;
+        DGT_CHECK_OK(dg_projector_create(ctx, &pd, &proj));
+        dg_fog fog;
+        memset(&fog, 0, sizeof fog);
+        fog.mode = DG_FOG_LINEAR;
+        fog.color = dg_v3(0.3f, 0.5f, 0.7f);
+        fog.start = 2.0f;
+        fog.end = 5.0f;
+        DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+        DGT_CHECK_OK(dg_set_light(ctx, &dir));
+        dg_material m = mat, mr = mat;
+        m.texture = mr.texture = base;
+        if (g_fixed) mr.specular = dg_v3(0, 0, 0);
+        memset(&d, 0, sizeof d);
+        d.mesh = sphere;
+        d.material = &m;
+        d.bump = flat;
+        d.projector = proj;
+        d.envmap = env;
+        ref = d;
+        ref.bump = NULL;
+        ref.material = &mr;
+        dg_image a = render(ctx, &d), b = render(ctx, &ref);
+        dgt_save(&a, "bump_combined_flat");
+        int e = max_diff(&a, &b, 3, NULL);
+        DGT_CHECK_MSG(e <= (g_fixed ? 3 : 1), "bump + projector + envmap + fog, flat map vs none: %d/255", e);
+        dg_image_free(&a);
+        dg_image_free(&b);
+        if (!g_fixed) {
+            dg_material black = dg_material_default();
+            black.diffuse = dg_v4(0, 0, 0, 1);
+            DGT_CHECK_OK(dg_set_fog(ctx, NULL));
+            memset(&d, 0, sizeof d);
+            d.mesh = plane;
+            d.model = face_camera;
+            d.material = &black;
+            d.envmap = env;
+            ref = d;
+            d.bump = roof;
+            a = render(ctx, &d);
+            b = render(ctx, &ref);
+            dgt_save(&a, "bump_envmap_roof");
+            float l[4], r[4], f[4];
+            dgt_pixel(&a, W / 4, H / 2, l);
+            dgt_pixel(&a, 3 * W / 4, H / 2, r);
+            dgt_pixel(&b, W / 4, H / 2, f);
+            DGT_CHECK_MSG(fabsf(l[0] - r[0]) + fabsf(l[1] - r[1]) + fabsf(l[2] - r[2]) > 0.1f,
+                          "roof halves reflect alike: %.3f %.3f %.3f vs %.3f %.3f %.3f", l[0], l[1], l[2], r[0], r[1],
+                          r[2]);
+            DGT_CHECK_MSG(fabsf(l[0] - f[0]) + fabsf(l[1] - f[1]) + fabsf(l[2] - f[2]) > 0.1f,
+                          "the bump map does not change the reflection");
+            dg_image_free(&a);
+            dg_image_free(&b);
+        }
+        DGT_CHECK_OK(dg_set_fog(ctx, NULL));
+        dg_projector_destroy(proj);
+        dg_texture_destroy(slide_tex);
+        dg_envmap_destroy(env);
+    }
+
     /* 4. Meshes without tangents or uvs draw without error: a zero tangent
      * gets a perpendicular of the normal, so a flat map still matches the
      * plain draw (tolerances as in 1); without uvs every pixel samples the

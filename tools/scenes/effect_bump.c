@@ -1,8 +1,8 @@
 /* Bump mapping: a brick wall under a point light sweeping across it, and
  * the reference Suzanne with a stone relief under a circling light (same
- * camera, mesh and material as "lit_suzanne", so the bench ratio measures
- * the bump map alone). Per pixel with specular on es2/es3; DOT3 diffuse
- * on es1. */
+ * camera, mesh and material as "lit_suzanne"). Per pixel with specular on
+ * es2/es3; DOT3 diffuse on es1. Both honour the bench baseline: the same
+ * frame drawn without the bump map. */
 #include "scene.h"
 
 #include <math.h>
@@ -133,7 +133,7 @@ static dg_result wall_frame(dg_context *ctx, void *state, const dgs_params *p) {
     d.mesh = s->wall;
     d.material = &m;
     d.model = dg_mat4_rotate(dg_v3(1, 0, 0), DG_PI * 0.5f); /* the XZ plane turned to face +Z */
-    d.bump = s->bump;
+    d.bump = DGS_IS_BASELINE(p) ? NULL : s->bump;
     if (r == DG_OK) r = dg_draw(ctx, &d);
     dg_material glow = dg_material_default();
     glow.diffuse = dg_v4(1.0f, 0.95f, 0.7f, 1.0f);
@@ -195,7 +195,7 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
     d.mesh = s->suzanne;
     d.material = &m;
     d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
-    d.bump = s->bump;
+    d.bump = DGS_IS_BASELINE(p) ? NULL : s->bump;
     if (r == DG_OK) r = dg_draw(ctx, &d);
     return r;
 }
@@ -215,7 +215,8 @@ static const dgs_scene k_bump_wall = {
     .gallery_frames = 48,
     .gallery_save_every = 6,
     .animate = true,
-    .bench = false, /* a full-screen wall: not comparable with lit_suzanne; bump_suzanne is the bench case */
+    .bench = true,
+    .has_baseline = true, /* the same wall lit without the bump map */
     .state_size = sizeof(wall_state),
     .init = wall_init,
     .frame = wall_frame,
@@ -231,6 +232,7 @@ static const dgs_scene k_bump_suzanne = {
     .gallery_save_every = 6,
     .animate = true,
     .bench = true,
+    .has_baseline = true, /* lit_suzanne's frame, with a moving light */
     .state_size = sizeof(suzanne_state),
     .init = suzanne_init,
     .frame = suzanne_frame,
