@@ -2,7 +2,9 @@
  *
  * Storage: every field is a float array over the grid padded by one ghost
  * cell on each side, x fastest: index(i, j, k) = i + sx * (j + sy * k) with
- * interior cells 1..n. Cell i's centre is at padded coordinate i, the x face
+ * interior cells 1..n. The three scalars are interleaved four floats per
+ * cell (density, temperature, fuel, unused), so one trilinear tap serves
+ * them all with 4-wide loads. Cell i's centre is at padded coordinate i, the x face
  * u[i] lies between cells i-1 and i (coordinate i - 0.5), so u runs over
  * 1..nx+1 (the two walls included); likewise v in y and w in z.
  *
@@ -46,9 +48,11 @@ typedef struct f3_cpu {
     long sx, sy, sz;
     long sxy;
     size_t size;
-    float *u, *v, *w, *d, *t, *fu;       /* state */
-    float *u1, *v1, *w1, *d1, *t1, *fu1; /* advection output, then scratch */
-    float *u2, *v2, *w2, *d2, *t2, *fu2; /* MacCormack / vorticity scratch */
+    float *u, *v, *w;                    /* state: face velocities            */
+    float *s;                            /* state: (density, temperature, fuel, 0) per cell,
+                                            interleaved like the GPU engine's texels */
+    float *u1, *v1, *w1, *s1;            /* advection output, then scratch    */
+    float *u2, *v2, *w2, *s2;            /* MacCormack / vorticity scratch    */
     float *p, *p2, *div;
     float *fl, *nn, *inv_n;
     float *su, *sv, *sw;                 /* velocity of the solid in each cell */
@@ -75,46 +79,29 @@ static inline float clampf(float x, float lo, float hi) {
     return x < hi ? x : hi;
 }
 
-/* Fill the ghosts of a, outside the index box [lo, hi] per axis, with the
- * nearest value inside (clamp to edge). */
-static void fill_clamp(float *a, int sx, int sy, int sz, int lox, int hix, int loy, int hiy, int loz, int hiz) {
-    long sxy = (long)sx * sy;
+/* Fill the ghosts of a (comps floats per cell), outside the index box
+ * [lo, hi] per axis, with the nearest value inside (clamp to edge). */
+static void fill_clamp_n(float *a, int comps, long sx, long sy, long sz, int lox, int hix, int loy, int hiy, int loz,
+                         int hiz) {
+    long sxy = sx * sy;
+    size_t cs = (size_t)comps * sizeof(float);
     for (int k = loz; k <= hiz; k++)
         for (int j = loy; j <= hiy; j++) {
-            float *row = a + (long)k * sxy + (long)j * sx;
-            for (int i = 0; i < lox; i++) row[i] = row[lox];
-            for (int i = hix + 1; i < sx; i++) row[i] = row[hix];
+            float *row = a + ((long)k * sxy + (long)j * sx) * comps;
+            for (int i = 0; i < lox; i++) memcpy(row + (long)i * comps, row + (long)lox * comps, cs);
+            for (int i = hix + 1; i < sx; i++) memcpy(row + (long)i * comps, row + (long)hix * comps, cs);
         }
     for (int k = loz; k <= hiz; k++) {
-        float *plane = a + (long)k * sxy;
-        for (int j = 0; j < loy; j++) memcpy(plane + (long)j * sx, plane + (long)loy * sx, sizeof(float) * (size_t)sx);
-        for (int j = hiy + 1; j < sy; j++) memcpy(plane + (long)j * sx, plane + (long)hiy * sx, sizeof(float) * (size_t)sx);
+        float *plane = a + (long)k * sxy * comps;
+        for (int j = 0; j < loy; j++) memcpy(plane + (long)j * sx * comps, plane + (long)loy * sx * comps, cs * (size_t)sx);
+        for (int j = hiy + 1; j < sy; j++) memcpy(plane + (long)j * sx * comps, plane + (long)hiy * sx * comps, cs * (size_t)sx);
     }
-    for (int k = 0; k < loz; k++) memcpy(a + (long)k * sxy, a + (long)loz * sxy, sizeof(float) * (size_t)sxy);
-    for (int k = hiz + 1; k < sz; k++) memcpy(a + (long)k * sxy, a + (long)hiz * sxy, sizeof(float) * (size_t)sxy);
+    for (int k = 0; k < loz; k++) memcpy(a + (long)k * sxy * comps, a + (long)loz * sxy * comps, cs * (size_t)sxy);
+    for (int k = hiz + 1; k < sz; k++) memcpy(a + (long)k * sxy * comps, a + (long)hiz * sxy * comps, cs * (size_t)sxy);
 }
 
-/* Trilinear sampling setup at index coordinates (x, y, z) clamped to
- * [1, h] per axis: base index and the fractions. */
-typedef struct f3_tap {
-    long base;
-    float fx, fy, fz;
-} f3_tap;
-
-static inline f3_tap tap_at(float x, float y, float z, int hx, int hy, int hz, int sx, long sxy) {
-    f3_tap t;
-    x = clampf(x, 1.0f, (float)hx);
-    y = clampf(y, 1.0f, (float)hy);
-    z = clampf(z, 1.0f, (float)hz);
-    int i = (int)x, j = (int)y, k = (int)z;
-    if (i > hx - 1) i = hx - 1;
-    if (j > hy - 1) j = hy - 1;
-    if (k > hz - 1) k = hz - 1;
-    t.fx = x - (float)i;
-    t.fy = y - (float)j;
-    t.fz = z - (float)k;
-    t.base = i + (long)j * sx + (long)k * sxy;
-    return t;
+static void fill_clamp(float *a, long sx, long sy, long sz, int lox, int hix, int loy, int hiy, int loz, int hiz) {
+    fill_clamp_n(a, 1, sx, sy, sz, lox, hix, loy, hiy, loz, hiz);
 }
 
 static inline float lerpf(float a, float b, float t) { return a + t * (b - a); }
@@ -137,27 +124,6 @@ static inline float rsqrtf(float x) {
     return y;
 }
 
-static inline float tap_sample(const float *a, f3_tap t, int sx, long sxy) {
-    const float *p = a + t.base;
-    float c00 = lerpf(p[0], p[1], t.fx);
-    float c10 = lerpf(p[sx], p[sx + 1], t.fx);
-    float c01 = lerpf(p[sxy], p[sxy + 1], t.fx);
-    float c11 = lerpf(p[sxy + sx], p[sxy + sx + 1], t.fx);
-    return lerpf(lerpf(c00, c10, t.fy), lerpf(c01, c11, t.fy), t.fz);
-}
-
-static inline void tap_minmax(const float *a, f3_tap t, int sx, long sxy, float *lo, float *hi) {
-    const float *p = a + t.base;
-    float v[8] = {p[0], p[1], p[sx], p[sx + 1], p[sxy], p[sxy + 1], p[sxy + sx], p[sxy + sx + 1]};
-    float mn = v[0], mx = v[0];
-    for (int q = 1; q < 8; q++) {
-        mn = v[q] < mn ? v[q] : mn;
-        mx = v[q] > mx ? v[q] : mx;
-    }
-    *lo = mn;
-    *hi = mx;
-}
-
 /* ------------------------------------------------------------------------ */
 /* Passes. Each runs over z slices [kb, ke) of its own range.               */
 
@@ -172,25 +138,6 @@ typedef struct f3_pass {
     double sum2, maxabs;                 /* reductions (single-threaded passes only) */
 } f3_pass;
 
-/* Velocity at an x face (i, j, k) from the MAC components around it. */
-static inline void vel_at_u(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
-    long sx = c->sx, sxy = c->sxy;
-    *uu = c->u[q];
-    *vv = 0.25f * (c->v[q - 1] + c->v[q] + c->v[q - 1 + sx] + c->v[q + sx]);
-    *ww = 0.25f * (c->w[q - 1] + c->w[q] + c->w[q - 1 + sxy] + c->w[q + sxy]);
-}
-static inline void vel_at_v(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
-    long sx = c->sx, sxy = c->sxy;
-    *uu = 0.25f * (c->u[q - sx] + c->u[q] + c->u[q - sx + 1] + c->u[q + 1]);
-    *vv = c->v[q];
-    *ww = 0.25f * (c->w[q - sx] + c->w[q] + c->w[q - sx + sxy] + c->w[q + sxy]);
-}
-static inline void vel_at_w(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
-    long sx = c->sx, sxy = c->sxy;
-    *uu = 0.25f * (c->u[q - sxy] + c->u[q] + c->u[q - sxy + 1] + c->u[q + 1]);
-    *vv = 0.25f * (c->v[q - sxy] + c->v[q] + c->v[q - sxy + sx] + c->v[q + sx]);
-    *ww = c->w[q];
-}
 static inline void vel_at_center(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
     *uu = 0.5f * (c->u[q] + c->u[q + 1]);
     *vv = 0.5f * (c->v[q] + c->v[q + c->sx]);
@@ -204,15 +151,6 @@ static inline void comp_range(const f3_cpu *c, f3_comp comp, int *hx, int *hy, i
     *hx = c->nx + (comp == F3_U);
     *hy = c->ny + (comp == F3_V);
     *hz = c->nz + (comp == F3_W);
-}
-
-static inline void vel_at(const f3_cpu *c, f3_comp comp, long q, float *uu, float *vv, float *ww) {
-    switch (comp) {
-    case F3_U: vel_at_u(c, q, uu, vv, ww); break;
-    case F3_V: vel_at_v(c, q, uu, vv, ww); break;
-    case F3_W: vel_at_w(c, q, uu, vv, ww); break;
-    default: vel_at_center(c, q, uu, vv, ww); break;
-    }
 }
 
 /* Advection works on chunks of a row: first the back-traced positions of
@@ -379,45 +317,115 @@ static void task_maccormack_velocity(void *arg, int kb, int ke) {
     advect_fields(ps, F3_W, 1, (const float *const[]){c->w}, (const float *const[]){c->w1}, (float *const[]){c->w2}, kb, kw);
 }
 
-/* Scalars share one back-trace per cell. */
+/* Trilinear sample of the interleaved scalars (4 floats per cell). */
+static inline void trilerp4(const float *restrict p, long sx4, long sxy4, float fx, float fy, float fz, float *restrict out) {
+    for (int c = 0; c < 4; c++) {
+        float c00 = lerpf(p[c], p[4 + c], fx);
+        float c10 = lerpf(p[sx4 + c], p[sx4 + 4 + c], fx);
+        float c01 = lerpf(p[sxy4 + c], p[sxy4 + 4 + c], fx);
+        float c11 = lerpf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c], fx);
+        out[c] = lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
+    }
+}
+
+static inline void minmax4(const float *restrict p, long sx4, long sxy4, float *restrict lo, float *restrict hi) {
+    for (int c = 0; c < 4; c++) {
+        float a = minf(minf(p[c], p[4 + c]), minf(p[sx4 + c], p[sx4 + 4 + c]));
+        float b = minf(minf(p[sxy4 + c], p[sxy4 + 4 + c]), minf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c]));
+        float d = maxf(maxf(p[c], p[4 + c]), maxf(p[sx4 + c], p[sx4 + 4 + c]));
+        float e = maxf(maxf(p[sxy4 + c], p[sxy4 + 4 + c]), maxf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c]));
+        lo[c] = minf(a, b);
+        hi[c] = maxf(d, e);
+    }
+}
+
+/* Combustion and dissipation of one cell's scalars (after advection):
+ * fuel in a cell hotter than the ignition temperature burns; nothing stays
+ * inside solids. */
+typedef struct f3_react {
+    float kd, kt, kf, burn_max, ign, heat, smoke;
+} f3_react;
+
+static inline f3_react react_params(const dg_fluid3d_params *prm, float dt) {
+    f3_react r;
+    r.kd = 1.0f / (1.0f + prm->density_dissipation * dt);
+    r.kt = 1.0f / (1.0f + prm->temperature_dissipation * dt);
+    r.kf = 1.0f / (1.0f + prm->fuel_dissipation * dt);
+    r.burn_max = prm->burn_rate * dt;
+    r.ign = prm->ignition_temperature;
+    r.heat = prm->burn_heat;
+    r.smoke = prm->burn_smoke;
+    return r;
+}
+
+static inline void react(const f3_react *r, const float *in, float fl, float *out) {
+    float T = in[1], F = in[2];
+    float burned = T > r->ign ? (F < r->burn_max ? F : r->burn_max) : 0.0f;
+    out[0] = (in[0] + r->smoke * burned) * r->kd * fl;
+    out[1] = (T + r->heat * burned) * r->kt * fl;
+    out[2] = (F - burned) * r->kf * fl;
+    out[3] = 0.0f;
+}
+
+/* Scalars: one back-trace per cell for all three. Semi-Lagrangian writes
+ * s1 (reacted unless MacCormack follows); MacCormack corrects s1 into s2
+ * and reacts. */
+static void advect_scalars(f3_pass *ps, bool maccormack, int kb, int ke) {
+    f3_cpu *c = ps->c;
+    const long sx = c->sx, sxy = c->sxy, sx4 = 4 * sx, sxy4 = 4 * sxy;
+    const float dt = ps->dt;
+    const f3_react rc = react_params(ps->prm, dt);
+    const bool mc = ps->color != 0; /* pass 2 of MacCormack */
+    f3_trace tf, tb;
+    float bu[F3_CHUNK], bv[F3_CHUNK], bw[F3_CHUNK];
+    const float *uu, *vv, *ww;
+    for (int k = kb; k < ke; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            long row = (long)j * sx + (long)k * sxy;
+            for (int i0 = 1; i0 <= c->nx; i0 += F3_CHUNK) {
+                int n = c->nx + 1 - i0 < F3_CHUNK ? c->nx + 1 - i0 : F3_CHUNK;
+                long q0 = row + i0;
+                chunk_velocity(c, F3_C, q0, n, bu, bv, bw, &uu, &vv, &ww);
+                trace_chunk(&tf, n, (float)i0, (float)j, (float)k, dt, uu, vv, ww, (float)c->nx, (float)c->ny,
+                            (float)c->nz, (int32_t)sx, (int32_t)sxy);
+                const float *fl = c->fl + q0;
+                if (!mc) {
+                    float *out = c->s1 + 4 * q0;
+                    for (int q = 0; q < n; q++) {
+                        float v[4];
+                        trilerp4(c->s + 4 * (long)tf.base[q], sx4, sxy4, tf.fx[q], tf.fy[q], tf.fz[q], v);
+                        if (maccormack)
+                            memcpy(out + 4 * q, v, sizeof v);
+                        else
+                            react(&rc, v, fl[q], out + 4 * q);
+                    }
+                    continue;
+                }
+                trace_chunk(&tb, n, (float)i0, (float)j, (float)k, -dt, uu, vv, ww, (float)c->nx, (float)c->ny,
+                            (float)c->nz, (int32_t)sx, (int32_t)sxy);
+                const float *src = c->s + 4 * q0, *fwd = c->s1 + 4 * q0;
+                float *out = c->s2 + 4 * q0;
+                for (int q = 0; q < n; q++) {
+                    float lo[4], hi[4], back[4], v[4];
+                    minmax4(c->s + 4 * (long)tf.base[q], sx4, sxy4, lo, hi);
+                    trilerp4(c->s1 + 4 * (long)tb.base[q], sx4, sxy4, tb.fx[q], tb.fy[q], tb.fz[q], back);
+                    for (int ch = 0; ch < 4; ch++)
+                        v[ch] = clampf(fwd[4 * q + ch] + 0.5f * (src[4 * q + ch] - back[ch]), lo[ch], hi[ch]);
+                    react(&rc, v, fl[q], out + 4 * q);
+                }
+            }
+        }
+}
+
 static void task_advect_scalars(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    advect_fields(ps, F3_C, 3, (const float *const[]){c->d, c->t, c->fu}, NULL, (float *const[]){c->d1, c->t1, c->fu1},
-                  kb, ke);
+    advect_scalars(ps, ps->prm->advection == DG_FLUID3D_ADVECT_MACCORMACK, kb, ke);
 }
 
 static void task_maccormack_scalars(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    advect_fields(ps, F3_C, 3, (const float *const[]){c->d, c->t, c->fu}, (const float *const[]){c->d1, c->t1, c->fu1},
-                  (float *const[]){c->d2, c->t2, c->fu2}, kb, ke);
-}
-
-/* Combustion and dissipation of the scalars; nothing stays inside solids. */
-static void task_scalars_react(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    const dg_fluid3d_params *prm = ps->prm;
-    float dt = ps->dt;
-    float kd = 1.0f / (1.0f + prm->density_dissipation * dt);
-    float kt = 1.0f / (1.0f + prm->temperature_dissipation * dt);
-    float kf = 1.0f / (1.0f + prm->fuel_dissipation * dt);
-    float burn_max = prm->burn_rate * dt, ign = prm->ignition_temperature;
-    float heat = prm->burn_heat, smoke = prm->burn_smoke;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * c->sx + (long)k * c->sxy;
-            float *restrict d = c->d + row, *restrict t = c->t + row, *restrict fu = c->fu + row;
-            const float *restrict fl = c->fl + row;
-            for (int i = 1; i <= c->nx; i++) {
-                float T = t[i], F = fu[i];
-                float burned = T > ign ? (F < burn_max ? F : burn_max) : 0.0f;
-                d[i] = (d[i] + smoke * burned) * kd * fl[i];
-                t[i] = (T + heat * burned) * kt * fl[i];
-                fu[i] = (F - burned) * kf * fl[i];
-            }
-        }
+    f3_pass ps = *(f3_pass *)arg;
+    ps.color = 1;
+    advect_scalars(&ps, true, kb, ke);
 }
 
 static void center_velocity_row(int nx, long sx, long sxy, const float *restrict u, const float *restrict v,
@@ -442,59 +450,58 @@ static void task_center_velocity(void *arg, int kb, int ke) {
 }
 
 static void vorticity_row(int nx, long sx, long sxy, const float *restrict cu, const float *restrict cv,
-                          const float *restrict cw, float *restrict ox, float *restrict oy, float *restrict oz,
-                          float *restrict om) {
+                          const float *restrict cw, float *restrict o4) {
     for (int i = 1; i <= nx; i++) {
         float wx = 0.5f * ((cw[i + sx] - cw[i - sx]) - (cv[i + sxy] - cv[i - sxy]));
         float wy = 0.5f * ((cu[i + sxy] - cu[i - sxy]) - (cw[i + 1] - cw[i - 1]));
         float wz = 0.5f * ((cv[i + 1] - cv[i - 1]) - (cu[i + sx] - cu[i - sx]));
-        ox[i] = wx;
-        oy[i] = wy;
-        oz[i] = wz;
         float q = wx * wx + wy * wy + wz * wz;
-        om[i] = q * rsqrtf(q);
+        o4[4 * i] = wx;
+        o4[4 * i + 1] = wy;
+        o4[4 * i + 2] = wz;
+        o4[4 * i + 3] = q * rsqrtf(q);
     }
 }
 
-/* Vorticity (central differences of the centred velocity) into d1, t1, fu1
- * and its magnitude into d2. */
+/* Vorticity (central differences of the centred velocity) and its
+ * magnitude into s1, interleaved (wx, wy, wz, |w|). */
 static void task_vorticity(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_cpu *c = ps->c;
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= c->ny; j++) {
             long row = (long)j * c->sx + (long)k * c->sxy;
-            vorticity_row(c->nx, c->sx, c->sxy, c->u1 + row, c->v1 + row, c->w1 + row, c->d1 + row, c->t1 + row,
-                          c->fu1 + row, c->d2 + row);
+            vorticity_row(c->nx, c->sx, c->sxy, c->u1 + row, c->v1 + row, c->w1 + row, c->s1 + 4 * row);
         }
 }
 
 /* One row of the centred force (restrict parameters let the compiler
- * vectorise it). */
-static void force_row(int nx, long sx, long sxy, float eps, float alpha, float beta, const float *restrict om,
-                      const float *restrict ox, const float *restrict oy, const float *restrict oz, const float *restrict d,
-                      const float *restrict t, const float *restrict fl, float *restrict fx, float *restrict fy,
+ * vectorise it): o4 interleaved vorticity, s4 interleaved scalars. */
+static void force_row(int nx, long sx, long sxy, float eps, float alpha, float beta, const float *restrict o4,
+                      const float *restrict s4, const float *restrict fl, float *restrict fx, float *restrict fy,
                       float *restrict fz) {
+    const long sx4 = 4 * sx, sxy4 = 4 * sxy;
     for (int i = 1; i <= nx; i++) {
-        float gx = 0.5f * (om[i + 1] - om[i - 1]);
-        float gy = 0.5f * (om[i + sx] - om[i - sx]);
-        float gz = 0.5f * (om[i + sxy] - om[i - sxy]);
+        const float *o = o4 + 4 * i;
+        float gx = 0.5f * (o[4 + 3] - o[-4 + 3]);
+        float gy = 0.5f * (o[sx4 + 3] - o[-sx4 + 3]);
+        float gz = 0.5f * (o[sxy4 + 3] - o[-sxy4 + 3]);
         float inv = rsqrtf(gx * gx + gy * gy + gz * gz);
         gx *= inv;
         gy *= inv;
         gz *= inv;
         float s = eps * fl[i];
-        fx[i] = s * (gy * oz[i] - gz * oy[i]);
-        fy[i] = s * (gz * ox[i] - gx * oz[i]) + (beta * t[i] - alpha * d[i]) * fl[i];
-        fz[i] = s * (gx * oy[i] - gy * ox[i]);
+        fx[i] = s * (gy * o[2] - gz * o[1]);
+        fy[i] = s * (gz * o[0] - gx * o[2]) + (beta * s4[4 * i + 1] - alpha * s4[4 * i]) * fl[i];
+        fz[i] = s * (gx * o[1] - gy * o[0]);
     }
 }
 
-static void buoyancy_row(int nx, float alpha, float beta, const float *restrict d, const float *restrict t,
-                         const float *restrict fl, float *restrict fx, float *restrict fy, float *restrict fz) {
+static void buoyancy_row(int nx, float alpha, float beta, const float *restrict s4, const float *restrict fl,
+                         float *restrict fx, float *restrict fy, float *restrict fz) {
     for (int i = 1; i <= nx; i++) {
         fx[i] = 0.0f;
-        fy[i] = (beta * t[i] - alpha * d[i]) * fl[i];
+        fy[i] = (beta * s4[4 * i + 1] - alpha * s4[4 * i]) * fl[i];
         fz[i] = 0.0f;
     }
 }
@@ -512,10 +519,10 @@ static void task_center_force(void *arg, int kb, int ke) {
         for (int j = 1; j <= c->ny; j++) {
             long row = (long)j * sx + (long)k * sxy;
             if (eps != 0.0f)
-                force_row(c->nx, sx, sxy, eps, alpha, beta, c->d2 + row, c->d1 + row, c->t1 + row, c->fu1 + row, c->d + row,
-                          c->t + row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
+                force_row(c->nx, sx, sxy, eps, alpha, beta, c->s1 + 4 * row, c->s + 4 * row, c->fl + row, c->u1 + row,
+                          c->v1 + row, c->w1 + row);
             else
-                buoyancy_row(c->nx, alpha, beta, c->d + row, c->t + row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
+                buoyancy_row(c->nx, alpha, beta, c->s + 4 * row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
         }
 }
 
@@ -946,7 +953,7 @@ static dg_result cpu_set_obstacles(dg_fluid3d *f, const uint8_t *solid, const fl
 /* ------------------------------------------------------------------------ */
 /* Step                                                                      */
 
-/* Vorticity of the centred velocity into d1, t1, fu1 (d2: magnitude). */
+/* Vorticity of the centred velocity into s1 (wx, wy, wz, |w|). */
 static void compute_vorticity(f3_cpu *c, f3_pass *ps) {
     run(c, task_center_velocity, ps, 1, c->nz + 1);
     fill_clamp(c->u1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
@@ -991,20 +998,16 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
         swap(&c->u, &c->u2);
         swap(&c->v, &c->v2);
         swap(&c->w, &c->w2);
-        swap(&c->d, &c->d2);
-        swap(&c->t, &c->t2);
-        swap(&c->fu, &c->fu2);
+        swap(&c->s, &c->s2);
     } else {
         swap(&c->u, &c->u1);
         swap(&c->v, &c->v1);
         swap(&c->w, &c->w1);
-        swap(&c->d, &c->d1);
-        swap(&c->t, &c->t1);
-        swap(&c->fu, &c->fu1);
+        swap(&c->s, &c->s1);
     }
 
-    /* 2. Combustion and dissipation. */
-    run(c, task_scalars_react, &ps, 1, c->nz + 1);
+    /* 2. Combustion and dissipation of the scalars happened in their
+     * advection; the velocity's dissipation: */
     if (prm->velocity_dissipation > 0.0f) {
         float kv = 1.0f / (1.0f + prm->velocity_dissipation * dt);
         for (size_t q = 0; q < c->size; q++) {
@@ -1019,7 +1022,7 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
     bool gravity = prm->gravity.x != 0.0f || prm->gravity.y != 0.0f || prm->gravity.z != 0.0f;
     if (prm->vorticity != 0.0f) {
         compute_vorticity(c, &ps);
-        fill_clamp(c->d2, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
+        fill_clamp_n(c->s1, 4, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
     }
     if (prm->vorticity != 0.0f || buoyant || gravity) {
         run(c, task_center_force, &ps, 1, c->nz + 1);
@@ -1041,7 +1044,7 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
 /* ------------------------------------------------------------------------ */
 /* Splats, fields                                                            */
 
-static void splat_array(f3_cpu *c, float *a, float amount, float px, float py, float pz, float r,
+static void splat_array(f3_cpu *c, float *a, int stride, float amount, float px, float py, float pz, float r,
                         int ilo, int ihi, int jlo, int jhi, int klo, int khi) {
     /* (px, py, pz): the splat centre in this array's index coordinates. The
      * Gaussian is separable: one exp per axis and cell index, not per cell. */
@@ -1065,8 +1068,8 @@ static void splat_array(f3_cpu *c, float *a, float amount, float px, float py, f
     for (int k = k0; k <= k1; k++)
         for (int j = j0; j <= j1; j++) {
             float w = gz[k - k0] * gy[j - j0];
-            float *row = a + (long)j * c->sx + (long)k * c->sxy;
-            for (int i = i0; i <= i1; i++) row[i] += w * gx[i - i0];
+            float *row = a + ((long)j * c->sx + (long)k * c->sxy) * stride;
+            for (int i = i0; i <= i1; i++) row[(long)i * stride] += w * gx[i - i0];
         }
     free(g);
 }
@@ -1076,22 +1079,24 @@ static dg_result cpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
     /* Grid x -> centre index coordinate x + 0.5, x-face index coordinate x + 1. */
     float cx = s->position.x + 0.5f, cy = s->position.y + 0.5f, cz = s->position.z + 0.5f;
     int nx = c->nx, ny = c->ny, nz = c->nz;
-    if (s->density != 0.0f) splat_array(c, c->d, s->density, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
-    if (s->temperature != 0.0f) splat_array(c, c->t, s->temperature, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
-    if (s->fuel != 0.0f) splat_array(c, c->fu, s->fuel, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
-    if (s->velocity.x != 0.0f) splat_array(c, c->u, s->velocity.x, cx + 0.5f, cy, cz, s->radius, 1, nx + 1, 1, ny, 1, nz);
-    if (s->velocity.y != 0.0f) splat_array(c, c->v, s->velocity.y, cx, cy + 0.5f, cz, s->radius, 1, nx, 1, ny + 1, 1, nz);
-    if (s->velocity.z != 0.0f) splat_array(c, c->w, s->velocity.z, cx, cy, cz + 0.5f, s->radius, 1, nx, 1, ny, 1, nz + 1);
+    if (s->density != 0.0f) splat_array(c, c->s, 4, s->density, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->temperature != 0.0f) splat_array(c, c->s + 1, 4, s->temperature, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->fuel != 0.0f) splat_array(c, c->s + 2, 4, s->fuel, cx, cy, cz, s->radius, 1, nx, 1, ny, 1, nz);
+    if (s->velocity.x != 0.0f) splat_array(c, c->u, 1, s->velocity.x, cx + 0.5f, cy, cz, s->radius, 1, nx + 1, 1, ny, 1, nz);
+    if (s->velocity.y != 0.0f) splat_array(c, c->v, 1, s->velocity.y, cx, cy + 0.5f, cz, s->radius, 1, nx, 1, ny + 1, 1, nz);
+    if (s->velocity.z != 0.0f) splat_array(c, c->w, 1, s->velocity.z, cx, cy, cz + 0.5f, s->radius, 1, nx, 1, ny, 1, nz + 1);
     return DG_OK;
 }
 
-static float *scalar_array(f3_cpu *c, dg_fluid3d_field field) {
+/* Where a one-float field lives: base pointer and floats per cell. */
+static float *scalar_array(f3_cpu *c, dg_fluid3d_field field, int *stride) {
+    *stride = 4;
     switch (field) {
-    case DG_FLUID3D_DENSITY: return c->d;
-    case DG_FLUID3D_TEMPERATURE: return c->t;
-    case DG_FLUID3D_FUEL: return c->fu;
-    case DG_FLUID3D_PRESSURE: return c->p;
-    default: return NULL;
+    case DG_FLUID3D_DENSITY: return c->s;
+    case DG_FLUID3D_TEMPERATURE: return c->s + 1;
+    case DG_FLUID3D_FUEL: return c->s + 2;
+    case DG_FLUID3D_PRESSURE: *stride = 1; return c->p;
+    default: *stride = 1; return NULL;
     }
 }
 
@@ -1100,7 +1105,8 @@ static dg_result cpu_read(dg_fluid3d *f, dg_fluid3d_field field, float *out) {
     if (!c->obstacles_built) build_obstacles(f, NULL, NULL);
     f3_pass ps = {0};
     ps.c = c;
-    const float *a = scalar_array(c, field);
+    int stride;
+    const float *a = scalar_array(c, field, &stride);
     if (field == DG_FLUID3D_DIVERGENCE) {
         ps.dst = c->p2;
         run(c, task_divergence, &ps, 1, c->nz + 1);
@@ -1123,12 +1129,10 @@ static dg_result cpu_read(dg_fluid3d *f, dg_fluid3d_field field, float *out) {
                     out[3 * e + 2] = c->w[q + c->sxy];
                     break;
                 case DG_FLUID3D_VORTICITY:
-                    out[3 * e] = c->d1[q];
-                    out[3 * e + 1] = c->t1[q];
-                    out[3 * e + 2] = c->fu1[q];
+                    for (int m = 0; m < 3; m++) out[3 * e + m] = c->s1[4 * q + m];
                     break;
                 case DG_FLUID3D_OBSTACLE: out[e] = 1.0f - a[q]; break;
-                default: out[e] = a[q]; break;
+                default: out[e] = a[stride * q]; break;
                 }
             }
     return DG_OK;
@@ -1165,18 +1169,20 @@ static dg_result cpu_write(dg_fluid3d *f, dg_fluid3d_field field, const float *d
 #undef CEL
         return DG_OK;
     }
-    float *a = scalar_array(c, field);
+    int stride;
+    float *a = scalar_array(c, field, &stride);
     size_t e = 0;
     for (int k = 1; k <= c->nz; k++)
         for (int j = 1; j <= c->ny; j++)
-            for (int i = 1; i <= c->nx; i++, e++) a[i + (long)j * c->sx + (long)k * c->sxy] = data[e];
+            for (int i = 1; i <= c->nx; i++, e++) a[stride * (i + (long)j * c->sx + (long)k * c->sxy)] = data[e];
     return DG_OK;
 }
 
 static dg_result cpu_clear(dg_fluid3d *f) {
     f3_cpu *c = F3(f);
-    float *arrays[] = {c->u, c->v, c->w, c->d, c->t, c->fu, c->p, c->p2, c->div};
+    float *arrays[] = {c->u, c->v, c->w, c->p, c->p2, c->div};
     for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) memset(arrays[a], 0, sizeof(float) * c->size);
+    memset(c->s, 0, 4 * sizeof(float) * c->size);
     return DG_OK;
 }
 
@@ -1207,9 +1213,8 @@ static dg_result cpu_divergence(dg_fluid3d *f, dg_fluid3d_divergence *out) {
 static void cpu_destroy(dg_fluid3d *f) {
     f3_cpu *c = F3(f);
     if (!c) return;
-    float *arrays[] = {c->u, c->v, c->w, c->d, c->t, c->fu, c->u1, c->v1, c->w1, c->d1, c->t1, c->fu1,
-                       c->u2, c->v2, c->w2, c->d2, c->t2, c->fu2, c->p, c->p2, c->div, c->fl, c->nn,
-                       c->inv_n, c->su, c->sv, c->sw};
+    float *arrays[] = {c->u, c->v, c->w, c->s, c->u1, c->v1, c->w1, c->s1, c->u2, c->v2, c->w2, c->s2,
+                       c->p, c->p2, c->div, c->fl, c->nn, c->inv_n, c->su, c->sv, c->sw};
     for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) free(arrays[a]);
     for (int l = 1; l < c->levels; l++) {
         f3_level *L = &c->lv[l];
@@ -1234,7 +1239,7 @@ static dg_result cpu_texture_info(const dg_fluid3d *f, dg_fluid3d_field field, d
 
 static void cpu_info(const dg_fluid3d *f, dg_fluid3d_info *out) {
     const f3_cpu *c = F3(f);
-    size_t bytes = 27 * c->size * sizeof(float);
+    size_t bytes = (21 + 3 * 3) * c->size * sizeof(float);
     for (int l = 1; l < c->levels; l++) bytes += 6 * c->lv[l].size * sizeof(float);
     out->threads = dgi_f3_pool_threads(c->pool);
     out->host_bytes = bytes;
@@ -1283,14 +1288,17 @@ dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f) {
     c->sz = c->nz + 2;
     c->sxy = (long)c->sx * c->sy;
     c->size = (size_t)c->sxy * (size_t)c->sz;
-    float **arrays[] = {&c->u, &c->v, &c->w, &c->d, &c->t, &c->fu, &c->u1, &c->v1, &c->w1, &c->d1, &c->t1, &c->fu1,
-                        &c->u2, &c->v2, &c->w2, &c->d2, &c->t2, &c->fu2, &c->p, &c->p2, &c->div, &c->fl, &c->nn,
-                        &c->inv_n, &c->su, &c->sv, &c->sw};
+    float **arrays[] = {&c->u, &c->v, &c->w, &c->u1, &c->v1, &c->w1, &c->u2, &c->v2, &c->w2, &c->p, &c->p2, &c->div,
+                        &c->fl, &c->nn, &c->inv_n, &c->su, &c->sv, &c->sw};
     bool ok = true;
     for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) {
         *arrays[a] = alloc_field(c->size);
         ok = ok && *arrays[a];
     }
+    c->s = alloc_field(4 * c->size);
+    c->s1 = alloc_field(4 * c->size);
+    c->s2 = alloc_field(4 * c->size);
+    ok = ok && c->s && c->s1 && c->s2;
     /* Multigrid hierarchy: halve (rounding up) while every axis has 8 cells or more. */
     ok = ok && level_alloc(&c->lv[0], c->nx, c->ny, c->nz, false);
     c->levels = 1;
