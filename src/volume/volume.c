@@ -448,7 +448,7 @@ dg_result dg_volume_fill_smoke(dg_volume *vol, float t) {
             float cx = 0.5f + 0.09f * sinf(5.0f * h + 1.1f * t), cz = 0.5f + 0.09f * cosf(4.0f * h + 0.8f * t);
             float r0 = 0.10f + 0.22f * h;
             /* fade in above the source and out below the top */
-            float fade = fminf(1.0f, h * 8.0f) * fminf(1.0f, (1.0f - h) * 5.0f);
+            float fade = fminf(1.0f, h * 8.0f) * fminf(1.0f, (1.0f - h) * 2.5f);
             for (int x = 0; x < nx; ++x) {
                 float px = (x + 0.5f) / nx, pz = (z + 0.5f) / nz;
                 float dx = px - cx, dz = pz - cz;
@@ -462,9 +462,10 @@ dg_result dg_volume_fill_smoke(dg_volume *vol, float t) {
                         amp *= 0.5f;
                         fq *= 2.0f;
                     }
-                    d = radial * (0.3f + 1.4f * n) - 0.25f;
-                    d = d > 0.0f ? d * fade * 1.6f : 0.0f;
-                    temp = radial * expf(-h * 5.0f) * (0.6f + 0.8f * n);
+                    /* noise carves wisps out of the column */
+                    d = radial * (1.9f * n - 0.15f) - 0.3f;
+                    d = d > 0.0f ? d * fade * 2.0f : 0.0f;
+                    temp = radial * expf(-h * 3.0f) * (0.4f + 1.2f * n);
                     temp = temp > 1.0f ? 1.0f : temp;
                 }
                 vol->density[i] = d;

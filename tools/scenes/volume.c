@@ -122,7 +122,7 @@ typedef struct smoke_state {
 static dg_result smoke_setup(dg_context *ctx, smoke_state *s, int n, bool fire) {
     dg_volume_desc vd = {n, n, n, {0, 0, 0}, fire};
     dg_result r = dg_volume_create(&vd, &s->vol);
-    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(14.0f, 4.0f, 0.05f, 0.9f)
+    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(5.0f, 7.0f, 0.1f, 0.9f)
                                         : dg_transfer_function_smoke(10.0f);
     if (r == DG_OK) r = dg_transfer_function_create(&td, &s->tf);
     if (r == DG_OK) r = dg_volume_renderer_create(ctx, NULL, &s->renderer);
@@ -207,13 +207,13 @@ static dg_result depth_frame(dg_context *ctx, void *state, const dgs_params *p) 
     memset(&dd, 0, sizeof dd);
     dd.mesh = s->suzanne;
     dd.material = &m;
-    dd.model = dg_mat4_mul(dg_mat4_translate(dg_v3(0.0f, -0.05f, 0.0f)), dg_mat4_scale(dg_v3(0.45f, 0.45f, 0.45f)));
+    dd.model = dg_mat4_mul(dg_mat4_translate(dg_v3(0.05f, -0.15f, 0.0f)), dg_mat4_scale(dg_v3(0.42f, 0.42f, 0.42f)));
     dg_result r = dg_draw(ctx, &dd);
     if (r == DG_OK) r = dg_volume_fill_smoke(s->vol, p->time);
     if (r != DG_OK) return r;
     dg_volume_view v;
     memset(&v, 0, sizeof v);
-    v.model = dg_mat4_scale(dg_v3(1.3f, 1.3f, 1.3f));
+    v.model = dg_mat4_scale(dg_v3(1.9f, 1.9f, 1.9f));
     dg_volume_draw_desc d = lit_draw(ctx);
     d.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
     return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, &d);
