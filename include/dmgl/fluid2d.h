@@ -145,7 +145,7 @@ typedef struct dg_fluid2d_params {
  *  range / 65535 (velocity and pressure are signed: [-range, range]). */
 typedef struct dg_fluid2d_fixed_ranges {
     float velocity;              /**< cells/s, default 512 (precision 0.016 cells/s)    */
-    float pressure;              /**< q units (cells^2/s), default 4096                 */
+    float pressure;              /**< q units (cells^2/s), default 256 (precision 0.008) */
     float scalar;                /**< dye, temperature, fuel in [0, scalar], default 8  */
 } dg_fluid2d_fixed_ranges;
 

@@ -149,7 +149,7 @@ dg_fluid2d_desc dg_fluid2d_desc_default(void) {
     d.width = 64;
     d.height = 64;
     d.fixed_ranges.velocity = 512.0f;
-    d.fixed_ranges.pressure = 4096.0f;
+    d.fixed_ranges.pressure = 256.0f;
     d.fixed_ranges.scalar = 8.0f;
     dgi_f2_resolve_params(NULL, &d.params, "dg_fluid2d_desc_default");
     return d;
@@ -174,7 +174,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     if (d.threads < 0 || d.threads > 16)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: threads %d out of range 0..16", fn, d.threads);
     float *ranges[3] = {&d.fixed_ranges.velocity, &d.fixed_ranges.pressure, &d.fixed_ranges.scalar};
-    const float range_default[3] = {512.0f, 4096.0f, 8.0f};
+    const float range_default[3] = {512.0f, 256.0f, 8.0f};
     for (int k = 0; k < 3; ++k) {
         if (!dgi_finite(*ranges[k]) || *ranges[k] < 0.0f || *ranges[k] > 1e9f)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fixed_ranges must be finite and >= 0", fn);
@@ -210,6 +210,9 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
         }
     }
     if (kind == DG_FLUID2D_ENGINE_GPU) {
+        if (d.storage == DG_FLUID2D_STORAGE_FIXED8 && params.pressure == DG_FLUID2D_PRESSURE_MULTIGRID)
+            return dgi_fail(DG_ERR_UNSUPPORTED,
+                            "%s: the multigrid solver needs float storage; the FIXED8 path has Jacobi only", fn);
         int max = ctx->caps.max_texture_size;
         if (d.width > max || d.height > max)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: grid %d x %d exceeds the max texture size %d", fn,
@@ -253,6 +256,10 @@ dg_result dg_fluid2d_set_params(dg_fluid2d *f, const dg_fluid2d_params *params) 
     dg_fluid2d_params p;
     dg_result r = dgi_f2_resolve_params(params, &p, fn);
     if (r != DG_OK) return r;
+    if (f->engine_kind == DG_FLUID2D_ENGINE_GPU && f->desc.storage == DG_FLUID2D_STORAGE_FIXED8 &&
+        p.pressure == DG_FLUID2D_PRESSURE_MULTIGRID)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the multigrid solver needs float storage; the FIXED8 path has Jacobi only",
+                        fn);
     bool open_changed = p.open_edges != f->params.open_edges;
     f->params = p;
     f->desc.params = p;

@@ -384,8 +384,8 @@ static void vorticity_task(void *arg, int index, int count) {
             float gy = 0.5f * ((fabsf(tl) + fabsf(tr)) - (fabsf(bl) + fabsf(br)));
             float inv = 1.0f / (sqrtf(gx * gx + gy * gy) + 1e-5f);
             size_t k = (size_t)j * (size_t)(w + 1) + (size_t)i;
-            c->fcx[k] = eps * (gy * inv) * om;
-            c->fcy[k] = -eps * (gx * inv) * om;
+            c->fcx[k] = eps * ((gy * inv) * om);
+            c->fcy[k] = -eps * ((gx * inv) * om);
         }
     }
     dgi_f2_pool_barrier(c->pool);
@@ -397,21 +397,19 @@ static void predict_vel_task(void *arg, int index, int count) {
     cpu_f2 *c = s->c;
     const int w = c->w, h = c->h;
     const float dt = s->dt;
+    const int wu = s->wl ? WALL_X : WALL_NONE, wv = s->wb ? WALL_Y : WALL_NONE;
     int j0, j1;
     rows_of(h, index, count, &j0, &j1);
     for (int j = j0; j < j1; ++j)
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
-            float px = (float)i + 1.0f, py = (float)j + 0.5f;
+            const float fi = (float)i, fj = (float)j;
             float vv = v_at_uface(c->v, w, i, j, s->wb);
-            c->uh[k] = bil_face(c->u, w, h, px - dt * c->u[k] - 1.0f, py - dt * vv - 0.5f, s->wl ? WALL_X : WALL_NONE);
-            px = (float)i + 0.5f;
-            py = (float)j + 1.0f;
+            c->uh[k] = bil_face(c->u, w, h, fi - dt * c->u[k], fj - dt * vv, wu);
             float uu = u_at_vface(c->u, w, h, i, j, s->wl);
-            c->vh[k] = bil_face(c->v, w, h, px - dt * uu - 0.5f, py - dt * c->v[k] - 1.0f, s->wb ? WALL_Y : WALL_NONE);
-            py = (float)j + 0.5f;
+            c->vh[k] = bil_face(c->v, w, h, fi - dt * uu, fj - dt * c->v[k], wv);
             float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
-            c->fh[k] = bil(c->fuel, w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
+            c->fh[k] = bil(c->fuel, w, h, fi - dt * uc, fj - dt * vc);
         }
 }
 
@@ -462,11 +460,10 @@ static void velocity_task_cells(void *arg, int index, int count) {
             } else if (c->any_solid && solid_face(c, k, k + 1, i + 1 < w, c->ox, &sv)) {
                 un = sv;
             } else {
-                float px = (float)i + 1.0f, py = (float)j + 0.5f;
+                const float fi = (float)i, fj = (float)j; /* index space of the u samples */
                 float vv = v_at_uface(v, w, i, j, s->wb);
-                float bx = px - dt * u[k], by = py - dt * vv;
-                un = advect_value(u, c->uh, mc, w, h, bx - 1.0f, by - 0.5f, px + dt * u[k] - 1.0f,
-                                  py + dt * vv - 0.5f, u[k], s->wl ? WALL_X : WALL_NONE);
+                un = advect_value(u, c->uh, mc, w, h, fi - dt * u[k], fj - dt * vv, fi + dt * u[k], fj + dt * vv, u[k],
+                                  s->wl ? WALL_X : WALL_NONE);
                 float force = gx;
                 if (vort) {
                     size_t q = (size_t)j * (size_t)(w + 1) + (size_t)i;
@@ -481,11 +478,10 @@ static void velocity_task_cells(void *arg, int index, int count) {
             } else if (c->any_solid && solid_face(c, k, k + (size_t)w, j + 1 < h, c->oy, &sv)) {
                 vn = sv;
             } else {
-                float px = (float)i + 0.5f, py = (float)j + 1.0f;
+                const float fi = (float)i, fj = (float)j;
                 float uu = u_at_vface(u, w, h, i, j, s->wl);
-                float bx = px - dt * uu, by = py - dt * v[k];
-                vn = advect_value(v, c->vh, mc, w, h, bx - 0.5f, by - 1.0f, px + dt * uu - 0.5f,
-                                  py + dt * v[k] - 1.0f, v[k], s->wb ? WALL_Y : WALL_NONE);
+                vn = advect_value(v, c->vh, mc, w, h, fi - dt * uu, fj - dt * v[k], fi + dt * uu, fj + dt * v[k], v[k],
+                                  s->wb ? WALL_Y : WALL_NONE);
                 float force = gy;
                 if (beta != 0.0f || alpha != 0.0f) {
                     /* Temperature and smoke at the face: mean of the two cells. */
@@ -506,10 +502,10 @@ static void velocity_task_cells(void *arg, int index, int count) {
             /* Fuel at the centre, minus what burned in the last step. */
             float fn = 0.0f;
             if (!(c->any_solid && c->solid[k])) {
-                float px = (float)i + 0.5f, py = (float)j + 0.5f;
+                const float fi = (float)i, fj = (float)j;
                 float uc = u_at_centre(u, w, i, j, s->wl), vc = v_at_centre(v, w, i, j, s->wb);
-                float fa = advect_value(fu, c->fh, mc, w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f,
-                                        px + dt * uc - 0.5f, py + dt * vc - 0.5f, fu[k], WALL_NONE);
+                float fa = advect_value(fu, c->fh, mc, w, h, fi - dt * uc, fj - dt * vc, fi + dt * uc, fj + dt * vc,
+                                        fu[k], WALL_NONE);
                 float burned = (burn_prev > 0.0f && T[k] > ign_prev) ? minf(fu[k], burn_prev) : 0.0f;
                 fn = maxf(fa - burned, 0.0f) * kf;
             }
@@ -662,7 +658,7 @@ static void splat_bbox(const dg_fluid2d_splat_desc *s, int w, int h, int *i0, in
 
 static inline float gauss(const dg_fluid2d_splat_desc *s, float x, float y) {
     float dx = x - s->position.x, dy = y - s->position.y;
-    return expf(-(dx * dx + dy * dy) / (s->radius * s->radius));
+    return expf(-(dx * dx + dy * dy) * (1.0f / (s->radius * s->radius)));
 }
 
 static void apply_velocity_splats(dg_fluid2d *f) {
@@ -752,11 +748,12 @@ static void jacobi_rows(cpu_f2 *c, const float *src, float *dst, int j0, int j1)
         float *out = dst + o;
         for (int i = 0; i < w; ++i) {
             float qc = s[i];
-            float l = s[i - 1] + ml[i] * (qc - s[i - 1]);
-            float r = s[i + 1] + mr[i] * (qc - s[i + 1]);
-            float b = sb[i] + mb[i] * (qc - sb[i]);
-            float t = st[i] + mt[i] * (qc - st[i]);
-            out[i] = fm[i] * (((l + r) + (b + t) - d[i]) * 0.25f);
+            float l = ml[i] != 0.0f ? qc : s[i - 1];
+            float r = mr[i] != 0.0f ? qc : s[i + 1];
+            float b = mb[i] != 0.0f ? qc : sb[i];
+            float t = mt[i] != 0.0f ? qc : st[i];
+            float q = ((l + r) + (b + t) - d[i]) * 0.25f;
+            out[i] = fm[i] != 0.0f ? q : 0.0f;
         }
     }
 }
@@ -1062,13 +1059,13 @@ static void scalar_task_cells(void *arg, int index, int count) {
                 for (int ch = 0; ch < 4; ++ch) c->sc2[ch][k] = 0.0f;
                 continue;
             }
-            float px = (float)i + 0.5f, py = (float)j + 0.5f;
+            const float fi = (float)i, fj = (float)j;
             float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
-            bw b = bil_weights(w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
+            bw b = bil_weights(w, h, fi - dt * uc, fj - dt * vc);
             for (int ch = 0; ch < 4; ++ch) {
                 float val = bil_at(c->sc[ch], &b);
                 if (mc) {
-                    float back = bil(c->sh[ch], w, h, px + dt * uc - 0.5f, py + dt * vc - 0.5f);
+                    float back = bil(c->sh[ch], w, h, fi + dt * uc, fj + dt * vc);
                     float mn, mx;
                     minmax4(c->sc[ch], &b, &mn, &mx);
                     val = clampf(val + 0.5f * (c->sc[ch][k] - back), mn, mx);
@@ -1132,9 +1129,9 @@ static void predict_scalar_task(void *arg, int index, int count) {
     for (int j = j0; j < j1; ++j)
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
-            float px = (float)i + 0.5f, py = (float)j + 0.5f;
+            const float fi = (float)i, fj = (float)j;
             float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
-            bw b = bil_weights(w, h, px - dt * uc - 0.5f, py - dt * vc - 0.5f);
+            bw b = bil_weights(w, h, fi - dt * uc, fj - dt * vc);
             for (int ch = 0; ch < 4; ++ch) c->sh[ch][k] = bil_at(c->sc[ch], &b);
         }
 }

@@ -865,6 +865,7 @@ static void solve_pressure(dg_fluid3d *f) {
         if (prm->adaptive == DG_FLUID3D_ADAPTIVE_DIVERGENCE && max_residual(c) <= prm->divergence_target) break;
         if (prm->adaptive == DG_FLUID3D_ADAPTIVE_TIME && now_ms() - t0 >= prm->time_budget_ms) break;
     }
+    f->stats.pressure_seconds = 1e-3 * (now_ms() - t0);
     f->stats.iterations = done;
     f->stats.pressure_work = done * work;
 }

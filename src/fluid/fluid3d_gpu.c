@@ -748,6 +748,7 @@ static dg_result solve_pressure(dg_fluid3d *f) {
             if (now_ms() - t0 >= prm->time_budget_ms) break;
         }
     }
+    f->stats.pressure_seconds = 1e-3 * (now_ms() - t0);
     f->stats.iterations = done;
     f->stats.pressure_work = done * work;
     return r;

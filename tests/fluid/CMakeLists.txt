@@ -1,3 +1,4 @@
 # fluid2d tests: CPU numerics (label cpu), GPU engine == CPU engine on the
 # shader profiles, rendering on every profile.
 dmgl_test(test_fluid2d_cpu SOURCES test_fluid2d_cpu.c)
+dmgl_test(test_fluid2d_gpu SOURCES test_fluid2d_gpu.c PROFILES es2 es3)
