@@ -235,10 +235,141 @@ static void fixed_fog_on(const dg_fog *f) {
 #endif
 
 typedef struct receiver_plan {
-    dg_mat4 shadow;      /* world -> flattened world           */
-    dg_mat4 model;       /* receiver mesh model                */
-    bool skip;           /* light behind the receiving side    */
+    dg_mat4 shadow;      /* world -> flattened world                        */
+    dg_mat4 model;       /* receiver mesh model                             */
+    bool skip;           /* nothing to draw: light behind, or no caster hits */
+    int rect[4];         /* window-space scissor x0, y0, x1, y1 (exclusive)  */
 } receiver_plan;
+
+/* ---- Culling and scissoring ------------------------------------------------
+ * Work is cut to where a shadow can be: a caster's bounding box is
+ * flattened through the shadow matrix; with every corner at w <= 0 it lies
+ * beyond the light (no shadow, w is affine so the whole box does); with
+ * every corner at w > 0 its shadow lies in the hull of the flattened
+ * corners, so it can be tested against the receiver's bounds and gives a
+ * screen rectangle for the scissor. Mixed signs mean an unbounded shadow. */
+
+typedef struct bounds3 {
+    dg_vec3 lo, hi;
+    bool empty;
+} bounds3;
+
+static void bounds_add(bounds3 *b, dg_vec3 p) {
+    if (b->empty) {
+        b->lo = b->hi = p;
+        b->empty = false;
+        return;
+    }
+    b->lo = dg_v3(fminf(b->lo.x, p.x), fminf(b->lo.y, p.y), fminf(b->lo.z, p.z));
+    b->hi = dg_v3(fmaxf(b->hi.x, p.x), fmaxf(b->hi.y, p.y), fmaxf(b->hi.z, p.z));
+}
+
+static void box_corners(dg_vec3 lo, dg_vec3 hi, dg_mat4 model, dg_vec3 out[8]) {
+    for (int i = 0; i < 8; ++i)
+        out[i] = dg_mat4_transform_point(model, dg_v3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z));
+}
+
+/* Window-space rectangle of world points; false if one is behind the eye. */
+static bool screen_rect(const dg_mat4 *view_proj, const int vp[4], const dg_vec3 *pts, int n, float r[4]) {
+    r[0] = r[1] = 1e30f;
+    r[2] = r[3] = -1e30f;
+    for (int i = 0; i < n; ++i) {
+        dg_vec4 c = dg_mat4_mul_vec4(*view_proj, dg_v4(pts[i].x, pts[i].y, pts[i].z, 1));
+        if (!(c.w > 1e-6f)) return false;
+        float x = (float)vp[0] + (c.x / c.w * 0.5f + 0.5f) * (float)vp[2];
+        float y = (float)vp[1] + (c.y / c.w * 0.5f + 0.5f) * (float)vp[3];
+        r[0] = fminf(r[0], x), r[1] = fminf(r[1], y), r[2] = fmaxf(r[2], x), r[3] = fmaxf(r[3], y);
+    }
+    return true;
+}
+
+static void rect_intersect(float a[4], const float b[4]) {
+    a[0] = fmaxf(a[0], b[0]), a[1] = fmaxf(a[1], b[1]), a[2] = fminf(a[2], b[2]), a[3] = fminf(a[3], b[3]);
+}
+
+/* Decide which receivers get work and their scissor rectangles. */
+static void cull_receivers(dg_context *ctx, const dg_planar_shadow_desc *d, receiver_plan *plans) {
+    const dg_mat4 view_proj = dg_mat4_mul(ctx->render.proj, ctx->render.view);
+    const int *vp = ctx->viewport;
+    const float full[4] = {(float)vp[0], (float)vp[1], (float)(vp[0] + vp[2]), (float)(vp[1] + vp[3])};
+    for (int i = 0; i < d->receiver_count; ++i) {
+        receiver_plan *pl = &plans[i];
+        const dg_shadow_receiver *rc = &d->receivers[i];
+        if (pl->skip) continue;
+        /* the receiver's own bounds */
+        dg_vec3 rpts[8];
+        int rn = 0;
+        if (rc->mesh) {
+            box_corners(rc->mesh->bounds_min, rc->mesh->bounds_max, pl->model, rpts);
+            rn = 8;
+        } else if (dg_vec3_length(rc->edge_u) > 0 || dg_vec3_length(rc->edge_v) > 0) {
+            rpts[0] = rc->origin;
+            rpts[1] = dg_vec3_add(rc->origin, rc->edge_u);
+            rpts[2] = dg_vec3_add(rc->origin, rc->edge_v);
+            rpts[3] = dg_vec3_add(rpts[1], rc->edge_v);
+            rn = 4;
+        }
+        bounds3 rb = {{0, 0, 0}, {0, 0, 0}, true};
+        for (int k = 0; k < rn; ++k) bounds_add(&rb, rpts[k]);
+        float rect[4];
+        memcpy(rect, full, sizeof rect);
+        float rr[4];
+        if (rn && screen_rect(&view_proj, vp, rpts, rn, rr)) rect_intersect(rect, rr);
+        /* the union of the casters' shadows */
+        bool any = false, unbounded = false;
+        float shadow_rect[4] = {1e30f, 1e30f, -1e30f, -1e30f};
+        for (int c = 0; c < d->caster_count && !unbounded; ++c) {
+            const dg_shadow_caster *cs = &d->casters[c];
+            dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+            dg_vec3 corners[8], flat[8];
+            box_corners(cs->mesh->bounds_min, cs->mesh->bounds_max, model, corners);
+            int pos = 0;
+            for (int k = 0; k < 8; ++k) {
+                dg_vec4 h = dg_mat4_mul_vec4(pl->shadow, dg_v4(corners[k].x, corners[k].y, corners[k].z, 1));
+                if (h.w > 0) {
+                    flat[pos < 8 ? pos : 7] = dg_v3(h.x / h.w, h.y / h.w, h.z / h.w);
+                    ++pos;
+                }
+            }
+            if (pos == 0) continue; /* beyond the light */
+            if (pos < 8) {
+                unbounded = any = true;
+                break;
+            }
+            bounds3 sb = {{0, 0, 0}, {0, 0, 0}, true};
+            for (int k = 0; k < 8; ++k) bounds_add(&sb, flat[k]);
+            if (!rb.empty) { /* disjoint from the receiver (1e-3 relative slack)? */
+                float slack = 1e-3f * (1.0f + dg_vec3_length(dg_vec3_sub(rb.hi, rb.lo)));
+                if (sb.lo.x > rb.hi.x + slack || sb.hi.x < rb.lo.x - slack || sb.lo.y > rb.hi.y + slack ||
+                    sb.hi.y < rb.lo.y - slack || sb.lo.z > rb.hi.z + slack || sb.hi.z < rb.lo.z - slack)
+                    continue;
+            }
+            any = true;
+            float cr[4];
+            if (!screen_rect(&view_proj, vp, flat, 8, cr)) {
+                unbounded = true;
+                break;
+            }
+            shadow_rect[0] = fminf(shadow_rect[0], cr[0]), shadow_rect[1] = fminf(shadow_rect[1], cr[1]);
+            shadow_rect[2] = fmaxf(shadow_rect[2], cr[2]), shadow_rect[3] = fmaxf(shadow_rect[3], cr[3]);
+        }
+        if (!any) {
+            pl->skip = true;
+            continue;
+        }
+        if (!unbounded) rect_intersect(rect, shadow_rect);
+        /* whole pixels, one pixel of margin for rasterisation at the edges */
+        pl->rect[0] = (int)floorf(fmaxf(rect[0], full[0]) - 1.0f);
+        pl->rect[1] = (int)floorf(fmaxf(rect[1], full[1]) - 1.0f);
+        pl->rect[2] = (int)ceilf(fminf(rect[2], full[2]) + 1.0f);
+        pl->rect[3] = (int)ceilf(fminf(rect[3], full[3]) + 1.0f);
+        if (pl->rect[0] < vp[0]) pl->rect[0] = vp[0];
+        if (pl->rect[1] < vp[1]) pl->rect[1] = vp[1];
+        if (pl->rect[2] > vp[0] + vp[2]) pl->rect[2] = vp[0] + vp[2];
+        if (pl->rect[3] > vp[1] + vp[3]) pl->rect[3] = vp[1] + vp[3];
+        if (pl->rect[2] <= pl->rect[0] || pl->rect[3] <= pl->rect[1]) pl->skip = true;
+    }
+}
 
 static dg_result validate(dg_context *ctx, const dg_planar_shadow_desc *d, const dg_light **light_out) {
     const char *fn = "dg_draw_planar_shadows";
@@ -333,6 +464,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
         return r;
     }
 
+    cull_receivers(ctx, desc, plans);
     dgi_ensure_current(ctx);
     while (glGetError() != GL_NO_ERROR) {
     }
@@ -390,6 +522,31 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     const float units = desc->offset_units != 0 ? desc->offset_units : -2.0f;
     const GLuint max_value = stencil_bits >= 8 ? 255u : (1u << stencil_bits) - 1u;
 
+    /* Scissor to where shadows can fall (within the caller's scissor, if any). */
+    GLboolean user_scissor = glIsEnabled(GL_SCISSOR_TEST);
+    GLint user_box[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_SCISSOR_BOX, user_box);
+    int clear_rect[4] = {1 << 30, 1 << 30, -(1 << 30), -(1 << 30)};
+    for (int i = 0; i < desc->receiver_count; ++i) {
+        if (plans[i].skip) continue;
+        if (user_scissor) {
+            if (plans[i].rect[0] < user_box[0]) plans[i].rect[0] = user_box[0];
+            if (plans[i].rect[1] < user_box[1]) plans[i].rect[1] = user_box[1];
+            if (plans[i].rect[2] > user_box[0] + user_box[2]) plans[i].rect[2] = user_box[0] + user_box[2];
+            if (plans[i].rect[3] > user_box[1] + user_box[3]) plans[i].rect[3] = user_box[1] + user_box[3];
+            if (plans[i].rect[2] <= plans[i].rect[0] || plans[i].rect[3] <= plans[i].rect[1]) {
+                plans[i].skip = true;
+                continue;
+            }
+        }
+        for (int k = 0; k < 2; ++k) {
+            if (plans[i].rect[k] < clear_rect[k]) clear_rect[k] = plans[i].rect[k];
+            if (plans[i].rect[k + 2] > clear_rect[k + 2]) clear_rect[k + 2] = plans[i].rect[k + 2];
+        }
+    }
+    glEnable(GL_SCISSOR_TEST);
+    if (clear_rect[2] > clear_rect[0])
+        glScissor(clear_rect[0], clear_rect[1], clear_rect[2] - clear_rect[0], clear_rect[3] - clear_rect[1]);
     glStencilMask(0xFF);
     glClearStencil(0);
     glClear(GL_STENCIL_BUFFER_BIT);
@@ -407,9 +564,12 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
         const dg_shadow_receiver *rc = &desc->receivers[i];
         if (plans[i].skip) continue;
         if (++value > max_value) { /* out of distinct marks: start over */
+            if (clear_rect[2] > clear_rect[0])
+                glScissor(clear_rect[0], clear_rect[1], clear_rect[2] - clear_rect[0], clear_rect[3] - clear_rect[1]);
             glClear(GL_STENCIL_BUFFER_BIT);
             value = 1;
         }
+        glScissor(plans[i].rect[0], plans[i].rect[1], plans[i].rect[2] - plans[i].rect[0], plans[i].rect[3] - plans[i].rect[1]);
         if (receiver_bounded(rc)) {
             /* Mark the receiver's visible pixels with `value`. */
             glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -443,6 +603,8 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     }
 
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glScissor(user_box[0], user_box[1], user_box[2], user_box[3]);
+    if (!user_scissor) glDisable(GL_SCISSOR_TEST);
     glDisable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, 0, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
