@@ -43,8 +43,12 @@ struct dg_shadow_map {
 
 #define DGI_MAX_SHADOW_CONTEXTS 64
 static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
+/* Entries also hold the EGL context handle: a context destroyed with its
+ * map still set, and a new one allocated at the same address, must not
+ * inherit the stale entry (there is no context-destruction hook here). */
 static struct {
     const dg_context *ctx;
+    EGLContext egl;
     dg_shadow_map *map;
 } g_active[DGI_MAX_SHADOW_CONTEXTS];
 
@@ -52,7 +56,7 @@ static dg_shadow_map *registry_get(const dg_context *ctx) {
     dg_shadow_map *m = NULL;
     pthread_mutex_lock(&g_lock);
     for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
-        if (g_active[i].ctx == ctx) m = g_active[i].map;
+        if (g_active[i].ctx == ctx && g_active[i].egl == ctx->egl_context) m = g_active[i].map;
     pthread_mutex_unlock(&g_lock);
     return m;
 }
@@ -63,8 +67,9 @@ static bool registry_set(const dg_context *ctx, dg_shadow_map *map) {
     pthread_mutex_lock(&g_lock);
     int free_slot = -1;
     for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i) {
-        if (g_active[i].ctx == ctx) {
+        if (g_active[i].ctx == ctx) { /* this context, or a stale entry at its address */
             g_active[i].ctx = map ? ctx : NULL;
+            g_active[i].egl = ctx->egl_context;
             g_active[i].map = map;
             ok = true;
             break;
@@ -74,6 +79,7 @@ static bool registry_set(const dg_context *ctx, dg_shadow_map *map) {
     if (!ok && !map) ok = true;
     if (!ok && free_slot >= 0) {
         g_active[free_slot].ctx = ctx;
+        g_active[free_slot].egl = ctx->egl_context;
         g_active[free_slot].map = map;
         ok = true;
     }
@@ -84,7 +90,7 @@ static bool registry_set(const dg_context *ctx, dg_shadow_map *map) {
 static void registry_forget_map(const dg_shadow_map *map) {
     pthread_mutex_lock(&g_lock);
     for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
-        if (g_active[i].map == map) g_active[i].ctx = NULL, g_active[i].map = NULL;
+        if (g_active[i].map == map) g_active[i].ctx = NULL, g_active[i].egl = NULL, g_active[i].map = NULL;
     pthread_mutex_unlock(&g_lock);
 }
 

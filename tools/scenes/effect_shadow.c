@@ -239,15 +239,15 @@ static dg_result map_init(dg_context *ctx, void *state, const dgs_params *p) {
         r = dg_mesh_create(ctx, &md, &s->torus);
         dg_mesh_data_free(&md);
     }
-    if (r == DG_OK) r = dg_mesh_data_sphere(4.0f, 96, 48, &md); /* the hill: the top of a big sphere */
+    if (r == DG_OK) r = dg_mesh_data_sphere(4.0f, 64, 32, &md); /* the hill: the top of a big sphere */
     if (r == DG_OK) {
         r = dg_mesh_create(ctx, &md, &s->hill);
         dg_mesh_data_free(&md);
     }
     dg_shadow_map_desc sd;
     memset(&sd, 0, sizeof sd);
-    sd.size = 1024;
-    sd.pcf_width = 3;
+    sd.size = 512; /* texel 0.011 world units over the view sphere */
+    sd.pcf_width = 2;
     if (r == DG_OK) r = dg_shadow_map_create(ctx, &sd, &s->map);
     return r;
 }
@@ -274,8 +274,10 @@ static dg_result map_frame(dg_context *ctx, void *state, const dgs_params *p) {
     memset(&view, 0, sizeof view);
     view.center = dg_v3(0, -0.3f, 0);
     view.radius = 2.8f;
-    if (r == DG_OK) r = dg_shadow_map_render(s->map, &view, casters, 3);
-    if (r == DG_OK) r = dg_set_shadow_map(ctx, s->map);
+    /* arg "no_shadows": the same draws without the shadow map, to time it alone */
+    bool shadows = !(p->arg && !strcmp(p->arg, "no_shadows"));
+    if (r == DG_OK && shadows) r = dg_shadow_map_render(s->map, &view, casters, 3);
+    if (r == DG_OK && shadows) r = dg_set_shadow_map(ctx, s->map);
     dg_material mats[3];
     for (int i = 0; i < 3; ++i) mats[i] = dg_material_default();
     mats[0].diffuse = dg_v4(0.55f, 0.72f, 0.4f, 1);
