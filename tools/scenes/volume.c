@@ -241,11 +241,11 @@ static dg_result sim_setup(dg_context *ctx, sim_state *s, bool fire) {
     fd.height = s->n[1];
     fd.depth = s->n[2];
     fd.engine = DG_FLUID3D_ENGINE_CPU;
-    fd.params.vorticity = fire ? 0.25f : 0.15f;
-    fd.params.buoyancy_temperature = fire ? 12.0f : 6.0f;
+    fd.params.vorticity = fire ? 0.4f : 0.4f;
+    fd.params.buoyancy_temperature = fire ? 8.0f : 4.0f;
     fd.params.buoyancy_density = fire ? 0.5f : 1.0f;
-    fd.params.temperature_dissipation = fire ? 1.2f : 0.3f;
-    fd.params.density_dissipation = fire ? 0.25f : 0.05f;
+    fd.params.temperature_dissipation = fire ? 2.5f : 0.3f;
+    fd.params.density_dissipation = fire ? 0.4f : 0.05f;
     if (fire) {
         fd.params.burn_rate = 3.0f;
         fd.params.burn_heat = 2.0f;
@@ -256,8 +256,8 @@ static dg_result sim_setup(dg_context *ctx, sim_state *s, bool fire) {
     dg_result r = dg_fluid3d_create(NULL, &fd, &s->fluid);
     dg_volume_desc vd = {s->n[0], s->n[1], s->n[2], {0, 0, 0}, fire};
     if (r == DG_OK) r = dg_volume_create(&vd, &s->vol);
-    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(6.0f, 3.0f, 0.2f, 2.5f)
-                                        : dg_transfer_function_smoke(7.0f);
+    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(4.0f, 4.0f, 0.2f, 5.0f)
+                                        : dg_transfer_function_smoke(3.0f);
     if (r == DG_OK) r = dg_transfer_function_create(&td, &s->tf);
     if (r == DG_OK) r = dg_volume_renderer_create(ctx, NULL, &s->renderer);
     return r;
@@ -277,20 +277,20 @@ static dg_result sim_frame(dg_context *ctx, void *state, const dgs_params *p) {
     /* steps of the solver up to this frame's time (the gallery renders
      * frames in order; a fixed step keeps the run deterministic) */
     const float dt = 1.0f / 30.0f;
-    int target = (int)floorf(p->time / dt + 0.5f) + 1;
+    int target = 2 * (int)floorf(p->time / dt + 0.5f) + 2; /* simulated time runs at twice the scene's */
     dg_result r = DG_OK;
     while (s->steps < target && r == DG_OK) {
         dg_fluid3d_splat_desc sp;
         memset(&sp, 0, sizeof sp);
         float t = (float)s->steps * dt;
         sp.position = dg_v3(0.5f * s->n[0] + 3.0f * sinf(1.3f * t), 4.0f, 0.5f * s->n[2] + 3.0f * cosf(0.9f * t));
-        sp.radius = 4.0f;
-        sp.velocity = dg_v3(0.0f, 6.0f, 0.0f);
+        sp.radius = 5.0f;
+        sp.velocity = dg_v3(0.0f, 5.0f, 0.0f);
         if (s->fire) {
             sp.fuel = 0.8f;
             sp.temperature = 1.0f;
         } else {
-            sp.density = 0.7f;
+            sp.density = 0.3f;
             sp.temperature = 0.6f;
         }
         r = dg_fluid3d_splat(s->fluid, &sp);
@@ -307,7 +307,7 @@ static dg_result sim_frame(dg_context *ctx, void *state, const dgs_params *p) {
         dg_clear(ctx, 0.02f, 0.02f, 0.03f, 1.0f);
     else
         background(ctx);
-    dgs_orbit_camera(ctx, p, 0.5f + 0.25f * p->time, 0.2f, 2.1f);
+    dgs_orbit_camera(ctx, p, 0.5f + 0.25f * p->time, 0.15f, 1.6f);
     dg_volume_view v;
     memset(&v, 0, sizeof v);
     dg_volume_draw_desc d;
@@ -389,7 +389,7 @@ static const dgs_scene k_smoke3d = {
     .title = "3D smoke from the fluid3d solver (CPU engine, 40x56x40), rendered by the backend's volume renderer",
     .group = "volume",
     .profiles = DGS_ALL,
-    .gallery_frames = 60,
+    .gallery_frames = 48,
     .gallery_save_every = 4,
     .animate = true,
     .state_size = sizeof(sim_state),
@@ -404,7 +404,7 @@ static const dgs_scene k_fire3d = {
              "temperature",
     .group = "volume",
     .profiles = DGS_ALL,
-    .gallery_frames = 60,
+    .gallery_frames = 48,
     .gallery_save_every = 4,
     .animate = true,
     .state_size = sizeof(sim_state),
