@@ -103,8 +103,8 @@ typedef struct dg_bumpmap_desc {
     /** a height map to generate one from with `gen` (the bump map owns it). */
     const dg_image *height_map;
     dg_bump_gen_desc gen;
-    /** Ignore the material's base texture in bump-mapped draws (default: the
-     *  lit colour is modulated by it, as without bump mapping). */
+    /** Ignore the material's base texture in bump-mapped lit draws (default:
+     *  the lit colour is modulated by it, as without bump mapping). */
     bool no_base_texture;
 } dg_bumpmap_desc;
 

@@ -149,7 +149,7 @@ const dgi_shader_feature dgi_shader_feature_bump = {
         "        vec3 bump_n = bump_c.x * bump_t + bump_c.y * bump_b + bump_c.z * n;\n"
         "        float bump_len = length(bump_n);\n"
         "        if (bump_len > 1e-4) n = bump_n / bump_len;\n"
-        "#if DG_BUMP_VARIANT == 1\n"
+        "#if DG_BUMP_VARIANT == 1 && defined(DG_LIT)\n" /* as on ES 1.1, where unlit draws ignore bump maps */
         "        base = vec4(1.0);\n"
         "#endif\n"
         "    }\n",
