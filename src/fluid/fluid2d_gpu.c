@@ -62,6 +62,7 @@ typedef struct gtex {
     GLuint tex, fbo;
     bool pool;   /* a grid-sized storage texture of the ping-pong pool */
     bool used;
+    bool linear; /* current filter */
     size_t bytes;
 } gtex;
 
@@ -183,6 +184,7 @@ static gtex *tex_new(gpu_f2 *g, int w, int h, bool rgba8, bool linear) {
     glGenTextures(1, &t->tex);
     glBindTexture(GL_TEXTURE_2D, t->tex);
     tex_params(linear ? GL_LINEAR : GL_NEAREST);
+    t->linear = linear;
     if (rgba8) glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
     else glTexImage2D(GL_TEXTURE_2D, 0, g->ifmt, w, h, 0, g->fmt, g->type, NULL);
     glBindTexture(GL_TEXTURE_2D, 0);
@@ -292,9 +294,28 @@ static void bind_unit(dgi_program *p, const char *n, int unit, const gtex *t) {
     glUniform1i(l, unit);
 }
 
+/* Textures filter linearly only in the passes that take bilinear samples:
+ * a fetch at a texel centre through a LINEAR filter still reads four
+ * texels, which would make every Jacobi sweep four times the work. */
+static void set_filter(gtex *t, bool linear, int unit) {
+    if (!t || t->linear == linear) return;
+    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    glBindTexture(GL_TEXTURE_2D, t->tex);
+    GLint f = linear ? GL_LINEAR : GL_NEAREST;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
+    t->linear = linear;
+}
+
 /* Uniforms and textures every pass may use. */
-static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int w, int h, const field *hat) {
+static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int w, int h, const field *hat,
+                            bool bilinear) {
     const unsigned open = f->params.open_edges;
+    if (g->hwlin) {
+        set_filter(g->vp.h[0], bilinear, 0);
+        set_filter(g->s.h[0], bilinear, 2);
+        if (hat) set_filter(hat->h[0], bilinear, 4);
+    }
     set2(p, "u_size", (float)w, (float)h);
     set2(p, "u_inv", 1.0f / (float)w, 1.0f / (float)h);
     const float edges[4] = {(open & DG_FLUID2D_OPEN_LEFT) ? 0.0f : 1.0f, (open & DG_FLUID2D_OPEN_BOTTOM) ? 0.0f : 1.0f,
@@ -341,7 +362,8 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
             return dg_last_error_code();
         }
         dgi_program_use(p);
-        common_uniforms(g, f, p, g->w, g->h, hat);
+        common_uniforms(g, f, p, g->w, g->h, hat,
+                        pass == PASS_VEL || pass == PASS_PREDICT_VEL || pass == PASS_SCALARS || pass == PASS_PREDICT_S);
         if (g->fixed) {
             set4(p, "u_out_lo", dst_is_s ? g->s_lo : g->vp_lo);
             set4(p, "u_out_span", dst_is_s ? g->s_span : g->vp_span);
@@ -754,7 +776,7 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
     if (!p) return dg_last_error_code();
     int tl = pass == PASS_MG_RESTRICT ? l + 1 : l; /* target level */
     dgi_program_use(p);
-    common_uniforms(g, f, p, g->lw[l], g->lh[l], NULL);
+    common_uniforms(g, f, p, g->lw[l], g->lh[l], NULL, false);
     set1(p, "u_level0", l == 0 ? 1.0f : 0.0f);
     if (l > 0) bind_unit(p, "u_lev", 4, g->lev[l][0]);
     if (pass == PASS_MG_PROLONG) {
@@ -1136,7 +1158,7 @@ static dg_result gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     dg_result r = p ? DG_OK : dg_last_error_code();
     if (p) {
         dgi_program_use(p);
-        common_uniforms(g, f, p, g->w, g->h, NULL);
+        common_uniforms(g, f, p, g->w, g->h, NULL, false);
         color_uniforms(g, f, p, d);
         glBindFramebuffer(GL_FRAMEBUFFER, g->color_rt->fbo);
         glViewport(0, 0, g->w, g->h);
