@@ -105,6 +105,11 @@ typedef struct dg_envmap_desc {
     float znear, zfar;             /**< dynamic: face camera clip distances (default 0.05, 100) */
     dg_vec4 clear_color;           /**< dynamic: faces are cleared to this first */
     float strength;                /**< 0..1; 0 means the default 1 (a mirror)   */
+    /** Blend two mip levels (GL_LINEAR_MIPMAP_LINEAR). Default: bilinear in
+     *  the nearest level (GL_LINEAR_MIPMAP_NEAREST), which on llvmpipe makes
+     *  a reflection lookup about a third cheaper; maps given as a texture
+     *  keep their own filter. */
+    bool trilinear;
 } dg_envmap_desc;
 
 /** Create an environment map. Static maps from images are mipmapped where
@@ -127,11 +132,15 @@ DG_API dg_texture *dg_envmap_texture(const dg_envmap *env);
 DG_API dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre);
 
 /** Fill the background with the map as seen along each pixel's view ray
- *  for the current camera (classic dgBackground_gen): the sky is at
+ *  for the current camera (perspective or orthographic projection; the ray
+ *  is interpolated from the screen corners, exact when the projection's w
+ *  depends on depth only) (classic dgBackground_gen): the sky is at
  *  infinity (camera translation ignored), drawn at the far plane with
  *  depth test LEQUAL and no depth write, so it may be drawn first or after
- *  the opaque geometry. Cube and lat-long maps; sphere maps are refused
- *  (DG_ERR_UNSUPPORTED: their singular point lies at the view centre). */
+ *  the opaque geometry. Where the sky is magnified (a pixel spans less
+ *  than a texel, the usual case) it samples the top level bilinearly.
+ *  Cube and lat-long maps; sphere maps are refused (DG_ERR_UNSUPPORTED:
+ *  their singular point lies at the view centre). */
 DG_API dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env);
 
 /** The view and projection (90 degree square frustum) of cube face `face`

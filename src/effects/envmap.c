@@ -432,6 +432,11 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
         dg_envmap_destroy(env);
         return r;
     }
+    if (env->owns_tex && env->tex->mipmaps && !desc->trilinear) {
+        glBindTexture(env->tex->target, env->tex->name);
+        glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+        glBindTexture(env->tex->target, 0);
+    }
     *out = env;
     return DG_OK;
 }
@@ -611,14 +616,17 @@ static dg_vec3 view_ray(const dg_mat4 *inv, float x, float y) {
     return dg_vec3_sub(pb, pa);
 }
 
+/* The view ray is linear in NDC for perspective and orthographic cameras
+ * (w depends on depth only), so it is computed per vertex and
+ * interpolated across the full-screen triangle (w = 1: screen-linear). */
 static const char *k_sky_vs =
     "attribute vec2 a_position;\n"
     "uniform mat4 u_inv_rot_proj;\n"
-    "varying vec4 v_near;\n"
-    "varying vec4 v_far;\n"
+    "varying vec3 v_dir;\n"
     "void main() {\n"
-    "    v_near = u_inv_rot_proj * vec4(a_position, -1.0, 1.0);\n"
-    "    v_far = u_inv_rot_proj * vec4(a_position, 1.0, 1.0);\n"
+    "    vec4 n = u_inv_rot_proj * vec4(a_position, -1.0, 1.0);\n"
+    "    vec4 f = u_inv_rot_proj * vec4(a_position, 1.0, 1.0);\n"
+    "    v_dir = f.xyz / f.w - n.xyz / n.w;\n"
     "    gl_Position = vec4(a_position, 1.0, 1.0);  /* the far plane */\n"
     "}\n";
 
@@ -628,14 +636,12 @@ static const char *k_sky_fs =
     "#else\n"
     "uniform sampler2D u_env_map;\n"
     "#endif\n"
-    "varying vec4 v_near;\n"
-    "varying vec4 v_far;\n" ENV_GLSL_LOOKUP
+    "varying vec3 v_dir;\n" ENV_GLSL_LOOKUP
     "void main() {\n"
-    "    vec3 d = v_far.xyz / v_far.w - v_near.xyz / v_near.w;\n"
     "#if DG_ENVMAP_VARIANT == 0\n"
-    "    gl_FragColor = vec4(textureCube(u_env_cube, d).rgb, 1.0);\n"
+    "    gl_FragColor = vec4(textureCube(u_env_cube, v_dir).rgb, 1.0);\n"
     "#else\n"
-    "    gl_FragColor = vec4(dg_env_latlong(u_env_map, d), 1.0);\n"
+    "    gl_FragColor = vec4(dg_env_latlong(u_env_map, v_dir), 1.0);\n"
     "#endif\n"
     "}\n";
 
@@ -727,10 +733,31 @@ dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
     dg_mat4 inv;
     if (!inverse_rotation_proj(&ctx->render.view, &ctx->render.proj, &inv))
         return dgi_fail(DG_ERR_STATE, "dg_envmap_draw_background: the camera's projection is singular");
+    /* Magnified (a pixel at the view centre spans less than a texel): the
+     * top level bilinearly, which spares llvmpipe the mip selection. */
+    const dg_mat4 *pr = &ctx->render.proj;
+    float pixel = ctx->viewport[3] > 0 && pr->m[5] != 0 ? 2.0f / (fabsf(pr->m[5]) * (float)ctx->viewport[3]) : 1.0f;
+    float texel = env->sample == SAMPLE_CUBE ? 0.5f * DG_PI / (float)env->tex->width : DG_PI / (float)env->tex->height;
+    GLint min_filter = 0;
+    bool swap = env->tex->mipmaps && pixel < texel;
+    if (swap) {
+        glBindTexture(env->tex->target, env->tex->name);
+        glGetTexParameteriv(env->tex->target, GL_TEXTURE_MIN_FILTER, &min_filter);
+        glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glBindTexture(env->tex->target, 0);
+    }
+    dg_result r;
 #if defined(DMGL_HAVE_FIXED)
-    if (dgi_is_fixed(ctx)) return sky_fixed(ctx, env, &inv);
+    if (dgi_is_fixed(ctx)) r = sky_fixed(ctx, env, &inv);
+    else
 #endif
-    return sky_shader(ctx, env, &inv);
+        r = sky_shader(ctx, env, &inv);
+    if (swap) {
+        glBindTexture(env->tex->target, env->tex->name);
+        glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, min_filter);
+        glBindTexture(env->tex->target, 0);
+    }
+    return r;
 }
 
 /* ---- fixed backend --------------------------------------------------------- */

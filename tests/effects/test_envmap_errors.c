@@ -91,6 +91,23 @@ int main(int argc, char **argv) {
     DGT_CHECK(dg_envmap_get_kind(env) == DG_ENVMAP_CUBE);
     DGT_CHECK(dg_texture_get_type(dg_envmap_texture(env)) == DG_TEXTURE_CUBE);
     DGT_CHECK_ERR(dg_envmap_update(env, dg_v3(0, 0, 0)), DG_ERR_STATE); /* not dynamic */
+    /* Nearest-mip filtering by default, trilinear on request; the sky's
+     * temporary bilinear filter is put back. */
+    GLint filter = 0;
+    GLuint name = dg_texture_gl_name(dg_envmap_texture(env));
+    DGT_CHECK_OK(dg_set_camera_look_at(ctx, dg_v3(0, 0, 0), dg_v3(0, 0, -1), dg_v3(0, 1, 0), 10, 1, 0.1f, 10));
+    DGT_CHECK_OK(dg_envmap_draw_background(ctx, env));
+    glBindTexture(GL_TEXTURE_CUBE_MAP, name);
+    glGetTexParameteriv(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, &filter);
+    DGT_CHECK(filter == GL_LINEAR_MIPMAP_NEAREST);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    dg_envmap_destroy(env);
+    d.trilinear = true;
+    DGT_CHECK_OK(dg_envmap_create(ctx, &d, &env));
+    glBindTexture(GL_TEXTURE_CUBE_MAP, dg_texture_gl_name(dg_envmap_texture(env)));
+    glGetTexParameteriv(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, &filter);
+    DGT_CHECK(filter == GL_LINEAR_MIPMAP_LINEAR);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
     dg_envmap_destroy(env);
 
     memset(&d, 0, sizeof d);

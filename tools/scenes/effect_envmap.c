@@ -4,7 +4,9 @@
  * reflecting moving objects. The environment is a procedural panorama
  * (sky, sun, hills, a checkered plain) made once per scene. Bench scenes:
  * envmap_static_cube (same camera, mesh and motion as "lit_suzanne", so
- * its ratio measures the reflection and the sky) and envmap_dynamic_cube. */
+ * its ratio measures the reflection alone), envmap_static_cube_sky (the
+ * same with the sky background: one more full-screen textured pass) and
+ * envmap_dynamic_cube (six faces rendered every frame). */
 #include "scene.h"
 
 #include <math.h>
@@ -102,8 +104,10 @@ static dg_result static_init(dg_context *ctx, void *state, const dgs_params *p) 
     return r == DG_OK ? make_env(ctx, DG_ENVMAP_CUBE, 0.8f, &s->env) : r;
 }
 
-static dg_result static_frame(dg_context *ctx, void *state, const dgs_params *p) {
-    static_state *s = state;
+/* The reference scene ("lit_suzanne": camera, light, motion) with a
+ * reflective material: what the bench ratio of envmap_static_cube
+ * measures is the reflection alone. */
+static dg_result static_draw(dg_context *ctx, static_state *s, const dgs_params *p) {
     dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
     dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
     set_light(ctx);
@@ -114,7 +118,16 @@ static dg_result static_frame(dg_context *ctx, void *state, const dgs_params *p)
     d.material = &m;
     d.envmap = s->env;
     d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
-    dg_result r = dg_draw(ctx, &d);
+    return dg_draw(ctx, &d);
+}
+
+static dg_result static_frame(dg_context *ctx, void *state, const dgs_params *p) {
+    return static_draw(ctx, state, p);
+}
+
+static dg_result static_sky_frame(dg_context *ctx, void *state, const dgs_params *p) {
+    static_state *s = state;
+    dg_result r = static_draw(ctx, s, p);
     /* after the opaque geometry: only background pixels pass the depth test */
     return r == DG_OK ? dg_envmap_draw_background(ctx, s->env) : r;
 }
@@ -268,7 +281,7 @@ static dg_result draw_surroundings(dg_context *ctx, dynamic_state *s) {
     if (r == DG_OK) r = dg_draw(ctx, &d);
     static const float colors[4][3] = {{0.9f, 0.15f, 0.1f}, {0.15f, 0.75f, 0.2f}, {0.2f, 0.35f, 0.95f}, {0.95f, 0.8f, 0.1f}};
     for (int i = 0; i < 4 && r == DG_OK; ++i) {
-        float a = s->time * (0.7f + 0.15f * i) + i * 1.5708f;
+        float a = s->time * (1.4f + 0.3f * i) + i * 1.5708f;
         float rad = 2.3f + 0.3f * (i & 1);
         dg_material m = dg_material_default();
         m.diffuse = dg_v4(colors[i][0], colors[i][1], colors[i][2], 1);
@@ -352,7 +365,7 @@ static void dynamic_destroy(dg_context *ctx, void *state) {
 
 static const dgs_scene k_static = {
     .name = "envmap_static_cube",
-    .title = "Environment map: chrome Suzanne in a static cube map (from a lat-long panorama), sky background",
+    .title = "Environment map: chrome Suzanne, static cube map (bench: the reflection alone)",
     .group = "effects",
     .profiles = DGS_ALL,
     .gallery_frames = 1,
@@ -360,6 +373,19 @@ static const dgs_scene k_static = {
     .state_size = sizeof(static_state),
     .init = static_init,
     .frame = static_frame,
+    .destroy = static_destroy,
+};
+
+static const dgs_scene k_static_sky = {
+    .name = "envmap_static_cube_sky",
+    .title = "Environment map: chrome Suzanne in a static cube map (from a lat-long panorama) with the sky background",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 1,
+    .bench = true,
+    .state_size = sizeof(static_state),
+    .init = static_init,
+    .frame = static_sky_frame,
     .destroy = static_destroy,
 };
 
@@ -392,8 +418,8 @@ static const dgs_scene k_dynamic = {
     .title = "Environment map: dynamic cube map (six 128x128 faces every frame) reflecting moving objects",
     .group = "effects",
     .profiles = DGS_ALL,
-    .gallery_frames = 24,
-    .gallery_save_every = 6,
+    .gallery_frames = 48,
+    .gallery_save_every = 8,
     .animate = true,
     .bench = true,
     .state_size = sizeof(dynamic_state),
@@ -404,6 +430,7 @@ static const dgs_scene k_dynamic = {
 
 void dgs_register_effect_envmap(void) {
     dgs_register(&k_static);
+    dgs_register(&k_static_sky);
     dgs_register(&k_latlong);
     dgs_register(&k_sphere);
     dgs_register(&k_dynamic);
