@@ -504,6 +504,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
             free(plans);
             return r;
         }
+        if (dgi_es3(ctx)) glBindVertexArray(0); /* client-side arrays for rectangles need the default VAO */
         dgi_program_use(fp.prog);
         dgi_set_mat4(fp.prog, "u_proj", &fp.proj);
         if (fog) {
