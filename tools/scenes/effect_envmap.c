@@ -263,13 +263,31 @@ static void sphere_destroy(dg_context *ctx, void *state) {
 /* ---- dynamic cube map ------------------------------------------------------ */
 
 typedef struct dynamic_state {
-    dg_mesh *sphere, *cube, *floor;
+    dg_mesh *sphere, *ball, *cube, *floor;
     dg_envmap *sky, *mirror;
     float time;
 } dynamic_state;
 
+/* Is the sphere (c, r) at least partly inside the frustum of view_proj?
+ * (Gribb-Hartmann planes; the cube faces see only a sixth of the scene.) */
+static bool sphere_visible(const dg_mat4 *vp, dg_vec3 c, float r) {
+    const float *m = vp->m;
+    for (int i = 0; i < 6; ++i) {
+        int row = i / 2;
+        float sgn = (i & 1) ? -1.0f : 1.0f;
+        float a = m[3] + sgn * m[row], b = m[7] + sgn * m[4 + row], cc = m[11] + sgn * m[8 + row],
+              d = m[15] + sgn * m[12 + row];
+        float len = sqrtf(a * a + b * b + cc * cc);
+        if ((a * c.x + b * c.y + cc * c.z + d) / len < -r) return false;
+    }
+    return true;
+}
+
 /* Everything but the mirror sphere: sky, floor and the orbiting objects. */
 static dg_result draw_surroundings(dg_context *ctx, dynamic_state *s) {
+    dg_mat4 view, proj;
+    dg_get_camera(ctx, &view, &proj);
+    dg_mat4 vp = dg_mat4_mul(proj, view);
     dg_result r = dg_envmap_draw_background(ctx, s->sky);
     dg_material floor_m = dg_material_default();
     floor_m.diffuse = dg_v4(0.55f, 0.55f, 0.5f, 1);
@@ -287,10 +305,11 @@ static dg_result draw_surroundings(dg_context *ctx, dynamic_state *s) {
         m.diffuse = dg_v4(colors[i][0], colors[i][1], colors[i][2], 1);
         m.specular = dg_v3(0.4f, 0.4f, 0.4f);
         d.material = &m;
-        d.mesh = (i & 1) ? s->sphere : s->cube;
-        d.model = dg_mat4_mul(dg_mat4_translate(dg_v3(rad * cosf(a), -0.4f + 0.5f * sinf(2 * a + i), rad * sinf(a))),
-                              dg_mat4_mul(dg_mat4_rotate(dg_v3(0.3f, 1, 0.2f), 1.3f * a),
-                                          dg_mat4_scale(dg_v3(0.45f, 0.45f, 0.45f))));
+        d.mesh = (i & 1) ? s->ball : s->cube;
+        dg_vec3 pos = dg_v3(rad * cosf(a), -0.4f + 0.5f * sinf(2 * a + i), rad * sinf(a));
+        if (!sphere_visible(&vp, pos, 0.65f)) continue;
+        d.model = dg_mat4_mul(dg_mat4_translate(pos), dg_mat4_mul(dg_mat4_rotate(dg_v3(0.3f, 1, 0.2f), 1.3f * a),
+                                                                  dg_mat4_scale(dg_v3(0.45f, 0.45f, 0.45f))));
         r = dg_draw(ctx, &d);
     }
     return r;
@@ -310,6 +329,11 @@ static dg_result dynamic_init(dg_context *ctx, void *state, const dgs_params *p)
     if (r != DG_OK) return r;
     r = dg_mesh_create(ctx, &md, &s->sphere);
     dg_mesh_data_free(&md);
+    if (r == DG_OK) r = dg_mesh_data_sphere(1.0f, 32, 20, &md); /* the small orbiting balls */
+    if (r == DG_OK) {
+        r = dg_mesh_create(ctx, &md, &s->ball);
+        dg_mesh_data_free(&md);
+    }
     if (r == DG_OK) r = dg_mesh_data_cube(1.6f, &md);
     if (r == DG_OK) {
         r = dg_mesh_create(ctx, &md, &s->cube);
@@ -359,6 +383,7 @@ static void dynamic_destroy(dg_context *ctx, void *state) {
     dg_envmap_destroy(s->mirror);
     dg_envmap_destroy(s->sky);
     dg_mesh_destroy(s->sphere);
+    dg_mesh_destroy(s->ball);
     dg_mesh_destroy(s->cube);
     dg_mesh_destroy(s->floor);
 }
