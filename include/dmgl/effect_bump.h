@@ -17,11 +17,12 @@
  *
  * Shading, per backend:
  *  - Shader backend (ES 2.0 / 3.x): per pixel. The normal map texel is
- *    decoded, turned into world space through the interpolated TBN frame
- *    (T from the vertex tangent through the model matrix, re-orthogonalised
- *    against the interpolated normal; B = w * cross(N, T), w the vertex's
- *    bitangent sign, flipped for mirroring model matrices) and replaces the
- *    normal of the lit shader's Blinn-Phong model, specular included. So
+ *    decoded and turned into world space through the TBN frame built per
+ *    vertex and interpolated (T from the vertex tangent through the model
+ *    matrix, made orthogonal to the normal; B = w * cross(N, T), w the
+ *    vertex's bitangent sign, flipped for mirroring model matrices; N the
+ *    interpolated normal), and replaces the normal of the lit shader's
+ *    Blinn-Phong model, specular included. So
  *    bump mapping combines with fog, projectors and environment maps
  *    (reflections use the bumped normal).
  *  - Fixed backend (ES 1.1): per-vertex light vector, per-pixel N.L. The

@@ -126,29 +126,35 @@ static void bump_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st,
 }
 
 /* The tangent goes to world space through the model matrix (tangents follow
- * the surface, unlike normals) and is re-orthogonalised per pixel against
- * the interpolated normal. A zero or normal-parallel tangent gets the
- * perpendicular dg_mesh_data_compute_tangents would choose. The texel is
- * decoded as (c - 128) / 127, so a flat texel leaves n unchanged. */
+ * the surface, unlike normals) and is made orthogonal to the normal per
+ * vertex; a zero or normal-parallel tangent gets the perpendicular
+ * dg_mesh_data_compute_tangents would choose. The fragment shader only
+ * decodes the texel, as (c - 128) / 127 so that a flat texel leaves n
+ * exactly as it was, and takes it through the interpolated frame. */
 const dgi_shader_feature dgi_shader_feature_bump = {
     .name = "bump",
-    .vs_decl = "varying vec4 v_bump_tangent;\n",
-    .vs_main = "    v_bump_tangent = vec4((u_model * vec4(a_tangent.xyz, 0.0)).xyz, a_tangent.w);\n",
+    .vs_decl = "uniform float u_bump_handedness;\n"
+               "varying vec3 v_bump_t;\n"
+               "varying vec3 v_bump_b;\n",
+    .vs_main =
+        "    {\n"
+        "        vec3 bump_vt = (u_model * vec4(a_tangent.xyz, 0.0)).xyz;\n"
+        "        vec3 bump_t = bump_vt - world_normal * dot(world_normal, bump_vt);\n"
+        "        if (dot(bump_t, bump_t) <= 1e-6 * dot(bump_vt, bump_vt))\n"
+        "            bump_t = cross(abs(world_normal.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0), world_normal);\n"
+        "        bump_t = normalize(bump_t);\n"
+        "        v_bump_t = bump_t;\n"
+        "        v_bump_b = (a_tangent.w < 0.0 ? -u_bump_handedness : u_bump_handedness) * cross(world_normal, bump_t);\n"
+        "    }\n",
     .fs_decl = "uniform sampler2D u_bump_map;\n"
-               "uniform float u_bump_handedness;\n"
-               "varying vec4 v_bump_tangent;\n",
+               "varying vec3 v_bump_t;\n"
+               "varying vec3 v_bump_b;\n",
     .fs_normal =
         "    {\n"
-        "        vec3 bump_vt = v_bump_tangent.xyz;\n"
-        "        vec3 bump_t = bump_vt - n * dot(n, bump_vt);\n"
-        "        if (dot(bump_t, bump_t) <= 1e-6 * dot(bump_vt, bump_vt))\n"
-        "            bump_t = cross(abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0), n);\n"
-        "        bump_t = normalize(bump_t);\n"
-        "        vec3 bump_b = (v_bump_tangent.w < 0.0 ? -u_bump_handedness : u_bump_handedness) * cross(n, bump_t);\n"
         "        vec3 bump_c = texture2D(u_bump_map, v_uv).rgb * (255.0 / 127.0) - (128.0 / 127.0);\n"
-        "        vec3 bump_n = bump_c.x * bump_t + bump_c.y * bump_b + bump_c.z * n;\n"
-        "        float bump_len = length(bump_n);\n"
-        "        if (bump_len > 1e-4) n = bump_n / bump_len;\n"
+        "        vec3 bump_n = bump_c.x * v_bump_t + bump_c.y * v_bump_b + bump_c.z * n;\n"
+        "        float bump_l2 = dot(bump_n, bump_n);\n"
+        "        if (bump_l2 > 1e-8) n = bump_n * inversesqrt(bump_l2);\n"
         "#if DG_BUMP_VARIANT == 1 && defined(DG_LIT)\n" /* as on ES 1.1, where unlit draws ignore bump maps */
         "        base = vec4(1.0);\n"
         "#endif\n"
