@@ -30,7 +30,16 @@
  *    filtered (PCF) lit fraction, so curved receivers get shadows too.
  *    Directional lights use an orthographic light camera fitted to a
  *    bounding sphere of the scene, point lights a perspective one looking
- *    at it from outside.
+ *    at it from outside. The shadow map is per-context state kept by this
+ *    module (dg_draw_desc has no field for it), like dg_set_fog; it applies
+ *    to every lit draw until unset, and its lookup combines with the other
+ *    effects of a draw (fog, bump, projector, envmap).
+ *
+ * Cost: the planar pass draws each caster once per receiver it can reach
+ * (receivers a caster's bounding box cannot shadow are skipped, and the
+ * stencil passes are scissored to where its shadow can fall), so on a
+ * vertex-bound renderer it costs about one extra draw of the caster per
+ * receiver.
  */
 #ifndef DMGL_EFFECT_SHADOW_H
 #define DMGL_EFFECT_SHADOW_H
