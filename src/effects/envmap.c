@@ -601,19 +601,12 @@ const dgi_shader_feature dgi_shader_feature_envmap = {
 
 /* ---- sky background -------------------------------------------------------- */
 
-/* World-space view ray through NDC (x, y) for view and proj: the direction
- * from the unprojected near point to the far point (right for perspective
- * and orthographic cameras; translation drops out). */
+/* inverse(proj * view rotation): unprojects NDC into directions from the
+ * eye (translation dropped: the sky is at infinity). */
 static bool inverse_rotation_proj(const dg_mat4 *view, const dg_mat4 *proj, dg_mat4 *out) {
     dg_mat4 rot = *view;
     rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
     return dg_mat4_inverse(dg_mat4_mul(*proj, rot), out);
-}
-
-static dg_vec3 view_ray(const dg_mat4 *inv, float x, float y) {
-    dg_vec4 a = dg_mat4_mul_vec4(*inv, dg_v4(x, y, -1, 1)), b = dg_mat4_mul_vec4(*inv, dg_v4(x, y, 1, 1));
-    dg_vec3 pa = dg_v3(a.x / a.w, a.y / a.w, a.z / a.w), pb = dg_v3(b.x / b.w, b.y / b.w, b.z / b.w);
-    return dg_vec3_sub(pb, pa);
 }
 
 /* The view ray is linear in NDC for perspective and orthographic cameras
@@ -672,6 +665,14 @@ static dg_result sky_shader(dg_context *ctx, const dg_envmap *env, const dg_mat4
 }
 
 #if defined(DMGL_HAVE_FIXED)
+/* World-space view ray through NDC (x, y): from the unprojected near point
+ * to the far point (right for perspective and orthographic cameras). */
+static dg_vec3 view_ray(const dg_mat4 *inv, float x, float y) {
+    dg_vec4 a = dg_mat4_mul_vec4(*inv, dg_v4(x, y, -1, 1)), b = dg_mat4_mul_vec4(*inv, dg_v4(x, y, 1, 1));
+    dg_vec3 pa = dg_v3(a.x / a.w, a.y / a.w, a.z / a.w), pb = dg_v3(b.x / b.w, b.y / b.w, b.z / b.w);
+    return dg_vec3_sub(pb, pa);
+}
+
 static dg_result sky_fixed(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
     /* Corner rays interpolated across the screen are exact (the ray is
      * linear in NDC); the cube lookup needs no normalisation. */
