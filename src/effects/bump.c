@@ -61,8 +61,9 @@ dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bum
     if (dgi_is_fixed(ctx)) {
         glGenBuffers(1, &b->color_vbo);
         /* A stage runs only with a complete texture bound. Constant-only
-         * stages get this 1x1 nearest-filtered one: sampling it is far
-         * cheaper than a trilinear fetch of the normal map. */
+         * stages bind this 1x1 nearest-filtered one, which their combiner
+         * never reads (and which costs little where a driver samples it
+         * anyway, unlike a trilinear fetch of the normal map). */
         static const uint8_t white[4] = {255, 255, 255, 255};
         glGenTextures(1, &b->unit_tex);
         glBindTexture(GL_TEXTURE_2D, b->unit_tex);
