@@ -196,6 +196,7 @@ typedef struct dg_fluid3d_divergence {
 typedef struct dg_fluid3d_stats {
     long steps;                  /**< steps taken                                          */
     double step_seconds;         /**< host wall time of the last step (GPU: to submission) */
+    double pressure_seconds;     /**< of which the pressure solve (GPU: to submission)      */
     int iterations;              /**< Jacobi sweeps or V-cycles of the last solve           */
     int pressure_work;           /**< fine-grid sweep equivalents of the last solve         */
     int passes;                  /**< GPU: draws (slices x passes) of the last step (0 on CPU) */
