@@ -172,6 +172,19 @@ DG_API dg_result dg_volume_image_to_image(const dg_volume_image *img, const floa
 /** Root mean square difference over all four channels (0..1 scale). */
 DG_API dg_result dg_volume_image_rmse(const dg_volume_image *a, const dg_volume_image *b, double *out);
 
+/** Optional gradient lighting of the shear-warp renderers and the ray
+ *  caster: the density gradient serves as a surface normal n = -grad/|grad|
+ *  and the medium's colour is scaled by
+ *      shade = 1 + w (ambient + (1 - ambient) max(0, n . L) - 1),
+ *  L towards the light, w = min(1, |grad| h / (0.02 density_max)) (h the
+ *  smallest voxel size) so that homogeneous regions, which have no surface,
+ *  stay unshaded. Shear-warp shades the voxels (as in the paper), the ray
+ *  caster its samples. Emission is not shaded. */
+typedef struct dg_volume_gradient_light {
+    dg_vec3 direction;  /**< the way the light travels, world space; zero: off */
+    float ambient;      /**< 0..1 (default 0.3)                                */
+} dg_volume_gradient_light;
+
 /* ------------------------------------------------------------------------ */
 /* CPU shear-warp                                                            */
 /* ------------------------------------------------------------------------ */
@@ -187,6 +200,7 @@ typedef struct dg_shear_warp_desc {
      *  the paper; up to 4 for small volumes shown large). */
     float intermediate_scale;
     bool no_empty_skip;  /**< composite every voxel (for measurements)          */
+    dg_volume_gradient_light light; /**< optional gradient lighting         */
 } dg_shear_warp_desc;
 
 /** What the last render did. */
@@ -213,6 +227,8 @@ DG_API dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vo
                                           const dg_transfer_function *tf,
                                           const dg_volume_view *view, dg_volume_image *out);
 DG_API dg_result dg_shear_warp_get_info(const dg_shear_warp *sw, dg_shear_warp_info *out);
+/** Change the gradient lighting (NULL or a zero direction: off). */
+DG_API dg_result dg_shear_warp_set_light(dg_shear_warp *sw, const dg_volume_gradient_light *light);
 /** Copy the last intermediate (sheared) image, the "after shear" stage, into
  *  a newly allocated image (free with dg_volume_image_free). */
 DG_API dg_result dg_shear_warp_copy_intermediate(const dg_shear_warp *sw, dg_volume_image *out);
@@ -227,6 +243,7 @@ typedef struct dg_raycast_desc {
     float step;
     /** Opacity at which a ray stops (default 1: never, a reference). */
     float termination;
+    dg_volume_gradient_light light; /**< optional gradient lighting         */
 } dg_raycast_desc;
 
 /** Reference ray cast: per pixel, the exact transfer function on the
@@ -270,7 +287,8 @@ typedef struct dg_volume_renderer_desc {
     float step;
     /** Early ray termination opacity (default 0.99). */
     float termination;
-    /** CPU shear-warp options for DG_VOLUME_SHEAR_WARP_CPU. */
+    /** Shear-warp options for DG_VOLUME_SHEAR_WARP_CPU; its intermediate
+     *  scale and gradient light also serve DG_VOLUME_SHEAR_WARP_FIXED. */
     dg_shear_warp_desc shear_warp;
 } dg_volume_renderer_desc;
 

@@ -53,6 +53,9 @@ dg_result dg_volume_raycast_cpu(const dg_volume *vol, const dg_transfer_function
     dg_mat4 mvp;
     r = dgi_volume_mvp(vol, view, fn, &mvp);
     if (r != DG_OK) return r;
+    dgi_grad_light gl;
+    r = dgi_grad_light_resolve(desc ? &desc->light : NULL, &view->model, vol, tf, fn, &gl);
+    if (r != DG_OK) return r;
     double m[16], inv[16];
     for (int i = 0; i < 16; ++i) m[i] = mvp.m[i];
     if (!dgi_inverse4d(m, inv))
@@ -110,6 +113,21 @@ dg_result dg_volume_raycast_cpu(const dg_volume *vol, const dg_transfer_function
                 float dens = trilinear(vol->density, n, x, y, z);
                 float temp = emit ? trilinear(vol->temperature, n, x, y, z) : 0.0f;
                 dg_tf_sample smp = dg_transfer_function_eval(tf, dens, temp);
+                if (gl.on && smp.extinction > 0.0f) {
+                    /* gradient of the trilinear field, central differences of one voxel */
+                    float g[3];
+                    for (int a = 0; a < 3; ++a) {
+                        double o[3] = {0, 0, 0};
+                        o[a] = 1.0;
+                        float fp = trilinear(vol->density, n, x + o[0], y + o[1], z + o[2]);
+                        float fm = trilinear(vol->density, n, x - o[0], y - o[1], z - o[2]);
+                        g[a] = (float)((fmax(fp, 0.0) - fmax(fm, 0.0)) / (2.0 * sp[a]));
+                    }
+                    float sh = dgi_grad_shade(&gl, g[0], g[1], g[2]);
+                    smp.r *= sh;
+                    smp.g *= sh;
+                    smp.b *= sh;
+                }
                 double sigma = smp.extinction;
                 double a = -expm1(-sigma * h);
                 double w = sigma > 0.0 ? a / sigma : h;

@@ -74,8 +74,8 @@ static inline void bilerp4(const float *p00, const float *p01, float fu, float f
 struct dg_shear_warp {
     dg_shear_warp_desc desc;
     /* Encoded volume (slice order, one padding row and column per slice). */
-    float *enc_d, *enc_t;
-    size_t enc_cap, enc_t_cap;
+    float *enc_d, *enc_t, *enc_s; /* density, temperature, shade */
+    size_t enc_cap, enc_t_cap, enc_s_cap;
     int32_t *row_lo, *row_hi; /* per (slice, scanline); lo > hi: empty */
     size_t lo_cap, hi_cap;
     /* Intermediate image with a one-pixel zero border; stride width + 2. */
@@ -111,6 +111,10 @@ dg_result dg_shear_warp_create(const dg_shear_warp_desc *desc, dg_shear_warp **o
     if (!dgi_finite(d.intermediate_scale) || d.intermediate_scale < 0.25f || d.intermediate_scale > 4.0f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: intermediate_scale %g out of range [0.25,4]", fn,
                         (double)d.intermediate_scale);
+    dg_vec3 ld = d.light.direction;
+    if (!dgi_finite(ld.x) || !dgi_finite(ld.y) || !dgi_finite(ld.z) || !dgi_finite(d.light.ambient) ||
+        d.light.ambient < 0.0f || d.light.ambient > 1.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: gradient light direction or ambient (0..1) is invalid", fn);
     dg_shear_warp *sw = dgi_calloc(1, sizeof *sw);
     if (!sw) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     sw->desc = d;
@@ -118,10 +122,24 @@ dg_result dg_shear_warp_create(const dg_shear_warp_desc *desc, dg_shear_warp **o
     return DG_OK;
 }
 
+dg_result dg_shear_warp_set_light(dg_shear_warp *sw, const dg_volume_gradient_light *light) {
+    static const char *fn = "dg_shear_warp_set_light";
+    DGI_CHECK_ARG(sw != NULL, fn, "renderer is NULL");
+    dg_volume_gradient_light l;
+    memset(&l, 0, sizeof l);
+    if (light) l = *light;
+    if (!dgi_finite(l.direction.x) || !dgi_finite(l.direction.y) || !dgi_finite(l.direction.z) ||
+        !dgi_finite(l.ambient) || l.ambient < 0.0f || l.ambient > 1.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: direction or ambient (0..1) is invalid", fn);
+    sw->desc.light = l;
+    return DG_OK;
+}
+
 void dg_shear_warp_destroy(dg_shear_warp *sw) {
     if (!sw) return;
     free(sw->enc_d);
     free(sw->enc_t);
+    free(sw->enc_s);
     free(sw->row_lo);
     free(sw->row_hi);
     free(sw->inter);
@@ -256,6 +274,26 @@ static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const 
     return finite;
 }
 
+/* The voxels' gradient-light shade in slice order (same padded layout). */
+static void encode_shade(const dg_volume *vol, const dgi_shear_factor *f, const dgi_grad_light *g, float *dst) {
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    int pos[3];
+    for (int s = 0; s < n_k; ++s) {
+        float *sl = dst + (size_t)s * ss;
+        pos[f->k] = s;
+        for (int j = 0; j < n_j; ++j) {
+            pos[f->j] = j;
+            for (int i = 0; i < n_i; ++i) {
+                pos[f->i] = i;
+                sl[(size_t)j * rw + (size_t)i] = dgi_voxel_shade(vol, g, pos[0], pos[1], pos[2]);
+            }
+            sl[(size_t)j * rw + (size_t)n_i] = sl[(size_t)j * rw + (size_t)n_i - 1];
+        }
+        memcpy(sl + (size_t)n_j * rw, sl + (size_t)(n_j - 1) * rw, rw * sizeof(float));
+    }
+}
+
 /* ------------------------------------------------------------------------ */
 /* Classification tables                                                      */
 
@@ -288,6 +326,7 @@ static inline int32_t find_open(int32_t *next, int32_t p) {
 typedef struct row_job {
     const float *r0, *r1;     /* density scanlines (table positions)        */
     const float *t0, *t1;     /* temperature scanlines (emission only)      */
+    const float *s0, *s1;     /* shade scanlines (gradient light only)      */
     float fy;
     double x0, dx;
     int p_lo, p_hi;
@@ -337,8 +376,9 @@ static long composite_row_absorb(const row_job *J) {
     return samples;
 }
 
-static long composite_row_emit(const row_job *J) {
-    const float *r0 = J->r0, *r1 = J->r1, *t0 = J->t0, *t1 = J->t1;
+/* Emission and/or gradient shading (t0 / s0 NULL when off). */
+static long composite_row_general(const row_job *J) {
+    const float *r0 = J->r0, *r1 = J->r1, *t0 = J->t0, *t1 = J->t1, *s0 = J->s0, *s1 = J->s1;
     const float fy = J->fy, xmax = J->xmax, term = J->term, thr_d = J->thr_d, thr_t = J->thr_t;
     const float dx = (float)J->dx;
     const double x0 = J->x0;
@@ -361,23 +401,35 @@ static long composite_row_emit(const row_job *J) {
         float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
         float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
         float d = a + fy * (b - a);
-        float c = t0[xi] + fx * (t0[xi + 1] - t0[xi]);
-        float e = t1[xi] + fx * (t1[xi + 1] - t1[xi]);
-        float tt = c + fy * (e - c);
+        float tt = -1.0f;
+        if (t0) {
+            float c = t0[xi] + fx * (t0[xi + 1] - t0[xi]);
+            float e = t1[xi] + fx * (t1[xi + 1] - t1[xi]);
+            tt = c + fy * (e - c);
+        }
         ++samples;
         if (d <= thr_d && tt <= thr_t) continue;
         int ti = (int)d;
         float tf = d - (float)ti;
         const float *T = tab + (size_t)level[p] * lev_stride + (size_t)ti * 4;
-        const float *Wt = wtab + (size_t)level[p] * wlev_stride + (size_t)ti;
-        float w = Wt[0] + tf * (Wt[1] - Wt[0]);
-        int ei = (int)tt;
-        float ef = tt - (float)ei;
-        const float *E = etab + (size_t)ei * 4;
-        float v[4], em[4];
+        float v[4];
         lerp4(T, T + 4, tf, v);
-        lerp4(E, E + 4, ef, em);
-        for (int c = 0; c < 3; ++c) v[c] += w * em[c];
+        if (s0) {
+            float c = s0[xi] + fx * (s0[xi + 1] - s0[xi]);
+            float e = s1[xi] + fx * (s1[xi + 1] - s1[xi]);
+            float sh = c + fy * (e - c);
+            for (int k = 0; k < 3; ++k) v[k] *= sh;
+        }
+        if (t0) {
+            const float *Wt = wtab + (size_t)level[p] * wlev_stride + (size_t)ti;
+            float w = Wt[0] + tf * (Wt[1] - Wt[0]);
+            int ei = (int)tt;
+            float ef = tt - (float)ei;
+            const float *E = etab + (size_t)ei * 4;
+            float em[4];
+            lerp4(E, E + 4, ef, em);
+            for (int k = 0; k < 3; ++k) v[k] += w * em[k];
+        }
         if (under4(pix + (size_t)p * 4, v) >= term) next[p] = p + 1;
     }
     return samples;
@@ -508,6 +560,9 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     if (r != DG_OK) return r;
     const bool emit = tf->has_emission && vol->temperature != NULL;
     const bool skip = !sw->desc.no_empty_skip;
+    dgi_grad_light glight;
+    r = dgi_grad_light_resolve(&sw->desc.light, &view->model, vol, tf, fn, &glight);
+    if (r != DG_OK) return r;
     dg_shear_warp_info *info = &sw->info;
     memset(info, 0, sizeof *info);
     double t_start = dg_time_seconds();
@@ -519,6 +574,7 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     bool ok = true;
     RESERVE(sw->enc_d, sw->enc_cap, enc_count, ok);
     if (emit) RESERVE(sw->enc_t, sw->enc_t_cap, enc_count, ok);
+    if (glight.on) RESERVE(sw->enc_s, sw->enc_s_cap, enc_count, ok);
     RESERVE(sw->row_lo, sw->lo_cap, rows, ok);
     RESERVE(sw->row_hi, sw->hi_cap, rows, ok);
     if (!ok)
@@ -537,6 +593,7 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     if (emit && !encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
                               top / (td->temperature_max - td->temperature_min), thr_t, sw->row_lo, sw->row_hi))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
+    if (glight.on) encode_shade(vol, f, &glight, sw->enc_s);
     double t_encoded = dg_time_seconds();
 
     /* Intermediate image, skip links, step levels. */
@@ -627,6 +684,7 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
         possible += (double)(p_box_hi - p_box_lo + 1) * (double)(q_box_hi - q_box_lo + 1);
         const float *slice = sw->enc_d + (size_t)s * ss;
         const float *tslice = emit ? sw->enc_t + (size_t)s * ss : NULL;
+        const float *sslice = glight.on ? sw->enc_s + (size_t)s * ss : NULL;
         const int32_t *lo = sw->row_lo + (size_t)s * (size_t)n_j, *hi = sw->row_hi + (size_t)s * (size_t)n_j;
         J.x0 = x0;
         J.dx = dx;
@@ -651,12 +709,16 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
                 J.t0 = tslice + (size_t)yi * rw;
                 J.t1 = J.t0 + rw;
             }
+            if (sslice) {
+                J.s0 = sslice + (size_t)yi * rw;
+                J.s1 = J.s0 + rw;
+            }
             J.p_lo = p_lo;
             J.p_hi = p_hi;
             J.pix = sw->inter + (((size_t)q + 1) * istride + 1) * 4;
             J.next = sw->next + (size_t)q * ((size_t)W + 1);
             J.level = sw->level + (size_t)q * (size_t)W;
-            samples += (double)(emit ? composite_row_emit(&J) : composite_row_absorb(&J));
+            samples += (double)(emit || sslice ? composite_row_general(&J) : composite_row_absorb(&J));
         }
     }
     double t_composited = dg_time_seconds();

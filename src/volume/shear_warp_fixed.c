@@ -193,7 +193,7 @@ static inline float dither_at(int i, int j, int s) {
 /* Classify slice s into f->rgba (tex_w x tex_h, edge replicated into the
  * padding); false when the slice is empty. */
 static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_transfer_function *tf,
-                           const dgi_shear_factor *fa, int s, bool emit) {
+                           const dgi_shear_factor *fa, int s, bool emit, const dgi_grad_light *gl) {
     const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
     const size_t si = st[fa->i], sj = st[fa->j], sk = st[fa->k];
     const dg_transfer_function_desc *d = &tf->desc;
@@ -213,6 +213,14 @@ static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_trans
             const float *T = f->tab + (size_t)e * 4;
             float v[4];
             for (int c = 0; c < 4; ++c) v[c] = T[c] + t * (T[c + 4] - T[c]);
+            if (gl->on && v[3] > 0.0f) {
+                int pos[3];
+                pos[fa->i] = i;
+                pos[fa->j] = j;
+                pos[fa->k] = s;
+                float sh = dgi_voxel_shade(vol, gl, pos[0], pos[1], pos[2]);
+                for (int c = 0; c < 3; ++c) v[c] *= sh;
+            }
             if (emit) {
                 float y = (tsrc[(size_t)i * si] - toff) * tsc;
                 y = y > 0.0f ? (y < top ? y : top) : 0.0f;
@@ -369,6 +377,9 @@ dg_result dgi_fixed_sw_draw(dg_volume_renderer *r, const dg_volume *vol, const d
     if (scale == 0.0f) scale = 1.0f;
     if (!dgi_finite(scale) || scale < 0.25f || scale > 4.0f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: intermediate_scale %g out of range [0.25,4]", fn, (double)scale);
+    dgi_grad_light gl;
+    dg_result lres = dgi_grad_light_resolve(&r->desc.shear_warp.light, &fr->model, vol, tf, fn, &gl);
+    if (lres != DG_OK) return lres;
     dgi_shear_factor fa;
     int max_inter = ctx->caps.max_texture_size < 4096 ? ctx->caps.max_texture_size : 4096;
     dg_result res = dgi_shear_factor_compute(vol, &fr->voxel_to_clip, scale, max_inter, fn, &fa);
@@ -385,7 +396,7 @@ dg_result dgi_fixed_sw_draw(dg_volume_renderer *r, const dg_volume *vol, const d
 
     /* classify and upload the slices */
     for (int s = 0; s < fa.n_k; ++s) {
-        f->slice_used[s] = classify_slice(f, vol, tf, &fa, s, emit);
+        f->slice_used[s] = classify_slice(f, vol, tf, &fa, s, emit, &gl);
         if (!f->slice_used[s]) continue;
         glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f->tex_w, f->tex_h, GL_RGBA, GL_UNSIGNED_BYTE, f->rgba);

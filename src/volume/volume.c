@@ -130,6 +130,54 @@ dg_result dgi_volume_check(const dg_volume *vol, const char *fn) {
 }
 
 /* ------------------------------------------------------------------------ */
+/* Gradient lighting                                                          */
+
+dg_result dgi_grad_light_resolve(const dg_volume_gradient_light *l, const dg_mat4 *model, const dg_volume *vol,
+                                 const dg_transfer_function *tf, const char *fn, dgi_grad_light *out) {
+    memset(out, 0, sizeof *out);
+    if (!l) return DG_OK;
+    dg_vec3 d = l->direction;
+    if (!dgi_finite(d.x) || !dgi_finite(d.y) || !dgi_finite(d.z) || !dgi_finite(l->ambient) || l->ambient < 0.0f ||
+        l->ambient > 1.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: gradient light direction or ambient (0..1) is invalid", fn);
+    if (dg_vec3_length(d) == 0.0f) return DG_OK;
+    dg_mat4 m = model && !dgi_mat4_is_zero(model) ? *model : dg_mat4_identity(), inv;
+    if (!dg_mat4_inverse(m, &inv)) inv = dg_mat4_identity();
+    dg_vec3 t = dg_vec3_normalize(dg_mat4_transform_dir(inv, dg_vec3_scale(d, -1.0f)));
+    out->on = true;
+    out->to_light[0] = t.x;
+    out->to_light[1] = t.y;
+    out->to_light[2] = t.z;
+    out->ambient = l->ambient == 0.0f ? 0.3f : l->ambient;
+    float h = fminf(fminf(vol->spacing[0], vol->spacing[1]), vol->spacing[2]);
+    out->wscale = h / (0.02f * tf->desc.density_max);
+    return DG_OK;
+}
+
+float dgi_voxel_shade(const dg_volume *vol, const dgi_grad_light *g, int x, int y, int z) {
+    const int *n = vol->n;
+    const size_t sy = (size_t)n[0], sz = (size_t)n[0] * (size_t)n[1];
+    const int p[3] = {x, y, z};
+    float gr[3];
+    for (int a = 0; a < 3; ++a) {
+        int lo = p[a] > 0 ? p[a] - 1 : 0, hi = p[a] < n[a] - 1 ? p[a] + 1 : n[a] - 1;
+        if (lo == hi) {
+            gr[a] = 0.0f;
+            continue;
+        }
+        int q0[3] = {x, y, z}, q1[3] = {x, y, z};
+        q0[a] = lo;
+        q1[a] = hi;
+        float v0 = vol->density[(size_t)q0[0] + (size_t)q0[1] * sy + (size_t)q0[2] * sz];
+        float v1 = vol->density[(size_t)q1[0] + (size_t)q1[1] * sy + (size_t)q1[2] * sz];
+        v0 = v0 > 0.0f ? v0 : 0.0f;
+        v1 = v1 > 0.0f ? v1 : 0.0f;
+        gr[a] = (v1 - v0) / ((float)(hi - lo) * vol->spacing[a]);
+    }
+    return dgi_grad_shade(g, gr[0], gr[1], gr[2]);
+}
+
+/* ------------------------------------------------------------------------ */
 /* Float images                                                               */
 
 dg_result dg_volume_image_alloc(int width, int height, dg_volume_image *out) {

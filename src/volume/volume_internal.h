@@ -5,6 +5,8 @@
 #include "core/internal.h"
 #include "dmgl/volume.h"
 
+#include <math.h>
+
 struct dg_volume {
     int n[3];
     float spacing[3];
@@ -32,6 +34,30 @@ struct dg_transfer_function {
     int zero_emission_entries;
     bool has_emission;
 };
+
+/* Gradient lighting resolved for one volume and view (see dmgl/volume.h). */
+typedef struct dgi_grad_light {
+    bool on;
+    float to_light[3]; /* object space, unit */
+    float ambient;
+    float wscale;      /* |grad| (per object unit) -> weight */
+} dgi_grad_light;
+dg_result dgi_grad_light_resolve(const dg_volume_gradient_light *l, const dg_mat4 *model, const dg_volume *vol,
+                                 const dg_transfer_function *tf, const char *fn, dgi_grad_light *out);
+/* shade of a gradient given in object units */
+static inline float dgi_grad_shade(const dgi_grad_light *g, float gx, float gy, float gz) {
+    float m2 = gx * gx + gy * gy + gz * gz;
+    if (!(m2 > 0.0f)) return 1.0f;
+    float m = sqrtf(m2);
+    float ndl = -(gx * g->to_light[0] + gy * g->to_light[1] + gz * g->to_light[2]) / m;
+    float lam = g->ambient + (1.0f - g->ambient) * (ndl > 0.0f ? ndl : 0.0f);
+    float w = m * g->wscale;
+    w = w < 1.0f ? w : 1.0f;
+    return 1.0f + w * (lam - 1.0f);
+}
+/* shade of voxel (x, y, z): central differences of the density, clamped at
+ * the faces, negative densities read as zero */
+float dgi_voxel_shade(const dg_volume *vol, const dgi_grad_light *g, int x, int y, int z);
 
 /* Validate a volume for rendering: fields present. */
 dg_result dgi_volume_check(const dg_volume *vol, const char *fn);

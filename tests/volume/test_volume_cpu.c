@@ -30,7 +30,7 @@ static void check_cube(const char *what, dg_volume *cube, const dg_transfer_func
         DGT_CHECK_OK(dg_shear_warp_get_info(sw, &info));
         axis = info.principal_axis;
     } else {
-        dg_raycast_desc rd = {0.25f, 1.0f};
+        dg_raycast_desc rd = {.step = 0.25f, .termination = 1.0f};
         DGT_CHECK_OK(dg_volume_raycast_cpu(cube, tf, view, &rd, &img));
     }
     int checked = 0, bad = 0;
@@ -101,7 +101,7 @@ static void test_against_raycast(void) {
         bool persp = v % 2 == 1;
         dg_volume_view view = vt_orbit_view(yaw, pitch, 2.6f, persp);
         DGT_CHECK_OK(dg_shear_warp_render_cpu(sw, vol, tf, &view, &a));
-        dg_raycast_desc rd = {0.1f, 1.0f};
+        dg_raycast_desc rd = {.step = 0.1f, .termination = 1.0f};
         DGT_CHECK_OK(dg_volume_raycast_cpu(vol, tf, &view, &rd, &b));
         double rmse = 1.0;
         DGT_CHECK_OK(dg_volume_image_rmse(&a, &b, &rmse));
@@ -111,7 +111,7 @@ static void test_against_raycast(void) {
         if (rmse > worst) worst = rmse;
         if (v == 0) {
             /* the reference has converged: halving its step changes < 0.001 */
-            dg_raycast_desc fine = {0.05f, 1.0f};
+            dg_raycast_desc fine = {.step = 0.05f, .termination = 1.0f};
             DGT_CHECK_OK(dg_volume_raycast_cpu(vol, tf, &view, &fine, &c));
             double conv = 1.0;
             DGT_CHECK_OK(dg_volume_image_rmse(&b, &c, &conv));
@@ -135,7 +135,7 @@ static void test_against_raycast(void) {
     dg_volume_image_free(&inter);
 
     /* skipping empty runs and early termination change nothing visible */
-    dg_shear_warp_desc sd = {1.0f, 1.0f, true};
+    dg_shear_warp_desc sd = {.termination = 1.0f, .intermediate_scale = 1.0f, .no_empty_skip = true};
     dg_shear_warp *full = NULL;
     DGT_CHECK_OK(dg_shear_warp_create(&sd, &full));
     dg_volume_view view = vt_orbit_view(0.8f, 0.4f, 2.6f, false);
@@ -173,7 +173,7 @@ static void test_fire(void) {
     DGT_CHECK_OK(dg_volume_image_alloc(48, 48, &b));
     dg_volume_view view = vt_orbit_view(0.5f, 0.3f, 2.6f, true);
     DGT_CHECK_OK(dg_shear_warp_render_cpu(sw, vol, tf, &view, &a));
-    dg_raycast_desc rd = {0.1f, 1.0f};
+    dg_raycast_desc rd = {.step = 0.1f, .termination = 1.0f};
     DGT_CHECK_OK(dg_volume_raycast_cpu(vol, tf, &view, &rd, &b));
     double rmse = 1.0, red = 0.0;
     DGT_CHECK_OK(dg_volume_image_rmse(&a, &b, &rmse));
@@ -247,6 +247,76 @@ static void test_thin_smoke(void) {
     dg_shear_warp_destroy(sw);
     dg_transfer_function_destroy(tf);
     dg_volume_destroy(cube);
+}
+
+/* Gradient lighting: a uniform volume has no gradient, so lighting leaves it
+ * unchanged (exactly); on smooth smoke lit from +x the side facing the light
+ * brightens relative to the other, and shear-warp (shaded voxels) agrees with
+ * the ray cast (shaded samples) within RMSE 0.01. */
+static void test_gradient_light(void) {
+    dg_transfer_function_desc td = dg_transfer_function_smoke(6.0f);
+    dg_transfer_function *tf = NULL;
+    DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
+    dg_volume_gradient_light light = {dg_v3(-1.0f, 0.0f, 0.0f), 0.2f};
+    dg_shear_warp_desc sd = {.light = light};
+    dg_shear_warp *lit = NULL, *plain = NULL;
+    DGT_CHECK_OK(dg_shear_warp_create(&sd, &lit));
+    DGT_CHECK_OK(dg_shear_warp_create(NULL, &plain));
+    const int W = 48, H = 48;
+    dg_volume_image a, b, c;
+    DGT_CHECK_OK(dg_volume_image_alloc(W, H, &a));
+    DGT_CHECK_OK(dg_volume_image_alloc(W, H, &b));
+    DGT_CHECK_OK(dg_volume_image_alloc(W, H, &c));
+    dg_volume_view view = vt_orbit_view(0.0f, 0.0f, 3.0f, false);
+
+    dg_volume *cube = vt_uniform_cube(12, 1.0f);
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(lit, cube, tf, &view, &a));
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(plain, cube, tf, &view, &b));
+    double d = 1.0;
+    DGT_CHECK_OK(dg_volume_image_rmse(&a, &b, &d));
+    DGT_CHECK_MSG(d < 1e-6, "lighting changed a uniform cube: RMSE %.2g", d);
+    dg_volume_destroy(cube);
+
+    dg_volume *vol = vt_blobs(24, 24, 24, false, 21u);
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(lit, vol, tf, &view, &a));
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(plain, vol, tf, &view, &b));
+    dg_raycast_desc rd = {.step = 0.1f, .termination = 1.0f, .light = light};
+    DGT_CHECK_OK(dg_volume_raycast_cpu(vol, tf, &view, &rd, &c));
+    DGT_CHECK_OK(dg_volume_image_rmse(&a, &b, &d));
+    DGT_CHECK_MSG(d > 0.02, "lighting has no visible effect (RMSE %.4f)", d);
+    DGT_CHECK_OK(dg_volume_image_rmse(&a, &c, &d));
+    DGT_CHECK_MSG(d < 0.01, "lit shear-warp vs lit ray cast: RMSE %.4f", d);
+    printf("gradient light: shear-warp vs ray cast RMSE %.4f\n", d);
+    /* brightness ratio lit / unlit, right (facing the light) vs left half */
+    double ratio[2] = {0, 0}, wsum[2] = {0, 0};
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            size_t i = ((size_t)y * W + x) * 4;
+            if (b.rgba[i] < 0.05f) continue;
+            int side = x >= W / 2;
+            ratio[side] += a.rgba[i] / b.rgba[i];
+            wsum[side] += 1.0;
+        }
+    DGT_CHECK(wsum[0] > 0 && wsum[1] > 0);
+    if (wsum[0] > 0 && wsum[1] > 0)
+        DGT_CHECK_MSG(ratio[1] / wsum[1] > ratio[0] / wsum[0] + 0.05, "lit side %.3f vs far side %.3f",
+                      ratio[1] / wsum[1], ratio[0] / wsum[0]);
+    dg_volume_gradient_light bad = {dg_v3(0, -1, 0), 2.0f};
+    DGT_CHECK_ERR(dg_shear_warp_set_light(lit, &bad), DG_ERR_INVALID_ARGUMENT);
+    bad.ambient = 0.5f;
+    bad.direction.x = NAN;
+    DGT_CHECK_ERR(dg_shear_warp_set_light(lit, &bad), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_OK(dg_shear_warp_set_light(lit, NULL));
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(lit, vol, tf, &view, &a));
+    DGT_CHECK_OK(dg_volume_image_rmse(&a, &b, &d));
+    DGT_CHECK_MSG(d < 1e-7, "light off again: RMSE %.2g", d);
+    dg_volume_destroy(vol);
+    dg_volume_image_free(&a);
+    dg_volume_image_free(&b);
+    dg_volume_image_free(&c);
+    dg_shear_warp_destroy(lit);
+    dg_shear_warp_destroy(plain);
+    dg_transfer_function_destroy(tf);
 }
 
 static void test_bad_input(void) {
@@ -323,9 +393,9 @@ static void test_bad_input(void) {
     DGT_CHECK_ERR(dg_shear_warp_render_cpu(sw, vol, tf, &view, NULL), DG_ERR_INVALID_ARGUMENT);
     dg_volume_image empty = {0, 0, NULL};
     DGT_CHECK_ERR(dg_shear_warp_render_cpu(sw, vol, tf, &view, &empty), DG_ERR_INVALID_ARGUMENT);
-    dg_raycast_desc rd = {-1.0f, 0.0f};
+    dg_raycast_desc rd = {.step = -1.0f, .termination = 0.0f};
     DGT_CHECK_ERR(dg_volume_raycast_cpu(vol, tf, &view, &rd, &img), DG_ERR_INVALID_ARGUMENT);
-    dg_shear_warp_desc sd = {2.0f, 0.0f, false};
+    dg_shear_warp_desc sd = {.termination = 2.0f, .intermediate_scale = 0.0f, .no_empty_skip = false};
     dg_shear_warp *sw2 = NULL;
     DGT_CHECK_ERR(dg_shear_warp_create(&sd, &sw2), DG_ERR_INVALID_ARGUMENT);
     sd.termination = 0.0f;
@@ -379,6 +449,7 @@ int main(int argc, char **argv) {
     test_thin_smoke();
     test_against_raycast();
     test_fire();
+    test_gradient_light();
     test_bad_input();
     return dgt_end();
 }

@@ -60,9 +60,10 @@ static void save(const dg_volume_image *img, const char *name) {
 }
 
 /* exp(-sigma L) through the uniform cube, as in the CPU test. Tolerance 2 %
- * of T; es1 blends in 8 bits: there the bound adds the rounding of the
- * result (0.5/255 of opacity) and of 16 slices' opacities (16 x 0.5/255
- * relative to their transmittance), which the test states. */
+ * of T; es1 composites in 8 bits: there the bound adds the rounding of the
+ * result (0.5/255 of opacity) and of the 16 slices' blends (16 x 0.5/255
+ * relative to T; the slices' own 8-bit opacities are dithered, so their
+ * rounding averages out along a ray). */
 static void test_uniform_cube(void) {
     dg_volume *cube = vt_uniform_cube(16, 1.0f);
     const float sigma = 1.5f;
@@ -124,9 +125,9 @@ static void test_uniform_cube(void) {
  * smooth smoke and of fire. Stated tolerances (RMSE, 0..1 scale):
  *  - ray marching (es2/es3): 0.012; the two sample the same field
  *    differently (trilinear at half-voxel steps vs bilinear on slices, a
- *    half-float volume texture), measured about 0.004;
+ *    half-float volume texture), measured 0.005 on llvmpipe;
  *  - fixed shear-warp (es1): 0.015; the same algorithm with 8-bit slices
- *    and blending and pre-classification, measured about 0.006;
+ *    and blending and pre-classification, measured 0.002;
  *  - the CPU shear-warp drawn as a quad: 0.002 (float) / 0.003 (8-bit). */
 static void test_against_cpu(void) {
     dg_volume *smoke = vt_blobs(20, 20, 20, false, 11u);
@@ -292,6 +293,40 @@ static void test_light(void) {
     dg_volume_destroy(cube);
 }
 
+/* es1: the fixed shear-warp with gradient lighting against the CPU one
+ * with the same light (RMSE 0.015, as unlit). */
+static void test_fixed_gradient_light(void) {
+    if (!is_es1()) return;
+    dg_volume *vol = vt_blobs(20, 20, 20, false, 17u);
+    dg_transfer_function_desc td = dg_transfer_function_smoke(6.0f);
+    dg_transfer_function *tf = NULL;
+    DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
+    dg_volume_renderer_desc rd;
+    memset(&rd, 0, sizeof rd);
+    rd.shear_warp.light.direction = dg_v3(-1.0f, -0.5f, 0.0f);
+    dg_volume_renderer *r = NULL;
+    DGT_CHECK_OK(dg_volume_renderer_create(g_ctx, &rd, &r));
+    dg_shear_warp *sw = NULL;
+    DGT_CHECK_OK(dg_shear_warp_create(&rd.shear_warp, &sw));
+    dg_volume_image img, cpu;
+    DGT_CHECK_OK(dg_volume_image_alloc(W, H, &img));
+    DGT_CHECK_OK(dg_volume_image_alloc(W, H, &cpu));
+    dg_volume_view view = vt_orbit_view(0.7f, 0.3f, 2.6f, false);
+    begin();
+    if (r) DGT_CHECK_OK(dg_volume_renderer_draw(r, vol, tf, &view, NULL));
+    read_back(&img);
+    DGT_CHECK_OK(dg_shear_warp_render_cpu(sw, vol, tf, &view, &cpu));
+    double rmse = 1.0;
+    DGT_CHECK_OK(dg_volume_image_rmse(&img, &cpu, &rmse));
+    DGT_CHECK_MSG(rmse <= 0.015, "lit fixed vs lit CPU shear-warp: RMSE %.4f", rmse);
+    dg_volume_image_free(&img);
+    dg_volume_image_free(&cpu);
+    dg_shear_warp_destroy(sw);
+    dg_volume_renderer_destroy(r);
+    dg_transfer_function_destroy(tf);
+    dg_volume_destroy(vol);
+}
+
 static void test_bad_input(void) {
     dg_volume_renderer *r = NULL;
     dg_volume_renderer_desc d;
@@ -375,6 +410,7 @@ int main(int argc, char **argv) {
         test_against_cpu();
         test_depth();
         test_light();
+        test_fixed_gradient_light();
         test_bad_input();
         dg_render_target_destroy(g_rt);
     }

@@ -15,6 +15,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+/* CPU time of this thread: the work of one core, whatever else the machine
+ * runs (wall time is reported as well). */
+static double thread_seconds(void) {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+#endif
+    return dg_time_seconds();
+}
 
 #define NSIZES 3
 #define NOUT 2
@@ -90,19 +101,20 @@ static double bench_cpu(dgb_bench *b, const src_frames *src, dg_volume *vol, con
         return -1.0;
     }
     int total = dgb_warmup(b) + dgb_frames(b);
-    double t[256], enc[256], comp[256], warp[256];
+    double t[256], cpu[256], enc[256], comp[256], warp[256];
     int timed = 0;
     for (int f = 0; f < total && timed < 256; ++f) {
         dg_volume_set_density(vol, src->frames[f % NFRAMES_SRC]); /* not timed: the solver's part */
         dg_volume_view view = frame_view(f, false);
-        double t0 = dg_time_seconds();
+        double c0 = thread_seconds(), t0 = dg_time_seconds();
         dg_result r = dg_shear_warp_render_cpu(sw, vol, tf, &view, &img);
-        double t1 = dg_time_seconds();
+        double t1 = dg_time_seconds(), c1 = thread_seconds();
         if (r != DG_OK) break;
         if (f < dgb_warmup(b)) continue;
         dg_shear_warp_info info;
         dg_shear_warp_get_info(sw, &info);
         t[timed] = (t1 - t0) * 1e3;
+        cpu[timed] = (c1 - c0) * 1e3;
         enc[timed] = info.encode_ms;
         comp[timed] = info.composite_ms;
         warp[timed] = info.warp_ms;
@@ -115,6 +127,7 @@ static double bench_cpu(dgb_bench *b, const src_frames *src, dg_volume *vol, con
         med = dgb_median(t, timed);
         dgb_row(b, "volume", cname, "cpu", "frame_time", med, "ms");
         dgb_row(b, "volume", cname, "cpu", "fps", 1e3 / med, "frames/s");
+        dgb_row(b, "volume", cname, "cpu", "thread_cpu_time", dgb_median(cpu, timed), "ms");
         dgb_row(b, "volume", cname, "cpu", "encode_time", dgb_median(enc, timed), "ms");
         dgb_row(b, "volume", cname, "cpu", "composite_time", dgb_median(comp, timed), "ms");
         dgb_row(b, "volume", cname, "cpu", "warp_time", dgb_median(warp, timed), "ms");
@@ -125,7 +138,7 @@ static double bench_cpu(dgb_bench *b, const src_frames *src, dg_volume *vol, con
         if (dg_volume_image_alloc(w, w, &ref) == DG_OK) {
             dg_volume_view view = frame_view(7, false);
             dg_volume_set_density(vol, src->frames[1]);
-            dg_raycast_desc rd = {0.1f, 1.0f};
+            dg_raycast_desc rd = {.step = 0.1f, .termination = 1.0f};
             double rmse = -1.0;
             if (dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK &&
                 dg_volume_raycast_cpu(vol, tf, &view, &rd, &ref) == DG_OK && dg_volume_image_rmse(&img, &ref, &rmse) == DG_OK)
