@@ -41,6 +41,16 @@
  *       camera), one indexed draw; glFog does the fog, GL_ALPHA_TEST the
  *       alpha test. Corners are recomputed only when the camera (the part
  *       of it the mode depends on) or the data changed.
+ *   Point sprites (ES 2 and ES 3, screen-aligned batches): one point per
+ *       billboard, sized to the bounding square of its rotated rectangle;
+ *       the fragment shader maps gl_PointCoord back into the rectangle and
+ *       discards the rest, so coverage and texture coordinates are those of
+ *       the quad. A guard-band viewport (scissored to the real one) keeps
+ *       points whose centre is just off screen, which GL would drop whole.
+ *       Used when every visible billboard fits the largest point size
+ *       (255 px on llvmpipe) and the projection has no skew; otherwise the
+ *       batch is drawn as quads. dg_billboard_stats.point_sprites tells.
+ *       Points cost llvmpipe about half of what two triangles do.
  * On every pipeline only the billboards that changed since the last draw are
  * re-uploaded when the order is unchanged. Batches above 16,384 billboards
  * need 32-bit indices (OES_element_index_uint on ES 1.1 / 2.0) where the
@@ -94,7 +104,9 @@ typedef struct dg_billboard_data {
     dg_vec2 size;              /**< every billboard's size when sizes is NULL        */
     const float *rotations;    /**< radians, counter-clockwise; NULL: 0              */
     const dg_vec4 *colors;     /**< RGBA tint, clamped to 0..1; NULL: opaque white   */
-    const dg_vec4 *uv_rects;   /**< (u0, v0, u1, v1) texture rectangle; NULL: (0,0,1,1) */
+    const dg_vec4 *uv_rects;   /**< (u0, v0, u1, v1) texture rectangle; NULL: uv_rect  */
+    dg_vec4 uv_rect;           /**< every billboard's rectangle when uv_rects is NULL;
+                                    all zero: the whole texture (0,0,1,1)             */
 } dg_billboard_data;
 
 typedef struct dg_billboard_draw_desc {
@@ -113,6 +125,7 @@ typedef struct dg_billboard_stats {
     int billboards;            /**< billboards drawn by the last draw                 */
     int rewritten;             /**< billboards whose GPU data the last draw rewrote   */
     bool sorted;               /**< the last draw sorted (or reused a sorted order)   */
+    bool point_sprites;        /**< the last draw used point sprites (see above)      */
     long long total_draw_calls;/**< since the batch was created                       */
 } dg_billboard_stats;
 

@@ -51,7 +51,7 @@ typedef struct bb_vert_fixed {
     uint8_t color[4];
 } bb_vert_fixed;
 
-#define BB_PROGRAMS 32
+#define BB_PROGRAMS 256
 #define BB_USHORT_QUADS 16384 /* 4 * 16384 vertices fit 16-bit indices */
 
 /* What the corners depend on, per draw. */
@@ -84,8 +84,10 @@ struct dg_billboard_batch {
     int order_count;
 
     /* What the GPU buffers hold. */
-    GLuint vbo, ibo, corner_vbo, sorted_ibo;
-    bool gpu_sorted;        /* instances / ES 1.1 vertices / ES 2 indices in sorted order */
+    GLuint vbo, ibo, corner_vbo, sorted_ibo, point_ibo;
+    bool gpu_sorted;        /* instances / ES 1.1 vertices / ES 2 quad indices in sorted order */
+    bool point_ibo_valid;   /* ES 2: point_ibo holds order point_ibo_order_id           */
+    uint64_t point_ibo_order_id;
     uint64_t gpu_order_id;  /* which sorted order (order_id at upload)                   */
     uint64_t order_id;      /* bumped whenever the sorted order changes                   */
     float gpu_camera[24];   /* ES 1.1: the camera the corners were computed for           */
@@ -93,6 +95,15 @@ struct dg_billboard_batch {
 
     void *staging;
     size_t staging_size;
+
+    /* Point sprites (shader pipelines, screen-aligned). */
+    float max_point_size;
+    int max_viewport[2];
+    bool points_valid;
+    int points_fit;           /* 0 quads, 1 points, 2 square unrotated points */
+    float points_key[9];
+    uint64_t points_version;
+    int points_count;
 
     dgi_program programs[BB_PROGRAMS];
     bool program_ready[BB_PROGRAMS];
@@ -302,6 +313,7 @@ static void destroy_gl(dg_billboard_batch *b) {
     if (b->ibo) glDeleteBuffers(1, &b->ibo);
     if (b->corner_vbo) glDeleteBuffers(1, &b->corner_vbo);
     if (b->sorted_ibo) glDeleteBuffers(1, &b->sorted_ibo);
+    if (b->point_ibo) glDeleteBuffers(1, &b->point_ibo);
     for (int i = 0; i < BB_PROGRAMS; ++i)
         if (b->program_ready[i]) dgi_program_destroy(&b->programs[i]);
 }
@@ -410,6 +422,15 @@ dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_de
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     }
     glBindBuffer(GL_ARRAY_BUFFER, 0);
+    if (path != BB_FIXED) {
+        GLfloat range[2] = {1, 1};
+        GLint dims[2] = {0, 0};
+        glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+        b->max_point_size = range[1] > 4096 ? 4096 : range[1];
+        b->max_viewport[0] = dims[0];
+        b->max_viewport[1] = dims[1];
+    }
     r = dgi_gl_check_always(ctx, fn);
     if (r != DG_OK) {
         dg_billboard_batch_destroy(b);
@@ -426,6 +447,9 @@ static dg_result check_data(const dg_billboard_batch *b, int count, const dg_bil
     if (uniform_size)
         DGI_CHECK_ARG(dgi_finite(d->size.x) && dgi_finite(d->size.y) && d->size.x > 0 && d->size.y > 0, fn,
                       "data.sizes is NULL and data.size is not finite and > 0");
+    dg_vec4 u = d->uv_rect;
+    if (!d->uv_rects && !(dgi_finite(u.x) && dgi_finite(u.y) && dgi_finite(u.z) && dgi_finite(u.w)))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: data.uv_rect has NaN or Inf", fn);
     for (int i = 0; i < count; ++i) {
         if (!vec3_finite(d->positions[i]))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: position %d has NaN or Inf", fn, i);
@@ -453,6 +477,8 @@ static dg_result check_data(const dg_billboard_batch *b, int count, const dg_bil
 
 static void store_data(dg_billboard_batch *b, int first, int count, const dg_billboard_data *d) {
     bool axial = b->style.mode == DG_BILLBOARD_AXIAL;
+    dg_vec4 uv = d->uv_rect;
+    if (uv.x == 0 && uv.y == 0 && uv.z == 0 && uv.w == 0) uv = dg_v4(0, 0, 1, 1);
     for (int i = 0; i < count; ++i) {
         bb_rec *r = &b->recs[first + i];
         dg_vec3 p = d->positions[i];
@@ -472,8 +498,10 @@ static void store_data(dg_billboard_batch *b, int first, int count, const dg_bil
             r->uv[2] = u.z;
             r->uv[3] = u.w;
         } else {
-            r->uv[0] = r->uv[1] = 0.0f;
-            r->uv[2] = r->uv[3] = 1.0f;
+            r->uv[0] = uv.x;
+            r->uv[1] = uv.y;
+            r->uv[2] = uv.z;
+            r->uv[3] = uv.w;
         }
         if (d->colors) {
             dg_vec4 c = d->colors[i];
@@ -638,23 +666,58 @@ static dg_result ensure_sorted(dg_billboard_batch *b, const bb_camera *cam) {
 
 /* ---- shader pipelines ---------------------------------------------------------- */
 
+/* Quads (DG_BB_POINTS unset): the corner attribute a_uv picks the corner.
+ * Points (screen-aligned batches): one vertex per billboard; the point is
+ * the bounding square of the rotated rectangle and the fragment shader
+ * maps gl_PointCoord back into the rectangle, discarding what lies outside,
+ * so the covered pixels and texture coordinates are those of the quad. */
 static const char *k_bb_vs =
     "attribute vec3 a_position;  /* pivot, world */\n"
     "attribute vec4 a_extra0;    /* width, height, cos, sin */\n"
     "attribute vec4 a_extra1;    /* u0, v0, u1, v1 */\n"
     "attribute vec4 a_color;\n"
-    "attribute vec2 a_uv;        /* corner, 0 or 1 */\n"
     "uniform mat4 u_view;\n"
     "uniform mat4 u_proj;\n"
+    "uniform vec2 u_pivot;\n"
+    "uniform vec2 u_px_to_ndc;\n"
+    "varying vec4 v_color;\n"
+    "varying vec3 v_eye_pos;\n"
+    "#ifdef DG_BB_POINTS\n"
+    "uniform vec2 u_eye_per_px;  /* eye units per pixel at clip w = 1: 2 / (P00 W), 2 / (P11 H) */\n"
+    "uniform vec2 u_guard;       /* clip xy scale of the guard-band viewport */\n"
+    "varying vec4 v_rect;\n"
+    "varying vec4 v_shape;       /* width, height in pixels, cos, sin */\n"
+    "varying vec3 v_point;       /* point size, eye units per pixel (x, y) */\n"
+    "void main() {\n"
+    "    float c = a_extra0.z, s = a_extra0.w;\n"
+    "    vec2 off = -u_pivot * a_extra0.xy;  /* pivot to centre, billboard units */\n"
+    "    vec2 ro = vec2(c * off.x - s * off.y, s * off.x + c * off.y);\n"
+    "    vec4 eye = u_view * vec4(a_position, 1.0);\n"
+    "#ifdef DG_BB_PIXELS\n"
+    "    vec4 clip = u_proj * eye;\n"
+    "    clip.xy += ro * u_px_to_ndc * clip.w;\n"
+    "    vec2 size_px = a_extra0.xy;\n"
+    "#else\n"
+    "    eye.xy += ro;\n"
+    "    vec4 clip = u_proj * eye;\n"
+    "    vec2 size_px = a_extra0.xy / (u_eye_per_px * clip.w);\n"
+    "#endif\n"
+    "    float pt = max(abs(c) * size_px.x + abs(s) * size_px.y, abs(s) * size_px.x + abs(c) * size_px.y);\n"
+    "    gl_PointSize = pt;\n"
+    "    v_rect = a_extra1;\n"
+    "    v_shape = vec4(size_px, c, s);\n"
+    "    v_point = vec3(pt, u_eye_per_px * clip.w);\n"
+    "    v_color = a_color;\n"
+    "    v_eye_pos = eye.xyz;\n"
+    "    gl_Position = vec4(clip.xy * u_guard, clip.zw);\n"
+    "}\n"
+    "#else\n"
+    "attribute vec2 a_uv;        /* corner, 0 or 1 */\n"
     "uniform vec3 u_eye;\n"
     "uniform vec3 u_axis;\n"
     "uniform vec3 u_cam_right;   /* unit */\n"
     "uniform vec3 u_fallback;    /* axial: right when looking along the axis */\n"
-    "uniform vec2 u_pivot;\n"
-    "uniform vec2 u_px_to_ndc;\n"
     "varying vec2 v_uv;\n"
-    "varying vec4 v_color;\n"
-    "varying vec3 v_eye_pos;\n"
     "void main() {\n"
     "    vec2 l = (a_uv - 0.5 - u_pivot) * a_extra0.xy;\n"
     "    vec2 rl = vec2(a_extra0.z * l.x - a_extra0.w * l.y, a_extra0.w * l.x + a_extra0.z * l.y);\n"
@@ -690,12 +753,19 @@ static const char *k_bb_vs =
     "    v_eye_pos = eye.xyz;\n"
     "    gl_Position = u_proj * eye;\n"
     "#endif\n"
-    "}\n";
+    "}\n"
+    "#endif\n";
 
 static const char *k_bb_fs_head =
-    "varying vec2 v_uv;\n"
     "varying vec4 v_color;\n"
     "varying vec3 v_eye_pos;\n"
+    "#ifdef DG_BB_POINTS\n"
+    "varying vec4 v_rect;\n"
+    "varying vec4 v_shape;\n"
+    "varying vec3 v_point;\n"
+    "#else\n"
+    "varying vec2 v_uv;\n"
+    "#endif\n"
     "#ifdef DG_BB_TEXTURE\n"
     "uniform sampler2D u_texture;\n"
     "#endif\n"
@@ -704,38 +774,74 @@ static const char *k_bb_fs_head =
     "#endif\n";
 static const char *k_bb_fs_main =
     "void main() {\n"
+    "#ifdef DG_BB_POINTS\n"
+    "    vec2 q = vec2(gl_PointCoord.x - 0.5, 0.5 - gl_PointCoord.y); /* point units, y up */\n"
+    "#ifdef DG_BB_SQUARE\n"
+    "    vec2 l = q; /* square and unrotated: the point is the billboard */\n"
+    "#else\n"
+    "    vec2 qp = q * v_point.x; /* pixels */\n"
+    "    vec2 l = vec2(v_shape.z * qp.x + v_shape.w * qp.y, v_shape.z * qp.y - v_shape.w * qp.x) / v_shape.xy;\n"
+    "    if (abs(l.x) > 0.5 || abs(l.y) > 0.5) discard;\n"
+    "#endif\n"
+    "    vec2 v_uv = mix(v_rect.xy, v_rect.zw, l + 0.5);\n"
+    "#if defined(DG_FOG_VARIANT) && DG_FOG_VARIANT >= 3\n"
+    "    vec3 bb_eye_pos = v_eye_pos + vec3(q * v_point.x * v_point.yz, 0.0); /* radial fog: per fragment */\n"
+    "#else\n"
+    "    vec3 bb_eye_pos = v_eye_pos; /* depth is constant across a screen-aligned billboard */\n"
+    "#endif\n"
+    "#else\n"
+    "    vec3 bb_eye_pos = v_eye_pos;\n"
+    "#endif\n"
     "    vec4 color = v_color;\n"
     "#ifdef DG_BB_TEXTURE\n"
     "    color *= texture2D(u_texture, v_uv);\n"
     "#endif\n"
     "#ifdef DG_BB_ALPHA_TEST\n"
     "    if (color.a < u_alpha_ref) discard;\n"
+    "#endif\n"
+    "#ifdef DG_BB_PREMULTIPLIED\n"
+    "    float bb_alpha = color.a;\n"
+    "    color.rgb /= max(bb_alpha, 1e-4); /* fog the straight colour, then premultiply again */\n"
     "#endif\n";
+static const char *k_bb_fs_tail =
+    "#ifdef DG_BB_PREMULTIPLIED\n"
+    "    color.rgb *= bb_alpha;\n"
+    "#endif\n"
+    "    gl_FragColor = color;\n"
+    "}\n";
 
 /* Program slot: fog variant + 1 (0: no fog) in bits 0..2, texture bit 3,
- * alpha test bit 4. */
-static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool texture, bool alpha_test, dgi_program **out) {
-    int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0);
-    if (slot >= BB_PROGRAMS || fog_variant > 6) return dgi_fail(DG_ERR_STATE, "dg_billboard_batch_draw: unknown fog variant");
+ * alpha test bit 4, premultiplied fog bit 5, points in bits 6..7 (0 quads,
+ * 1 points, 2 points that are all square and unrotated). */
+static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool texture, bool alpha_test, int points,
+                             bool premultiplied, dgi_program **out) {
+    if (fog_variant < -1 || fog_variant > 6) return dgi_fail(DG_ERR_STATE, "dg_billboard_batch_draw: unknown fog variant");
+    bool premul_fog = premultiplied && fog_variant >= 0;
+    int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0) | (premul_fog ? 32 : 0) | (points << 6);
     if (!b->program_ready[slot]) {
-        char defines[256];
-        snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s", (int)b->style.mode,
+        char defines[512];
+        snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s%s%s", (int)b->style.mode,
                  b->style.size_in_pixels ? "#define DG_BB_PIXELS 1\n" : "", texture ? "#define DG_BB_TEXTURE 1\n" : "",
-                 alpha_test ? "#define DG_BB_ALPHA_TEST 1\n" : "");
-        char fog_defines[96] = "";
-        if (fog_variant >= 0)
-            snprintf(fog_defines, sizeof fog_defines, "#define DG_FEATURE_FOG 1\n#define DG_FOG_VARIANT %d\n", fog_variant);
-        strncat(defines, fog_defines, sizeof defines - strlen(defines) - 1);
+                 alpha_test ? "#define DG_BB_ALPHA_TEST 1\n" : "",
+                 points == 2 ? "#define DG_BB_POINTS 1\n#define DG_BB_SQUARE 1\n" : points ? "#define DG_BB_POINTS 1\n" : "",
+                 premul_fog ? "#define DG_BB_PREMULTIPLIED 1\n" : "");
+        if (fog_variant >= 0) {
+            size_t len = strlen(defines);
+            /* the fog snippet reads v_eye_pos: points give it per fragment */
+            snprintf(defines + len, sizeof defines - len, "#define DG_FEATURE_FOG 1\n#define DG_FOG_VARIANT %d\n",
+                     fog_variant);
+        }
         const dgi_shader_feature *fog = &dgi_shader_feature_fog;
-        size_t len = strlen(k_bb_fs_head) + strlen(k_bb_fs_main) + 64 +
-                     (fog_variant >= 0 ? strlen(fog->fs_decl ? fog->fs_decl : "") + strlen(fog->fs_final ? fog->fs_final : "") : 0);
+        const char *fog_decl = fog_variant >= 0 && fog->fs_decl ? fog->fs_decl : "";
+        const char *fog_final = fog_variant >= 0 && fog->fs_final ? fog->fs_final : "";
+        static const char *k_eye_alias = "#define v_eye_pos bb_eye_pos\n";
+        static const char *k_eye_unalias = "#undef v_eye_pos\n";
+        size_t len = strlen(k_bb_fs_head) + strlen(fog_decl) + strlen(k_bb_fs_main) + strlen(k_eye_alias) +
+                     strlen(fog_final) + strlen(k_eye_unalias) + strlen(k_bb_fs_tail) + 1;
         char *fs = malloc(len);
         if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
-        strcpy(fs, k_bb_fs_head);
-        if (fog_variant >= 0 && fog->fs_decl) strcat(fs, fog->fs_decl);
-        strcat(fs, k_bb_fs_main);
-        if (fog_variant >= 0 && fog->fs_final) strcat(fs, fog->fs_final);
-        strcat(fs, "    gl_FragColor = color;\n}\n");
+        snprintf(fs, len, "%s%s%s%s%s%s%s", k_bb_fs_head, fog_decl, k_bb_fs_main, k_eye_alias, fog_final, k_eye_unalias,
+                 k_bb_fs_tail);
         dg_result r = dgi_program_build(b->ctx, "billboard shader", k_bb_vs, fs, defines, &b->programs[slot]);
         free(fs);
         if (r != DG_OK) return r;
@@ -800,9 +906,53 @@ static void expand_recs(const bb_rec *recs, int first, int count, bb_vert_expand
     }
 }
 
+/* Can this draw use point sprites? Screen-aligned only, with a projection
+ * without skew (the point path converts sizes with P00 and P11) and square
+ * pixels, a viewport the guard band fits around, and every visible
+ * billboard's bounding square within the largest point size. The size scan
+ * is redone only when the camera or the data changed. */
+static int points_fit(dg_billboard_batch *b, const bb_camera *cam) {
+    if (b->style.mode != DG_BILLBOARD_SCREEN || b->max_point_size < 2.0f) return 0;
+    const float *P = cam->proj.m;
+    if (P[1] != 0 || P[2] != 0 || P[4] != 0 || P[6] != 0 || P[3] != 0 || P[7] != 0) return 0;
+    float ex = P[0] / cam->px_to_ndc[0], ey = P[5] / cam->px_to_ndc[1]; /* pixels per eye unit at w = 1 */
+    if (!(ex > 0) || !(ey > 0) || fabsf(ex - ey) > 1e-4f * ex) return 0;
+    int margin = (int)ceilf(b->max_point_size * 0.5f) + 1;
+    const dg_context *ctx = b->ctx;
+    if (ctx->viewport[2] + 2 * margin > b->max_viewport[0] || ctx->viewport[3] + 2 * margin > b->max_viewport[1])
+        return 0;
+    dg_mat4 pv = dg_mat4_mul(cam->proj, cam->view);
+    float key[9] = {pv.m[2], pv.m[6], pv.m[10], pv.m[14], pv.m[3], pv.m[7], pv.m[11], pv.m[15], ex};
+    if (b->style.size_in_pixels) memset(key, 0, sizeof key); /* pixel sizes do not depend on the camera */
+    if (b->points_valid && b->points_version == b->version && b->points_count == b->count &&
+        !memcmp(key, b->points_key, sizeof key))
+        return b->points_fit;
+    float limit = b->max_point_size, worst = 0;
+    bool square = true;
+    const bb_rec *r = b->recs;
+    for (int i = 0; i < b->count; ++i) {
+        float w = r[i].shape[0], h = r[i].shape[1], c = fabsf(r[i].shape[2]), s = fabsf(r[i].shape[3]);
+        square = square && w == h && s == 0.0f;
+        float ext = fmaxf(c * w + s * h, s * w + c * h);
+        if (!b->style.size_in_pixels) {
+            float z = key[0] * r[i].pos[0] + key[1] * r[i].pos[1] + key[2] * r[i].pos[2] + key[3];
+            float cw = key[4] * r[i].pos[0] + key[5] * r[i].pos[1] + key[6] * r[i].pos[2] + key[7];
+            if (!(cw > 0) || z < -cw || z > cw) continue; /* clipped away whole, as the quad would be */
+            ext *= ex / cw;
+        }
+        worst = fmaxf(worst, ext);
+    }
+    memcpy(b->points_key, key, sizeof key);
+    b->points_valid = true;
+    b->points_version = b->version;
+    b->points_count = b->count;
+    b->points_fit = worst <= limit ? (square ? 2 : 1) : 0;
+    return b->points_fit;
+}
+
 /* Bring the GPU copy up to date for the shader pipelines; returns the number
  * of billboards whose vertex/instance data was rewritten. */
-static dg_result shader_upload(dg_billboard_batch *b, bool sorted, int *rewritten) {
+static dg_result shader_upload(dg_billboard_batch *b, bool sorted, bool points, int *rewritten) {
     int n = b->count;
     size_t cap = (size_t)b->capacity;
     bool dirty = b->dirty_hi > b->dirty_lo;
@@ -810,6 +960,7 @@ static dg_result shader_upload(dg_billboard_batch *b, bool sorted, int *rewritte
     *rewritten = 0;
     glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
     if (b->path == BB_INSTANCED) {
+        /* Instances (and points) are read in buffer order: sorting reorders the data. */
         size_t whole = (size_t)n * sizeof(bb_rec), cap_bytes = cap * sizeof(bb_rec);
         if (sorted) {
             if (!b->gpu_sorted || b->gpu_order_id != b->order_id || dirty) {
@@ -832,7 +983,8 @@ static dg_result shader_upload(dg_billboard_batch *b, bool sorted, int *rewritte
             *rewritten = hi - lo;
         }
     } else {
-        /* Vertices stay in index order; sorting writes a second index buffer. */
+        /* Vertices stay in index order; sorting writes an index buffer
+         * (six indices per quad, or one per point). */
         if (dirty && hi > lo) {
             size_t per = 4 * sizeof(bb_vert_expanded);
             if (!ensure_staging(b, (size_t)(hi - lo) * per))
@@ -841,17 +993,23 @@ static dg_result shader_upload(dg_billboard_batch *b, bool sorted, int *rewritte
             upload(GL_ARRAY_BUFFER, (size_t)lo * per, (size_t)(hi - lo) * per, cap * per, b->staging);
             *rewritten = hi - lo;
         }
-        if (sorted && (!b->gpu_sorted || b->gpu_order_id != b->order_id)) {
-            size_t bytes = (size_t)n * 6 * (b->index32 ? 4 : 2);
+        GLuint *ibo = points ? &b->point_ibo : &b->sorted_ibo;
+        uint64_t *ibo_id = points ? &b->point_ibo_order_id : &b->gpu_order_id;
+        bool *ibo_valid = points ? &b->point_ibo_valid : &b->gpu_sorted;
+        if (sorted && (!*ibo_valid || *ibo_id != b->order_id)) {
+            size_t isz = b->index32 ? 4 : 2, bytes = (size_t)n * (points ? 1 : 6) * isz;
             if (!ensure_staging(b, bytes)) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
-            write_order_indices(b->staging, b->order, n, b->index32);
-            if (!b->sorted_ibo) glGenBuffers(1, &b->sorted_ibo);
-            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->sorted_ibo);
+            if (!points) write_order_indices(b->staging, b->order, n, b->index32);
+            else if (b->index32) memcpy(b->staging, b->order, bytes);
+            else
+                for (int i = 0; i < n; ++i) ((uint16_t *)b->staging)[i] = (uint16_t)b->order[i];
+            if (!*ibo) glGenBuffers(1, ibo);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, *ibo);
             glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)bytes, b->staging, GL_STREAM_DRAW);
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-            b->gpu_order_id = b->order_id;
+            *ibo_id = b->order_id;
+            *ibo_valid = true;
         }
-        b->gpu_sorted = sorted;
     }
     b->dirty_lo = b->dirty_hi = 0;
     return DG_OK;
@@ -893,26 +1051,37 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
     const dgi_shader_feature *ff = &dgi_shader_feature_fog;
     int fog_variant = -1;
     if (fog) fog_variant = ff->variant ? (int)ff->variant(ctx, &st) : 0;
+    int point_mode = points_fit(b, cam);
+    bool points = point_mode != 0;
     dgi_program *prog = NULL;
-    dg_result r = get_program(b, fog_variant, d->texture != NULL, d->alpha_test > 0, &prog);
+    dg_result r = get_program(b, fog_variant, d->texture != NULL, d->alpha_test > 0, point_mode,
+                              d->blend == DG_BLEND_PREMULTIPLIED, &prog);
     if (r != DG_OK) return r;
     int rewritten = 0;
-    r = shader_upload(b, d->sort, &rewritten);
+    r = shader_upload(b, d->sort, points, &rewritten);
     if (r != DG_OK) {
         glBindBuffer(GL_ARRAY_BUFFER, 0);
         return r;
     }
     b->stats.rewritten = rewritten;
+    b->stats.point_sprites = points;
 
     dgi_program_use(prog);
     dgi_set_mat4(prog, "u_view", &cam->view);
     dgi_set_mat4(prog, "u_proj", &cam->proj);
-    dgi_set_vec3(prog, "u_eye", cam->eye);
-    dgi_set_vec3(prog, "u_axis", b->style.axis);
-    dgi_set_vec3(prog, "u_cam_right", cam->right_unit);
-    dgi_set_vec3(prog, "u_fallback", cam->axial_fallback);
     set_vec2(prog, "u_pivot", b->style.pivot.x, b->style.pivot.y);
     set_vec2(prog, "u_px_to_ndc", cam->px_to_ndc[0], cam->px_to_ndc[1]);
+    const int *vp = ctx->viewport;
+    int margin = points ? (int)ceilf(b->max_point_size * 0.5f) + 1 : 0;
+    if (points) {
+        set_vec2(prog, "u_eye_per_px", cam->px_to_ndc[0] / cam->proj.m[0], cam->px_to_ndc[1] / cam->proj.m[5]);
+        set_vec2(prog, "u_guard", (float)vp[2] / (float)(vp[2] + 2 * margin), (float)vp[3] / (float)(vp[3] + 2 * margin));
+    } else {
+        dgi_set_vec3(prog, "u_eye", cam->eye);
+        dgi_set_vec3(prog, "u_axis", b->style.axis);
+        dgi_set_vec3(prog, "u_cam_right", cam->right_unit);
+        dgi_set_vec3(prog, "u_fallback", cam->axial_fallback);
+    }
     int unit = 0;
     if (d->texture) dgi_set_texture(prog, "u_texture", d->texture, unit++);
     if (d->alpha_test > 0) dgi_set_float(prog, "u_alpha_ref", d->alpha_test);
@@ -922,7 +1091,33 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
     }
     apply_depth_blend(d);
     int n = b->count;
-    if (b->path == BB_INSTANCED) {
+    GLenum itype = b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT;
+    if (points) {
+        /* Guard band: a viewport larger by the largest point radius on each
+         * side (clip xy scaled to match) keeps points whose centre lies just
+         * off screen, which GL would drop whole; the scissor keeps the
+         * framebuffer's bounds. */
+        glViewport(vp[0] - margin, vp[1] - margin, vp[2] + 2 * margin, vp[3] + 2 * margin);
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(vp[0], vp[1], vp[2], vp[3]);
+        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+        if (b->path == BB_INSTANCED) {
+            bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), false);
+            glDrawArrays(GL_POINTS, 0, n);
+        } else {
+            /* the first of each billboard's four vertices */
+            bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)(4 * sizeof(bb_vert_expanded)),
+                                false);
+            if (d->sort) {
+                glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->point_ibo);
+                glDrawElements(GL_POINTS, n, itype, NULL);
+            } else {
+                glDrawArrays(GL_POINTS, 0, n);
+            }
+        }
+        glDisable(GL_SCISSOR_TEST);
+        glViewport(vp[0], vp[1], vp[2], vp[3]);
+    } else if (b->path == BB_INSTANCED) {
         glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
         bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), true);
         glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
@@ -935,11 +1130,11 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
         glEnableVertexAttribArray(DGI_ATTR_UV);
         glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, (GLsizei)sizeof(bb_vert_expanded),
                               (const void *)offsetof(bb_vert_expanded, corner));
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->gpu_sorted ? b->sorted_ibo : b->ibo);
-        glDrawElements(GL_TRIANGLES, n * 6, b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT, NULL);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d->sort ? b->sorted_ibo : b->ibo);
+        glDrawElements(GL_TRIANGLES, n * 6, itype, NULL);
     }
     b->stats.draw_calls = 1;
-    unbind_attributes(b->path == BB_INSTANCED);
+    unbind_attributes(b->path == BB_INSTANCED && !points);
     for (int u = unit - 1; u >= 0; --u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
         glBindTexture(GL_TEXTURE_2D, 0);
@@ -1087,7 +1282,9 @@ static dg_result fixed_draw(dg_billboard_batch *b, const dg_billboard_draw_desc 
     const dgi_fixed_feature *ff = &dgi_fixed_feature_fog;
     if (fog && ff->begin) {
         r = ff->begin(ctx, &st, &fd);
-        dg_vec3 fc = fog_color_for(d->blend, ctx->render.fog.color);
+        /* glFog cannot scale the fog colour by alpha: premultiplied
+         * billboards fog towards black so their clear texels stay clear. */
+        dg_vec3 fc = d->blend == DG_BLEND_PREMULTIPLIED ? dg_v3(0, 0, 0) : fog_color_for(d->blend, ctx->render.fog.color);
         const float col[4] = {fc.x, fc.y, fc.z, 1.0f};
         glFogfv(GL_FOG_COLOR, col);
     }
@@ -1132,6 +1329,7 @@ dg_result dg_billboard_batch_draw(dg_billboard_batch *b, const dg_billboard_draw
     b->stats.billboards = b->count;
     b->stats.rewritten = 0;
     b->stats.sorted = false;
+    b->stats.point_sprites = false;
     b->last_drawn = 0;
     b->last_sorted = false;
     if (b->count == 0) return DG_OK;

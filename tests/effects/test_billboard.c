@@ -53,6 +53,18 @@ static float polygon_distance(const pt2 *poly, int n, pt2 q) {
     return d;
 }
 
+/* Coverage must match the 2D polygon (pixel coordinates) within 1 px. */
+static void check_poly2d(const dg_image *img, const pt2 poly[4], const char *what) {
+    int bad = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            float d = polygon_distance(poly, 4, (pt2){x + 0.5f, y + 0.5f});
+            bool c = covered(img, x, y);
+            if ((d > 1 && !c) || (d < -1 && c)) bad++;
+        }
+    DGT_CHECK_MSG(bad == 0, "%s: %d pixels off by more than 1 px", what, bad);
+}
+
 /* Corners in quad order (-,-) (+,-) (+,+) (-,+) projected; coverage must
  * match the polygon within 1 px. Returns the number of covered pixels. */
 static int check_polygon(const dg_image *img, const dg_vec3 corners[4], const char *what) {
@@ -191,7 +203,7 @@ static void check_quarters(dg_context *ctx, dg_billboard_batch *b, const dg_text
     dg_image_free(&img);
 }
 
-static void test_screen(dg_context *ctx, const dg_mesh *quad) {
+static void test_screen(dg_context *ctx, const dg_mesh *quad, bool fixed) {
     set_camera(ctx, dg_v3(0.3f, 0.5f, 4.0f), dg_v3(0, 0, 0), dg_v3(0, 1, 0), 50.0f);
     dg_vec3 p = dg_v3(0.4f, -0.3f, 0.5f);
     pt2 c = project(p);
@@ -216,16 +228,40 @@ static void test_screen(dg_context *ctx, const dg_mesh *quad) {
             poly[i].x = c.x + cosf(th) * lx[i] - sinf(th) * ly[i];
             poly[i].y = c.y - (sinf(th) * lx[i] + cosf(th) * ly[i]);
         }
-        int bad = 0;
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                float d = polygon_distance(poly, 4, (pt2){x + 0.5f, y + 0.5f});
-                bool cv = covered(&img, x, y);
-                if ((d > 1 && !cv) || (d < -1 && cv)) bad++;
-            }
-        DGT_CHECK_MSG(bad == 0, "rotated screen billboard: %d pixels off by more than 1 px", bad);
+        check_poly2d(&img, poly, "rotated screen billboard");
     }
     dg_image_free(&img);
+
+    /* Point sprites draw screen-aligned batches on the shader pipelines;
+     * they must not pop out when the centre leaves the framebuffer: a
+     * 30 px square centred 8 px left of the left edge shows 7 px of it. */
+    dg_billboard_stats st;
+    DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
+    DGT_CHECK_MSG(st.point_sprites == !fixed, "point sprites used: %d", (int)st.point_sprites);
+    {
+        /* the point whose projection is (-8, 40): unproject at p's depth */
+        dg_mat4 pv = dg_mat4_mul(g_proj, g_view), inv;
+        DGT_CHECK(dg_mat4_inverse(pv, &inv));
+        dg_vec4 cp = dg_mat4_mul_vec4(pv, dg_v4(p.x, p.y, p.z, 1));
+        float nx = -8.0f / W * 2 - 1, ny = 1 - 40.0f / H * 2;
+        dg_vec4 wp = dg_mat4_mul_vec4(inv, dg_v4(nx * cp.w, ny * cp.w, cp.z, cp.w));
+        dg_vec3 edge = dg_v3(wp.x / wp.w, wp.y / wp.w, wp.z / wp.w);
+        img = draw_one(ctx, b, edge, (dg_vec2){30, 30}, 0);
+        pt2 e = project(edge);
+        DGT_CHECK_NEAR(e.x, -8.0, 0.01);
+        pt2 poly[4] = {{e.x - 15, e.y + 15}, {e.x + 15, e.y + 15}, {e.x + 15, e.y - 15}, {e.x - 15, e.y - 15}};
+        check_poly2d(&img, poly, "screen billboard across the left edge");
+        DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
+        DGT_CHECK(st.point_sprites == !fixed);
+        dg_image_free(&img);
+        /* Larger than the largest point (255 px): drawn as quads instead. */
+        img = draw_one(ctx, b, p, (dg_vec2){300, 12}, 0);
+        DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
+        DGT_CHECK(!st.point_sprites && st.draw_calls == 1);
+        pt2 big[4] = {{c.x - 150, c.y + 6}, {c.x + 150, c.y + 6}, {c.x + 150, c.y - 6}, {c.x - 150, c.y - 6}};
+        check_poly2d(&img, big, "300 px screen billboard");
+        dg_image_free(&img);
+    }
     dg_billboard_batch_destroy(b);
 
     /* Screen-aligned textures read upright; world size 0.6 at p. */
@@ -430,6 +466,62 @@ static void test_fog_and_blend(dg_context *ctx) {
     DGT_CHECK_NEAR(c[1], 0.1f + f * 0.5f, tol);
     DGT_CHECK_NEAR(c[2], 0.1f, tol);
     dg_image_free(&img);
+    /* Premultiplied: the shader fogs the straight colour and premultiplies
+     * again; glFog cannot weight the fog colour by alpha, so ES 1.1 fogs
+     * premultiplied billboards towards black (clear texels stay clear). */
+    {
+        bool fixed = dg_context_backend(ctx) == DG_BACKEND_FIXED;
+        dg_vec4 pm = dg_v4(0.4f, 0.2f, 0.0f, 0.5f);
+        d.colors = &pm;
+        DGT_CHECK_OK(dg_billboard_batch_set(b, 1, &d));
+        dd.blend = DG_BLEND_PREMULTIPLIED;
+        dg_clear(ctx, 0.0f, 0.0f, 1.0f, 1);
+        DGT_CHECK_OK(dg_billboard_batch_draw(b, &dd));
+        dg_image pimg = dgt_read(ctx);
+        float pc[4], e[3];
+        const float straight[3] = {0.8f, 0.4f, 0.0f}, bg[3] = {0, 0, 1}, fc[3] = {0.2f, 0.4f, 0.6f};
+        for (int k = 0; k < 3; ++k)
+            e[k] = (fixed ? f * straight[k] * 0.5f : 0.5f * (f * straight[k] + (1 - f) * fc[k])) + 0.5f * bg[k];
+        dgt_pixel(&pimg, W / 2, H / 2, pc);
+        DGT_CHECK_MSG(fabsf(pc[0] - e[0]) <= tol && fabsf(pc[1] - e[1]) <= tol && fabsf(pc[2] - e[2]) <= tol,
+                      "premultiplied fog: %.3f %.3f %.3f expected %.3f %.3f %.3f", pc[0], pc[1], pc[2], e[0], e[1], e[2]);
+        dg_image_free(&pimg);
+        d.colors = &col;
+        DGT_CHECK_OK(dg_billboard_batch_set(b, 1, &d));
+    }
+    /* Radial fog (shader backend): the distance varies across the quad, so
+     * a pixel 20 px right of the centre fogs by its own eye distance. */
+    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        dg_fog rf = fog;
+        rf.distance = DG_FOG_DISTANCE_RADIAL;
+        rf.start = 3.0f;
+        rf.end = 4.0f; /* steep, so the 20 px offset matters */
+        DGT_CHECK_OK(dg_set_fog(ctx, &rf));
+        dg_billboard_batch *big = make_batch(ctx, s, 1);
+        dg_vec3 bp = dg_v3(0, 0, 0.5f);
+        dg_billboard_data bdd;
+        memset(&bdd, 0, sizeof bdd);
+        bdd.positions = &bp;
+        bdd.size = (dg_vec2){2, 2};
+        bdd.colors = &col;
+        DGT_CHECK_OK(dg_billboard_batch_set(big, 1, &bdd));
+        dg_clear(ctx, 0, 0, 0, 1);
+        DGT_CHECK_OK(dg_billboard_batch_draw(big, NULL));
+        dg_image rimg = dgt_read(ctx);
+        float ex_per_px = 2.0f * 3.5f / (g_proj.m[0] * W);
+        for (int k = 0; k < 2; ++k) {
+            int px = W / 2 + (k ? 40 : 0);
+            float dx = (px + 0.5f - W * 0.5f) * ex_per_px, dy = 0.5f * 2.0f * 3.5f / (g_proj.m[5] * H);
+            float fr = dg_fog_factor(&rf, sqrtf(dx * dx + dy * dy + 3.5f * 3.5f));
+            float rc[4];
+            dgt_pixel(&rimg, px, H / 2 - 1, rc);
+            DGT_CHECK_MSG(fabsf(rc[0] - (fr + (1 - fr) * 0.2f)) <= tol && fabsf(rc[2] - (1 - fr) * 0.6f) <= tol,
+                          "radial fog at +%d px: %.3f %.3f expected f=%.3f", px - W / 2, rc[0], rc[2], fr);
+        }
+        dg_image_free(&rimg);
+        dg_billboard_batch_destroy(big);
+        DGT_CHECK_OK(dg_set_fog(ctx, &fog));
+    }
     /* no_fog ignores it */
     dd.blend = DG_BLEND_NONE;
     dd.no_fog = true;
@@ -477,7 +569,7 @@ int main(int argc, char **argv) {
     DGT_CHECK_OK(dg_mesh_create(ctx, &qd, &quad));
     dg_mesh_data_free(&qd);
 
-    test_screen(ctx, quad);
+    test_screen(ctx, quad, dg_context_backend(ctx) == DG_BACKEND_FIXED);
     test_axial(ctx);
     test_world(ctx, quad);
     test_fog_and_blend(ctx);

@@ -380,6 +380,67 @@ static void test_incremental(dg_context *ctx, bool fixed) {
     dg_billboard_batch_destroy(b);
 }
 
+/* A 16:9 render target: screen-aligned billboards (point sprites on the
+ * shader pipelines) keep their analytic pixel size, side = s * P11 * H / 2
+ * / depth, +-1 px, and rotated non-square ones stay in their rectangle. */
+static void test_wide_target(dg_context *ctx, bool fixed) {
+    const int tw = 192, th = 108;
+    dg_render_target_desc rd;
+    memset(&rd, 0, sizeof rd);
+    rd.width = tw;
+    rd.height = th;
+    dg_render_target *rt = NULL;
+    DGT_CHECK_OK(dg_render_target_create(ctx, &rd, &rt));
+    DGT_CHECK_OK(dg_render_target_bind(rt));
+    DGT_CHECK_OK(dg_set_camera_look_at(ctx, dg_v3(0, 0, 4), dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45.0f, (float)tw / th, 0.1f,
+                                       50.0f));
+    dg_mat4 view, proj;
+    dg_get_camera(ctx, &view, &proj);
+    dg_billboard_batch *b = make_batch(ctx, DG_BILLBOARD_SCREEN, false, 2);
+    dg_vec3 pos[2] = {{-0.8f, 0.0f, 0.0f}, {0.8f, 0.0f, 0.0f}};
+    dg_vec2 size[2] = {{0.5f, 0.5f}, {0.6f, 0.3f}};
+    float rot[2] = {0, 0.5f};
+    dg_billboard_data d;
+    memset(&d, 0, sizeof d);
+    d.positions = pos;
+    d.sizes = size;
+    d.rotations = rot;
+    DGT_CHECK_OK(dg_billboard_batch_set(b, 2, &d));
+    dg_clear(ctx, 0, 0, 0, 1);
+    DGT_CHECK_OK(dg_billboard_batch_draw(b, NULL));
+    dg_billboard_stats st;
+    DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
+    DGT_CHECK_MSG(st.point_sprites == !fixed, "16:9 target: point sprites %d", (int)st.point_sprites);
+    dg_image img;
+    DGT_CHECK_OK(dg_read_pixels(ctx, 0, 0, tw, th, &img));
+    const float ppu = proj.m[5] * th * 0.5f / 4.0f; /* pixels per world unit at depth 4 */
+    int bad = 0, covered_n = 0, expect_n = 0;
+    for (int y = 0; y < th; ++y)
+        for (int x = 0; x < tw; ++x) {
+            float c[4];
+            dgt_pixel(&img, x, y, c);
+            bool cov = c[0] > 0.5f;
+            covered_n += cov;
+            /* pixel centre in world units around each billboard (y up) */
+            float wx = (x + 0.5f - tw * 0.5f) / ppu, wy = (th * 0.5f - (y + 0.5f)) / ppu;
+            float inside = -1e9f;
+            for (int k = 0; k < 2; ++k) {
+                float dx = wx - pos[k].x, dy = wy - pos[k].y, cs = cosf(rot[k]), sn = sinf(rot[k]);
+                float lx = cs * dx + sn * dy, ly = -sn * dx + cs * dy; /* into the billboard's frame */
+                float m = fminf(size[k].x * 0.5f - fabsf(lx), size[k].y * 0.5f - fabsf(ly)) * ppu;
+                inside = fmaxf(inside, m);
+            }
+            expect_n += inside > 0;
+            if ((inside > 1 && !cov) || (inside < -1 && cov)) bad++;
+        }
+    DGT_CHECK_MSG(bad == 0 && covered_n > 100, "16:9 target: %d pixels off by more than 1 px (%d covered, %d expected)",
+                  bad, covered_n, expect_n);
+    dg_image_free(&img);
+    dg_billboard_batch_destroy(b);
+    dg_render_target_destroy(rt);
+    DGT_CHECK_OK(dg_context_bind_default(ctx));
+}
+
 static void test_errors(dg_context *ctx) {
     dg_billboard_batch_desc bd;
     memset(&bd, 0, sizeof bd);
@@ -505,6 +566,7 @@ int main(int argc, char **argv) {
     test_atlas(ctx);
     test_alpha_test(ctx);
     test_incremental(ctx, fixed);
+    test_wide_target(ctx, fixed);
     test_errors(ctx);
     dg_context_destroy(ctx);
     return dgt_end();

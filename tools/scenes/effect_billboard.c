@@ -1,4 +1,393 @@
-/* Scenes of this area register here. */
+/* Billboards: Suzanne with axial trees (alpha-tested foliage from a
+ * texture atlas) and a fountain of screen-aligned sparks: "billboards"
+ * (the bench scene, on lit_suzanne's camera) and "billboards_forest" (the
+ * gallery's forest on a ground under fog); and
+ * the bench scenes "billboards_10k" / "billboards_100k": Suzanne inside a
+ * swirling cloud of 10,000 / 100,000 textured alpha-blended particles that
+ * move every frame and are sorted back to front every frame (smaller ones
+ * at 100,000, so the cloud covers the same area). */
 #include "scene.h"
 
-void dgs_register_effect_billboard(void) {}
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { CELL_CONIFER = 0, CELL_ROUND_TREE, CELL_SMOKE, CELL_SPARK };
+#define ATLAS_CELL 64
+
+static void put(dg_image *img, int x, int y, int r, int g, int b, int a) {
+    uint8_t *p = img->pixels + ((size_t)y * (size_t)img->width + (size_t)x) * 4;
+    p[0] = (uint8_t)r;
+    p[1] = (uint8_t)g;
+    p[2] = (uint8_t)b;
+    p[3] = (uint8_t)a;
+}
+
+/* Procedural 2x2 atlas: conifer, round tree, soft smoke puff, spark. Each
+ * cell keeps a transparent 2-texel border so mipmaps do not bleed much. */
+static dg_result make_atlas(dg_context *ctx, dg_texture **out) {
+    dg_image img;
+    dg_result r = dg_image_alloc(2 * ATLAS_CELL, 2 * ATLAS_CELL, 4, &img);
+    if (r != DG_OK) return r;
+    memset(img.pixels, 0, (size_t)img.width * (size_t)img.height * 4);
+    const int S = ATLAS_CELL;
+    for (int cell = 0; cell < 4; ++cell) {
+        int ox = (cell % 2) * S, oy = (cell / 2) * S;
+        for (int y = 2; y < S - 2; ++y)
+            for (int x = 2; x < S - 2; ++x) {
+                float u = (x + 0.5f) / S, v = (y + 0.5f) / S; /* v from the top */
+                float shade = 0.75f + 0.25f * sinf(17.0f * u + 11.0f * v) * cosf(23.0f * v);
+                if (cell == CELL_CONIFER) {
+                    bool trunk = fabsf(u - 0.5f) < 0.05f && v > 0.78f;
+                    /* three stacked triangles */
+                    bool leaf = false;
+                    for (int k = 0; k < 3; ++k) {
+                        float top = 0.05f + 0.22f * k, bottom = top + 0.36f;
+                        if (v > top && v < bottom && fabsf(u - 0.5f) < 0.42f * (v - top) / (bottom - top) * (0.7f + 0.15f * k))
+                            leaf = true;
+                    }
+                    if (leaf) put(&img, ox + x, oy + y, (int)(30 * shade), (int)(110 * shade), (int)(45 * shade), 255);
+                    else if (trunk) put(&img, ox + x, oy + y, 90, 60, 30, 255);
+                } else if (cell == CELL_ROUND_TREE) {
+                    float du = u - 0.5f, dv = v - 0.38f;
+                    bool crown = du * du + dv * dv < 0.33f * 0.33f;
+                    bool trunk = fabsf(u - 0.5f) < 0.06f && v > 0.6f;
+                    if (crown) put(&img, ox + x, oy + y, (int)(70 * shade), (int)(140 * shade), (int)(40 * shade), 255);
+                    else if (trunk) put(&img, ox + x, oy + y, 100, 70, 40, 255);
+                } else {
+                    float du = (u - 0.5f) * 2, dv = (v - 0.5f) * 2, rr = du * du + dv * dv;
+                    if (rr >= 1) continue;
+                    float a = cell == CELL_SMOKE ? (1 - rr) * (1 - rr) : powf(1 - rr, 4.0f);
+                    int A = (int)(255 * a + 0.5f);
+                    if (cell == CELL_SMOKE) put(&img, ox + x, oy + y, 255, 255, 255, A);
+                    else put(&img, ox + x, oy + y, A, (int)(A * 0.8f), (int)(A * 0.5f), A); /* premultiplied glow */
+                }
+            }
+    }
+    dg_texture_desc td;
+    memset(&td, 0, sizeof td);
+    td.mipmaps = true;
+    td.wrap = DG_WRAP_CLAMP;
+    r = dg_texture_from_image(ctx, &img, &td, out);
+    dg_image_free(&img);
+    return r;
+}
+
+static float hash01(uint32_t i) {
+    i ^= i >> 16;
+    i *= 0x7feb352du;
+    i ^= i >> 15;
+    i *= 0x846ca68bu;
+    i ^= i >> 16;
+    return (float)(i >> 8) / 16777216.0f;
+}
+
+static void set_light(dg_context *ctx) {
+    dg_light light;
+    memset(&light, 0, sizeof light);
+    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
+    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
+    dg_set_light(ctx, &light);
+}
+
+static dg_result draw_suzanne(dg_context *ctx, const dg_mesh *suzanne, float time) {
+    dg_material m = dg_material_default();
+    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
+    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
+    m.shininess = 40.0f;
+    dg_draw_desc d;
+    memset(&d, 0, sizeof d);
+    d.mesh = suzanne;
+    d.material = &m;
+    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * time - 0.35f);
+    return dg_draw(ctx, &d);
+}
+
+/* ---- foliage and sparks ------------------------------------------------------ */
+
+#define TREES 48
+#define SPARKS 1500
+
+typedef struct foliage_state {
+    bool forest;      /* the gallery's forest; the bench scene is lighter */
+    int trees_n, sparks_n;
+    dg_mesh *suzanne, *ground;
+    dg_texture *atlas;
+    dg_billboard_batch *trees, *sparks;
+    dg_vec3 spark_pos[SPARKS];
+    dg_vec4 spark_col[SPARKS];
+    dg_vec2 spark_size[SPARKS];
+} foliage_state;
+
+static dg_result foliage_init(dg_context *ctx, void *state, const dgs_params *p, bool forest) {
+    foliage_state *s = state;
+    s->forest = forest;
+    s->trees_n = forest ? TREES : TREES / 4;
+    s->sparks_n = forest ? SPARKS : SPARKS / 4;
+    dg_result r = dgs_load_suzanne(ctx, p, &s->suzanne);
+    if (r == DG_OK) r = make_atlas(ctx, &s->atlas);
+    dg_mesh_data md;
+    if (r == DG_OK && forest) {
+        r = dg_mesh_data_plane(16.0f, 4, 8.0f, &md);
+        if (r == DG_OK) {
+            r = dg_mesh_create(ctx, &md, &s->ground);
+            dg_mesh_data_free(&md);
+        }
+    }
+    /* Trees: two rings around Suzanne, turning about +Y, rooted at their base. */
+    dg_billboard_batch_desc bd;
+    memset(&bd, 0, sizeof bd);
+    bd.style.mode = DG_BILLBOARD_AXIAL;
+    bd.style.axis = dg_v3(0, 1, 0);
+    bd.style.pivot = (dg_vec2){0, -0.5f};
+    bd.capacity = s->trees_n;
+    if (r == DG_OK) r = dg_billboard_batch_create(ctx, &bd, &s->trees);
+    if (r == DG_OK) {
+        dg_vec3 pos[TREES];
+        dg_vec2 size[TREES];
+        dg_vec4 uv[TREES];
+        for (int i = 0; i < s->trees_n; ++i) {
+            /* the bench scene keeps its trees far behind Suzanne */
+            float ring = !forest ? 9.0f : i < TREES / 3 ? 2.4f : 4.0f;
+            float a = (float)i * 2.39996f + hash01((uint32_t)i) * 0.4f;
+            float rad = ring + hash01((uint32_t)i + 77u) * 1.2f;
+            float h = 1.1f + hash01((uint32_t)i + 99u) * 0.9f;
+            if (!forest) a = 3.14159f * (0.15f + 0.7f * (float)i / (float)s->trees_n);
+            pos[i] = dg_v3(rad * cosf(a), -1.0f, -rad * sinf(a));
+            size[i] = (dg_vec2){h * 0.75f, h};
+            dg_billboard_atlas_cell(2, 2, (i % 3) ? CELL_CONIFER : CELL_ROUND_TREE, &uv[i]);
+        }
+        dg_billboard_data d;
+        memset(&d, 0, sizeof d);
+        d.positions = pos;
+        d.sizes = size;
+        d.uv_rects = uv;
+        r = dg_billboard_batch_set(s->trees, s->trees_n, &d);
+    }
+    memset(&bd, 0, sizeof bd);
+    bd.capacity = s->sparks_n;
+    if (r == DG_OK) r = dg_billboard_batch_create(ctx, &bd, &s->sparks);
+    return r;
+}
+
+static dg_result foliage_frame(dg_context *ctx, void *state, const dgs_params *p) {
+    foliage_state *s = state;
+    const dg_vec3 sky = {0.55f, 0.62f, 0.72f};
+    dg_result r = DG_OK;
+    if (s->forest) {
+        dg_clear(ctx, sky.x, sky.y, sky.z, 1.0f);
+        dgs_orbit_camera(ctx, p, 0.35f * p->time + 0.3f, 0.22f, 5.2f);
+        dg_fog fog;
+        memset(&fog, 0, sizeof fog);
+        fog.mode = DG_FOG_LINEAR;
+        fog.color = sky;
+        fog.start = 4.0f;
+        fog.end = 12.0f;
+        r = dg_set_fog(ctx, &fog);
+    } else { /* the camera and Suzanne of lit_suzanne, which the bench compares with */
+        dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
+        dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+    }
+    set_light(ctx);
+    if (s->forest) {
+        dg_material gm = dg_material_default();
+        gm.diffuse = dg_v4(0.35f, 0.45f, 0.25f, 1.0f);
+        dg_draw_desc d;
+        memset(&d, 0, sizeof d);
+        d.mesh = s->ground;
+        d.material = &gm;
+        d.model = dg_mat4_translate(dg_v3(0, -1.0f, 0));
+        if (r == DG_OK) r = dg_draw(ctx, &d);
+    }
+    if (r == DG_OK) r = draw_suzanne(ctx, s->suzanne, p->time);
+    /* Foliage: alpha-tested, depth-written, no sorting needed. */
+    dg_billboard_draw_desc bd;
+    memset(&bd, 0, sizeof bd);
+    bd.texture = s->atlas;
+    bd.alpha_test = 0.5f;
+    if (r == DG_OK) r = dg_billboard_batch_draw(s->trees, &bd);
+    /* Sparks rising in a spiral around Suzanne, fading as they age. */
+    dg_vec4 uv;
+    dg_billboard_atlas_cell(2, 2, CELL_SPARK, &uv);
+    for (int i = 0; i < s->sparks_n; ++i) {
+        float age = fmodf(hash01((uint32_t)i) + p->time * 0.3f, 1.0f);
+        float a = hash01((uint32_t)i + 5000u) * 6.2832f + age * 3.0f;
+        float rad = 0.9f + 0.5f * age + 0.2f * hash01((uint32_t)i + 9000u);
+        s->spark_pos[i] = dg_v3(rad * cosf(a), -0.9f + 2.6f * age, rad * sinf(a));
+        float fade = 1.0f - age;
+        s->spark_col[i] = dg_v4(fade, fade, fade, fade);
+        float sz = (0.05f + 0.06f * fade) * (s->forest ? 1.0f : 0.5f);
+        s->spark_size[i] = (dg_vec2){sz, sz};
+    }
+    dg_billboard_data sd;
+    memset(&sd, 0, sizeof sd);
+    sd.positions = s->spark_pos;
+    sd.colors = s->spark_col;
+    sd.sizes = s->spark_size;
+    sd.uv_rect = uv; /* every spark uses the spark cell */
+    if (r == DG_OK) r = dg_billboard_batch_set(s->sparks, s->sparks_n, &sd);
+    memset(&bd, 0, sizeof bd);
+    bd.texture = s->atlas;
+    bd.blend = DG_BLEND_PREMULTIPLIED;
+    bd.no_depth_write = true;
+    if (r == DG_OK) r = dg_billboard_batch_draw(s->sparks, &bd);
+    dg_set_fog(ctx, NULL);
+    return r;
+}
+
+static void foliage_destroy(dg_context *ctx, void *state) {
+    (void)ctx;
+    foliage_state *s = state;
+    dg_billboard_batch_destroy(s->trees);
+    dg_billboard_batch_destroy(s->sparks);
+    dg_texture_destroy(s->atlas);
+    dg_mesh_destroy(s->suzanne);
+    dg_mesh_destroy(s->ground);
+}
+
+/* ---- particle clouds (bench) -------------------------------------------------- */
+
+typedef struct cloud_state {
+    dg_mesh *suzanne;
+    dg_texture *atlas;
+    dg_billboard_batch *batch;
+    int count;
+    float size;
+    dg_vec3 *pos;
+    dg_vec4 *col;
+    float *seed_r, *seed_a, *seed_h;
+} cloud_state;
+
+static dg_result cloud_init(dg_context *ctx, void *state, const dgs_params *p, int count) {
+    cloud_state *s = state;
+    s->count = count;
+    /* The same cloud density at any count: the particles' total area stays
+     * that of 10,000 particles of 0.035 (about 6 px across at 1280x720). */
+    s->size = 0.035f * sqrtf(10000.0f / (float)count);
+    dg_result r = dgs_load_suzanne(ctx, p, &s->suzanne);
+    if (r == DG_OK) r = make_atlas(ctx, &s->atlas);
+    s->pos = malloc(sizeof *s->pos * (size_t)count);
+    s->col = malloc(sizeof *s->col * (size_t)count);
+    s->seed_r = malloc(sizeof(float) * (size_t)count);
+    s->seed_a = malloc(sizeof(float) * (size_t)count);
+    s->seed_h = malloc(sizeof(float) * (size_t)count);
+    if (!s->pos || !s->col || !s->seed_r || !s->seed_a || !s->seed_h) return DG_ERR_OUT_OF_MEMORY;
+    for (int i = 0; i < count; ++i) {
+        s->seed_r[i] = 1.3f + 1.7f * sqrtf(hash01((uint32_t)i * 3u + 1u));
+        s->seed_a[i] = 6.2832f * hash01((uint32_t)i * 3u + 2u);
+        s->seed_h[i] = hash01((uint32_t)i * 3u + 3u) * 2.0f - 1.0f;
+        float t = hash01((uint32_t)i + 12345u);
+        s->col[i] = dg_v4(0.5f + 0.5f * t, 0.6f, 1.0f - 0.5f * t, 0.35f);
+    }
+    dg_billboard_batch_desc bd;
+    memset(&bd, 0, sizeof bd);
+    bd.capacity = count;
+    if (r == DG_OK) r = dg_billboard_batch_create(ctx, &bd, &s->batch);
+    return r;
+}
+
+static dg_result cloud_frame(dg_context *ctx, void *state, const dgs_params *p) {
+    cloud_state *s = state;
+    dg_clear(ctx, 0.05f, 0.05f, 0.08f, 1.0f);
+    dgs_orbit_camera(ctx, p, 0.2f * p->time, 0.25f, 5.0f);
+    set_light(ctx);
+    dg_result r = draw_suzanne(ctx, s->suzanne, p->time);
+    /* A swirl: inner particles orbit faster (angular speed ~ r^-1.5). */
+    const float t = p->time;
+    for (int i = 0; i < s->count; ++i) {
+        float rad = s->seed_r[i];
+        float a = s->seed_a[i] + t * 1.5f / (rad * sqrtf(rad));
+        float h = s->seed_h[i] * (0.25f + 0.15f * rad);
+        s->pos[i] = dg_v3(rad * cosf(a), h, rad * sinf(a));
+    }
+    dg_billboard_data d;
+    memset(&d, 0, sizeof d);
+    dg_billboard_atlas_cell(2, 2, CELL_SMOKE, &d.uv_rect);
+    d.positions = s->pos;
+    d.colors = s->col;
+    d.size = (dg_vec2){s->size, s->size};
+    if (r == DG_OK) r = dg_billboard_batch_set(s->batch, s->count, &d);
+    dg_billboard_draw_desc bd;
+    memset(&bd, 0, sizeof bd);
+    bd.texture = s->atlas;
+    bd.blend = DG_BLEND_ALPHA;
+    bd.sort = true;
+    bd.no_depth_write = true;
+    if (r == DG_OK) r = dg_billboard_batch_draw(s->batch, &bd);
+    return r;
+}
+
+static void cloud_destroy(dg_context *ctx, void *state) {
+    (void)ctx;
+    cloud_state *s = state;
+    dg_billboard_batch_destroy(s->batch);
+    dg_texture_destroy(s->atlas);
+    dg_mesh_destroy(s->suzanne);
+    free(s->pos);
+    free(s->col);
+    free(s->seed_r);
+    free(s->seed_a);
+    free(s->seed_h);
+}
+
+static dg_result foliage_init_bench(dg_context *c, void *s, const dgs_params *p) { return foliage_init(c, s, p, false); }
+static dg_result foliage_init_forest(dg_context *c, void *s, const dgs_params *p) { return foliage_init(c, s, p, true); }
+static dg_result cloud_init_10k(dg_context *c, void *s, const dgs_params *p) { return cloud_init(c, s, p, 10000); }
+static dg_result cloud_init_100k(dg_context *c, void *s, const dgs_params *p) { return cloud_init(c, s, p, 100000); }
+
+static const dgs_scene k_foliage = {
+    .name = "billboards",
+    .title = "Billboards: lit Suzanne, axial alpha-tested trees from an atlas behind, screen-aligned sparks",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 1,
+    .bench = true,
+    .state_size = sizeof(foliage_state),
+    .init = foliage_init_bench,
+    .frame = foliage_frame,
+    .destroy = foliage_destroy,
+};
+static const dgs_scene k_forest = {
+    .name = "billboards_forest",
+    .title = "Billboards: a forest of axial trees (atlas, alpha test), rising sparks, linear fog on both",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 24,
+    .gallery_save_every = 6,
+    .animate = true,
+    .state_size = sizeof(foliage_state),
+    .init = foliage_init_forest,
+    .frame = foliage_frame,
+    .destroy = foliage_destroy,
+};
+static const dgs_scene k_cloud_10k = {
+    .name = "billboards_10k",
+    .title = "10,000 particles, moved and sorted back to front every frame, one draw call",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 1,
+    .bench = true,
+    .state_size = sizeof(cloud_state),
+    .init = cloud_init_10k,
+    .frame = cloud_frame,
+    .destroy = cloud_destroy,
+};
+static const dgs_scene k_cloud_100k = {
+    .name = "billboards_100k",
+    .title = "100,000 particles, moved and sorted back to front every frame, one draw call",
+    .group = "effects",
+    .profiles = DGS_ALL,
+    .gallery_frames = 1,
+    .bench = true,
+    .state_size = sizeof(cloud_state),
+    .init = cloud_init_100k,
+    .frame = cloud_frame,
+    .destroy = cloud_destroy,
+};
+
+void dgs_register_effect_billboard(void) {
+    dgs_register(&k_foliage);
+    dgs_register(&k_forest);
+    dgs_register(&k_cloud_10k);
+    dgs_register(&k_cloud_100k);
+}
