@@ -198,6 +198,52 @@ static void gpu_wall(dg_context *ctx, dg_fluid3d_storage storage) {
     dg_fluid3d_destroy(f);
 }
 
+/* 10x the CFL limit and huge forces on the GPU: finite and bounded. Half
+ * floats saturate at 65504; the passes clamp to +-65000 so nothing
+ * overflows to Inf. */
+static void gpu_stability(dg_context *ctx, dg_fluid3d_storage storage, dg_fluid3d_format format, float speed) {
+    dg_fluid3d_params p;
+    memset(&p, 0, sizeof p);
+    p.vorticity = 2.0f;
+    p.buoyancy_temperature = 5.0f;
+    p.advection = DG_FLUID3D_ADVECT_MACCORMACK;
+    dg_fluid3d *f = make(ctx, DG_FLUID3D_ENGINE_GPU, storage, format, &p);
+    if (!f) return;
+    float *faces = f3t_random_faces(N, N, N, 9u, 0.5f);
+    for (size_t i = 0; i < 3 * CELLS; i++) faces[i] *= 10.0f;
+    float dt = 10.0f / f3t_max_abs(faces, 3 * CELLS);
+    DGT_CHECK_OK(dg_fluid3d_write(f, DG_FLUID3D_VELOCITY_FACES, faces, 3 * CELLS));
+    const int steps = 6;
+    const float amount = 10.0f;
+    for (int s = 0; s < steps; s++) {
+        dg_fluid3d_splat_desc sp;
+        memset(&sp, 0, sizeof sp);
+        sp.position = dg_v3(8, 4, 8);
+        sp.radius = 2.0f;
+        sp.velocity = dg_v3(speed, speed, -speed);
+        sp.density = amount;
+        sp.temperature = amount;
+        DGT_CHECK_OK(dg_fluid3d_splat(f, &sp));
+        DGT_CHECK_OK(dg_fluid3d_step(f, dt));
+    }
+    DGT_CHECK_OK(dg_fluid3d_read(f, DG_FLUID3D_VELOCITY_FACES, faces, 3 * CELLS));
+    bool finite = f3t_all_finite(faces, 3 * CELLS);
+    float vmax = f3t_max_abs(faces, 3 * CELLS);
+    float *d = (float *)malloc(CELLS * sizeof(float));
+    DGT_CHECK_OK(dg_fluid3d_read(f, DG_FLUID3D_DENSITY, d, CELLS));
+    finite = finite && f3t_all_finite(d, CELLS);
+    float dmax = f3t_max_abs(d, CELLS);
+    printf("GPU stability (splat speed %g, dt %.3f): max |u| %.3g, max density %.3g\n", speed, dt, vmax, dmax);
+    DGT_CHECK_MSG(finite, "GPU: NaN or Inf at 10x CFL with huge forces");
+    /* As on the CPU: scalars never exceed what the splats put in; velocity
+     * within 10x the splat speed. */
+    DGT_CHECK(dmax <= steps * amount * 1.001f);
+    DGT_CHECK(vmax <= 10.0f * speed);
+    free(d);
+    free(faces);
+    dg_fluid3d_destroy(f);
+}
+
 static void bad_input(dg_context *ctx) {
     const dg_caps *caps = dg_context_caps(ctx);
     dg_fluid3d *f = NULL;
@@ -321,12 +367,15 @@ int main(int argc, char **argv) {
         compare(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_FLOAT32, &fire, 1e-4f, &sphere);
         gpu_projection(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, 1e-4f);
         gpu_wall(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D);
+        gpu_stability(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, DG_FLUID3D_FORMAT_FLOAT32, 1e6f);
+        gpu_stability(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, DG_FLUID3D_FORMAT_HALF, 1e6f);
     } else {
         compare(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_HALF, &smoke, 5e-2f, &sphere);
         compare(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_HALF, &fire, 5e-2f, &sphere);
         /* Half floats: the divergence floor is the storage's rounding. */
         gpu_projection(ctx, DG_FLUID3D_STORAGE_ATLAS, 1e-2f);
         gpu_wall(ctx, DG_FLUID3D_STORAGE_ATLAS);
+        gpu_stability(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_HALF, 1e6f);
     }
     bad_input(ctx);
     dg_mesh_data_free(&sphere);
