@@ -65,7 +65,7 @@ static dg_result make_plane(dg_context *ctx, float size, dg_mesh **out) {
 static void pose(float t, dg_vec3 *pos, dg_vec3 *target) {
     float a = 0.9f * sinf(0.8f * t) + 0.5f;
     *pos = dg_v3(4.0f * sinf(a), 1.8f, 4.0f * cosf(a));
-    *target = dg_v3(-0.4f * sinf(a), 0.1f, -1.2f);
+    *target = dg_v3(0.0f, 0.0f, -0.6f);
 }
 
 static dg_result proj_init_mode(dg_context *ctx, proj_state *s, const dgs_params *p, bool room, dg_projector_mode mode,
@@ -79,7 +79,7 @@ static dg_result proj_init_mode(dg_context *ctx, proj_state *s, const dgs_params
     memset(&d, 0, sizeof d);
     pose(0, &d.position, &d.target);
     d.up = dg_v3(0, 1, 0);
-    d.fovy_deg = room ? 38.0f : 26.0f;
+    d.fovy_deg = room ? 34.0f : 26.0f;
     d.aspect = 1.0f;
     d.slide = s->slide;
     d.mode = mode;
@@ -144,7 +144,7 @@ static dg_result frame_room(dg_context *ctx, void *state, const dgs_params *p) {
     dg_projector_get_desc(s->proj, &pd);
     bool dark = pd.mode == DG_PROJECTOR_MODULATE;
     dg_clear(ctx, 0.05f, 0.05f, 0.07f, 1.0f);
-    dgs_orbit_camera(ctx, p, -0.25f, 0.22f, 5.6f);
+    dgs_orbit_camera(ctx, p, -0.1f, 0.22f, 5.6f);
     dg_light light;
     memset(&light, 0, sizeof light);
     light.direction = dg_v3(-0.3f, -1.0f, -0.5f);
