@@ -67,8 +67,8 @@ dg_result dg_bump_normal_map_from_heights(const float *heights, int width, int h
     DGI_CHECK_ARG(heights, fn, "heights is NULL");
     if (!size_ok(width, height))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: size %dx%d out of range 1..%d", fn, width, height, DGI_BUMP_MAX_DIM);
-    float s;
-    dg_bump_edge edge;
+    float s = 1.0f;
+    dg_bump_edge edge = DG_BUMP_EDGE_WRAP;
     dg_result r = gen_settings(desc, fn, &s, &edge);
     if (r != DG_OK) return r;
     size_t n = (size_t)width * (size_t)height;
@@ -90,8 +90,8 @@ dg_result dg_bump_normal_map(const dg_image *img, const dg_bump_gen_desc *desc, 
                         DGI_BUMP_MAX_DIM);
     if (img->channels != 1 && img->channels != 3 && img->channels != 4)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %d channels (1, 3 or 4 supported)", fn, img->channels);
-    float s;
-    dg_bump_edge edge;
+    float s = 1.0f;
+    dg_bump_edge edge = DG_BUMP_EDGE_WRAP;
     dg_result r = gen_settings(desc, fn, &s, &edge);
     if (r != DG_OK) return r;
     size_t n = (size_t)img->width * (size_t)img->height;
