@@ -292,6 +292,9 @@ typedef struct dg_volume_renderer_desc {
     dg_shear_warp_desc shear_warp;
 } dg_volume_renderer_desc;
 
+/** Per-draw options. Self-shadowing and depth compositing belong to ray
+ *  marching; the shear-warp methods draw over the scene (asking them for
+ *  either is DG_ERR_UNSUPPORTED) and light by gradient instead. */
 typedef struct dg_volume_draw_desc {
     /** Self-shadowing (ray march): direction the light travels (world
      *  space). Zero: no light, the medium shows its own colour. */

@@ -135,6 +135,11 @@ static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, cons
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown depth mode %d", fn, (int)d.depth);
     if (d.depth == DG_VOLUME_DEPTH_TEXTURE && (d.depth_texture == 0 || !glIsTexture(d.depth_texture)))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: depth_texture %u is not a texture", fn, d.depth_texture);
+    if (r->method != DG_VOLUME_RAY_MARCH && (d.depth != DG_VOLUME_DEPTH_NONE || dg_vec3_length(d.light_dir) > 0.0f))
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: scene depth compositing and self-shadowing need ray marching (shader backend); %s "
+                        "draws over the scene and lights by gradient (desc.shear_warp.light)",
+                        fn, dg_volume_method_name(r->method));
     fr->draw = d;
     return DG_OK;
 }

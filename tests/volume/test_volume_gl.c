@@ -384,6 +384,13 @@ static void test_bad_input(void) {
     dd.light_dir = dg_v3(NAN, 0, 0);
     DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_INVALID_ARGUMENT);
     if (is_es1()) {
+        /* the fixed shear-warp has neither depth compositing nor shadows */
+        memset(&dd, 0, sizeof dd);
+        dd.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
+        DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_UNSUPPORTED);
+        memset(&dd, 0, sizeof dd);
+        dd.light_dir = dg_v3(0, -1, 0);
+        DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_UNSUPPORTED);
         /* shear-warp needs the eye outside the volume */
         bad = vt_orbit_view(0.3f, 0.2f, 0.1f, true);
         DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &bad, NULL), DG_ERR_INVALID_ARGUMENT);
