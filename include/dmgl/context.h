@@ -84,6 +84,7 @@ typedef struct dg_caps {
     bool uint_index;                 /**< 32-bit indices                             */
     bool highp_fragment;             /**< highp float in fragment shaders            */
     bool multiple_render_targets;
+    bool standard_derivatives;       /**< dFdx/dFdy/fwidth in fragment shaders      */
     int max_texture_size;
     int max_cube_map_size;
     int max_3d_texture_size;

@@ -324,6 +324,7 @@ static dg_result read_caps(dg_context *ctx) {
     c->instancing = es3;
     c->vertex_array_object = es3;
     c->multiple_render_targets = es3;
+    c->standard_derivatives = es3 || (es2 && dgi_has_extension(exts, "GL_OES_standard_derivatives"));
     c->uint_index = es3 || dgi_has_extension(exts, "GL_OES_element_index_uint");
 
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &c->max_texture_size);

@@ -30,6 +30,7 @@ dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, c
     if (!dgi_is_shader(ctx)) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: shaders need the shader backend (ES 2.0+)", name);
     dgi_ensure_current(ctx);
     const char *vs_prelude, *fs_prelude;
+    char fs_prelude_buf[256];
     if (ctx->caps.es3) {
         vs_prelude = "#version 300 es\n#define DG_GLSL3 1\n#define attribute in\n#define varying out\n"
                      "#define texture2D texture\n#define textureCube texture\n#define texture2DLod textureLod\n"
@@ -37,11 +38,15 @@ dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, c
         fs_prelude = "#version 300 es\n#define DG_GLSL3 1\n#define varying in\n#define texture2D texture\n"
                      "#define textureCube texture\n#define texture2DLod textureLod\n"
                      "precision highp float;\nprecision highp int;\nprecision highp sampler3D;\n"
+                     "#define DG_DERIVATIVES 1\n"
                      "out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
     } else {
         vs_prelude = "#version 100\nprecision highp float;\n";
-        fs_prelude = ctx->caps.highp_fragment ? "#version 100\n#define DG_HIGHP 1\nprecision highp float;\n"
-                                              : "#version 100\nprecision mediump float;\n";
+        /* #extension must precede any other code, so it lives in the prelude */
+        snprintf(fs_prelude_buf, sizeof fs_prelude_buf, "#version 100\n%s%s",
+                 ctx->caps.standard_derivatives ? "#extension GL_OES_standard_derivatives : enable\n#define DG_DERIVATIVES 1\n" : "",
+                 ctx->caps.highp_fragment ? "#define DG_HIGHP 1\nprecision highp float;\n" : "precision mediump float;\n");
+        fs_prelude = fs_prelude_buf;
     }
     const char *d = defines ? defines : "";
     const char *vparts[] = {vs_prelude, d, "#line 1\n", vs};
