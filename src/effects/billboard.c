@@ -51,7 +51,7 @@ typedef struct bb_vert_fixed {
     uint8_t color[4];
 } bb_vert_fixed;
 
-#define BB_PROGRAMS 256
+#define BB_PROGRAMS 8
 #define BB_USHORT_QUADS 16384 /* 4 * 16384 vertices fit 16-bit indices */
 
 /* What the corners depend on, per draw. */
@@ -105,8 +105,12 @@ struct dg_billboard_batch {
     uint64_t points_version;
     int points_count;
 
-    dgi_program programs[BB_PROGRAMS];
-    bool program_ready[BB_PROGRAMS];
+    /* Compiled variants (a batch rarely needs more than two or three). */
+    struct {
+        int slot;
+        dgi_program prog;
+    } programs[BB_PROGRAMS];
+    int program_count;
     dg_billboard_stats stats;
     bool last_sorted;       /* the last draw used `order` */
     int last_drawn;
@@ -314,8 +318,7 @@ static void destroy_gl(dg_billboard_batch *b) {
     if (b->corner_vbo) glDeleteBuffers(1, &b->corner_vbo);
     if (b->sorted_ibo) glDeleteBuffers(1, &b->sorted_ibo);
     if (b->point_ibo) glDeleteBuffers(1, &b->point_ibo);
-    for (int i = 0; i < BB_PROGRAMS; ++i)
-        if (b->program_ready[i]) dgi_program_destroy(&b->programs[i]);
+    for (int i = 0; i < b->program_count; ++i) dgi_program_destroy(&b->programs[i].prog);
 }
 
 void dg_billboard_batch_destroy(dg_billboard_batch *b) {
@@ -818,7 +821,12 @@ static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool textur
     if (fog_variant < -1 || fog_variant > 6) return dgi_fail(DG_ERR_STATE, "dg_billboard_batch_draw: unknown fog variant");
     bool premul_fog = premultiplied && fog_variant >= 0;
     int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0) | (premul_fog ? 32 : 0) | (points << 6);
-    if (!b->program_ready[slot]) {
+    for (int i = 0; i < b->program_count; ++i)
+        if (b->programs[i].slot == slot) {
+            *out = &b->programs[i].prog;
+            return DG_OK;
+        }
+    {
         char defines[512];
         snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s%s%s", (int)b->style.mode,
                  b->style.size_in_pixels ? "#define DG_BB_PIXELS 1\n" : "", texture ? "#define DG_BB_TEXTURE 1\n" : "",
@@ -842,12 +850,19 @@ static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool textur
         if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
         snprintf(fs, len, "%s%s%s%s%s%s%s", k_bb_fs_head, fog_decl, k_bb_fs_main, k_eye_alias, fog_final, k_eye_unalias,
                  k_bb_fs_tail);
-        dg_result r = dgi_program_build(b->ctx, "billboard shader", k_bb_vs, fs, defines, &b->programs[slot]);
+        dgi_program prog;
+        dg_result r = dgi_program_build(b->ctx, "billboard shader", k_bb_vs, fs, defines, &prog);
         free(fs);
         if (r != DG_OK) return r;
-        b->program_ready[slot] = true;
+        if (b->program_count == BB_PROGRAMS) { /* evict the oldest */
+            dgi_program_destroy(&b->programs[0].prog);
+            memmove(&b->programs[0], &b->programs[1], sizeof b->programs[0] * (BB_PROGRAMS - 1));
+            b->program_count--;
+        }
+        b->programs[b->program_count].slot = slot;
+        b->programs[b->program_count].prog = prog;
+        *out = &b->programs[b->program_count++].prog;
     }
-    *out = &b->programs[slot];
     return DG_OK;
 }
 
