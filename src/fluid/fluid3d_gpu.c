@@ -73,8 +73,9 @@ typedef struct g3 {
     int splats_per_pass;
     g3_level lv[G3_MAX_LEVELS];
     int levels;
-    g3_tex vel[3], scal[3];
-    int vel_cur, scal_cur;
+    g3_tex vel[3], scal[3];  /* the third of each only for MacCormack */
+    int vel_cur, scal_cur, nbuf;
+    bool levels_ready;       /* multigrid levels 1.. exist (made at the first multigrid solve) */
     g3_tex solid, vort, force;
     GLuint fbo3d;
     dgi_program prog[G3_P_COUNT];
@@ -501,11 +502,15 @@ static dgi_program *use(g3 *g, int p, const g3_level *L, const g3_level *L2) {
     return prog;
 }
 
-static int next_of(int cur, int avoid) {
-    for (int i = 0; i < 3; i++)
+static int next_of(const g3 *g, int cur, int avoid) {
+    for (int i = 0; i < g->nbuf; i++)
         if (i != cur && i != avoid) return i;
     return 0;
 }
+
+/* Textures made at their first use, so a simulation holds what its
+ * parameters need. */
+static dg_result ensure_tex(g3 *g, const g3_level *L, g3_tex *t) { return t->name ? DG_OK : create_tex(g, L, t); }
 
 #define USE(g, p, L, L2)                                                                                               \
     dgi_program *prog = use(g, p, L, L2);                                                                              \
@@ -515,8 +520,14 @@ static dg_result pass_advect(g3 *g, const dg_fluid3d_params *prm, float dt) {
     g3_level *L = &g->lv[0];
     bool mc = prm->advection == DG_FLUID3D_ADVECT_MACCORMACK;
     float kv = prm->velocity_dissipation > 0.0f ? 1.0f / (1.0f + prm->velocity_dissipation * dt) : 1.0f;
-    int v0 = g->vel_cur, v1 = next_of(v0, -1), v2 = next_of(v0, v1);
-    int s0 = g->scal_cur, s1 = next_of(s0, -1), s2 = next_of(s0, s1);
+    if (mc && g->nbuf < 3) {
+        dg_result r = create_tex(g, L, &g->vel[2]);
+        if (r == DG_OK) r = create_tex(g, L, &g->scal[2]);
+        if (r != DG_OK) return r;
+        g->nbuf = 3;
+    }
+    int v0 = g->vel_cur, v1 = next_of(g, v0, -1), v2 = next_of(g, v0, v1);
+    int s0 = g->scal_cur, s1 = next_of(g, s0, -1), s2 = next_of(g, s0, s1);
     {
         USE(g, G3_P_ADVECT_VEL, L, NULL);
         bind_tex(g, prog, "u_vel", 0, &g->vel[v0]);
@@ -571,6 +582,8 @@ static dg_result pass_advect(g3 *g, const dg_fluid3d_params *prm, float dt) {
 
 static dg_result pass_vorticity(g3 *g) {
     g3_level *L = &g->lv[0];
+    dg_result er = ensure_tex(g, L, &g->vort);
+    if (er != DG_OK) return er;
     USE(g, G3_P_VORT, L, NULL);
     bind_tex(g, prog, "u_vel", 0, &g->vel[g->vel_cur]);
     draw(g, prog, L, &g->vort, G3_CELLS);
@@ -588,8 +601,10 @@ static dg_result pass_forces(g3 *g, const dg_fluid3d_params *prm, float dt) {
         if (r != DG_OK) return r;
     }
     if (forces) {
+        dg_result er = ensure_tex(g, L, &g->force);
+        if (er != DG_OK) return er;
         USE(g, G3_P_FORCE, L, NULL);
-        bind_tex(g, prog, "u_vort", 0, &g->vort);
+        bind_tex(g, prog, "u_vort", 0, vortex ? &g->vort : &L->flag); /* unread without vorticity */
         bind_tex(g, prog, "u_scal", 1, &g->scal[g->scal_cur]);
         bind_tex(g, prog, "u_flag", 2, &L->flag);
         glUniform1f(dgi_uniform(prog, "u_eps"), prm->vorticity);
@@ -597,10 +612,11 @@ static dg_result pass_forces(g3 *g, const dg_fluid3d_params *prm, float dt) {
         glUniform2f(dgi_uniform(prog, "u_ab"), prm->buoyancy_density, prm->buoyancy_temperature);
         draw(g, prog, L, &g->force, G3_CELLS);
     }
-    int v0 = g->vel_cur, v1 = next_of(v0, -1);
+    int v0 = g->vel_cur, v1 = next_of(g, v0, -1);
     USE(g, G3_P_APPLY, L, NULL);
     bind_tex(g, prog, "u_vel", 0, &g->vel[v0]);
-    bind_tex(g, prog, "u_force", 1, &g->force);
+    /* Without forces the shader never reads u_force: any texture will do. */
+    bind_tex(g, prog, "u_force", 1, forces ? &g->force : &L->flag);
     bind_tex(g, prog, "u_flag", 2, &L->flag);
     bind_tex(g, prog, "u_solid", 3, &g->solid);
     glUniform1f(dgi_uniform(prog, "u_dt"), dt);
@@ -615,6 +631,8 @@ static dg_result pass_forces(g3 *g, const dg_fluid3d_params *prm, float dt) {
  * unless cold). */
 static dg_result pass_divergence(g3 *g, g3_tex *dst, bool cold) {
     g3_level *L = &g->lv[0];
+    dg_result er = ensure_tex(g, L, dst);
+    if (er != DG_OK) return er;
     USE(g, G3_P_DIV, L, NULL);
     bind_tex(g, prog, "u_vel", 0, &g->vel[g->vel_cur]);
     bind_tex(g, prog, "u_flag", 1, &L->flag);
@@ -645,6 +663,8 @@ static dg_result smooth(g3 *g, g3_level *L, int sweeps) {
 #define G3_COARSEST_SWEEPS 24 /* as the CPU engine */
 
 static dg_result residual(g3 *g, g3_level *L) {
+    dg_result er = ensure_tex(g, L, &L->r);
+    if (er != DG_OK) return er;
     USE(g, G3_P_RESID, L, NULL);
     bind_tex(g, prog, "u_x", 0, &L->x[L->cur]);
     draw(g, prog, L, &L->r, G3_CELLS);
@@ -711,11 +731,17 @@ static double now_ms(void) {
     return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
 }
 
+static dg_result ensure_levels(g3 *g);
+
 static dg_result solve_pressure(dg_fluid3d *f) {
     g3 *g = G3(f);
     const dg_fluid3d_params *prm = &f->params;
     g3_level *L0 = &g->lv[0];
     bool mg = prm->pressure == DG_FLUID3D_PRESSURE_MULTIGRID;
+    if (mg) {
+        dg_result er = ensure_levels(g);
+        if (er != DG_OK) return er;
+    }
     int cap = prm->iterations;
     int block = prm->adaptive == DG_FLUID3D_ADAPTIVE_OFF ? cap : prm->check_interval;
     if (block < 1) block = 1;
@@ -756,7 +782,7 @@ static dg_result solve_pressure(dg_fluid3d *f) {
 
 static dg_result pass_gradient(g3 *g) {
     g3_level *L = &g->lv[0];
-    int v0 = g->vel_cur, v1 = next_of(v0, -1);
+    int v0 = g->vel_cur, v1 = next_of(g, v0, -1);
     USE(g, G3_P_GRAD, L, NULL);
     bind_tex(g, prog, "u_vel", 0, &g->vel[v0]);
     bind_tex(g, prog, "u_p", 1, &L->x[L->cur]);
@@ -817,6 +843,51 @@ static dg_result upload_level_flags(g3 *g, g3_level *L, bool reset_pressure) {
     return r;
 }
 
+/* Flags of levels 1.. from level 0's (a coarse cell is fluid when any of
+ * its children is), uploaded with reset pressure textures. */
+static dg_result upload_coarse_flags(g3 *g, unsigned open) {
+    dg_result r = DG_OK;
+    for (int l = 1; l < g->levels && r == DG_OK; l++) {
+        g3_level *F = &g->lv[l - 1], *C = &g->lv[l];
+        host_level_flags(C, C->host_fl, open);
+        long fsx = F->tw, fsxy = (long)F->tw * F->th, csx = C->tw, csxy = (long)C->tw * C->th;
+        for (int K = 1; K <= C->nz; K++)
+            for (int J = 1; J <= C->ny; J++)
+                for (int I = 1; I <= C->nx; I++) {
+                    float any = 0.0f;
+                    for (int a = 0; a < 8; a++) {
+                        int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
+                        if (i > F->nx || j > F->ny || k > F->nz) continue;
+                        if (F->host_fl[i + (long)j * fsx + (long)k * fsxy] != 0.0f) any = 1.0f;
+                    }
+                    C->host_fl[I + (long)J * csx + (long)K * csxy] = any;
+                }
+        r = upload_level_flags(g, C, true);
+    }
+    return r;
+}
+
+/* The multigrid levels' textures, geometry and flags, at the first multigrid solve. */
+static dg_result ensure_levels(g3 *g) {
+    if (g->levels_ready || g->levels < 2) return DG_OK;
+    dg_result r = DG_OK;
+    for (int l = 1; l < g->levels && r == DG_OK; l++) {
+        g3_level *L = &g->lv[l];
+        r = create_tex(g, L, &L->x[0]);
+        if (r == DG_OK) r = create_tex(g, L, &L->x[1]);
+        if (r == DG_OK) r = create_tex(g, L, &L->r);
+        if (r == DG_OK) r = create_tex(g, L, &L->flag);
+        if (r == DG_OK) r = level_geometry(g, L);
+        if (r == DG_OK) {
+            L->host_fl = (float *)calloc((size_t)L->tw * L->th * L->td, sizeof(float));
+            if (!L->host_fl) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
+        }
+    }
+    if (r == DG_OK) g->levels_ready = true;
+    if (r == DG_OK) r = upload_coarse_flags(g, g->open_faces);
+    return r;
+}
+
 static dg_result gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, const float *velocity) {
     g3 *g = G3(f);
     unsigned open = f->params.open_faces;
@@ -844,23 +915,8 @@ static dg_result gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, con
             }
     dg_result r = upload(g, L0, &g->solid, h);
     if (r != DG_OK) return r;
-    for (int l = 1; l < g->levels; l++) {
-        g3_level *F = &g->lv[l - 1], *C = &g->lv[l];
-        host_level_flags(C, C->host_fl, open);
-        long fsx = F->tw, fsxy = (long)F->tw * F->th, csx = C->tw, csxy = (long)C->tw * C->th;
-        for (int K = 1; K <= C->nz; K++)
-            for (int J = 1; J <= C->ny; J++)
-                for (int I = 1; I <= C->nx; I++) {
-                    float any = 0.0f;
-                    for (int a = 0; a < 8; a++) {
-                        int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
-                        if (i > F->nx || j > F->ny || k > F->nz) continue;
-                        if (F->host_fl[i + (long)j * fsx + (long)k * fsxy] != 0.0f) any = 1.0f;
-                    }
-                    C->host_fl[I + (long)J * csx + (long)K * csxy] = any;
-                }
-    }
-    for (int l = 0; l < g->levels && r == DG_OK; l++) r = upload_level_flags(g, &g->lv[l], open_changed || l > 0);
+    r = upload_level_flags(g, L0, open_changed);
+    if (r == DG_OK && g->levels_ready) r = upload_coarse_flags(g, open);
     if (r != DG_OK) return r;
     g->open_faces = open;
     g->flags_uploaded = true;
@@ -921,7 +977,7 @@ static dg_result gpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
         float sa[4] = {s->velocity.x, s->velocity.y, s->velocity.z, 0.0f};
         glUniform4fv(dgi_uniform(prog, "u_sa"), 1, sa);
         glUniform1f(dgi_uniform(prog, "u_faces"), 1.0f);
-        int v1 = next_of(g->vel_cur, -1);
+        int v1 = next_of(g, g->vel_cur, -1);
         bind_tex(g, prog, "u_src", 0, &g->vel[g->vel_cur]);
         draw(g, prog, L, &g->vel[v1], G3_FACES);
         g->vel_cur = v1;
@@ -930,7 +986,7 @@ static dg_result gpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
         float sa[4] = {s->density, s->temperature, s->fuel, 0.0f};
         glUniform4fv(dgi_uniform(prog, "u_sa"), 1, sa);
         glUniform1f(dgi_uniform(prog, "u_faces"), 0.0f);
-        int s1 = next_of(g->scal_cur, -1);
+        int s1 = next_of(g, g->scal_cur, -1);
         bind_tex(g, prog, "u_src", 0, &g->scal[g->scal_cur]);
         draw(g, prog, L, &g->scal[s1], G3_CELLS);
         g->scal_cur = s1;
@@ -1053,8 +1109,8 @@ static dg_result gpu_clear(dg_fluid3d *f) {
     g3 *g = G3(f);
     save_state(g);
     dg_result r = DG_OK;
-    for (int i = 0; i < 3 && r == DG_OK; i++) r = upload(g, &g->lv[0], &g->vel[i], NULL);
-    for (int i = 0; i < 3 && r == DG_OK; i++) r = upload(g, &g->lv[0], &g->scal[i], NULL);
+    for (int i = 0; i < g->nbuf && r == DG_OK; i++) r = upload(g, &g->lv[0], &g->vel[i], NULL);
+    for (int i = 0; i < g->nbuf && r == DG_OK; i++) r = upload(g, &g->lv[0], &g->scal[i], NULL);
     /* Pressure back to zero, its ghosts keeping the walls. */
     if (r == DG_OK && g->flags_uploaded) r = upload_level_flags(g, &g->lv[0], true);
     restore_state(g);
@@ -1210,16 +1266,14 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
     g->host = (float *)malloc(host * sizeof(float));
     if (!g->host) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     g3_level *L0 = &g->lv[0];
-    for (int i = 0; i < 3 && r == DG_OK; i++) r = create_tex(g, L0, &g->vel[i]);
-    for (int i = 0; i < 3 && r == DG_OK; i++) r = create_tex(g, L0, &g->scal[i]);
+    g->nbuf = 2;
+    for (int i = 0; i < 2 && r == DG_OK; i++) r = create_tex(g, L0, &g->vel[i]);
+    for (int i = 0; i < 2 && r == DG_OK; i++) r = create_tex(g, L0, &g->scal[i]);
     if (r == DG_OK) r = create_tex(g, L0, &g->solid);
-    if (r == DG_OK) r = create_tex(g, L0, &g->vort);
-    if (r == DG_OK) r = create_tex(g, L0, &g->force);
-    for (int l = 0; l < g->levels && r == DG_OK; l++) {
+    for (int l = 0; l < 1 && r == DG_OK; l++) {
         g3_level *L = &g->lv[l];
         r = create_tex(g, L, &L->x[0]);
         if (r == DG_OK) r = create_tex(g, L, &L->x[1]);
-        if (r == DG_OK) r = create_tex(g, L, &L->r);
         if (r == DG_OK) r = create_tex(g, L, &L->flag);
         if (r == DG_OK) r = level_geometry(g, L);
         if (r == DG_OK) {
