@@ -6,7 +6,8 @@
  *    across all three by a projector moving round them (add mode);
  *  - projector_dark_room: the same lit only through the slide (modulate,
  *    with distance attenuation).
- * The case argument "off" draws the same frames without the projector. */
+ * The bench baseline (DGS_ARG_BASELINE) draws the same frames without the
+ * projector; the viewer's projector_fov control sets the field of view. */
 #include "scene.h"
 
 #include <math.h>
@@ -100,15 +101,27 @@ static dg_result init_dark(dg_context *c, void *s, const dgs_params *p) {
     return proj_init_mode(c, s, p, true, DG_PROJECTOR_MODULATE, true);
 }
 
-/* Bench variant "off": the same frame without the projector attached. */
+/* The bench baseline: the same frame without the projector attached. */
 static const dg_projector *attached(const proj_state *s, const dgs_params *p) {
-    return p->arg && !strcmp(p->arg, "off") ? NULL : s->proj;
+    return DGS_IS_BASELINE(p) ? NULL : s->proj;
 }
 
+/* Per frame: the new pose, and the viewer's field of view if it set one. */
 static dg_result move_projector(proj_state *s, const dgs_params *p) {
     dg_vec3 pos, target;
     pose(p->time, &pos, &target);
-    return dg_projector_set_pose(s->proj, pos, target, dg_v3(0, 1, 0));
+    dg_result r = dg_projector_set_pose(s->proj, pos, target, dg_v3(0, 1, 0));
+    float fov = p->controls ? p->controls->projector_fov : 0.0f;
+    if (r == DG_OK && fov > 0) {
+        dg_projector_desc d;
+        dg_projector_get_desc(s->proj, &d);
+        if (d.fovy_deg != fov) {
+            d.fovy_deg = fov;
+            d.slide = NULL; /* keep it: no copy again */
+            r = dg_projector_update(s->proj, &d);
+        }
+    }
+    return r;
 }
 
 /* lit_suzanne's frame with the projector attached. */
@@ -191,6 +204,7 @@ static const dgs_scene k_suzanne = {
     .profiles = DGS_ALL,
     .gallery_frames = 1,
     .bench = true,
+    .has_baseline = true,
     .state_size = sizeof(proj_state),
     .init = init_suzanne,
     .frame = frame_suzanne,
@@ -206,6 +220,7 @@ static const dgs_scene k_room = {
     .gallery_save_every = 6,
     .animate = true,
     .bench = true,
+    .has_baseline = true,
     .state_size = sizeof(proj_state),
     .init = init_room,
     .frame = frame_room,
@@ -219,6 +234,7 @@ static const dgs_scene k_dark = {
     .profiles = DGS_ALL,
     .gallery_frames = 1,
     .bench = false,
+    .has_baseline = true,
     .state_size = sizeof(proj_state),
     .init = init_dark,
     .frame = frame_room,
