@@ -657,22 +657,35 @@ static void task_jacobi(void *arg, int kb, int ke) {
         }
 }
 
+/* The Jacobi update of n cells from x (read only) into out. */
+static void relax_row(int n, long sx, long sxy, const float *x, const float *restrict b, const float *restrict inv,
+                      float *restrict out) {
+    for (int i = 0; i < n; i++)
+        out[i] = inv[i] * (x[i - 1] + x[i + 1] + x[i - sx] + x[i + sx] + x[i - sxy] + x[i + sxy] - b[i]);
+}
+
 /* One colour of red-black Gauss-Seidel in place: cells with
  * (i + j + k) % 2 == color. Same-colour cells never neighbour each other,
- * so slices may run in parallel. */
+ * so slices may run in parallel, and a row chunk can be computed for every
+ * cell at once (vectorised, from cells of the other colour only) before the
+ * cells of this colour are stored. */
 static void task_rbgs(void *arg, int kb, int ke) {
     f3_pass *ps = (f3_pass *)arg;
     f3_level *L = ps->lv;
     long sx = L->sx;
     long sxy = L->sxy;
-    float *x = L->x;
+    float tmp[F3_CHUNK];
     for (int k = kb; k < ke; k++)
         for (int j = 1; j <= L->ny; j++) {
             long row = (long)j * sx + (long)k * sxy;
-            float *p = x + row;
-            const float *b = L->b + row, *inv = L->inv_n + row;
-            for (int i = 1 + ((ps->color + j + k + 1) & 1); i <= L->nx; i += 2)
-                p[i] = inv[i] * (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - b[i]);
+            int first = 1 + ((ps->color + j + k + 1) & 1);
+            for (int i0 = 1; i0 <= L->nx; i0 += F3_CHUNK) {
+                int n = L->nx + 1 - i0 < F3_CHUNK ? L->nx + 1 - i0 : F3_CHUNK;
+                long q0 = row + i0;
+                relax_row(n, sx, sxy, L->x + q0, L->b + q0, L->inv_n + q0, tmp);
+                float *x = L->x + q0;
+                for (int q = ((first - i0) & 1); q < n; q += 2) x[q] = tmp[q];
+            }
         }
 }
 
