@@ -131,11 +131,11 @@ typedef struct f3_pass {
     f3_cpu *c;
     const dg_fluid3d_params *prm;
     float dt;
-    int color;
+    int color;                           /* red-black colour */
+    bool correct;                        /* scalars: the MacCormack correction pass */
     f3_level *lv, *coarse;
-    const float *src, *src2;             /* generic inputs */
-    float *dst;
-    double sum2, maxabs;                 /* reductions (single-threaded passes only) */
+    const float *src;                    /* generic input  */
+    float *dst;                          /* generic output */
 } f3_pass;
 
 static inline void vel_at_center(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
@@ -183,11 +183,7 @@ static inline void trace_chunk(f3_trace *restrict t, int n, float i0, float j, f
     }
 }
 
-static inline long trace_base(const f3_trace *t, int q, int sx, long sxy) {
-    (void)sx;
-    (void)sxy;
-    return t->base[q];
-}
+static inline long trace_base(const f3_trace *t, int q) { return t->base[q]; }
 
 static inline float trilerp(const float *p, int sx, long sxy, float fx, float fy, float fz) {
     float c00 = lerpf(p[0], p[1], fx);
@@ -277,7 +273,7 @@ static void advect_fields(f3_pass *ps, f3_comp comp, int nf, const float *const 
                         const float *a = src[f];
                         float *out = dst[f] + q0;
                         for (int q = 0; q < n; q++)
-                            out[q] = trilerp(a + trace_base(&tf, q, sx, sxy), sx, sxy, tf.fx[q], tf.fy[q], tf.fz[q]);
+                            out[q] = trilerp(a + trace_base(&tf, q), sx, sxy, tf.fx[q], tf.fy[q], tf.fz[q]);
                     }
                     continue;
                 }
@@ -288,8 +284,8 @@ static void advect_fields(f3_pass *ps, f3_comp comp, int nf, const float *const 
                     float *out = dst[f] + q0;
                     for (int q = 0; q < n; q++) {
                         float lo, hi;
-                        corner_minmax(a + trace_base(&tf, q, sx, sxy), sx, sxy, &lo, &hi);
-                        float back = trilerp(b + trace_base(&tb, q, sx, sxy), sx, sxy, tb.fx[q], tb.fy[q], tb.fz[q]);
+                        corner_minmax(a + trace_base(&tf, q), sx, sxy, &lo, &hi);
+                        float back = trilerp(b + trace_base(&tb, q), sx, sxy, tb.fx[q], tb.fy[q], tb.fz[q]);
                         out[q] = clampf(b[q0 + q] + 0.5f * (a[q0 + q] - back), lo, hi);
                     }
                 }
@@ -375,7 +371,7 @@ static void advect_scalars(f3_pass *ps, bool maccormack, int kb, int ke) {
     const long sx = c->sx, sxy = c->sxy, sx4 = 4 * sx, sxy4 = 4 * sxy;
     const float dt = ps->dt;
     const f3_react rc = react_params(ps->prm, dt);
-    const bool mc = ps->color != 0; /* pass 2 of MacCormack */
+    const bool mc = ps->correct;
     f3_trace tf, tb;
     float bu[F3_CHUNK], bv[F3_CHUNK], bw[F3_CHUNK];
     const float *uu, *vv, *ww;
@@ -424,7 +420,7 @@ static void task_advect_scalars(void *arg, int kb, int ke) {
 
 static void task_maccormack_scalars(void *arg, int kb, int ke) {
     f3_pass ps = *(f3_pass *)arg;
-    ps.color = 1;
+    ps.correct = true;
     advect_scalars(&ps, true, kb, ke);
 }
 
