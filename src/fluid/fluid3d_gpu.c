@@ -1249,6 +1249,9 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
         g->upload_type = GL_HALF_FLOAT_OES;
     }
     g->splats_per_pass = 1;
+    if (!g->es3 && !f->ctx->caps.highp_fragment)
+        dgi_log(DG_LOG_WARN, "dg_fluid3d_create: the fragment shaders have only mediump floats here; the GPU engine "
+                "runs with reduced precision");
     dgi_ensure_current(g->ctx);
     save_state(g);
     dg_result r = DG_OK;
