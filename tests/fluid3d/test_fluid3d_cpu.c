@@ -631,6 +631,53 @@ static void test_adaptive(void) {
     free(faces);
 }
 
+/* Open faces: a blob carried up by a uniform flow through an open floor and
+ * ceiling leaves the box; in a closed box the walls stop the same flow (the
+ * projection removes it) and the smoke stays. */
+static void test_open_faces(void) {
+    const int n = 16;
+    size_t cells = (size_t)n * n * n;
+    float *vel = (float *)malloc(3 * cells * sizeof(float)), *d = (float *)malloc(cells * sizeof(float));
+    double left[2];
+    for (int open = 0; open < 2; open++) {
+        dg_fluid3d_params p;
+        memset(&p, 0, sizeof p);
+        p.open_faces = open ? DG_FLUID3D_OPEN_NEG_Y | DG_FLUID3D_OPEN_POS_Y : 0;
+        /* A converged projection: a partly projected flow still squeezes
+         * smoke against the walls, where semi-Lagrangian advection loses it. */
+        p.pressure = DG_FLUID3D_PRESSURE_MULTIGRID;
+        p.iterations = 6;
+        dg_fluid3d *f = make(n, &p, 1);
+        if (!f) return;
+        for (size_t i = 0; i < cells; i++) {
+            vel[3 * i] = vel[3 * i + 2] = 0.0f;
+            vel[3 * i + 1] = 5.0f;
+        }
+        DGT_CHECK_OK(dg_fluid3d_write(f, DG_FLUID3D_VELOCITY, vel, 3 * cells));
+        dg_fluid3d_splat_desc sp;
+        memset(&sp, 0, sizeof sp);
+        sp.position = dg_v3(8, 8, 8);
+        sp.radius = 2.0f;
+        sp.density = 1.0f;
+        DGT_CHECK_OK(dg_fluid3d_splat(f, &sp));
+        DGT_CHECK_OK(dg_fluid3d_step(f, 1e-6f));
+        DGT_CHECK_OK(dg_fluid3d_read(f, DG_FLUID3D_DENSITY, d, cells));
+        double before = f3t_sum(d, cells);
+        for (int s = 0; s < 30; s++) DGT_CHECK_OK(dg_fluid3d_step(f, 0.1f)); /* 15 cells at 5 cells/s */
+        DGT_CHECK_OK(dg_fluid3d_read(f, DG_FLUID3D_DENSITY, d, cells));
+        left[open] = f3t_sum(d, cells) / before;
+        dg_fluid3d_destroy(f);
+    }
+    printf("open faces: smoke left in the box %.3f closed, %.3f open at floor and ceiling\n", left[0], left[1]);
+    /* Closed: semi-Lagrangian advection in a still box keeps the mass within 1 %. */
+    DGT_CHECK_NEAR(left[0], 1.0, 0.01);
+    /* Open: the blob (radius 2, 3 cells of reach) rose 15 cells past an
+     * open ceiling 8 cells away: less than 5 % stays. */
+    DGT_CHECK_MSG(left[1] < 0.05, "open ceiling: %g of the smoke still in the box", left[1]);
+    free(vel);
+    free(d);
+}
+
 static void test_bad_input(void) {
     dg_fluid3d *f = NULL;
     dg_fluid3d_desc d;
@@ -754,6 +801,7 @@ int main(int argc, char **argv) {
     test_maccormack();
     test_threads();
     test_adaptive();
+    test_open_faces();
     test_bad_input();
     return dgt_end();
 }
