@@ -219,7 +219,12 @@ typedef struct dg_fluid3d_info {
  *  textures include a one-cell border: interior cell (i, j, k) is texel
  *  (i+1, j+1, k+1) of a (width+2) x (height+2) x (depth+2) volume; in the
  *  atlas, slice s = k+1 is the tile at column s % atlas_columns, row
- *  s / atlas_columns, each tile_width x tile_height texels. */
+ *  s / atlas_columns, each tile_width x tile_height texels. Scalars sit at
+ *  the cell centres; the velocity texture holds (u, v, w) of each cell's
+ *  low faces (texel (i+1, j+1, k+1): u at x = i, v at y = j, w at z = k).
+ *  Sample with texelFetch / NEAREST: the border and the tiles make linear
+ *  filtering across slices wrong. The names change as the engine ping-pongs:
+ *  ask again after each step. */
 typedef struct dg_fluid3d_texture_info {
     unsigned gl_name;
     unsigned gl_target;          /**< GL_TEXTURE_3D, or GL_TEXTURE_2D for the atlas         */
