@@ -758,6 +758,15 @@ static void jacobi_rows(cpu_f2 *c, const float *src, float *dst, int j0, int j1)
     }
 }
 
+void dgi_f2_plain_sweep(float *dst, const float *src, const float *rhs, int w, int h) {
+    const int P = w + 2;
+    for (int j = 1; j <= h; ++j)
+        for (int i = 1; i <= w; ++i) {
+            int k = j * P + i;
+            dst[k] = (src[k - 1] + src[k + 1] + src[k - P] + src[k + P] - rhs[k]) * 0.25f;
+        }
+}
+
 typedef struct jacobi_ctx {
     cpu_f2 *c;
     int iterations;

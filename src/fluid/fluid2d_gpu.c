@@ -74,6 +74,8 @@ typedef struct field {
 typedef struct prog {
     unsigned key;
     dgi_program p;
+    unsigned stamp; /* the uniform values were set in this begin_gl ... */
+    int sw, sh;     /* ... for this size                              */
 } prog;
 
 typedef struct gpu_f2 {
@@ -110,6 +112,9 @@ typedef struct gpu_f2 {
     /* Fixed-point ranges (lo, span) per channel. */
     float vp_lo[4], vp_span[4], s_lo[4], s_span[4], obs_lo[2], obs_span[2];
     int passes;
+    unsigned stamp;              /* increases with each begin_gl: uniform values are set once per program */
+    const dgi_program *cur_prog;
+    int cur_vw, cur_vh;
     /* GL state saved around a step. */
     GLint saved_fbo, saved_viewport[4];
     GLboolean saved_blend, saved_depth, saved_cull, saved_scissor;
@@ -286,14 +291,6 @@ static void seti(dgi_program *p, const char *n, int x) {
     if (l >= 0) glUniform1i(l, x);
 }
 
-static void bind_unit(dgi_program *p, const char *n, int unit, const gtex *t) {
-    GLint l = dgi_uniform(p, n);
-    if (l < 0) return;
-    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
-    glBindTexture(GL_TEXTURE_2D, t ? t->tex : 0);
-    glUniform1i(l, unit);
-}
-
 /* Textures filter linearly only in the passes that take bilinear samples:
  * a fetch at a texel centre through a LINEAR filter still reads four
  * texels, which would make every Jacobi sweep four times the work. */
@@ -307,6 +304,43 @@ static void set_filter(gtex *t, bool linear, int unit) {
     t->linear = linear;
 }
 
+/* Bind a texture to the unit of a sampler the program uses. */
+static void tex_unit(dgi_program *p, const char *n, int unit, const gtex *t) {
+    if (dgi_uniform(p, n) < 0) return;
+    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    glBindTexture(GL_TEXTURE_2D, t ? t->tex : 0);
+}
+
+static void sampler_unit(dgi_program *p, const char *n, int unit) {
+    GLint l = dgi_uniform(p, n);
+    if (l >= 0) glUniform1i(l, unit);
+}
+
+/* Use p for a w x h draw; true when its uniform values must be set (the
+ * first draw with it since begin_gl, or another size): consecutive Jacobi
+ * sweeps then only change the textures and the target. */
+static bool use_prog(gpu_f2 *g, dgi_program *p, int w, int h) {
+    if (g->cur_prog != p) {
+        dgi_program_use(p);
+        g->cur_prog = p;
+    }
+    if (g->cur_vw != w || g->cur_vh != h) {
+        glViewport(0, 0, w, h);
+        g->cur_vw = w;
+        g->cur_vh = h;
+    }
+    for (int k = 0; k < g->nprog; ++k) {
+        prog *pr = &g->progs[k];
+        if (&pr->p != p) continue;
+        if (pr->stamp == g->stamp && pr->sw == w && pr->sh == h) return false;
+        pr->stamp = g->stamp;
+        pr->sw = w;
+        pr->sh = h;
+        return true;
+    }
+    return true;
+}
+
 /* Uniforms and textures every pass may use. */
 static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int w, int h, const field *hat,
                             bool bilinear) {
@@ -316,6 +350,16 @@ static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int 
         set_filter(g->s.h[0], bilinear, 2);
         if (hat) set_filter(hat->h[0], bilinear, 4);
     }
+    tex_unit(p, "u_vp0", 0, g->vp.h[0]);
+    tex_unit(p, "u_s0", 2, g->s.h[0]);
+    if (hat) tex_unit(p, "u_h0", 4, hat->h[0]);
+    tex_unit(p, "u_obs", 6, g->obs_cur);
+    if (g->fixed) {
+        tex_unit(p, "u_vp1", 1, g->vp.h[1]);
+        tex_unit(p, "u_s1", 3, g->s.h[1]);
+        if (hat) tex_unit(p, "u_h1", 5, hat->h[1]);
+    }
+    if (!use_prog(g, p, w, h)) return;
     set2(p, "u_size", (float)w, (float)h);
     set2(p, "u_inv", 1.0f / (float)w, 1.0f / (float)h);
     const float edges[4] = {(open & DG_FLUID2D_OPEN_LEFT) ? 0.0f : 1.0f, (open & DG_FLUID2D_OPEN_BOTTOM) ? 0.0f : 1.0f,
@@ -324,14 +368,16 @@ static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int 
                          (open & DG_FLUID2D_OPEN_BOTTOM) ? 1.0f : 0.0f, (open & DG_FLUID2D_OPEN_TOP) ? 1.0f : 0.0f};
     set4(p, "u_edges", edges);
     set4(p, "u_open", op);
-    bind_unit(p, "u_vp0", 0, g->vp.h[0]);
-    bind_unit(p, "u_s0", 2, g->s.h[0]);
-    if (hat) bind_unit(p, "u_h0", 4, hat->h[0]);
-    bind_unit(p, "u_obs", 6, g->obs_cur);
+    sampler_unit(p, "u_vp0", 0);
+    sampler_unit(p, "u_s0", 2);
+    sampler_unit(p, "u_h0", 4);
+    sampler_unit(p, "u_obs", 6);
+    sampler_unit(p, "u_lev", 4);
+    sampler_unit(p, "u_coarse", 5);
     if (g->fixed) {
-        bind_unit(p, "u_vp1", 1, g->vp.h[1]);
-        bind_unit(p, "u_s1", 3, g->s.h[1]);
-        if (hat) bind_unit(p, "u_h1", 5, hat->h[1]);
+        sampler_unit(p, "u_vp1", 1);
+        sampler_unit(p, "u_s1", 3);
+        sampler_unit(p, "u_h1", 5);
         set4(p, "u_vp_lo", g->vp_lo);
         set4(p, "u_vp_span", g->vp_span);
         set4(p, "u_s_lo", g->s_lo);
@@ -361,7 +407,6 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
             if (fresh[0] && d == 1) release(fresh[0]);
             return dg_last_error_code();
         }
-        dgi_program_use(p);
         common_uniforms(g, f, p, g->w, g->h, hat,
                         pass == PASS_VEL || pass == PASS_PREDICT_VEL || pass == PASS_SCALARS || pass == PASS_PREDICT_S);
         if (g->fixed) {
@@ -370,7 +415,6 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
         }
         if (fn) fn(g, f, p, arg);
         glBindFramebuffer(GL_FRAMEBUFFER, t->fbo);
-        glViewport(0, 0, g->w, g->h);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         g->passes++;
     }
@@ -392,6 +436,9 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
 
 static void begin_gl(gpu_f2 *g) {
     dgi_ensure_current(g->ctx);
+    g->stamp++;
+    g->cur_prog = NULL;
+    g->cur_vw = g->cur_vh = 0;
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &g->saved_fbo);
     glGetIntegerv(GL_VIEWPORT, g->saved_viewport);
     g->saved_blend = glIsEnabled(GL_BLEND);
@@ -624,7 +671,9 @@ static dg_result gpu_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, const 
             }
             dgi_program_use(p);
             set2(p, "u_inv", 1.0f / (float)g->w, 1.0f / (float)g->h);
-            bind_unit(p, "u_src", 0, g->obs_static);
+            set2(p, "u_size", (float)g->w, (float)g->h);
+            sampler_unit(p, "u_src", 0);
+            tex_unit(p, "u_src", 0, g->obs_static);
             glDrawArrays(GL_TRIANGLES, 0, 3);
         }
         g->dyn_index = idx;
@@ -775,12 +824,11 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
     dgi_program *p = get_prog(g, pass, variant);
     if (!p) return dg_last_error_code();
     int tl = pass == PASS_MG_RESTRICT ? l + 1 : l; /* target level */
-    dgi_program_use(p);
     common_uniforms(g, f, p, g->lw[l], g->lh[l], NULL, false);
     set1(p, "u_level0", l == 0 ? 1.0f : 0.0f);
-    if (l > 0) bind_unit(p, "u_lev", 4, g->lev[l][0]);
+    if (l > 0) tex_unit(p, "u_lev", 4, g->lev[l][0]);
     if (pass == PASS_MG_PROLONG) {
-        bind_unit(p, "u_coarse", 5, g->lev[l + 1][0]);
+        tex_unit(p, "u_coarse", 5, g->lev[l + 1][0]);
         set2(p, "u_csize", (float)g->lw[l + 1], (float)g->lh[l + 1]);
         set2(p, "u_cinv", 1.0f / (float)g->lw[l + 1], 1.0f / (float)g->lh[l + 1]);
     }
@@ -792,7 +840,11 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
         target = g->lev[tl][1];
     }
     glBindFramebuffer(GL_FRAMEBUFFER, target->fbo);
-    glViewport(0, 0, g->lw[tl], g->lh[tl]);
+    if (tl != l) { /* restriction draws over the coarse level */
+        glViewport(0, 0, g->lw[tl], g->lh[tl]);
+        g->cur_vw = g->lw[tl];
+        g->cur_vh = g->lh[tl];
+    }
     glDrawArrays(GL_TRIANGLES, 0, 3);
     g->passes++;
     if (tl == 0) {
@@ -1157,11 +1209,9 @@ static dg_result gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     dgi_program *p = get_prog(g, PASS_COLOR, g->obs_cur ? V_OBST : 0u);
     dg_result r = p ? DG_OK : dg_last_error_code();
     if (p) {
-        dgi_program_use(p);
         common_uniforms(g, f, p, g->w, g->h, NULL, false);
         color_uniforms(g, f, p, d);
         glBindFramebuffer(GL_FRAMEBUFFER, g->color_rt->fbo);
-        glViewport(0, 0, g->w, g->h);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     end_gl(g);

@@ -113,6 +113,11 @@ dg_result dgi_f2_resolve_params(const dg_fluid2d_params *in, dg_fluid2d_params *
 /* Fields through the engine. */
 dg_result dgi_f2_read_raw(struct dg_fluid2d *f, dg_fluid2d_field field, float *out);
 
+/* The plain C Jacobi sweep the bench measures the CPU engine against (the
+ * engine's own limit): dst = (four neighbours - rhs) / 4 over the w x h
+ * interior of padded (w+2) x (h+2) arrays, compiled like the engine. */
+void dgi_f2_plain_sweep(float *dst, const float *src, const float *rhs, int w, int h);
+
 /* ---- CPU rasteriser for mesh injection (fluid2d_raster.c) --------------- */
 
 /* Rasterise mesh into a w x h grid (cell centres sampled, as GL samples

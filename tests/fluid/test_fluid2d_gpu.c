@@ -39,6 +39,7 @@ static void drive(dg_fluid2d *f, const scenario *sc, int n, int step) {
 }
 
 static double g_worst; /* largest relative difference of the current path */
+static int g_ran;      /* scenarios the current path ran */
 
 static void compare(const char *what, dg_fluid2d *gpu, dg_fluid2d *cpu, dg_fluid2d_field field, double rel_tol) {
     int w, h;
@@ -92,6 +93,7 @@ static void run(dg_context *ctx, const scenario *sc, dg_fluid2d_storage storage,
     }
     DGT_CHECK_OK(r);
     if (!gpu || !cpu) return;
+    g_ran++;
     dg_fluid2d_info info;
     dg_fluid2d_get_info(gpu, &info);
     printf("%s on %s:\n", sc->name, info.path);
@@ -158,25 +160,31 @@ int main(int argc, char **argv) {
     sc[5].name = "mesh";
     sc[5].mesh = true;
     /* Tolerances (max difference relative to the field's largest value,
-     * after 8 steps): float32 storage differs from the CPU by float
-     * rounding only (measured 3e-6); the texture unit's bilinear weights
-     * carry 8 fractional bits on llvmpipe (1/256 of a sample difference);
-     * half floats round each stored value to 11 bits, 16-bit fixed point
-     * to range / 65534, and these errors feed back through 8 steps. */
+     * after 8 steps of every scenario): float32 storage differs from the
+     * CPU by float rounding only, with the texture unit's bilinear filter
+     * or the shader's (measured 3e-6; bound 1e-4); half floats round each
+     * stored value to 11 significant bits and 16-bit fixed point to
+     * range / 65534, and these errors feed back through the steps
+     * (measured 1.5e-2 and 7e-3; bound 3e-2). */
     const struct {
         dg_fluid2d_storage storage;
         bool manual;
         double tol;
     } paths[] = {{DG_FLUID2D_STORAGE_FLOAT32, true, 1e-4},
-                 {DG_FLUID2D_STORAGE_FLOAT32, false, 2e-2},
+                 {DG_FLUID2D_STORAGE_FLOAT32, false, 1e-4},
                  {DG_FLUID2D_STORAGE_HALF, false, 3e-2},
                  {DG_FLUID2D_STORAGE_HALF, true, 3e-2},
                  {DG_FLUID2D_STORAGE_FIXED8, false, 3e-2}};
     for (size_t p = 0; p < sizeof paths / sizeof paths[0]; ++p) {
         g_worst = 0;
+        g_ran = 0;
         for (int k = 0; k < 6; ++k) run(ctx, &sc[k], paths[p].storage, paths[p].manual, paths[p].tol);
-        printf("== %s%s: worst relative difference %.3g (tolerance %.3g)\n", dg_fluid2d_storage_name(paths[p].storage),
-               paths[p].manual ? " manual" : "", g_worst, paths[p].tol);
+        if (g_ran)
+            printf("== %s%s: worst relative difference %.3g (tolerance %.3g)\n", dg_fluid2d_storage_name(paths[p].storage),
+                   paths[p].manual ? " manual" : "", g_worst, paths[p].tol);
+        else
+            printf("== %s: not offered by this context (clear DG_ERR_UNSUPPORTED checked)\n",
+                   dg_fluid2d_storage_name(paths[p].storage));
     }
     dg_context_destroy(ctx);
     return dgt_end();
