@@ -1,11 +1,14 @@
 /* DMGL rendering: camera, light, materials and drawing meshes.
  *
  * The same calls run on both backends. Lighting is the Blinn-Phong model
- *   c = tex * (Ke + La*Kd + att * (Ld*Kd*max(N.L,0) + Ls*Ks*max(N.H,0)^n))
+ *   c = tex * (Ke + att * (La*Kd + Ld*Kd*max(N.L,0) + Ls*Ks*max(N.H,0)^n))
  * evaluated per vertex (Gouraud) on the fixed backend and per pixel on the
  * shader backend. ES 1.1 has no local viewer, so the fixed backend's H uses
  * the viewer at infinity (eye direction +Z in eye space); the shader backend
  * uses the true eye direction. Both agree where the surface faces the eye.
+ * att = 1/(c + l*d + q*d^2) for point lights (it scales the light's ambient
+ * too, as in OpenGL), 1 for directional lights; the lit colour is clamped
+ * to 0..1 before the texture modulates it.
  */
 #ifndef DMGL_RENDER_H
 #define DMGL_RENDER_H
