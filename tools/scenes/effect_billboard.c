@@ -73,6 +73,27 @@ static dg_result make_atlas(dg_context *ctx, dg_texture **out) {
     return r;
 }
 
+/* A small soft dot for particles a few pixels across: 8x8 texels,
+ * bilinear without mipmaps (trilinear sampling would cost llvmpipe twice
+ * as much per pixel for no visible gain at this size). */
+static dg_result make_dot(dg_context *ctx, dg_texture **out) {
+    uint8_t px[8 * 8 * 4];
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            float du = (x + 0.5f) / 4.0f - 1.0f, dv = (y + 0.5f) / 4.0f - 1.0f, rr = du * du + dv * dv;
+            float a = rr < 1 ? (1 - rr) * (1 - rr) : 0;
+            uint8_t *p = px + (y * 8 + x) * 4;
+            p[0] = p[1] = p[2] = 255;
+            p[3] = (uint8_t)(255 * a + 0.5f);
+        }
+    dg_texture_desc td;
+    memset(&td, 0, sizeof td);
+    td.width = td.height = 8;
+    td.wrap = DG_WRAP_CLAMP;
+    td.data[0] = px;
+    return dg_texture_create(ctx, &td, out);
+}
+
 static float hash01(uint32_t i) {
     i ^= i >> 16;
     i *= 0x7feb352du;
@@ -249,7 +270,7 @@ static void foliage_destroy(dg_context *ctx, void *state) {
 
 typedef struct cloud_state {
     dg_mesh *suzanne;
-    dg_texture *atlas;
+    dg_texture *atlas; /* the particle dot */
     dg_billboard_batch *batch;
     int count;
     float size;
@@ -265,7 +286,7 @@ static dg_result cloud_init(dg_context *ctx, void *state, const dgs_params *p, i
      * that of 10,000 particles of 0.035 (about 6 px across at 1280x720). */
     s->size = 0.035f * sqrtf(10000.0f / (float)count);
     dg_result r = dgs_load_suzanne(ctx, p, &s->suzanne);
-    if (r == DG_OK) r = make_atlas(ctx, &s->atlas);
+    if (r == DG_OK) r = make_dot(ctx, &s->atlas);
     s->pos = malloc(sizeof *s->pos * (size_t)count);
     s->col = malloc(sizeof *s->col * (size_t)count);
     s->seed_r = malloc(sizeof(float) * (size_t)count);
@@ -302,7 +323,6 @@ static dg_result cloud_frame(dg_context *ctx, void *state, const dgs_params *p) 
     }
     dg_billboard_data d;
     memset(&d, 0, sizeof d);
-    dg_billboard_atlas_cell(2, 2, CELL_SMOKE, &d.uv_rect);
     d.positions = s->pos;
     d.colors = s->col;
     d.size = (dg_vec2){s->size, s->size};
