@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define SUITE "volume"
 #define NSIZES 3
@@ -65,15 +66,20 @@ static void source(dg_fluid3d *f, int n, int step) {
 }
 
 /* Median seconds per step after warm-up; ctx (GPU engine) is finished after
- * each step. Fewer steps when one is slow, so the suite stays in minutes. */
-static double time_steps(dgb_bench *b, dg_fluid3d *f, dg_context *ctx, int n, int *draws) {
+ * each step. Fewer steps when one is slow, so the suite stays in minutes.
+ * cpu_s (optional) receives the process CPU time per timed step: on a
+ * shared machine it shows a one-thread CPU engine's cost without the time
+ * spent waiting for the core. */
+static double time_steps_cpu(dgb_bench *b, dg_fluid3d *f, dg_context *ctx, int n, int *draws, double *cpu_s) {
     int warm = dgb_warmup(b) < 2 ? dgb_warmup(b) : 2, frames = dgb_frames(b);
     double first = 0.0;
     int total = warm + frames;
     double *t = (double *)calloc((size_t)total, sizeof *t);
     if (!t) return -1.0;
     int timed = 0;
+    clock_t c0 = 0;
     for (int s = 0; s < total; s++) {
+        if (s == total - frames) c0 = clock();
         source(f, n, s);
         if (ctx) dg_context_finish_frame(ctx);
         double t0 = dg_time_seconds();
@@ -94,6 +100,7 @@ static double time_steps(dgb_bench *b, dg_fluid3d *f, dg_context *ctx, int n, in
         }
         if (s >= total - frames) t[timed++] = dt;
     }
+    if (cpu_s) *cpu_s = timed ? (double)(clock() - c0) / CLOCKS_PER_SEC / timed : 0.0;
     if (draws) {
         dg_fluid3d_stats st;
         dg_fluid3d_get_stats(f, &st);
@@ -139,7 +146,8 @@ static void steps_table(dgb_bench *b, double steps[NENGINES][NSIZES]) {
             dg_fluid3d *f = create(ctx, n, e, &smoke);
             if (!f) continue;
             int draws = 0;
-            double t = time_steps(b, f, ctx, n, &draws);
+            double cpu_t = 0.0;
+            double t = time_steps_cpu(b, f, ctx, n, &draws, &cpu_t);
             dg_fluid3d_info info;
             dg_fluid3d_get_info(f, &info);
             dg_fluid3d_destroy(f);
@@ -155,6 +163,10 @@ static void steps_table(dgb_bench *b, double steps[NENGINES][NSIZES]) {
                 dgb_row(b, SUITE, cname, backend, "texture_memory", (double)info.texture_bytes / (1024.0 * 1024.0), "MiB");
                 dgb_row(b, SUITE, cname, backend, "texture_memory_ratio",
                         (double)info.texture_bytes / (double)info.minimal_bytes, "x");
+            }
+            if (!gpu && e->threads == 1 && cpu_t > 0.0) {
+                dgb_row(b, SUITE, cname, backend, "step_cpu_time", 1e3 * cpu_t, "ms");
+                dgb_row(b, SUITE, cname, backend, "steps_per_cpu_s", 1.0 / cpu_t, "steps/s");
             }
             if (!gpu && e->threads == 1 && n == 32) dgb_row(b, SUITE, cname, backend, "target_steps_per_s", 500.0, "steps/s");
         }
@@ -181,13 +193,15 @@ static void variants(dgb_bench *b) {
             dgb_progress(b, "volume solver %d^3 cpu %s", n, name);
             dg_fluid3d *f = create(NULL, n, &one, &p);
             if (!f) continue;
-            double t = time_steps(b, f, NULL, n, NULL);
+            double cpu_t = 0.0;
+            double t = time_steps_cpu(b, f, NULL, n, NULL, &cpu_t);
             dg_fluid3d_destroy(f);
             if (t <= 0.0) continue;
             char cname[96];
             snprintf(cname, sizeof cname, "fluid3d %d^3 smoke %s%s", n, name, v == 1 ? "" : " iters=20");
             dgb_row(b, SUITE, cname, "cpu", "steps_per_s", 1.0 / t, "steps/s");
             dgb_row(b, SUITE, cname, "cpu", "step_time", 1e3 * t, "ms");
+            if (cpu_t > 0.0) dgb_row(b, SUITE, cname, "cpu", "steps_per_cpu_s", 1.0 / cpu_t, "steps/s");
         }
     }
 }
