@@ -285,7 +285,7 @@ static void residual_per_ms(dgb_bench *b) {
     snprintf(path, sizeof path, "%s/volume_solver_divergence.png", dgb_out_dir(b));
     dgb_plot_desc pd;
     memset(&pd, 0, sizeof pd);
-    pd.title = "3D pressure solve at 64^3 (CPU, one thread): divergence left after projection";
+    pd.title = "3D projection at 64^3, CPU: divergence left";
     pd.x_label = "solve time (ms, log)";
     pd.y_label = "rms divergence (1/s, log)";
     pd.log_x = pd.log_y = true;
@@ -317,7 +317,7 @@ void dgb_suite_volume_solver(dgb_bench *b) {
         snprintf(path, sizeof path, "%s/volume_solver_steps.png", dgb_out_dir(b));
         dgb_plot_desc pd;
         memset(&pd, 0, sizeof pd);
-        pd.title = "3D smoke solver: steps per second (20 Jacobi sweeps, vorticity, buoyancy)";
+        pd.title = "3D smoke solver, 20 Jacobi sweeps: steps/s";
         pd.x_label = "grid side (cells, log)";
         pd.y_label = "steps/s (log)";
         pd.log_x = pd.log_y = true;
