@@ -365,6 +365,7 @@ int main(int argc, char **argv) {
         compare(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, DG_FLUID3D_FORMAT_FLOAT32, &fire, 1e-4f, &sphere);
         compare(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_FLOAT32, &smoke, 1e-4f, &sphere);
         compare(ctx, DG_FLUID3D_STORAGE_ATLAS, DG_FLUID3D_FORMAT_FLOAT32, &fire, 1e-4f, &sphere);
+        compare(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, DG_FLUID3D_FORMAT_HALF, &smoke, 5e-2f, &sphere);
         gpu_projection(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, 1e-4f);
         gpu_wall(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D);
         gpu_stability(ctx, DG_FLUID3D_STORAGE_TEXTURE_3D, DG_FLUID3D_FORMAT_FLOAT32, 1e6f);
