@@ -1,5 +1,8 @@
 # Every example builds and runs headless on every profile, and writes a
-# non-empty image that is not a single flat colour.
+# non-empty image that is not a single flat colour. An example that needs a
+# feature the profile lacks (shadow maps on ES 1.1) exits 0 without an
+# image only after printing a line "note: <the feature and why>"
+# (run_example.sh).
 if(DMGL_BUILD_EXAMPLES)
   add_executable(check_example_image check_example_image.c)
   target_link_libraries(check_example_image PRIVATE dmgl_static m)
@@ -7,7 +10,8 @@ if(DMGL_BUILD_EXAMPLES)
     foreach(p ${DMGL_ALL_PROFILES})
       set(png ${CMAKE_BINARY_DIR}/test-out/${tgt}.${p}.png)
       add_test(NAME ${tgt}.${p}
-               COMMAND sh -c "$<TARGET_FILE:${tgt}> ${p} ${png} && $<TARGET_FILE:check_example_image> ${png}"
+               COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_example.sh $<TARGET_FILE:${tgt}> ${p} ${png}
+                       $<TARGET_FILE:check_example_image>
                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # examples find ../shared from the repository root
       set_tests_properties(${tgt}.${p} PROPERTIES LABELS "${p}" TIMEOUT 120 ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
     endforeach()
