@@ -14,9 +14,8 @@ extern "C" {
 typedef struct dg_model_load_desc {
     bool keep_normals;     /**< use the file's normals (default: recompute smooth) */
     bool center_and_scale; /**< move to the origin and scale to a unit-radius ball  */
-    bool z_up;             /**< the file is Z-up with its front at -Y (Blender, as
-                                shared/models' Suzanne): rotate to DMGL's Y-up with
-                                the front facing +Z                                 */
+    bool z_up;             /**< the file is Z-up with its front at -Y (Blender's
+                                convention): rotate to DMGL's Y-up, front at +Z     */
 } dg_model_load_desc;
 
 /** Load every mesh of the file, merged into one triangle list, with normals,

@@ -37,15 +37,18 @@ dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, c
                      "precision highp float;\nprecision highp int;\n";
         fs_prelude = "#version 300 es\n#define DG_GLSL3 1\n#define varying in\n#define texture2D texture\n"
                      "#define textureCube texture\n#define texture2DLod textureLod\n"
-                     "precision highp float;\nprecision highp int;\nprecision highp sampler3D;\n"
+                     "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\nprecision highp sampler3D;\n"
                      "#define DG_DERIVATIVES 1\n"
                      "out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
     } else {
         vs_prelude = "#version 100\nprecision highp float;\n";
-        /* #extension must precede any other code, so it lives in the prelude */
+        /* #extension must precede any other code, so it lives in the prelude.
+         * Samplers default to lowp: float textures would be fetched at half
+         * precision on drivers that honour it (Mesa does), hence highp. */
         snprintf(fs_prelude_buf, sizeof fs_prelude_buf, "#version 100\n%s%s",
                  ctx->caps.standard_derivatives ? "#extension GL_OES_standard_derivatives : enable\n#define DG_DERIVATIVES 1\n" : "",
-                 ctx->caps.highp_fragment ? "#define DG_HIGHP 1\nprecision highp float;\n" : "precision mediump float;\n");
+                 ctx->caps.highp_fragment ? "#define DG_HIGHP 1\nprecision highp float;\nprecision highp sampler2D;\n"
+                                           : "precision mediump float;\n");
         fs_prelude = fs_prelude_buf;
     }
     const char *d = defines ? defines : "";

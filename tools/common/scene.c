@@ -39,15 +39,16 @@ dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out) 
     dg_model_load_desc d;
     memset(&d, 0, sizeof d);
     d.center_and_scale = true;
-    d.z_up = true; /* shared/models keep Blender axes: Z up, front at -Y */
     dg_mesh_data md;
     dg_result r = dg_model_load(path, &d, &md);
     if (r != DG_OK) {
         fprintf(stderr, "warning: Suzanne unavailable (%s): using a sphere\n", dg_last_error());
         r = dg_mesh_data_sphere(1.0f, 48, 32, &md);
         if (r != DG_OK) return r;
+    } else { /* the shared Suzanne looks 45 degrees down: turn her to face +Z, up +Y */
+        r = dg_mesh_data_transform(&md, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4));
     }
-    r = dg_mesh_create(ctx, &md, out);
+    if (r == DG_OK) r = dg_mesh_create(ctx, &md, out);
     dg_mesh_data_free(&md);
     return r;
 }
