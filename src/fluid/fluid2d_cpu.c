@@ -803,6 +803,14 @@ static void run_jacobi(cpu_f2 *c, int iterations) {
     }
 }
 
+double dgi_f2_cpu_sweep_seconds(dg_fluid2d *f, int sweeps) {
+    if (!f || f->engine_kind != DG_FLUID2D_ENGINE_CPU || sweeps <= 0) return -1.0;
+    cpu_f2 *c = CPU(f);
+    double t0 = dg_time_seconds();
+    run_jacobi(c, sweeps);
+    return dg_time_seconds() - t0;
+}
+
 static void gradient_task(void *arg, int index, int count) {
     step_ctx *s = arg;
     cpu_f2 *c = s->c;

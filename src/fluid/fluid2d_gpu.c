@@ -268,7 +268,15 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
         for (int k = 0; dgi_f2_fs_parts[k]; ++k) strcat(g->fs, dgi_f2_fs_parts[k]);
     }
     prog *p = &g->progs[g->nprog];
-    if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) return NULL;
+    if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) {
+        /* GLSL ES 1.00 only promises loops with constant bounds; a driver
+         * that holds to that gets the unrolled splat loop. */
+        if (dgi_es3(g->ctx)) return NULL;
+        size_t len = strlen(defines);
+        snprintf(defines + len, sizeof defines - len, "#define DG_CONST_LOOPS 1\n");
+        if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) return NULL;
+        dg_clear_error();
+    }
     p->key = key;
     g->nprog++;
     return &p->p;

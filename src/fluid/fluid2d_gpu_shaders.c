@@ -177,6 +177,15 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform int u_nsplat;\n"
     "uniform vec4 u_sp_pos[DG_MAX_SPLATS];\n" /* x, y, 1/r^2, fuel        */
     "uniform vec4 u_sp_val[DG_MAX_SPLATS];\n" /* velocity | dye + temperature */
+    /* The splat loop runs to the uniform count: a constant bound (all
+     * GLSL ES 1.00 promises) makes the compiler unroll it 16 times, which
+     * costs llvmpipe seconds of JIT per shader. Mesa takes the uniform
+     * bound in 1.00 too; DG_CONST_LOOPS restores the constant form. */
+    "#ifdef DG_CONST_LOOPS\n"
+    "#define SPLAT_LOOP(k) for (int k = 0; k < DG_MAX_SPLATS; ++k) if (k < u_nsplat)\n"
+    "#else\n"
+    "#define SPLAT_LOOP(k) for (int k = 0; k < u_nsplat; ++k)\n"
+    "#endif\n"
     "float gauss(int k, vec2 p) { vec2 d = p - u_sp_pos[k].xy; return exp(-(d.x * d.x + d.y * d.y) * u_sp_pos[k].z); }\n"
     "uniform float u_dt;\n"
 
@@ -275,8 +284,7 @@ const char *const dgi_f2_fs_parts[] = {
     ,
     /* splats */
     "  vec2 pu = c + vec2(1.0, 0.5), pv = c + vec2(0.5, 1.0), pc = c + 0.5;\n"
-    "  for (int k = 0; k < DG_MAX_SPLATS; ++k) {\n"
-    "    if (k >= u_nsplat) break;\n"
+    "  SPLAT_LOOP(k) {\n"
     "    if (u_sp_val[k].x != 0.0) un += u_sp_val[k].x * gauss(k, pu);\n"
     "    if (u_sp_val[k].y != 0.0) vn += u_sp_val[k].y * gauss(k, pv);\n"
     "    if (u_sp_pos[k].w != 0.0) fn += u_sp_pos[k].w * gauss(k, pc);\n"
@@ -354,8 +362,7 @@ const char *const dgi_f2_fs_parts[] = {
     "#endif\n"
     "  s *= vec4(u_kd, u_kd, u_kd, u_kt);\n"
     "  vec2 pc = c + 0.5;\n"
-    "  for (int k = 0; k < DG_MAX_SPLATS; ++k) {\n"
-    "    if (k >= u_nsplat) break;\n"
+    "  SPLAT_LOOP(k) {\n"
     "    s += u_sp_val[k] * gauss(k, pc);\n"
     "  }\n"
     "  if (u_burn.x > 0.0) {\n"

@@ -117,6 +117,9 @@ dg_result dgi_f2_read_raw(struct dg_fluid2d *f, dg_fluid2d_field field, float *o
  * engine's own limit): dst = (four neighbours - rhs) / 4 over the w x h
  * interior of padded (w+2) x (h+2) arrays, compiled like the engine. */
 void dgi_f2_plain_sweep(float *dst, const float *src, const float *rhs, int w, int h);
+/* Seconds the CPU engine takes for `sweeps` of its Jacobi sweeps on its
+ * current pressure (-1 on the GPU engine); for the bench. */
+double dgi_f2_cpu_sweep_seconds(struct dg_fluid2d *f, int sweeps);
 
 /* ---- CPU rasteriser for mesh injection (fluid2d_raster.c) --------------- */
 

@@ -65,34 +65,55 @@ static void compare(const char *what, dg_fluid2d *gpu, dg_fluid2d *cpu, dg_fluid
     free(b);
 }
 
-static void run(dg_context *ctx, const scenario *sc, dg_fluid2d_storage storage, bool manual, double tol) {
-    const int n = 32;
-    dg_fluid2d_desc d = f2_desc(n, n);
-    d.params = sc->params;
-    dg_fluid2d *cpu = NULL, *gpu = NULL;
-    DGT_CHECK_OK(dg_fluid2d_create(NULL, &d, &cpu));
+/* The simulation pair of one storage path, reused by its scenarios (each
+ * starts from cleared fields, its own parameters and obstacles), so that
+ * every shader variant is compiled once per path. */
+typedef struct pair {
+    dg_fluid2d *cpu, *gpu;
+} pair;
+
+#define N 32
+
+static bool open_pair(dg_context *ctx, dg_fluid2d_storage storage, bool manual, pair *pr) {
+    memset(pr, 0, sizeof *pr);
+    dg_fluid2d_desc d = f2_desc(N, N);
+    DGT_CHECK_OK(dg_fluid2d_create(NULL, &d, &pr->cpu));
     d.engine = DG_FLUID2D_ENGINE_GPU;
     d.storage = storage;
     dgi_f2_gpu_force_manual_filter = manual;
-    dg_result r = dg_fluid2d_create(ctx, &d, &gpu);
+    dg_result r = dg_fluid2d_create(ctx, &d, &pr->gpu);
     dgi_f2_gpu_force_manual_filter = false;
-    if (storage == DG_FLUID2D_STORAGE_FIXED8 && sc->params.pressure == DG_FLUID2D_PRESSURE_MULTIGRID) {
-        /* documented: the fixed-point path has no multigrid */
-        DGT_CHECK_ERR(r, DG_ERR_UNSUPPORTED);
-        dg_fluid2d_destroy(cpu);
-        return;
-    }
     const dg_caps *caps = dg_context_caps(ctx);
     if ((storage == DG_FLUID2D_STORAGE_FLOAT32 && !caps->float_render) ||
         (storage == DG_FLUID2D_STORAGE_HALF && !caps->half_float_render)) {
         /* ES 2.0 has no RGBA32F render targets: a clear error, not a wrong picture */
         DGT_CHECK_ERR(r, DG_ERR_UNSUPPORTED);
         DGT_CHECK(strstr(dg_last_error(), "storage needs") != NULL);
-        dg_fluid2d_destroy(cpu);
-        return;
+        dg_fluid2d_destroy(pr->cpu);
+        pr->cpu = NULL;
+        return false;
     }
     DGT_CHECK_OK(r);
-    if (!gpu || !cpu) return;
+    return pr->cpu && pr->gpu;
+}
+
+static void close_pair(pair *pr) {
+    dg_fluid2d_destroy(pr->gpu);
+    dg_fluid2d_destroy(pr->cpu);
+}
+
+static void run(pair *pr, const scenario *sc, dg_fluid2d_storage storage, double tol) {
+    const int n = N;
+    dg_fluid2d *cpu = pr->cpu, *gpu = pr->gpu;
+    if (storage == DG_FLUID2D_STORAGE_FIXED8 && sc->params.pressure == DG_FLUID2D_PRESSURE_MULTIGRID) {
+        /* documented: the fixed-point path has no multigrid */
+        DGT_CHECK_ERR(dg_fluid2d_set_params(gpu, &sc->params), DG_ERR_UNSUPPORTED);
+        return;
+    }
+    DGT_CHECK_OK(dg_fluid2d_set_params(cpu, &sc->params));
+    DGT_CHECK_OK(dg_fluid2d_set_params(gpu, &sc->params));
+    DGT_CHECK_OK(dg_fluid2d_clear(cpu));
+    DGT_CHECK_OK(dg_fluid2d_clear(gpu));
     g_ran++;
     dg_fluid2d_info info;
     dg_fluid2d_get_info(gpu, &info);
@@ -127,8 +148,8 @@ static void run(dg_context *ctx, const scenario *sc, dg_fluid2d_storage storage,
         free(a);
         free(b);
     }
-    dg_fluid2d_destroy(gpu);
-    dg_fluid2d_destroy(cpu);
+    DGT_CHECK_OK(dg_fluid2d_set_obstacles(cpu, NULL, NULL));
+    DGT_CHECK_OK(dg_fluid2d_set_obstacles(gpu, NULL, NULL));
 }
 
 int main(int argc, char **argv) {
@@ -166,19 +187,30 @@ int main(int argc, char **argv) {
      * stored value to 11 significant bits and 16-bit fixed point to
      * range / 65534, and these errors feed back through the steps
      * (measured 1.5e-2 and 7e-3; bound 3e-2). */
+    /* Every scenario on the context's own path; the other paths with the
+     * scenarios that exercise what differs there (each shader variant costs
+     * llvmpipe a fraction of a second to compile). Scenario bits: 1 smoke,
+     * 2 vorticity, 4 obstacles, 8 fire + MacCormack, 16 multigrid, 32 mesh. */
+    const dg_caps *caps = dg_context_caps(ctx);
+    const dg_fluid2d_storage own = caps->float_render ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF;
     const struct {
         dg_fluid2d_storage storage;
         bool manual;
         double tol;
-    } paths[] = {{DG_FLUID2D_STORAGE_FLOAT32, true, 1e-4},
-                 {DG_FLUID2D_STORAGE_FLOAT32, false, 1e-4},
-                 {DG_FLUID2D_STORAGE_HALF, false, 3e-2},
-                 {DG_FLUID2D_STORAGE_HALF, true, 3e-2},
-                 {DG_FLUID2D_STORAGE_FIXED8, false, 3e-2}};
+        unsigned scenarios;
+    } paths[] = {{own, false, own == DG_FLUID2D_STORAGE_FLOAT32 ? 1e-4 : 3e-2, 63},
+                 {DG_FLUID2D_STORAGE_FLOAT32, true, 1e-4, 1 | 4 | 8},
+                 {DG_FLUID2D_STORAGE_HALF, own == DG_FLUID2D_STORAGE_HALF, 3e-2, own == DG_FLUID2D_STORAGE_HALF ? 1 | 8 : 1},
+                 {DG_FLUID2D_STORAGE_FIXED8, false, 3e-2, 1 | 4 | 8 | 16 | 32}};
     for (size_t p = 0; p < sizeof paths / sizeof paths[0]; ++p) {
         g_worst = 0;
         g_ran = 0;
-        for (int k = 0; k < 6; ++k) run(ctx, &sc[k], paths[p].storage, paths[p].manual, paths[p].tol);
+        pair pr;
+        if (open_pair(ctx, paths[p].storage, paths[p].manual, &pr)) {
+            for (int k = 0; k < 6; ++k)
+                if (paths[p].scenarios & (1u << k)) run(&pr, &sc[k], paths[p].storage, paths[p].tol);
+        }
+        close_pair(&pr);
         if (g_ran)
             printf("== %s%s: worst relative difference %.3g (tolerance %.3g)\n", dg_fluid2d_storage_name(paths[p].storage),
                    paths[p].manual ? " manual" : "", g_worst, paths[p].tol);

@@ -211,9 +211,8 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
     memset(rows, 0, sizeof rows);
     /* Limits measured in this run, between the engine's rounds. */
     double bare3 = -1, bare2 = -1, sweep = -1;
-    double gpu_step[2][5], cpu_step[5];
+    double gpu_step[2][5];
     memset(gpu_step, 0, sizeof gpu_step);
-    memset(cpu_step, 0, sizeof cpu_step);
     int gpu_passes[2][5];
     memset(gpu_passes, 0, sizeof gpu_passes);
     for (int c = 0; c < 5; ++c) {
@@ -263,11 +262,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         dg_fluid2d *f = make(NULL, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, n, it, DG_FLUID2D_PRESSURE_JACOBI, 1);
         if (f) {
             double t = -1;
-            for (int round = 0; round < 5; ++round) {
-                t = minf_(t, time_steps(NULL, f, round ? 0 : warm, quick ? 100 : 500));
-                sweep = minf_(sweep, plain_sweep_ms(64, quick ? 500 : 2000));
-            }
-            cpu_step[c] = t;
+            for (int round = 0; round < 5; ++round) t = minf_(t, time_steps(NULL, f, round ? 0 : warm, quick ? 100 : 500));
             row->cpu_sps = 1.0 / t;
             dgb_row(b, SUITE, cname, "cpu", "steps_per_s", 1.0 / t, "steps/s");
             dg_fluid2d_destroy(f);
@@ -284,7 +279,6 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
     }
     if (bare3 > 0) dgb_row(b, SUITE, "bare full-screen pass 64x64 rgba32f", "es3", "pass_time", bare3, "ms");
     if (bare2 > 0) dgb_row(b, SUITE, "bare full-screen pass 64x64 rgba16f", "es2", "pass_time", bare2, "ms");
-    dgb_row(b, SUITE, "plain C Jacobi sweep 64x64", "cpu", "sweep_time", sweep * 1000.0, "us");
     /* mean pass against the bare pass (the best bare figure of the run) */
     for (int c = 0; c < 5; ++c) {
         char cname[64];
@@ -308,10 +302,24 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         dgb_row(b, SUITE, "fluid 64x64 advection/gradient passes", be, "pass_time", other, "ms");
         dgb_row(b, SUITE, "fluid 64x64 advection/gradient passes", be, "pass_vs_bare", other / bare, "x");
     }
-    if (cpu_step[0] > 0 && cpu_step[3] > 0 && sweep > 0) {
-        double sw = (cpu_step[3] - cpu_step[0]) * 1000.0 / 60.0;
-        dgb_row(b, SUITE, "fluid 64x64 jacobi sweep", "cpu", "sweep_time", sw * 1000.0, "us");
-        dgb_row(b, SUITE, "fluid 64x64 jacobi sweep", "cpu", "speed_vs_plain_c", sweep / sw, "x");
+    {
+        /* The engine's own sweep (walls as ghosts, pointer swap, thread
+         * barrier) on a running 64x64 simulation, against the plain loop,
+         * alternating, best of rounds. */
+        dg_fluid2d *f = make(NULL, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        if (f) {
+            time_steps(NULL, f, 20, 1);
+            const int n = quick ? 500 : 4000;
+            double sw = -1;
+            for (int round = 0; round < 7; ++round) {
+                sw = minf_(sw, dgi_f2_cpu_sweep_seconds(f, n) * 1000.0 / n);
+                sweep = minf_(sweep, plain_sweep_ms(64, n));
+            }
+            dgb_row(b, SUITE, "plain C Jacobi sweep 64x64", "cpu", "sweep_time", sweep * 1000.0, "us");
+            dgb_row(b, SUITE, "fluid 64x64 jacobi sweep", "cpu", "sweep_time", sw * 1000.0, "us");
+            dgb_row(b, SUITE, "fluid 64x64 jacobi sweep", "cpu", "speed_vs_plain_c", sweep / sw, "x");
+            dg_fluid2d_destroy(f);
+        }
     }
     printf("\n### fluid2d: the classic table (GPU engine on llvmpipe vs CPU engine, render 256x256)\n\n");
     printf("| grid | iterations | GPU es3 steps/s | GPU es3 fps | GPU es2 fps | CPU steps/s (1 core) | CPU engine fps (es1) |"
