@@ -13,8 +13,9 @@ int main(int argc, char **argv) {
     if (dg_context_create(&cd, &ctx) != DG_OK) return fprintf(stderr, "%s\n", dg_last_error()), 1;
 
     dg_mesh_data data;
-    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true, .z_up = true},
-                      &data) != DG_OK)
+    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true}, &data) == DG_OK)
+        dg_mesh_data_transform(&data, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4)); /* she looks 45 degrees down */
+    else
         dg_mesh_data_sphere(1.0f, 48, 32, &data); /* no model: a sphere will do */
     dg_mesh *mesh;
     dg_mesh_create(ctx, &data, &mesh);
@@ -32,7 +33,7 @@ int main(int argc, char **argv) {
     dg_material gold = {.diffuse = {0.85f, 0.6f, 0.3f, 1}, .specular = {0.5f, 0.5f, 0.5f}, .shininess = 40};
 
     for (int frame = 0; frame < 20; ++frame) {
-        float a = 0.1f * frame - 0.6f; /* the light circles Suzanne */
+        float a = 0.05f * frame - 0.5f; /* the light swings round Suzanne */
         dg_set_light(ctx, &(dg_light){.direction = {-0.9f * sinf(a), -0.6f, -0.9f * cosf(a)},
                                       .ambient = {0.15f, 0.15f, 0.15f}});
         dg_clear(ctx, 0.1f, 0.1f, 0.15f, 1);

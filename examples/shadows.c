@@ -14,8 +14,9 @@ int main(int argc, char **argv) {
     if (dg_context_create(&cd, &ctx) != DG_OK) return fprintf(stderr, "%s\n", dg_last_error()), 1;
 
     dg_mesh_data data;
-    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true, .z_up = true},
-                      &data) != DG_OK)
+    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true}, &data) == DG_OK)
+        dg_mesh_data_transform(&data, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4)); /* she looks 45 degrees down */
+    else
         dg_mesh_data_sphere(1.0f, 48, 32, &data); /* no model: a sphere will do */
     dg_mesh *mesh, *floor;
     dg_mesh_create(ctx, &data, &mesh);
