@@ -218,6 +218,36 @@ int main(int argc, char **argv) {
             printf("== %s: not offered by this context (clear DG_ERR_UNSUPPORTED checked)\n",
                    dg_fluid2d_storage_name(paths[p].storage));
     }
+    /* The adaptive solve on the GPU engine: blocks of sweeps until the
+     * divergence target is met (read back between blocks). */
+    {
+        dg_fluid2d_desc d = f2_desc(N, N);
+        d.engine = DG_FLUID2D_ENGINE_GPU;
+        d.params.adaptive = DG_FLUID2D_ADAPTIVE_DIVERGENCE;
+        /* half floats store q with 11 significant bits: a residual below
+         * about 0.1 is out of their reach, so half storage gets 0.3 */
+        const float target = caps->float_render ? 0.05f : 0.3f;
+        d.params.divergence_target = target;
+        d.params.iterations = 3000;
+        d.params.cold_start = true;
+        dg_fluid2d *f = NULL;
+        DGT_CHECK_OK(dg_fluid2d_create(ctx, &d, &f));
+        if (f) {
+            f2_divergent_field(f, 10.0f);
+            DGT_CHECK_OK(dg_fluid2d_step(f, 1e-5f));
+            dg_fluid2d_divergence dv;
+            dg_fluid2d_stats st;
+            DGT_CHECK_OK(dg_fluid2d_measure_divergence(f, &dv));
+            DGT_CHECK_OK(dg_fluid2d_get_stats(f, &st));
+            printf("adaptive on the GPU: %d sweeps, max divergence %.4g (target %.2f)\n", st.iterations, dv.max_abs,
+                   target);
+            DGT_CHECK(st.iterations < 3000);
+            /* the check reads the stored pressure; the gradient pass then
+             * stores the velocity, rounding it once more (half: 1e-3 relative) */
+            DGT_CHECK(dv.max_abs <= target * 1.2f);
+            dg_fluid2d_destroy(f);
+        }
+    }
     dg_context_destroy(ctx);
     return dgt_end();
 }
