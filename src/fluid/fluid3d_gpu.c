@@ -1223,7 +1223,7 @@ static void level_dims(g3 *g, g3_level *L, int nx, int ny, int nz) {
     L->th = ny + 2;
     L->td = nz + 2;
     if (!g->tex3d) {
-        g3_layout lay;
+        g3_layout lay = {0};
         atlas_layout(L->tw, L->th, L->td, g->ctx->caps.max_texture_size, &lay);
         L->cols = lay.cols;
         L->aw = lay.aw;

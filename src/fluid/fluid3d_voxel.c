@@ -197,9 +197,8 @@ long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 
         for (int r = 0; r < 3; r++)
             if (fmax(A[r], fmax(B[r], C[r])) < 0.0 || fmin(A[r], fmin(B[r], C[r])) > (double)n[r]) outside = true;
         if (outside) continue;
-        int s = (int)ceil(lmax * 2.0);
-        if (s < 1) s = 1;
-        if (s > 4096) s = 4096;
+        double steps = ceil(lmax * 2.0); /* clamp in double: (int) of a huge value is undefined */
+        int s = !(steps >= 1.0) ? 1 : steps > 4096.0 ? 4096 : (int)steps;
         for (int a = 0; a <= s; a++)
             for (int b = 0; a + b <= s; b++) {
                 double la = (double)a / s, lb = (double)b / s, lc = 1.0 - la - lb;
