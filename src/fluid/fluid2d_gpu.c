@@ -53,6 +53,7 @@ static const char *const k_pass_define[PASS_COUNT] = {
 #define V_VORT (1u << 2)
 #define V_HALF1 (1u << 3) /* fixed: this draw writes z, w */
 #define V_HAT_S (1u << 4) /* fixed: the hat texture holds S ranges */
+#define V_SPLAT_SHIFT 5   /* 3 bits: splat loop bound 0, 1, 2, 4, 8, 16 */
 
 #define MAX_TEX 48
 #define MAX_PROGS 96
@@ -249,8 +250,11 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
         return NULL;
     }
     char defines[512];
-    snprintf(defines, sizeof defines, "#define %s 1\n#define DG_MAX_SPLATS %d\n%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
-             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, g->fixed ? "#define DG_FIXED 1\n" : "",
+    unsigned sb = (variant >> V_SPLAT_SHIFT) & 7u;
+    int nsplat = sb ? 1 << (sb - 1) : 0;
+    snprintf(defines, sizeof defines,
+             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
+             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat, g->fixed ? "#define DG_FIXED 1\n" : "",
              g->hwlin ? "#define DG_HWLIN 1\n" : "", (variant & V_OBST) ? "#define DG_OBST 1\n" : "",
              (variant & V_MC) ? "#define DG_MC 1\n" : "", (variant & V_VORT) ? "#define DG_VORT 1\n" : "",
              (variant & V_HALF1) ? 1 : 0, (variant & V_HAT_S) ? "#define DG_HAT_S 1\n" : "");
@@ -268,15 +272,7 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
         for (int k = 0; dgi_f2_fs_parts[k]; ++k) strcat(g->fs, dgi_f2_fs_parts[k]);
     }
     prog *p = &g->progs[g->nprog];
-    if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) {
-        /* GLSL ES 1.00 only promises loops with constant bounds; a driver
-         * that holds to that gets the unrolled splat loop. */
-        if (dgi_es3(g->ctx)) return NULL;
-        size_t len = strlen(defines);
-        snprintf(defines + len, sizeof defines - len, "#define DG_CONST_LOOPS 1\n");
-        if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) return NULL;
-        dg_clear_error();
-    }
+    if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) return NULL;
     p->key = key;
     g->nprog++;
     return &p->p;
@@ -424,6 +420,8 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
         if (fn) fn(g, f, p, arg);
         glBindFramebuffer(GL_FRAMEBUFFER, t->fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        { const char *e = getenv("F2REP"); int rp = e ? atoi(e) : 0; int which = getenv("F2P") ? atoi(getenv("F2P")) : -1;
+          if (pass == which) for (int k = 0; k < rp; ++k) { glBindFramebuffer(GL_FRAMEBUFFER, t->fbo); glDrawArrays(GL_TRIANGLES, 0, 3); } }
         g->passes++;
     }
     if (!g->fixed) {
@@ -958,12 +956,16 @@ static dg_result gpu_step(dg_fluid2d *f, float dt) {
     unsigned var = 0;
     if (g->obs_cur) var |= V_OBST;
     bool mc = p->advection == DG_FLUID2D_ADVECT_MACCORMACK;
+    /* the advection passes compile the splat loop for the count, rounded up */
+    unsigned sbits = 0;
+    for (int n = f->splats.count; n > 0 && sbits < 5; n = n > 1 ? (n + 1) / 2 : 0) sbits++;
+    const unsigned splat_var = sbits << V_SPLAT_SHIFT;
     vel_args a = {dt};
     dg_result r = DG_OK;
     int iterations = 0, work = 0;
     field hat = {{NULL, NULL}};
     /* 1. velocity and fuel */
-    unsigned vvar = var | (p->vorticity > 0.0f ? V_VORT : 0u);
+    unsigned vvar = var | splat_var | (p->vorticity > 0.0f ? V_VORT : 0u);
     if (mc) {
         hat = g->vp; /* becomes the prediction; VP keeps its textures */
         r = run_pass(g, f, PASS_PREDICT_VEL, var, &hat, 3, NULL, vel_uniforms, &a, false, false);
@@ -1010,7 +1012,8 @@ static dg_result gpu_step(dg_fluid2d *f, float dt) {
         r = run_pass(g, f, PASS_PREDICT_S, var, &hat, 3, NULL, scalar_uniforms, &a, true, false);
         if (r != DG_OK) goto done;
     }
-    r = run_pass(g, f, PASS_SCALARS, var | (mc ? V_MC | V_HAT_S : 0u), &g->s, 3, mc ? &hat : NULL, scalar_uniforms, &a,
+    r = run_pass(g, f, PASS_SCALARS, var | splat_var | (mc ? V_MC | V_HAT_S : 0u), &g->s, 3, mc ? &hat : NULL,
+                 scalar_uniforms, &a,
                  true, true);
     if (mc) {
         release(hat.h[0]);

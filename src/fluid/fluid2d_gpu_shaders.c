@@ -177,15 +177,12 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform int u_nsplat;\n"
     "uniform vec4 u_sp_pos[DG_MAX_SPLATS];\n" /* x, y, 1/r^2, fuel        */
     "uniform vec4 u_sp_val[DG_MAX_SPLATS];\n" /* velocity | dye + temperature */
-    /* The splat loop runs to the uniform count: a constant bound (all
-     * GLSL ES 1.00 promises) makes the compiler unroll it 16 times, which
-     * costs llvmpipe seconds of JIT per shader. Mesa takes the uniform
-     * bound in 1.00 too; DG_CONST_LOOPS restores the constant form. */
-    "#ifdef DG_CONST_LOOPS\n"
-    "#define SPLAT_LOOP(k) for (int k = 0; k < DG_MAX_SPLATS; ++k) if (k < u_nsplat)\n"
-    "#else\n"
-    "#define SPLAT_LOOP(k) for (int k = 0; k < u_nsplat; ++k)\n"
-    "#endif\n"
+    /* The splat loop: DG_NSPLAT (0, 1, 2, 4, 8 or 16, the step's splat
+     * count rounded up) is a compile-time bound, as GLSL ES 1.00 asks; a
+     * loop to the uniform count instead costs llvmpipe a quarter of a
+     * millisecond per pass even when it runs no iteration, and unrolling
+     * all 16 costs seconds of compilation. */
+    "#define SPLAT_LOOP(k) for (int k = 0; k < DG_NSPLAT; ++k) if (k < u_nsplat)\n"
     "float gauss(int k, vec2 p) { vec2 d = p - u_sp_pos[k].xy; return exp(-(d.x * d.x + d.y * d.y) * u_sp_pos[k].z); }\n"
     "uniform float u_dt;\n"
 

@@ -290,17 +290,35 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
                     gpu_step[g][c] * 1000.0 / gpu_passes[g][c] / bare, "x");
         }
     }
-    /* Per-sweep costs from the 20 -> 80 iteration difference at 64x64. */
+    /* Pass costs against the bare pass: a 64x64 simulation with 1 and with
+     * 101 Jacobi sweeps per step, rounds alternating with the bare pass,
+     * best of rounds: the sweep is the difference / 100, the other passes
+     * (velocity, gradient, scalars) share the rest of the 1-sweep step. */
     for (int g = 0; g < 2; ++g) {
-        double bare = g == 0 ? bare3 : bare2;
-        if (gpu_step[g][0] <= 0 || gpu_step[g][3] <= 0 || bare <= 0) continue;
+        dg_context *ctx = g == 0 ? es3 : es2;
+        if (!ctx) continue;
         const char *be = g == 0 ? "es3" : "es2";
-        double jac = (gpu_step[g][3] - gpu_step[g][0]) * 1000.0 / 60.0;
-        double other = (gpu_step[g][0] * 1000.0 - 20.0 * jac) / (gpu_passes[g][0] - 20);
-        dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_time", jac, "ms");
-        dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_vs_bare", jac / bare, "x");
-        dgb_row(b, SUITE, "fluid 64x64 advection/gradient passes", be, "pass_time", other, "ms");
-        dgb_row(b, SUITE, "fluid 64x64 advection/gradient passes", be, "pass_vs_bare", other / bare, "x");
+        dg_fluid2d_storage st = g == 0 ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF;
+        dg_fluid2d *f1 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 1, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dg_fluid2d *f101 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 101, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        if (f1 && f101) {
+            double t1 = -1, t101 = -1, bare = -1;
+            for (int round = 0; round < (quick ? 3 : 6); ++round) {
+                t1 = minf_(t1, time_steps(ctx, f1, round ? 0 : 5, quick ? 10 : 30));
+                t101 = minf_(t101, time_steps(ctx, f101, round ? 0 : 2, quick ? 3 : 8));
+                bare = minf_(bare, bare_pass_ms(ctx, 64, g == 0, quick ? 100 : 300));
+            }
+            dg_fluid2d_stats stats;
+            dg_fluid2d_get_stats(f1, &stats);
+            double jac = (t101 - t1) * 1000.0 / 100.0;
+            double other = (t1 * 1000.0 - jac) / (stats.passes - 1);
+            dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_time", jac, "ms");
+            dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_vs_bare", jac / bare, "x");
+            dgb_row(b, SUITE, "fluid 64x64 velocity/gradient/scalar passes", be, "pass_time", other, "ms");
+            dgb_row(b, SUITE, "fluid 64x64 velocity/gradient/scalar passes", be, "pass_vs_bare", other / bare, "x");
+        }
+        dg_fluid2d_destroy(f1);
+        dg_fluid2d_destroy(f101);
     }
     {
         /* The engine's own sweep (walls as ghosts, pointer swap, thread
