@@ -183,7 +183,10 @@ const char *const dgi_f2_fs_parts[] = {
      * millisecond per pass even when it runs no iteration, and unrolling
      * all 16 costs seconds of compilation. */
     "#define SPLAT_LOOP(k) for (int k = 0; k < DG_NSPLAT; ++k) if (k < u_nsplat)\n"
-    "float gauss(int k, vec2 p) { vec2 d = p - u_sp_pos[k].xy; return exp(-(d.x * d.x + d.y * d.y) * u_sp_pos[k].z); }\n"
+    /* a macro, not a function: GLSL ES 1.00 (WebGL 1, mobile) indexes uniform
+     * arrays in fragment shaders only with loop indices or constants */
+    "#define gauss(k, p) exp(-(((p).x - u_sp_pos[k].x) * ((p).x - u_sp_pos[k].x) + "
+    "((p).y - u_sp_pos[k].y) * ((p).y - u_sp_pos[k].y)) * u_sp_pos[k].z)\n"
     "uniform float u_dt;\n"
 
     ,
