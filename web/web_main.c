@@ -165,6 +165,38 @@ static void frame(void) {
     }
 }
 
+/* Synthetic touches on the canvas, dispatched through the browser's own
+ * event path: one finger drags 60 px right, then two fingers pinch apart. */
+EM_JS(void, dgw_synthesize_touches, (void), {
+    var c = document.getElementById('canvas');
+    var r = c.getBoundingClientRect();
+    function touch(id, x, y) {
+        return new Touch({identifier: id, target: c, clientX: r.left + x, clientY: r.top + y, pageX: r.left + x, pageY: r.top + y});
+    }
+    function fire(type, list) {
+        c.dispatchEvent(new TouchEvent(type, {touches: list, targetTouches: list, changedTouches: list, bubbles: true, cancelable: true}));
+    }
+    fire('touchstart', [touch(1, 200, 200)]);
+    fire('touchmove', [touch(1, 230, 200)]);
+    fire('touchmove', [touch(1, 260, 200)]);
+    fire('touchend', [touch(1, 260, 200)]);
+    fire('touchstart', [touch(1, 300, 240), touch(2, 340, 240)]);
+    fire('touchmove', [touch(1, 280, 240), touch(2, 360, 240)]);
+    fire('touchmove', [touch(1, 260, 240), touch(2, 380, 240)]);
+    fire('touchend', []);
+});
+
+static void install_input(void) {
+    emscripten_set_mousedown_callback("#canvas", NULL, EM_TRUE, on_mouse);
+    emscripten_set_mouseup_callback(EMSCRIPTEN_EVENT_TARGET_WINDOW, NULL, EM_TRUE, on_mouse);
+    emscripten_set_mousemove_callback("#canvas", NULL, EM_TRUE, on_mouse);
+    emscripten_set_wheel_callback("#canvas", NULL, EM_TRUE, on_wheel);
+    emscripten_set_touchstart_callback("#canvas", NULL, EM_TRUE, on_touch);
+    emscripten_set_touchmove_callback("#canvas", NULL, EM_TRUE, on_touch);
+    emscripten_set_touchend_callback("#canvas", NULL, EM_TRUE, on_touch);
+    emscripten_set_touchcancel_callback("#canvas", NULL, EM_TRUE, on_touch);
+}
+
 /* ---- test mode: every scene renders; the lit scene's pixels are right ---- */
 
 static void run_tests(void) {
@@ -218,6 +250,17 @@ static void run_tests(void) {
         else failures++;
         stop_scene();
     }
+    /* touch input: a one-finger drag orbits (yaw grows by 60 px * 0.01),
+     * a two-finger spread zooms in (zoom factor = old / new distance) */
+    g.controls.yaw = 0;
+    g.controls.zoom = 0;
+    dgw_synthesize_touches();
+    bool orbit_ok = fabsf(g.controls.yaw - 0.6f) < 0.05f;
+    bool pinch_ok = g.controls.zoom > 0.0f && fabsf(g.controls.zoom - 40.0f / 120.0f) < 0.05f;
+    n += (size_t)snprintf(report + n, sizeof report - n, "%s touch orbit (yaw %.3f, expected 0.600)\n%s touch pinch (zoom %.3f, expected 0.333)\n",
+                          orbit_ok ? "PASS" : "FAIL", g.controls.yaw, pinch_ok ? "PASS" : "FAIL", g.controls.zoom);
+    passed += orbit_ok + pinch_ok;
+    failures += !orbit_ok + !pinch_ok;
     n += (size_t)snprintf(report + n, sizeof report - n, "webgl%d: %d passed, %d failed\n", g.webgl, passed, failures);
     dgw_set_text("result", report);
     dgw_set_title(failures == 0 && passed > 0 ? "DMGL TESTS PASS" : "DMGL TESTS FAIL");
@@ -255,6 +298,7 @@ int main(void) {
     g.params.shared_dir = "/shared";
     g.params.controls = &g.controls;
     dgs_register_all();
+    install_input();
     if (dgw_query_int("test", 0)) {
         run_tests();
         return 0;
@@ -265,14 +309,6 @@ int main(void) {
         if (s->profiles & dgs_profile_bit(dg_context_profile(g.ctx)))
             dgw_add_scene_option(s->name, s->title ? s->title : s->name, !strcmp(s->name, want));
     }
-    emscripten_set_mousedown_callback("#canvas", NULL, EM_TRUE, on_mouse);
-    emscripten_set_mouseup_callback(EMSCRIPTEN_EVENT_TARGET_WINDOW, NULL, EM_TRUE, on_mouse);
-    emscripten_set_mousemove_callback("#canvas", NULL, EM_TRUE, on_mouse);
-    emscripten_set_wheel_callback("#canvas", NULL, EM_TRUE, on_wheel);
-    emscripten_set_touchstart_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchmove_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchend_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchcancel_callback("#canvas", NULL, EM_TRUE, on_touch);
     start_scene(dgs_find(want));
     emscripten_set_main_loop(frame, 0, 0);
     return 0;
