@@ -11,12 +11,13 @@ static int failed;
 #define CHECK(c, ...) do { if (!(c)) { fprintf(stderr, "FAIL: " __VA_ARGS__); fputc('\n', stderr); failed++; } } while (0)
 
 static double coverage(const dg_image *img) {
-    /* fraction of pixels clearly brighter than the dark background */
+    /* fraction of pixels unlike the background (the corner pixel) */
+    const uint8_t *bg = dg_image_at(img, 0, 0);
     size_t n = 0;
     for (int y = 0; y < img->height; ++y)
         for (int x = 0; x < img->width; ++x) {
             const uint8_t *p = dg_image_at(img, x, y);
-            if (p[0] > 90) n++;
+            if (abs(p[0] - bg[0]) > 12 || abs(p[1] - bg[1]) > 12 || abs(p[2] - bg[2]) > 12) n++;
         }
     return (double)n / ((double)img->width * img->height);
 }
@@ -39,7 +40,9 @@ int main(int argc, char **argv) {
     dg_image_compare(&shot[0], &shot[1], 8, &d, NULL);
     CHECK(d.fraction_over > 0.01, "dragging did not change the view (%.4f)", d.fraction_over);
     CHECK(c2 < c0 * 0.95, "zooming out did not shrink the model (%.4f -> %.4f)", c0, c2);
-    CHECK(fabs(c3 - c2) < 0.3 * c2, "es1 shows something else (coverage %.4f vs %.4f)", c3, c2);
+    /* animation is paused, so es1 shows the same pose and view as shot 002:
+     * the silhouettes agree up to rasterisation (stated: 3% of the area) */
+    CHECK(fabs(c3 - c2) < 0.03 * c2, "es1 shows something else (coverage %.4f vs %.4f)", c3, c2);
     for (int i = 0; i < 4; ++i) dg_image_free(&shot[i]);
     printf("viewer shots: %d failed\n", failed);
     return failed ? 1 : 0;

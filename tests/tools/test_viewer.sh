@@ -8,15 +8,18 @@ if [ -z "${DMGL_VIEWER_INNER:-}" ]; then
   export DMGL_VIEWER_INNER=1
   exec xvfb-run -a -s "-screen 0 1024x768x24" bash "$0" "$@"
 fi
-"$viewer" --scene lit_suzanne --profile es3 --size 640x480 --screenshot-dir "$out" >"$out/viewer.log" 2>&1 &
+"$viewer" --scene lit_suzanne --profile es3 --size 640x480 --paused --screenshot-dir "$out" >"$out/viewer.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
 win=$(xdotool search --sync --onlyvisible --name "DMGL viewer" | head -1)
 sleep 1
 key() { xdotool key --window "$win" "$1"; sleep 0.6; }
 key p                                   # 000: the scene as started
-xdotool mousemove --window "$win" 320 240 mousedown 1 mousemove --window "$win" 420 240 mouseup 1
-sleep 0.6
+xdotool mousemove --window "$win" 320 240; sleep 0.3
+xdotool mousedown 1; sleep 0.3
+xdotool mousemove --window "$win" 370 250; sleep 0.3
+xdotool mousemove --window "$win" 420 260; sleep 0.3
+xdotool mouseup 1; sleep 0.6
 key p                                   # 001: after orbiting by a drag
 key minus; key minus; key p             # 002: zoomed out
 xdotool key --window "$win" 1 2>/dev/null || true  # the switch closes this window: the key-up may find it gone

@@ -44,7 +44,7 @@ static viewer g_v;
 
 static void usage(FILE *f) {
     fprintf(f, "usage: dmgl-viewer [--scene NAME] [--profile es1|es2|es3] [--size WxH] [--frames N]\n"
-               "                   [--screenshot-dir DIR] [--shared DIR]\n"
+               "                   [--screenshot-dir DIR] [--shared DIR] [--paused]\n"
                "keys: N/B next/previous scene, 1/2/3 profile es1/es2/es3, arrows or left-drag orbit,\n"
                "      scroll or +/- zoom, right-drag push smoke, F (hold) add fire,\n"
                "      I/K pressure iterations +/-, G grid size, S solver (Jacobi/multigrid),\n"
@@ -275,6 +275,7 @@ int main(int argc, char **argv) {
             if (sscanf(argv[++i], "%dx%d", &v->width, &v->height) != 2 || v->width <= 0 || v->height <= 0) return 2;
         } else if (!strcmp(argv[i], "--frames") && i + 1 < argc) max_frames = atol(argv[++i]);
         else if (!strcmp(argv[i], "--screenshot-dir") && i + 1 < argc) v->shot_dir = argv[++i];
+        else if (!strcmp(argv[i], "--paused")) v->paused = true;
         else if (!strcmp(argv[i], "--shared") && i + 1 < argc) v->params.shared_dir = argv[++i];
         else {
             fprintf(stderr, "dmgl-viewer: unknown argument %s\n", argv[i]);
