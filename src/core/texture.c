@@ -86,22 +86,31 @@ dg_result dgi_texture_gl_format(const dg_context *ctx, dg_format format, GLint *
     return dgi_fail(DG_ERR_INVALID_ARGUMENT, "unknown texture format %d", (int)format);
 }
 
-/* Upload one level-0 image; float data is converted to halves where the
- * upload type is half float. */
-static dg_result upload(dg_texture *t, GLenum target, const void *data) {
+/* The pixels as GL takes them: float data becomes halves where the upload
+ * type is half float (*scratch then owns the copy; free it after use). */
+static dg_result upload_pixels(const dg_texture *t, const void *data, uint16_t **scratch, const void **out) {
+    *scratch = NULL;
+    *out = data;
+    if (!data || (t->gl_type != GL_HALF_FLOAT && t->gl_type != GL_HALF_FLOAT_OES)) return DG_OK;
     size_t count = (size_t)t->width * t->height * (size_t)format_channels(t->format);
-    uint16_t *halves = NULL;
-    const void *src = data;
-    if (data && (t->gl_type == GL_HALF_FLOAT || t->gl_type == GL_HALF_FLOAT_OES)) {
-        halves = malloc(count * sizeof *halves);
-        if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture upload: out of memory");
-        const float *f = data;
-        for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(f[i]);
-        src = halves;
-    }
+    uint16_t *halves = malloc(count * sizeof *halves);
+    if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture upload: out of memory");
+    const float *f = data;
+    for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(f[i]);
+    *scratch = halves;
+    *out = halves;
+    return DG_OK;
+}
+
+/* Upload one level-0 image. */
+static dg_result upload(dg_texture *t, GLenum target, const void *data) {
+    uint16_t *scratch;
+    const void *src;
+    dg_result r = upload_pixels(t, data, &scratch, &src);
+    if (r != DG_OK) return r;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(target, 0, t->internal_format, t->width, t->height, 0, t->gl_format, t->gl_type, src);
-    free(halves);
+    free(scratch);
     return dgi_gl_check_always(t->ctx, "glTexImage2D");
 }
 
@@ -221,18 +230,16 @@ dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
     dgi_ensure_current(t->ctx);
     glBindTexture(t->target, t->name);
     GLenum target = t->type == DG_TEXTURE_CUBE ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face) : GL_TEXTURE_2D;
-    size_t count = (size_t)t->width * t->height * (size_t)format_channels(t->format);
-    uint16_t *halves = NULL;
-    const void *src = data;
-    if (t->gl_type == GL_HALF_FLOAT || t->gl_type == GL_HALF_FLOAT_OES) {
-        halves = malloc(count * sizeof *halves);
-        if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_update: out of memory");
-        for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(((const float *)data)[i]);
-        src = halves;
+    uint16_t *scratch;
+    const void *src;
+    dg_result r = upload_pixels(t, data, &scratch, &src);
+    if (r != DG_OK) {
+        glBindTexture(t->target, 0);
+        return r;
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexSubImage2D(target, 0, 0, 0, t->width, t->height, t->gl_format, t->gl_type, src);
-    free(halves);
+    free(scratch);
     if (t->mipmaps && !dgi_is_fixed(t->ctx)) glGenerateMipmap(t->target);
     glBindTexture(t->target, 0);
     return dgi_gl_check_always(t->ctx, "dg_texture_update");

@@ -112,16 +112,7 @@ dg_context *dgb_context_sized(dgb_bench *b, dg_profile profile, int w, int h) {
 
 dg_context *dgb_context(dgb_bench *b, dg_profile profile) { return dgb_context_sized(b, profile, 256, 256); }
 
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-double dgb_median(double *s, int n) {
-    if (n <= 0) return 0;
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
-    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-}
+double dgb_median(double *s, int n) { return dgs_median(s, n); }
 
 const char *dgb_cpu_name(void) {
     static char name[160];
@@ -185,18 +176,6 @@ static void usage(FILE *f) {
                "  --shared D  shared data folder with models/ (default ../shared)\n");
 }
 
-static int mkdirs(const char *path) {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; ++p)
-        if (*p == '/') {
-            *p = '\0';
-            mkdir(tmp, 0755);
-            *p = '/';
-        }
-    return mkdir(tmp, 0755) == 0 || errno == EEXIST ? 0 : -1;
-}
-
 int main(int argc, char **argv) {
     dgb_bench b;
     memset(&b, 0, sizeof b);
@@ -231,7 +210,7 @@ int main(int argc, char **argv) {
     }
     b.frames = frames > 0 ? frames : b.quick ? 5 : 30;
     b.warmup = b.quick ? 2 : 5;
-    if (mkdirs(b.out) != 0) {
+    if (dgs_mkdirs(b.out) != 0) {
         fprintf(stderr, "dmgl-bench: cannot create %s\n", b.out);
         return 1;
     }

@@ -1,8 +1,11 @@
 #include "scene.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define DGS_MAX_SCENES 256
 static const dgs_scene *g_scenes[DGS_MAX_SCENES];
@@ -64,4 +67,27 @@ void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pit
     dg_vec3 eye = dg_v3(distance * cosf(pitch) * sinf(yaw), distance * sinf(pitch), distance * cosf(pitch) * cosf(yaw));
     float aspect = p->height > 0 ? (float)p->width / (float)p->height : 1.0f;
     dg_set_camera_look_at(ctx, eye, dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45.0f, aspect, 0.1f, 100.0f);
+}
+
+int dgs_mkdirs(const char *path) {
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; ++p)
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(tmp, 0755);
+            *p = '/';
+        }
+    return mkdir(tmp, 0755) == 0 || errno == EEXIST ? 0 : -1;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+double dgs_median(double *s, int n) {
+    if (n <= 0) return 0;
+    qsort(s, (size_t)n, sizeof *s, cmp_double);
+    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
 }

@@ -81,6 +81,10 @@ unsigned dgs_profile_bit(dg_profile profile);
 /* Suzanne from shared/models (suzanne.obj), centred, unit radius; falls back
  * to a sphere (with a warning) when models are unavailable. */
 dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out);
+/* mkdir -p; 0 on success. */
+int dgs_mkdirs(const char *path);
+/* Median of n samples (sorts them in place); 0 for n <= 0. */
+double dgs_median(double *samples, int n);
 /* A standard orbit camera looking at the origin. */
 void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pitch, float distance);
 

@@ -34,23 +34,6 @@ static void usage(FILE *f) {
                "  --list        list the scenes and exit\n");
 }
 
-static int mkdirs(const char *path) {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; ++p)
-        if (*p == '/') {
-            *p = '\0';
-            mkdir(tmp, 0755);
-            *p = '/';
-        }
-    return mkdir(tmp, 0755) == 0 || errno == EEXIST ? 0 : -1;
-}
-
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 static bool selected(const char *name, char **list, int n) {
     if (n == 0) return true;
     for (int i = 0; i < n; ++i)
@@ -131,8 +114,7 @@ static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, co
     free(saved);
     if (times && r == DG_OK) {
         /* the first frames include compilation and warm-up: use the median */
-        qsort(times, (size_t)p.frame_count, sizeof *times, cmp_double);
-        res->median_ms = times[p.frame_count / 2];
+        res->median_ms = dgs_median(times, p.frame_count);
     }
     free(times);
     if (s->destroy) s->destroy(ctx, state);
@@ -192,7 +174,7 @@ int main(int argc, char **argv) {
             if (np < MAX_PROFILES) plist[np++] = p;
         }
     }
-    if (mkdirs(out) != 0) {
+    if (dgs_mkdirs(out) != 0) {
         fprintf(stderr, "dmgl-gallery: cannot create %s\n", out);
         return 1;
     }

@@ -31,7 +31,7 @@ typedef struct viewer {
     dgs_controls controls;
     bool dragging_orbit, dragging_smoke, paused, help, quit;
     double last_x, last_y;
-    double frame_ms;
+    double frame_ms, shown_ms; /* smoothed, and the value on screen (refreshed ~4 times a second) */
     int shots;
     const char *shot_dir;
     bool request_shot, switch_profile;
@@ -201,6 +201,9 @@ static dg_result open_context(viewer *v) {
 /* Overlay text rendered into an RGBA texture (power-of-two for ES 1.1). */
 static void draw_overlay(viewer *v, const char *text) {
     const int tw = 512, th = 256, scale = 2;
+    static char last[1024];
+    if (v->overlay && !strcmp(last, text)) goto draw; /* unchanged: reuse the texture */
+    snprintf(last, sizeof last, "%s", text);
     dg_image img;
     if (dg_image_alloc(tw, th, 4, &img) != DG_OK) return;
     static char vb[120000];
@@ -236,6 +239,7 @@ static void draw_overlay(viewer *v, const char *text) {
         }
     }
     dg_image_free(&img);
+draw:
     if (v->overlay) {
         float x1 = -1.0f + 2.0f * tw / v->width, y0 = 1.0f - 2.0f * th / v->height;
         dg_draw_texture_rect(v->ctx, v->overlay, -1.0f, y0, x1, 1.0f, NULL, DG_BLEND_ALPHA);
@@ -339,6 +343,11 @@ int main(int argc, char **argv) {
         dg_context_finish_frame(v->ctx);
         double now = dg_time_seconds();
         v->frame_ms = 0.9 * v->frame_ms + 0.1 * (now - last) * 1000.0;
+        static double shown_at;
+        if (now - shown_at > 0.25) {
+            v->shown_ms = v->frame_ms;
+            shown_at = now;
+        }
         last = now;
         if (v->request_shot) { /* without the overlay */
             v->request_shot = false;
@@ -346,7 +355,7 @@ int main(int argc, char **argv) {
         }
         char text[1024];
         int n = snprintf(text, sizeof text, "%s [%s]  %.2f ms/frame (%.0f fps)\n%s\n", v->scene->name,
-                         dg_profile_name(v->profile), v->frame_ms, v->frame_ms > 0 ? 1000.0 / v->frame_ms : 0.0,
+                         dg_profile_name(v->profile), v->shown_ms, v->shown_ms > 0 ? 1000.0 / v->shown_ms : 0.0,
                          v->scene_ok ? (v->scene->title ? v->scene->title : "") : v->scene_error);
         if (v->help && n > 0 && n < (int)sizeof text)
             snprintf(text + n, sizeof text - (size_t)n,
