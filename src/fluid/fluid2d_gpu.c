@@ -10,11 +10,18 @@
  * Obstacles live in a third texture (velocity, solid) when there are any.
  *
  * Passes per step (Jacobi with N iterations): velocity + forces + fuel (1),
- * N Jacobi sweeps (the divergence is recomputed in each sweep from the
- * texels it fetches anyway, so it needs no texture and no pass), gradient
- * subtraction (1), scalars + combustion (1): N + 3. MacCormack adds one
- * prediction per advected field; the fixed-point path doubles the draws
- * that write both halves. */
+ * ceil(N / 2) Jacobi passes of two sweeps each (the divergence is
+ * recomputed from the texels they fetch anyway, so it needs no texture and
+ * no pass), gradient subtraction (1), scalars + combustion (1). MacCormack
+ * adds one prediction per advected field; the fixed-point path doubles the
+ * draws that write both halves.
+ *
+ * Why two sweeps per pass: on llvmpipe a pass costs ~0.1 ms before any
+ * work, and a fragment's sweep fetches 5 texels; two fused sweeps fetch 13
+ * (the diamond of radius 2) and save a pass. Measured at 64x64 with 20
+ * sweeps (ES 3, one run): 1, 2, 3, 4 sweeps per pass gave 4.4, 3.5, 3.7,
+ * 4.1 ms per step. On tiled mobile GPUs a pass also costs a tile resolve,
+ * and the extra fetches hit the texture cache. */
 #include "fluid/fluid2d_gpu.h"
 #include "fluid/fluid2d_color.h"
 
@@ -23,10 +30,12 @@
 #include "shader/shader_backend.h"
 
 #include <float.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
 bool dgi_f2_gpu_force_manual_filter = false;
+int dgi_f2_gpu_fused_sweeps = DGI_F2_FUSED_SWEEPS;
 
 enum {
     PASS_VEL = 0,
@@ -54,6 +63,7 @@ static const char *const k_pass_define[PASS_COUNT] = {
 #define V_HALF1 (1u << 3) /* fixed: this draw writes z, w */
 #define V_HAT_S (1u << 4) /* fixed: the hat texture holds S ranges */
 #define V_SPLAT_SHIFT 5   /* 3 bits: splat loop bound 0, 1, 2, 4, 8, 16 */
+#define V_FUSED_SHIFT 8   /* 3 bits: Jacobi sweeps per pass, minus 1 */
 
 #define MAX_TEX 48
 #define MAX_PROGS 96
@@ -113,6 +123,7 @@ typedef struct gpu_f2 {
     /* Fixed-point ranges (lo, span) per channel. */
     float vp_lo[4], vp_span[4], s_lo[4], s_span[4], obs_lo[2], obs_span[2];
     int passes;
+    int fused;                   /* Jacobi sweeps per pass */
     unsigned stamp;              /* increases with each begin_gl: uniform values are set once per program */
     const dgi_program *cur_prog;
     int cur_vw, cur_vh;
@@ -241,6 +252,12 @@ static size_t texture_bytes(const gpu_f2 *g) {
 
 /* ---- Programs -------------------------------------------------------------------- */
 
+/* Passes that take bilinear samples of the fields (their textures filter
+ * linearly while they run, see set_filter). */
+static bool linear_pass(int pass) {
+    return pass == PASS_VEL || pass == PASS_PREDICT_VEL || pass == PASS_SCALARS || pass == PASS_PREDICT_S;
+}
+
 static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
     unsigned key = (unsigned)pass | (variant << 8);
     for (int k = 0; k < g->nprog; ++k)
@@ -253,8 +270,9 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
     unsigned sb = (variant >> V_SPLAT_SHIFT) & 7u;
     int nsplat = sb ? 1 << (sb - 1) : 0;
     snprintf(defines, sizeof defines,
-             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
-             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat, g->fixed ? "#define DG_FIXED 1\n" : "",
+             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
+             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat,
+             linear_pass(pass) ? "#define DG_LINEAR_PASS 1\n" : "", g->fixed ? "#define DG_FIXED 1\n" : "",
              g->hwlin ? "#define DG_HWLIN 1\n" : "", (variant & V_OBST) ? "#define DG_OBST 1\n" : "",
              (variant & V_MC) ? "#define DG_MC 1\n" : "", (variant & V_VORT) ? "#define DG_VORT 1\n" : "",
              (variant & V_HALF1) ? 1 : 0, (variant & V_HAT_S) ? "#define DG_HAT_S 1\n" : "");
@@ -272,7 +290,23 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
         for (int k = 0; dgi_f2_fs_parts[k]; ++k) strcat(g->fs, dgi_f2_fs_parts[k]);
     }
     prog *p = &g->progs[g->nprog];
-    if (dgi_program_build(g->ctx, name, dgi_f2_vs, g->fs, defines, &p->p) != DG_OK) return NULL;
+    char *src = g->fs;
+    if (pass == PASS_JACOBI) { /* the fused sweeps are generated */
+        char *jac = dgi_f2_jacobi_source((int)((variant >> V_FUSED_SHIFT) & 7u) + 1);
+        src = jac ? malloc(strlen(g->fs) + strlen(jac) + 1) : NULL;
+        if (src) {
+            strcpy(src, g->fs);
+            strcat(src, jac);
+        }
+        free(jac);
+        if (!src) {
+            dgi_fail(DG_ERR_OUT_OF_MEMORY, "fluid2d: out of memory");
+            return NULL;
+        }
+    }
+    dg_result built = dgi_program_build(g->ctx, name, dgi_f2_vs, src, defines, &p->p);
+    if (src != g->fs) free(src);
+    if (built != DG_OK) return NULL;
     p->key = key;
     g->nprog++;
     return &p->p;
@@ -411,8 +445,7 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
             if (fresh[0] && d == 1) release(fresh[0]);
             return dg_last_error_code();
         }
-        common_uniforms(g, f, p, g->w, g->h, hat,
-                        pass == PASS_VEL || pass == PASS_PREDICT_VEL || pass == PASS_SCALARS || pass == PASS_PREDICT_S);
+        common_uniforms(g, f, p, g->w, g->h, hat, linear_pass(pass));
         if (g->fixed) {
             set4(p, "u_out_lo", dst_is_s ? g->s_lo : g->vp_lo);
             set4(p, "u_out_span", dst_is_s ? g->s_span : g->vp_span);
@@ -420,8 +453,6 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
         if (fn) fn(g, f, p, arg);
         glBindFramebuffer(GL_FRAMEBUFFER, t->fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
-        { const char *e = getenv("F2REP"); int rp = e ? atoi(e) : 0; int which = getenv("F2P") ? atoi(getenv("F2P")) : -1;
-          if (pass == which) for (int k = 0; k < rp; ++k) { glBindFramebuffer(GL_FRAMEBUFFER, t->fbo); glDrawArrays(GL_TRIANGLES, 0, 3); } }
         g->passes++;
     }
     if (!g->fixed) {
@@ -986,10 +1017,16 @@ static dg_result gpu_step(dg_fluid2d *f, float dt) {
         if (mg && (r = ensure_levels(g)) != DG_OK) goto done;
         while (iterations < cap) {
             int nb = block < cap - iterations ? block : cap - iterations;
-            for (int k = 0; k < nb; ++k) {
+            for (int k = 0; k < nb;) {
+                int sweeps = 1;
                 if (mg) r = mg_vcycle(g, f, var, p->multigrid_smooth);
-                else r = run_pass(g, f, PASS_JACOBI, var, &g->vp, 2, NULL, NULL, NULL, false, true);
+                else {
+                    sweeps = nb - k < g->fused ? nb - k : g->fused;
+                    r = run_pass(g, f, PASS_JACOBI, var | ((unsigned)(sweeps - 1) << V_FUSED_SHIFT), &g->vp, 2, NULL, NULL,
+                                 NULL, false, true);
+                }
                 if (r != DG_OK) goto done;
+                k += sweeps;
             }
             iterations += nb;
             work += mg ? nb * mg_work(g, p->multigrid_smooth) : nb;
@@ -1275,6 +1312,8 @@ dg_result dgi_fluid2d_gpu_init(dg_fluid2d *f) {
     g->w = f->w;
     g->h = f->h;
     g->fixed = f->desc.storage == DG_FLUID2D_STORAGE_FIXED8;
+    g->fused = dgi_f2_gpu_fused_sweeps >= 1 && dgi_f2_gpu_fused_sweeps <= DGI_F2_MAX_FUSED ? dgi_f2_gpu_fused_sweeps
+                                                                                         : DGI_F2_FUSED_SWEEPS;
     dg_result r = DG_OK;
     if (g->fixed) {
         g->ifmt = GL_RGBA;

@@ -7,11 +7,19 @@
 extern const char *const dgi_f2_vs;
 /* The fragment source in parts (C compilers need not accept long literals), NULL-terminated. */
 extern const char *const dgi_f2_fs_parts[];
+/* The Jacobi pass running `fused` sweeps (1..DGI_F2_MAX_FUSED) in one
+ * draw, appended to the parts above; malloc'd, NULL on failure. */
+#define DGI_F2_MAX_FUSED 4
+#define DGI_F2_FUSED_SWEEPS 2 /* what the engine runs */
+char *dgi_f2_jacobi_source(int fused);
 extern const char *const dgi_f2_mesh_vs;
 extern const char *const dgi_f2_mesh_fs;
 
 /* Tests set this to run the manual bilinear filtering where the texture
  * unit could filter (so that the fallback is exercised on this machine). */
 extern bool dgi_f2_gpu_force_manual_filter;
+/* Jacobi sweeps per pass of simulations created from now on (the bench
+ * compares 1 with the default). */
+extern int dgi_f2_gpu_fused_sweeps;
 
 #endif

@@ -16,6 +16,11 @@
  * cell is floor(gl_FragCoord.xy). */
 #include "fluid/fluid2d_gpu.h"
 
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 const char *const dgi_f2_vs =
     "attribute vec2 a_position;\n"
     "void main() { gl_Position = vec4(a_position, 0.0, 1.0); }\n";
@@ -63,9 +68,12 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform vec4 u_edges;\n" /* left closed, bottom closed, right open, top open (1 = yes) */
     "uniform vec4 u_open;\n"  /* open left, right, bottom, top */
     "float sat(float x) { return clamp(x, 0.0, 1.0); }\n"
-    /* Texel (i, j), clamped to the grid: texelFetch where there is one
-     * (no filtering, no coordinate scaling), else a texel-centre sample. */
-    "#ifdef DG_GLSL3\n"
+    /* Texel (i, j), clamped to the grid: a texel-centre sample through a
+     * NEAREST filter, clamped by CLAMP_TO_EDGE (on llvmpipe a third
+     * cheaper than texelFetch); texelFetch where the pass filters the
+     * fields linearly (DG_LINEAR_PASS on ES 3: a linear sample at a centre
+     * is exact only where the coordinate arithmetic is). */
+    "#if defined(DG_GLSL3) && defined(DG_LINEAR_PASS)\n"
     "#define FETCH(t, c) texelFetch(t, ivec2(clamp(c, vec2(0.0), u_size - 1.0)), 0)\n"
     "#else\n"
     "#define FETCH(t, c) texture2D(t, ((c) + 0.5) * u_inv)\n"
@@ -149,6 +157,10 @@ const char *const dgi_f2_fs_parts[] = {
     "  return 0.0;\n"
     "#endif\n"
     "}\n"
+    /* a wall (outside) or a solid: a ghost in the pressure solve */
+    "float ghost_at(vec2 c) {\n"
+    "  return (c.x < 0.0 || c.y < 0.0 || c.x > u_size.x - 0.5 || c.y > u_size.y - 0.5 || solid_at(c) > 0.5) ? 1.0 : 0.0;\n"
+    "}\n"
     "float kind_at(vec2 c) {\n"
     "  if (c.x < 0.0 || c.y < 0.0 || c.x > u_size.x - 0.5 || c.y > u_size.y - 0.5) return 1.0;\n"
     "  if (solid_at(c) > 0.5) return 1.0;\n"
@@ -160,18 +172,27 @@ const char *const dgi_f2_fs_parts[] = {
     /* Staggered velocity where it is not stored (closed left/bottom wall faces are zero). */
     "float Uf(vec2 c) { return VPt(c).x; }\n"
     "float Vf(vec2 c) { return VPt(c).y; }\n"
-    "float v_at_uface(vec2 c) {\n"
-    "  float top = Vf(c) + Vf(c + vec2(1.0, 0.0));\n"
-    "  float below = c.y > 0.5 ? Vf(c + vec2(0.0, -1.0)) + Vf(c + vec2(1.0, -1.0)) : (u_edges.y > 0.5 ? 0.0 : top);\n"
+    /* From texel values (named by offset: m1 = -1), so that a pass that
+     * fetched a neighbourhood once computes them all from registers: the
+     * compiler cannot merge fetches at c + a + b and c + (a + b). */
+    "float v_uface(vec2 c, vec4 p00, vec4 p10, vec4 p0m1, vec4 p1m1) {\n"
+    "  float top = p00.y + p10.y;\n"
+    "  float below = c.y > 0.5 ? p0m1.y + p1m1.y : (u_edges.y > 0.5 ? 0.0 : top);\n"
     "  return 0.25 * (below + top);\n"
     "}\n"
-    "float u_at_vface(vec2 c) {\n"
-    "  float right = Uf(c) + Uf(c + vec2(0.0, 1.0));\n"
-    "  float left = c.x > 0.5 ? Uf(c + vec2(-1.0, 0.0)) + Uf(c + vec2(-1.0, 1.0)) : (u_edges.x > 0.5 ? 0.0 : right);\n"
+    "float u_vface(vec2 c, vec4 p00, vec4 p01, vec4 pm10, vec4 pm11) {\n"
+    "  float right = p00.x + p01.x;\n"
+    "  float left = c.x > 0.5 ? pm10.x + pm11.x : (u_edges.x > 0.5 ? 0.0 : right);\n"
     "  return 0.25 * (left + right);\n"
     "}\n"
-    "float u_at_centre(vec2 c) { float u = Uf(c); return 0.5 * ((c.x > 0.5 ? Uf(c + vec2(-1.0, 0.0)) : (u_edges.x > 0.5 ? 0.0 : u)) + u); }\n"
-    "float v_at_centre(vec2 c) { float v = Vf(c); return 0.5 * ((c.y > 0.5 ? Vf(c + vec2(0.0, -1.0)) : (u_edges.y > 0.5 ? 0.0 : v)) + v); }\n"
+    "float u_centre(vec2 c, vec4 p00, vec4 pm10) { return 0.5 * ((c.x > 0.5 ? pm10.x : (u_edges.x > 0.5 ? 0.0 : p00.x)) + p00.x); }\n"
+    "float v_centre(vec2 c, vec4 p00, vec4 p0m1) { return 0.5 * ((c.y > 0.5 ? p0m1.y : (u_edges.y > 0.5 ? 0.0 : p00.y)) + p00.y); }\n"
+    "float v_at_uface(vec2 c) {\n"
+    "  return v_uface(c, VPt(c), VPt(c + vec2(1.0, 0.0)), VPt(c + vec2(0.0, -1.0)), VPt(c + vec2(1.0, -1.0))); }\n"
+    "float u_at_vface(vec2 c) {\n"
+    "  return u_vface(c, VPt(c), VPt(c + vec2(0.0, 1.0)), VPt(c + vec2(-1.0, 0.0)), VPt(c + vec2(-1.0, 1.0))); }\n"
+    "float u_at_centre(vec2 c) { return u_centre(c, VPt(c), VPt(c + vec2(-1.0, 0.0))); }\n"
+    "float v_at_centre(vec2 c) { return v_centre(c, VPt(c), VPt(c + vec2(0.0, -1.0))); }\n"
     "float wall_x(float x) { return u_edges.x > 0.5 ? clamp(1.0 + x, 0.0, 1.0) : 1.0; }\n"
     "float wall_y(float y) { return u_edges.y > 0.5 ? clamp(1.0 + y, 0.0, 1.0) : 1.0; }\n"
     "uniform int u_nsplat;\n"
@@ -195,9 +216,10 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform float u_kv, u_kf, u_cold, u_eps;\n"
     "uniform vec2 u_grav, u_buoy, u_burnprev;\n"
     "#ifdef DG_VORT\n"
-    "float wc(vec2 a) { vec2 t = VPt(a).xy; return (Vf(a + vec2(1.0, 0.0)) - t.y) - (Uf(a + vec2(0.0, 1.0)) - t.x); }\n"
-    "vec2 fcell(vec2 cc) {\n"
-    "  float bl = wc(cc + vec2(-1.0, -1.0)), br = wc(cc + vec2(0.0, -1.0)), tl = wc(cc + vec2(-1.0, 0.0)), tr = wc(cc);\n"
+    /* curl at the corner of texel a from a, its right and its upper neighbour */
+    "float wc(vec4 a, vec4 ar, vec4 au) { return (ar.y - a.y) - (au.x - a.x); }\n"
+    /* confinement force at a cell centre from the curls at its four corners */
+    "vec2 fcell(float bl, float br, float tl, float tr) {\n"
     "  float om = 0.25 * (bl + br + tl + tr);\n"
     "  float gx = 0.5 * ((abs(br) + abs(tr)) - (abs(bl) + abs(tl)));\n"
     "  float gy = 0.5 * ((abs(tl) + abs(tr)) - (abs(bl) + abs(br)));\n"
@@ -238,23 +260,32 @@ const char *const dgi_f2_fs_parts[] = {
     "}\n"
     "void main() {\n"
     "  vec2 c = floor(gl_FragCoord.xy);\n"
-    "  vec4 C = VPt(c);\n"
     "  float dt = u_dt;\n"
+    /* the neighbourhood, each texel fetched once */
+    "  vec4 C = VPt(c);\n"
+    "  vec4 p10 = VPt(c + vec2(1.0, 0.0)), pm10 = VPt(c + vec2(-1.0, 0.0));\n"
+    "  vec4 p01 = VPt(c + vec2(0.0, 1.0)), p0m1 = VPt(c + vec2(0.0, -1.0));\n"
+    "  vec4 p1m1 = VPt(c + vec2(1.0, -1.0)), pm11 = VPt(c + vec2(-1.0, 1.0));\n"
+    "  float vv = v_uface(c, C, p10, p0m1, p1m1), uu = u_vface(c, C, p01, pm10, pm11);\n"
+    "  float uc = u_centre(c, C, pm10), vc = v_centre(c, C, p0m1);\n"
     "#ifdef DG_PASS_PREDICT_VEL\n"
     ,
     /* plain semi-Lagrangian u, v, fuel: the MacCormack prediction */
-    "  float vv = v_at_uface(c), uu = u_at_vface(c), uc = u_at_centre(c), vc = v_at_centre(c);\n"
     "  vec2 bu = vec2(c.x - dt * C.x, c.y - dt * vv);\n"
     "  vec2 bv = vec2(c.x - dt * uu, c.y - dt * C.y);\n"
     "  vec2 bf = vec2(c.x - dt * uc, c.y - dt * vc);\n"
     "  store(vec4(VPb(bu).x * wall_x(bu.x), VPb(bv).y * wall_y(bv.y), 0.0, VPb(bf).w));\n"
     "#else\n"
     "#ifdef DG_VORT\n"
-    "  vec2 f00 = fcell(c), f10 = fcell(c + vec2(1.0, 0.0)), f01 = fcell(c + vec2(0.0, 1.0));\n"
+    "  vec4 pm1m1 = VPt(c + vec2(-1.0, -1.0)), p2m1 = VPt(c + vec2(2.0, -1.0)), p20 = VPt(c + vec2(2.0, 0.0));\n"
+    "  vec4 p11 = VPt(c + vec2(1.0, 1.0)), pm12 = VPt(c + vec2(-1.0, 2.0)), p02 = VPt(c + vec2(0.0, 2.0));\n"
+    "  float wm1m1 = wc(pm1m1, p0m1, pm10), w0m1 = wc(p0m1, p1m1, C), w1m1 = wc(p1m1, p2m1, p10);\n"
+    "  float wm10 = wc(pm10, C, pm11), w00 = wc(C, p10, p01), w10 = wc(p10, p20, p11);\n"
+    "  float wm11 = wc(pm11, p01, pm12), w01 = wc(p01, p11, p02);\n"
+    "  vec2 f00 = fcell(wm1m1, w0m1, wm10, w00), f10 = fcell(w0m1, w1m1, w00, w10), f01 = fcell(wm10, w00, wm11, w01);\n"
     "#endif\n"
     ,
     /* u on the right face */
-    "  float vv = v_at_uface(c);\n"
     "  vec2 bu = vec2(c.x - dt * C.x, c.y - dt * vv), fu = vec2(c.x + dt * C.x, c.y + dt * vv);\n"
     "  float un = adv_vp(bu, fu, C.x, 0, wall_x(bu.x), wall_x(fu.x));\n"
     "  float force = u_grav.x;\n"
@@ -264,7 +295,6 @@ const char *const dgi_f2_fs_parts[] = {
     "  un = un * u_kv + dt * force;\n"
     ,
     /* v on the top face */
-    "  float uu = u_at_vface(c);\n"
     "  vec2 bv = vec2(c.x - dt * uu, c.y - dt * C.y), fv = vec2(c.x + dt * uu, c.y + dt * C.y);\n"
     "  float vn = adv_vp(bv, fv, C.y, 1, wall_y(bv.y), wall_y(fv.y));\n"
     "  force = u_grav.y;\n"
@@ -276,7 +306,6 @@ const char *const dgi_f2_fs_parts[] = {
     "  vn = vn * u_kv + dt * force;\n"
     ,
     /* fuel at the centre */
-    "  float uc = u_at_centre(c), vc = v_at_centre(c);\n"
     "  vec2 bf = vec2(c.x - dt * uc, c.y - dt * vc), ff = vec2(c.x + dt * uc, c.y + dt * vc);\n"
     "  float fa = adv_vp(bf, ff, C.w, 3, 1.0, 1.0);\n"
     "  float burned = (u_burnprev.x > 0.0 && s0.w > u_burnprev.y) ? min(C.w, u_burnprev.x) : 0.0;\n"
@@ -301,24 +330,6 @@ const char *const dgi_f2_fs_parts[] = {
     "  float q = (u_cold > 0.5 || kind_at(c) > 0.5) ? 0.0 : C.z;\n"
     "  store(vec4(un, vn, q, fn));\n"
     "#endif\n"
-    "}\n"
-    "#endif\n"
-
-    ,
-    /* ---- pressure: Jacobi sweep (walls and solids as ghosts = own value) -- */
-    "#ifdef DG_PASS_JACOBI\n"
-    "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
-    "  vec4 C = VPt(c), L = VPt(c + vec2(-1.0, 0.0)), R = VPt(c + vec2(1.0, 0.0));\n"
-    "  vec4 B = VPt(c + vec2(0.0, -1.0)), T = VPt(c + vec2(0.0, 1.0));\n"
-    "  float div = (C.x - (c.x > 0.5 ? L.x : 0.0)) + (C.y - (c.y > 0.5 ? B.y : 0.0));\n"
-    /* a wall or solid neighbour is a ghost holding this cell's value */
-    "  float ql = (c.x < 0.5 || solid_at(c + vec2(-1.0, 0.0)) > 0.5) ? C.z : L.z;\n"
-    "  float qr = (c.x > u_size.x - 1.5 || solid_at(c + vec2(1.0, 0.0)) > 0.5) ? C.z : R.z;\n"
-    "  float qb = (c.y < 0.5 || solid_at(c + vec2(0.0, -1.0)) > 0.5) ? C.z : B.z;\n"
-    "  float qt = (c.y > u_size.y - 1.5 || solid_at(c + vec2(0.0, 1.0)) > 0.5) ? C.z : T.z;\n"
-    "  float q = kind_at(c) == 0.0 ? ((ql + qr) + (qb + qt) - div) * 0.25 : 0.0;\n"
-    "  store(vec4(C.x, C.y, q, C.w));\n"
     "}\n"
     "#endif\n"
 
@@ -541,3 +552,99 @@ const char *const dgi_f2_fs_parts[] = {
     "}\n"
     "#endif\n",
     NULL};
+
+/* ---- pressure: F Jacobi sweeps in one pass ----------------------------------
+ * A full-screen pass costs about as much as its arithmetic on llvmpipe (and
+ * a pass per sweep is most of a step), so one fragment runs F sweeps: its
+ * cell after F sweeps depends on the cells within Manhattan distance F,
+ * fetched once; sweep s updates the cells within distance F - s in
+ * registers. The arithmetic per cell is the single sweep's, in the same
+ * order, so F fused sweeps give the same numbers as F passes (on float
+ * storage; on half storage the intermediate sweeps keep full precision).
+ * The divergence is recomputed from the velocities fetched anyway, so it
+ * needs no texture and no pass. Walls and solids are ghosts holding the
+ * updated cell's own value; non-fluid cells hold 0. */
+
+typedef struct gen {
+    char *s;
+    size_t n, cap;
+    bool failed;
+} gen;
+
+static void put(gen *g, const char *fmt, ...) {
+    if (g->failed) return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int k = vsnprintf(g->s ? g->s + g->n : NULL, g->s ? g->cap - g->n : 0, fmt, ap);
+        va_end(ap);
+        if (k < 0) {
+            g->failed = true;
+            return;
+        }
+        if (g->s && g->n + (size_t)k < g->cap) {
+            g->n += (size_t)k;
+            return;
+        }
+        size_t cap = g->cap ? g->cap * 2 : 4096;
+        while (cap < g->n + (size_t)k + 1) cap *= 2;
+        char *t = realloc(g->s, cap);
+        if (!t) {
+            g->failed = true;
+            return;
+        }
+        g->s = t;
+        g->cap = cap;
+    }
+}
+
+static int iabs_(int x) { return x < 0 ? -x : x; }
+
+/* Names of offset (x, y): o = x + 8 (offsets stay within +-DGI_F2_MAX_FUSED). */
+#define OX(x) ((x) + 8)
+
+char *dgi_f2_jacobi_source(int fused) {
+    if (fused < 1 || fused > DGI_F2_MAX_FUSED) return NULL;
+    const int F = fused;
+    gen g = {0};
+    put(&g, "#ifdef DG_PASS_JACOBI\nvoid main() {\n  vec2 c = floor(gl_FragCoord.xy);\n");
+    /* texels and kinds of the diamond of radius F */
+    for (int y = -F; y <= F; ++y)
+        for (int x = -F; x <= F; ++x) {
+            if (iabs_(x) + iabs_(y) > F) continue;
+            put(&g, "  vec4 T%d_%d = VPt(c + vec2(%d.0, %d.0));\n", OX(x), OX(y), x, y);
+            /* kind (0 fluid, 1 ghost, 2 open) where the cell is updated, else only whether it is a ghost */
+            put(&g, "  float k%d_%d = %s(c + vec2(%d.0, %d.0));\n", OX(x), OX(y),
+                iabs_(x) + iabs_(y) < F ? "kind_at" : "ghost_at", x, y);
+            put(&g, "  float q0_%d_%d = T%d_%d.z;\n", OX(x), OX(y), OX(x), OX(y));
+        }
+    /* divergence of the cells that are updated (distance <= F - 1) */
+    for (int y = -(F - 1); y <= F - 1; ++y)
+        for (int x = -(F - 1); x <= F - 1; ++x) {
+            if (iabs_(x) + iabs_(y) > F - 1) continue;
+            put(&g,
+                "  float d%d_%d = (T%d_%d.x - (c.x + %d.0 > 0.5 ? T%d_%d.x : 0.0)) + "
+                "(T%d_%d.y - (c.y + %d.0 > 0.5 ? T%d_%d.y : 0.0));\n",
+                OX(x), OX(y), OX(x), OX(y), x, OX(x - 1), OX(y), OX(x), OX(y), y, OX(x), OX(y - 1));
+        }
+    for (int s = 1; s <= F; ++s) {
+        int r = F - s;
+        for (int y = -r; y <= r; ++y)
+            for (int x = -r; x <= r; ++x) {
+                if (iabs_(x) + iabs_(y) > r) continue;
+                const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+                char nb[4][96];
+                for (int k = 0; k < 4; ++k)
+                    snprintf(nb[k], sizeof nb[k], "(k%d_%d == 1.0 ? q%d_%d_%d : q%d_%d_%d)", OX(nx[k]), OX(ny[k]),
+                             s - 1, OX(x), OX(y), s - 1, OX(nx[k]), OX(ny[k]));
+                put(&g, "  float q%d_%d_%d = k%d_%d == 0.0 ? ((%s + %s) + (%s + %s) - d%d_%d) * 0.25 : 0.0;\n", s,
+                    OX(x), OX(y), OX(x), OX(y), nb[0], nb[1], nb[2], nb[3], OX(x), OX(y));
+            }
+    }
+    put(&g, "  store(vec4(T8_8.x, T8_8.y, q%d_8_8, T8_8.w));\n}\n#endif\n", F);
+    if (g.failed) {
+        free(g.s);
+        return NULL;
+    }
+    return g.s;
+}

@@ -169,6 +169,7 @@ int main(int argc, char **argv) {
     sc[2].name = "obstacles";
     sc[2].obstacles = true;
     sc[2].params.open_edges = DG_FLUID2D_OPEN_TOP;
+    sc[2].params.iterations = 7; /* the GPU engine fuses sweeps in pairs: an odd count runs a single one too */
     sc[3] = sc[0];
     sc[3].name = "fire+mc";
     sc[3].params.burn_rate = 1.0f;

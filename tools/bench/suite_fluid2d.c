@@ -18,6 +18,7 @@
 #include "bench.h"
 
 #include "core/texture_internal.h"
+#include "fluid/fluid2d_gpu.h"
 #include "fluid/fluid2d_internal.h"
 #include "shader/shader_util.h"
 
@@ -240,7 +241,9 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
             }
             if (g == 0) bare3 = minf_(bare3, bare_r);
             else bare2 = minf_(bare2, bare_r);
-            double ft = time_frames(gctx[g], f, warm, frames);
+            double ft = -1; /* best median of rounds, as for the steps */
+            for (int round = 0; round < (quick ? 2 : 3); ++round)
+                ft = minf_(ft, time_frames(gctx[g], f, round ? 2 : warm, frames));
             dg_fluid2d_stats st;
             dg_fluid2d_get_stats(f, &st);
             gpu_step[g][c] = t;
@@ -270,7 +273,9 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         if (es1) {
             f = make(es1, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, n, it, DG_FLUID2D_PRESSURE_JACOBI, 1);
             if (f) {
-                double ft = time_frames(es1, f, warm, frames);
+                double ft = -1;
+                for (int round = 0; round < (quick ? 2 : 3); ++round)
+                    ft = minf_(ft, time_frames(es1, f, round ? 2 : warm, frames));
                 row->cpu_fps = ft > 0 ? 1.0 / ft : 0;
                 dgb_row(b, SUITE, cname, "es1", "fps_render_256 (cpu engine)", row->cpu_fps, "frames/s");
                 dg_fluid2d_destroy(f);
@@ -290,35 +295,50 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
                     gpu_step[g][c] * 1000.0 / gpu_passes[g][c] / bare, "x");
         }
     }
-    /* Pass costs against the bare pass: a 64x64 simulation with 1 and with
-     * 101 Jacobi sweeps per step, rounds alternating with the bare pass,
-     * best of rounds: the sweep is the difference / 100, the other passes
-     * (velocity, gradient, scalars) share the rest of the 1-sweep step. */
+    /* Pass costs against the bare pass: 64x64 simulations with 2 and with
+     * 202 Jacobi sweeps per step (1 and 101 passes of two fused sweeps),
+     * rounds alternating with the bare pass, best of rounds: a Jacobi pass
+     * is the difference / 100, the other passes (velocity, gradient,
+     * scalars) share the rest of the 2-sweep step. Then the 20-sweep step
+     * with one sweep per pass against the default, same rounds. */
     for (int g = 0; g < 2; ++g) {
         dg_context *ctx = g == 0 ? es3 : es2;
         if (!ctx) continue;
         const char *be = g == 0 ? "es3" : "es2";
         dg_fluid2d_storage st = g == 0 ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF;
-        dg_fluid2d *f1 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 1, DG_FLUID2D_PRESSURE_JACOBI, 1);
-        dg_fluid2d *f101 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 101, DG_FLUID2D_PRESSURE_JACOBI, 1);
-        if (f1 && f101) {
-            double t1 = -1, t101 = -1, bare = -1;
+        dg_fluid2d *f2 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 2, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dg_fluid2d *f202 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 202, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dg_fluid2d *fused = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dgi_f2_gpu_fused_sweeps = 1;
+        dg_fluid2d *single = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dgi_f2_gpu_fused_sweeps = DGI_F2_FUSED_SWEEPS;
+        if (f2 && f202 && fused && single) {
+            double t2 = -1, t202 = -1, bare = -1, tf = -1, ts = -1;
             for (int round = 0; round < (quick ? 3 : 6); ++round) {
-                t1 = minf_(t1, time_steps(ctx, f1, round ? 0 : 5, quick ? 10 : 30));
-                t101 = minf_(t101, time_steps(ctx, f101, round ? 0 : 2, quick ? 3 : 8));
+                t2 = minf_(t2, time_steps(ctx, f2, round ? 0 : 5, quick ? 10 : 30));
+                t202 = minf_(t202, time_steps(ctx, f202, round ? 0 : 2, quick ? 3 : 8));
                 bare = minf_(bare, bare_pass_ms(ctx, 64, g == 0, quick ? 100 : 300));
+                tf = minf_(tf, time_steps(ctx, fused, round ? 0 : 5, quick ? 10 : 30));
+                ts = minf_(ts, time_steps(ctx, single, round ? 0 : 5, quick ? 10 : 30));
             }
             dg_fluid2d_stats stats;
-            dg_fluid2d_get_stats(f1, &stats);
-            double jac = (t101 - t1) * 1000.0 / 100.0;
-            double other = (t1 * 1000.0 - jac) / (stats.passes - 1);
-            dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_time", jac, "ms");
-            dgb_row(b, SUITE, "fluid 64x64 jacobi pass", be, "pass_vs_bare", jac / bare, "x");
+            dg_fluid2d_get_stats(f2, &stats);
+            double jac = (t202 - t2) * 1000.0 / 100.0;
+            double other = (t2 * 1000.0 - jac) / (stats.passes - 1);
+            char cname[96];
+            snprintf(cname, sizeof cname, "fluid 64x64 jacobi pass (%d sweeps)", DGI_F2_FUSED_SWEEPS);
+            dgb_row(b, SUITE, cname, be, "pass_time", jac, "ms");
+            dgb_row(b, SUITE, cname, be, "pass_vs_bare", jac / bare, "x");
+            dgb_row(b, SUITE, cname, be, "sweep_vs_bare", jac / DGI_F2_FUSED_SWEEPS / bare, "x");
             dgb_row(b, SUITE, "fluid 64x64 velocity/gradient/scalar passes", be, "pass_time", other, "ms");
             dgb_row(b, SUITE, "fluid 64x64 velocity/gradient/scalar passes", be, "pass_vs_bare", other / bare, "x");
+            dgb_row(b, SUITE, "fluid 64x64 iters=20, one sweep per pass", be, "steps_per_s", 1.0 / ts, "steps/s");
+            dgb_row(b, SUITE, "fluid 64x64 iters=20, one sweep per pass", be, "fused_speedup", ts / tf, "x");
         }
-        dg_fluid2d_destroy(f1);
-        dg_fluid2d_destroy(f101);
+        dg_fluid2d_destroy(f2);
+        dg_fluid2d_destroy(f202);
+        dg_fluid2d_destroy(fused);
+        dg_fluid2d_destroy(single);
     }
     {
         /* The engine's own sweep (walls as ghosts, pointer swap, thread
