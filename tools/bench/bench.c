@@ -41,7 +41,7 @@ typedef struct ctx_entry {
 struct dgb_bench {
     bool quick;
     int frames, warmup;
-    const char *shared, *out;
+    const char *shared, *out, *only;
     row *rows;
     int nrows, cap;
     ctx_entry ctxs[24];
@@ -50,6 +50,7 @@ struct dgb_bench {
 
 bool dgb_quick(const dgb_bench *b) { return b->quick; }
 int dgb_frames(const dgb_bench *b) { return b->frames; }
+bool dgb_wants(const dgb_bench *b, const char *name) { return !b->only || (name && strstr(name, b->only)); }
 int dgb_warmup(const dgb_bench *b) { return b->warmup; }
 const char *dgb_shared_dir(const dgb_bench *b) { return b->shared; }
 const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
@@ -165,14 +166,89 @@ double dgb_time_scene(dgb_bench *b, dg_context *ctx, const dgs_scene *s, int w, 
     return med;
 }
 
+/* A scene being timed: its state and animation clock. */
+typedef struct timed_scene {
+    const dgs_scene *s;
+    dgs_params p;
+    void *state;
+    bool ok;
+    double *t; /* frame times of the current round */
+} timed_scene;
+
+static bool timed_init(dgb_bench *b, dg_context *ctx, timed_scene *ts, const dgs_scene *s, int w, int h,
+                       const char *arg, int frame_count) {
+    memset(ts, 0, sizeof *ts);
+    ts->s = s;
+    ts->p.width = w;
+    ts->p.height = h;
+    ts->p.dt = 1.0f / 30.0f;
+    ts->p.shared_dir = b->shared;
+    ts->p.arg = arg;
+    ts->p.frame_count = frame_count;
+    ts->state = s->state_size ? calloc(1, s->state_size) : NULL;
+    ts->t = calloc((size_t)(b->frames + b->warmup), sizeof *ts->t);
+    dg_context_bind_default(ctx);
+    ts->ok = ts->t && (!s->state_size || ts->state) && (!s->init || s->init(ctx, ts->state, &ts->p) == DG_OK);
+    if (!ts->ok) fprintf(stderr, "  %s failed: %s\n", s->name, dg_last_error());
+    return ts->ok;
+}
+
+/* Run n frames; their median, or -1. */
+static double timed_frames(dg_context *ctx, timed_scene *ts, int n) {
+    for (int k = 0; ts->ok && k < n; ++k) {
+        ts->p.time = (float)ts->p.frame * ts->p.dt;
+        dg_context_bind_default(ctx);
+        dg_context_finish_frame(ctx);
+        if (ts->s->frame(ctx, ts->state, &ts->p) != DG_OK) {
+            fprintf(stderr, "  %s failed: %s\n", ts->s->name, dg_last_error());
+            ts->ok = false;
+        }
+        ts->t[k] = dg_context_finish_frame(ctx);
+        ts->p.frame++;
+    }
+    return ts->ok ? dgb_median(ts->t, n) : -1.0;
+}
+
+static void timed_destroy(dg_context *ctx, timed_scene *ts) {
+    if (ts->s && ts->s->destroy && ts->s->init) ts->s->destroy(ctx, ts->state);
+    free(ts->state);
+    free(ts->t);
+}
+
+void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, const char *arg_a, const dgs_scene *c,
+                         const char *arg_c, int w, int h, double *ta, double *tc) {
+    /* rounds of a few frames each, alternating: both scenes see the same
+     * moments of a shared machine, and a round disturbed by other load
+     * only loses against the best round */
+    const int per = b->frames < 6 ? b->frames : 6, rounds = b->frames / per;
+    timed_scene A, C;
+    *ta = *tc = -1.0;
+    bool oka = timed_init(b, ctx, &A, a, w, h, arg_a, b->warmup + rounds * per);
+    bool okc = timed_init(b, ctx, &C, c, w, h, arg_c, b->warmup + rounds * per);
+    if (oka && okc) {
+        timed_frames(ctx, &A, b->warmup);
+        timed_frames(ctx, &C, b->warmup);
+        for (int r = 0; r < rounds; ++r) {
+            double x = timed_frames(ctx, &A, per), y = timed_frames(ctx, &C, per);
+            if (x > 0 && (*ta < 0 || x < *ta)) *ta = x;
+            if (y > 0 && (*tc < 0 || y < *tc)) *tc = y;
+        }
+        if (!A.ok) *ta = -1.0;
+        if (!C.ok) *tc = -1.0;
+    }
+    timed_destroy(ctx, &A);
+    timed_destroy(ctx, &C);
+}
+
 static void usage(FILE *f) {
-    fprintf(f, "usage: dmgl-bench [--suite NAME]... [--csv FILE] [--out DIR] [--quick] [--frames N]\n"
+    fprintf(f, "usage: dmgl-bench [--suite NAME]... [--case TEXT] [--csv FILE] [--out DIR] [--quick] [--frames N]\n"
                "Suites: effects, fluid2d, volume (default: all). Prints markdown tables, writes\n"
                "CSV rows suite,case,backend,metric,value,unit (default out/bench/results.csv)\n"
                "and plot PNGs into DIR (default out/bench). Frame times are medians of N frames\n"
                "after warm-up, each synchronised with glFinish.\n"
                "  --quick     few frames and sizes (a smoke run)\n"
                "  --frames N  timed frames per case (default 30, quick 5)\n"
+               "  --case TEXT effects suite: only the scenes whose name contains TEXT\n"
                "  --shared D  shared data folder with models/ (default ../shared)\n");
 }
 
@@ -193,6 +269,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--out") && i + 1 < argc) b.out = argv[++i];
         else if (!strcmp(a, "--shared") && i + 1 < argc) b.shared = argv[++i];
         else if (!strcmp(a, "--quick")) b.quick = true;
+        else if (!strcmp(a, "--case") && i + 1 < argc) b.only = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) frames = atoi(argv[++i]);
         else {
             fprintf(stderr, "dmgl-bench: unknown argument %s\n", a);

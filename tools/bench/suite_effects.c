@@ -2,8 +2,9 @@
  * 320x240 and 1280x720: fps, frame time, and the ratio of its frame time to
  * the plain lit version of the same scene (the scene run with
  * DGS_ARG_BASELINE: same geometry and lighting, effect off) on the same
- * backend and size, measured back to back in one run. Scenes without a
- * baseline are compared with the plain lit Suzanne ("lit_suzanne"). */
+ * backend and size, measured in alternating rounds of a few frames (best
+ * round's median each). Scenes without a baseline are compared with the
+ * plain lit Suzanne ("lit_suzanne"). */
 #include "bench.h"
 #include "scene.h"
 
@@ -19,7 +20,7 @@ void dgb_suite_effects(dgb_bench *b) {
     int n = 0;
     for (int i = 0; i < dgs_count() && n < MAX_CASES; ++i) {
         const dgs_scene *s = dgs_get(i);
-        if (s->bench && s->group && !strcmp(s->group, "effects")) cases[n++] = s;
+        if (s->bench && s->group && !strcmp(s->group, "effects") && dgb_wants(b, s->name)) cases[n++] = s;
     }
     for (int si = 0; si < 2; ++si) {
         int w = sizes[si][0], h = sizes[si][1];
@@ -31,14 +32,17 @@ void dgb_suite_effects(dgb_bench *b) {
             for (int c = 0; c < n; ++c) fps[p][c] = 0;
             dg_context *ctx = dgb_context_sized(b, prof, w, h);
             if (!ctx) continue;
-            double base_t = base ? dgb_time_scene(b, ctx, base, w, h, NULL) : -1;
             for (int c = 0; c < n; ++c) {
                 const dgs_scene *s = cases[c];
                 if (!(s->profiles & dgs_profile_bit(prof))) continue;
                 dgb_progress(b, "effects %s %dx%d %s", s->name, w, h, dg_profile_name(prof));
-                double t = s == base ? base_t : dgb_time_scene(b, ctx, s, w, h, NULL);
+                /* the effect and its reference, in alternating rounds */
+                double t = -1, ref_t = -1;
+                if (s == base) t = ref_t = dgb_time_scene(b, ctx, s, w, h, NULL);
+                else if (s->has_baseline) dgb_time_scene_pair(b, ctx, s, NULL, s, DGS_ARG_BASELINE, w, h, &t, &ref_t);
+                else if (base) dgb_time_scene_pair(b, ctx, s, NULL, base, NULL, w, h, &t, &ref_t);
+                else t = dgb_time_scene(b, ctx, s, w, h, NULL);
                 if (t <= 0) continue;
-                double ref_t = s->has_baseline ? dgb_time_scene(b, ctx, s, w, h, DGS_ARG_BASELINE) : base_t;
                 char cname[96];
                 snprintf(cname, sizeof cname, "%s %dx%d", s->name, w, h);
                 fps[p][c] = 1.0 / t;

@@ -10,6 +10,7 @@ typedef struct dgb_bench dgb_bench;
 
 /* Options of this run. */
 bool dgb_quick(const dgb_bench *b);        /* --quick: fewer frames/sizes */
+bool dgb_wants(const dgb_bench *b, const char *name); /* --case filter (true without one) */
 int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm-up) */
 int dgb_warmup(const dgb_bench *b);
 const char *dgb_shared_dir(const dgb_bench *b);
@@ -32,6 +33,11 @@ const char *dgb_cpu_name(void);
  * (glFinish); returns the median frame time in seconds, or a negative value
  * when the scene failed (the error is logged). */
 double dgb_time_scene(dgb_bench *b, dg_context *ctx, const struct dgs_scene *scene, int width, int height, const char *arg);
+/* Two scenes (e.g. an effect and its baseline) timed in alternating rounds
+ * of a few frames; each result is the best round's median frame time in
+ * seconds, -1 on failure. */
+void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const struct dgs_scene *a, const char *arg_a,
+                         const struct dgs_scene *c, const char *arg_c, int width, int height, double *ta, double *tc);
 
 /* Median of n samples (sorts in place). */
 double dgb_median(double *samples, int n);
