@@ -1,3 +1,9 @@
+# The benchmark's plots draw bars and lines where their values put them.
+if(TARGET dmgl_tools_common)
+  dmgl_test(test_plot SOURCES test_plot.c)
+  target_link_libraries(test_plot PRIVATE dmgl_tools_common)
+endif()
+
 # The installed package works from outside the tree (find_package and pkg-config).
 if(NOT EMSCRIPTEN AND NOT DMGL_SANITIZE)
   add_test(NAME test_package

@@ -100,6 +100,11 @@ dg_result dgb_plot_png(const char *path, const dgb_plot_desc *d, const dgb_serie
         if (w > legend_w) legend_w = w;
     }
     right += legend_w;
+    if (d->bars && d->bar_labels) /* room for labels turned upright */
+        for (int s = 0; s < nseries; ++s)
+            for (int i = 0; i < series[s].count; ++i)
+                if (d->bar_labels[i] && text_width(d->bar_labels[i], 1) + 16 > bottom)
+                    bottom = text_width(d->bar_labels[i], 1) + 16;
     int pw = c.w - left - right, ph = c.h - top - bottom;
     if (d->title) text(&c, left + (pw - text_width(d->title, 2)) / 2, 10, d->title, 2, black);
 
@@ -115,8 +120,9 @@ dg_result dgb_plot_png(const char *path, const dgb_plot_desc *d, const dgb_serie
         }
     }
     if (ymin > ymax) { ymin = 0; ymax = 1; xmin = 0; xmax = 1; }
-    if (d->bars || !d->log_y) ymin = fmin(ymin, 0.0);
-    if (d->log_y) { ymin = floor(log10(ymin)); ymax = ceil(log10(ymax)); if (ymax <= ymin) ymax = ymin + 1; }
+    if (!d->log_y) ymin = fmin(ymin, 0.0); /* linear bars start at 0, log ones at the decade below */
+    /* log bars start at the decade below the smallest value, so that a value on a decade still shows */
+    if (d->log_y) { ymin = d->bars ? ceil(log10(ymin)) - 1.0 : floor(log10(ymin)); ymax = ceil(log10(ymax)); if (ymax <= ymin) ymax = ymin + 1; }
     else { ymax = ymax + (ymax - ymin) * 0.08; if (ymax <= ymin) ymax = ymin + 1; }
     if (!d->bars && d->log_x) { xmin = log10(xmin); xmax = log10(xmax); }
     if (xmax <= xmin) xmax = xmin + 1;

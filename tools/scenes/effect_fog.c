@@ -79,7 +79,43 @@ FOG_SCENE(fog_linear_scene, fog_linear, "Fog, linear (start 2, end 22)");
 FOG_SCENE(fog_exp_scene, fog_exp, "Fog, exp (density 0.12)");
 FOG_SCENE(fog_exp2_scene, fog_exp2, "Fog, exp2 (density 0.09)");
 
+/* The classic table's case: the reference lit Suzanne (camera, light,
+ * material and motion of "lit_suzanne") in linear fog over her own depth,
+ * so that the back of the head fades into the fog colour. */
+static dg_result fog_suzanne(dg_context *ctx, void *state, const dgs_params *p) {
+    fog_state *s = state;
+    const dg_vec3 fog_color = {0.55f, 0.6f, 0.68f};
+    dg_clear(ctx, fog_color.x, fog_color.y, fog_color.z, 1.0f);
+    dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+    dg_light light;
+    memset(&light, 0, sizeof light);
+    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
+    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
+    dg_set_light(ctx, &light);
+    dg_fog fog;
+    memset(&fog, 0, sizeof fog);
+    fog.mode = DG_FOG_LINEAR;
+    fog.color = fog_color;
+    fog.start = 2.4f;
+    fog.end = 4.6f;
+    dg_result r = DGS_IS_BASELINE(p) ? dg_set_fog(ctx, NULL) : dg_set_fog(ctx, &fog);
+    dg_material m = dg_material_default();
+    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
+    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
+    m.shininess = 40.0f;
+    dg_draw_desc d;
+    memset(&d, 0, sizeof d);
+    d.mesh = s->suzanne;
+    d.material = &m;
+    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
+    if (r == DG_OK) r = dg_draw(ctx, &d);
+    dg_set_fog(ctx, NULL);
+    return r;
+}
+FOG_SCENE(fog_suzanne_scene, fog_suzanne, "Fog, linear over the reference Suzanne (start 2.4, end 4.6)");
+
 void dgs_register_effect_fog(void) {
+    dgs_register(&fog_suzanne_scene);
     dgs_register(&fog_linear_scene);
     dgs_register(&fog_exp_scene);
     dgs_register(&fog_exp2_scene);
