@@ -39,8 +39,9 @@ int main(int argc, char **argv) {
     dg_set_light(ctx, &(dg_light){.direction = {-0.9f, -1, 0.3f}, .ambient = {0.25f, 0.25f, 0.3f}});
     dg_material mat[3] = {{.diffuse = {0.85f, 0.55f, 0.3f, 1}}, {.diffuse = {0.75f, 0.75f, 0.8f, 1}},
                           {.diffuse = {0.55f, 0.72f, 0.4f, 1}}};
-    dg_shadow_caster casters[3] = {{mesh[0], dg_mat4_translate(dg_v3(-0.5f, 0.35f, 0.2f))}, {mesh[1], {{0}}},
-                                   {mesh[2], dg_mat4_translate(dg_v3(0, -4.9f, 0))}};
+    dg_shadow_caster casters[3] = {{.mesh = mesh[0], .model = dg_mat4_translate(dg_v3(-0.5f, 0.35f, 0.2f))},
+                                   {.mesh = mesh[1]},
+                                   {.mesh = mesh[2], .model = dg_mat4_translate(dg_v3(0, -4.9f, 0))}};
     /* The light camera covers this sphere: everything that casts or receives. */
     dg_shadow_view view = {.center = {0, -0.3f, 0}, .radius = 2.8f};
 

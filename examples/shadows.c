@@ -40,7 +40,9 @@ int main(int argc, char **argv) {
         dg_draw(ctx, &(dg_draw_desc){.mesh = ground, .material = &stone, .model = ground_model});
         dg_draw(ctx, &(dg_draw_desc){.mesh = mesh, .material = &gold, .model = model});
         /* after the receivers: NULL light means the context's light */
-        dg_shadow_caster caster = {.mesh = mesh, .model = model};
+        /* closed: either facing of Suzanne (or the sphere) covers her outline,
+         * so the shadow is drawn from half the triangles */
+        dg_shadow_caster caster = {.mesh = mesh, .model = model, .closed = true};
         dg_planar_shadow_desc sd = {.casters = &caster, .caster_count = 1, .receivers = &ground_receiver,
                                     .receiver_count = 1, .opacity = 0.6f};
         if (dg_draw_planar_shadows(ctx, &sd) != DG_OK) return fprintf(stderr, "%s\n", dg_last_error()), 1;

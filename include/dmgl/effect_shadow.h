@@ -76,6 +76,12 @@ DG_API dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light);
 typedef struct dg_shadow_caster {
     const dg_mesh *mesh;
     dg_mat4 model;           /**< object to world; all zeros means identity */
+    /** Planar shadows: the mesh is closed (or its triangles of either
+     *  facing cover its outline from the light), so its shadow is drawn
+     *  from the half of its triangles that keep one winding once flattened:
+     *  about half the work. Leave it false for open meshes (a single-sided
+     *  quad, a shell seen through a hole), whose shadow would lose parts. */
+    bool closed;
 } dg_shadow_caster;
 
 /** A receiver plane and where on it shadows may fall. The normal of plane

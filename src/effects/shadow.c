@@ -596,8 +596,20 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
         for (int c = 0; c < desc->caster_count; ++c) {
             const dg_shadow_caster *cs = &desc->casters[c];
             dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+            /* Flattened from the light, a closed mesh's light-facing and
+             * light-averted triangles each cover the whole shadow, with
+             * opposite windings: keeping one winding (whichever it is from
+             * this side of the plane) halves the triangles to set up. */
+            if (cs->closed) {
+                glEnable(GL_CULL_FACE);
+                glCullFace(GL_BACK);
+                glFrontFace(GL_CCW);
+            } else {
+                glDisable(GL_CULL_FACE);
+            }
             flat_draw_mesh(&fp, cs->mesh, dg_mat4_mul(plans[i].shadow, model));
         }
+        glDisable(GL_CULL_FACE);
 #if defined(DMGL_HAVE_FIXED)
         if (fp.fixed) glDisable(GL_FOG);
 #endif

@@ -96,7 +96,8 @@ static dg_result run(scene *s, dg_shadow_map *map, const dg_light *light, dg_vec
     dg_context *ctx = s->ctx;
     memset(res, 0, sizeof *res);
     dg_set_light(ctx, light);
-    dg_shadow_caster casters[2] = {{s->sphere, dg_mat4_translate(c)}, {curved ? s->ball : s->plane, {{0}}}};
+    dg_shadow_caster casters[2] = {{.mesh = s->sphere, .model = dg_mat4_translate(c)},
+                                   {.mesh = curved ? s->ball : s->plane}};
     if (curved) casters[1].model = dg_mat4_translate(dg_v3(0, -0.6f, 0));
     dg_shadow_view view;
     memset(&view, 0, sizeof view);
@@ -314,7 +315,7 @@ int main(int argc, char **argv) {
         map = NULL;
         DGT_CHECK_OK(dg_shadow_map_create(ctx, &dd, &map));
         DGT_CHECK_OK(dg_set_light(ctx, &down));
-        dg_shadow_caster cs = {s.sphere, dg_mat4_translate(c)};
+        dg_shadow_caster cs = {.mesh = s.sphere, .model = dg_mat4_translate(c)};
         dg_shadow_view v;
         memset(&v, 0, sizeof v);
         v.center = dg_v3(0, 0.5f, 0);

@@ -10,6 +10,7 @@
  * 2/255 (8-bit rounding of the blend). */
 #include "dgtest.h"
 
+#include <math.h>
 #include <string.h>
 
 #define W 128
@@ -176,11 +177,14 @@ int main(int argc, char **argv) {
     lights[0].position = dg_v3(-0.9f, 3.0f, 0.5f);
     lights[1].type = DG_LIGHT_DIRECTIONAL;
     lights[1].direction = dg_v3(0.5f, -1.0f, -0.3f);
-    for (int li = 0; li < 2; ++li) {
+    /* each light twice: the cube drawn whole, then as a closed caster
+     * (half its triangles: the silhouette must not change) */
+    for (int run = 0; run < 4; ++run) {
+        const int li = run % 2;
         DGT_CHECK_OK(dg_set_light(ctx, &lights[li]));
         dg_clear(ctx, background.x, background.y, background.z, 1);
         draw_unlit(ctx, unit_plane, floor_model, floor_color);
-        dg_shadow_caster caster = {cube, cube_model};
+        dg_shadow_caster caster = {.mesh = cube, .model = cube_model, .closed = run >= 2};
         dg_shadow_receiver recv;
         memset(&recv, 0, sizeof recv);
         recv.plane = floor_plane;
@@ -194,7 +198,7 @@ int main(int argc, char **argv) {
         sd.receiver_count = 1; /* light NULL: the context's light; opacity 0: default 0.5; black */
         DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
         dg_image img = dgt_read(ctx);
-        dgt_save(&img, li == 0 ? "shadow_planar_point" : "shadow_planar_directional");
+        if (run < 2) dgt_save(&img, li == 0 ? "shadow_planar_point" : "shadow_planar_directional");
         poly sil;
         DGT_CHECK(shadow_poly(cv, 8, floor_plane, &lights[li], &sil));
         const dg_vec3 dark = blend(floor_color, dg_v3(0, 0, 0), 0.5f);
@@ -209,22 +213,22 @@ int main(int argc, char **argv) {
                     ++inside;
                     if (!near_color(px, dark, kTol)) {
                         if (bad_in++ < 5)
-                            DGT_CHECK_MSG(0, "light %d: pixel %d,%d inside the silhouette is %.3f, expected %.3f", li, x,
+                            DGT_CHECK_MSG(0, "run %d: pixel %d,%d inside the silhouette is %.3f, expected %.3f", run, x,
                                           y, px[0], dark.x);
                     }
                 } else if (d < -1.0f) {
                     ++outside;
                     if (!near_color(px, floor_color, kTol)) {
                         if (bad_out++ < 5)
-                            DGT_CHECK_MSG(0, "light %d: pixel %d,%d outside the silhouette is %.3f, expected %.3f", li,
+                            DGT_CHECK_MSG(0, "run %d: pixel %d,%d outside the silhouette is %.3f, expected %.3f", run,
                                           x, y, px[0], floor_color.x);
                     }
                 }
             }
         /* Uniform darkness inside (no pixel darkened twice where the cube's
          * front and back faces overlap) and nothing outside. */
-        DGT_CHECK_MSG(bad_in == 0 && bad_out == 0, "light %d: %d wrong inside, %d wrong outside", li, bad_in, bad_out);
-        DGT_CHECK_MSG(inside > 150 && outside > 2000, "light %d: %d inside, %d outside pixels checked", li, inside,
+        DGT_CHECK_MSG(bad_in == 0 && bad_out == 0, "run %d: %d wrong inside, %d wrong outside", run, bad_in, bad_out);
+        DGT_CHECK_MSG(inside > 150 && outside > 2000, "run %d: %d inside, %d outside pixels checked", run, inside,
                       outside);
         dg_image_free(&img);
     }
@@ -236,7 +240,7 @@ int main(int argc, char **argv) {
     draw_unlit(ctx, cube, cube_model, dg_v3(1, 0, 0));
     dg_image before = dgt_read(ctx);
     {
-        dg_shadow_caster caster = {cube, cube_model};
+        dg_shadow_caster caster = {.mesh = cube, .model = cube_model};
         dg_shadow_receiver recv;
         memset(&recv, 0, sizeof recv);
         recv.plane = floor_plane;
@@ -270,7 +274,7 @@ int main(int argc, char **argv) {
     {
         dg_clear(ctx, background.x, background.y, background.z, 1);
         draw_unlit(ctx, unit_plane, floor_model, floor_color);
-        dg_shadow_caster caster = {cube, cube_model};
+        dg_shadow_caster caster = {.mesh = cube, .model = cube_model};
         dg_shadow_receiver recv;
         memset(&recv, 0, sizeof recv);
         recv.plane = floor_plane;
@@ -351,7 +355,7 @@ int main(int argc, char **argv) {
         cube_vertices(box_cube, cube_size, bv);
         dg_clear(ctx, background.x, background.y, background.z, 1);
         for (int i = 0; i < 4; ++i) draw_unlit(ctx, unit_plane, models[i], colors[i]);
-        dg_shadow_caster caster = {cube, box_cube};
+        dg_shadow_caster caster = {.mesh = cube, .model = box_cube};
         dg_planar_shadow_desc sd;
         memset(&sd, 0, sizeof sd);
         sd.casters = &caster;
@@ -439,7 +443,7 @@ int main(int argc, char **argv) {
             int li = order[k];
             dg_clear(ctx, background.x, background.y, background.z, 1);
             draw_unlit(ctx, unit_plane, floor_model, floor_color);
-            dg_shadow_caster caster = {cube, cube_model};
+            dg_shadow_caster caster = {.mesh = cube, .model = cube_model};
             dg_shadow_receiver recv;
             memset(&recv, 0, sizeof recv);
             recv.plane = floor_plane;
@@ -491,7 +495,7 @@ int main(int argc, char **argv) {
 
     /* ---- 6. Bad input and missing stencil ------------------------------------------------ */
     {
-        dg_shadow_caster caster = {cube, cube_model};
+        dg_shadow_caster caster = {.mesh = cube, .model = cube_model};
         dg_shadow_receiver recv;
         memset(&recv, 0, sizeof recv);
         recv.plane = floor_plane;
@@ -549,7 +553,7 @@ int main(int argc, char **argv) {
         r2.edge_v = dg_v3(0, 0, 1);
         r2.mesh = unit_plane; /* mesh and rectangle */
         DGT_CHECK_ERR(dg_draw_planar_shadows(ctx, &b), DG_ERR_INVALID_ARGUMENT);
-        dg_shadow_caster c2 = {NULL, cube_model};
+        dg_shadow_caster c2 = {.mesh = NULL, .model = cube_model};
         b = sd;
         b.casters = &c2;
         DGT_CHECK_ERR(dg_draw_planar_shadows(ctx, &b), DG_ERR_INVALID_ARGUMENT);
@@ -581,6 +585,82 @@ int main(int argc, char **argv) {
         DGT_CHECK_OK(dg_context_bind_default(ctx));
         /* still usable after the errors */
         DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
+    }
+
+    /* ---- Suzanne as a closed caster ---------------------------------------------------
+     * The shared Suzanne is not watertight (84 boundary edges round the eyes),
+     * so `closed` is the caller's claim that either facing covers her outline.
+     * The scenes make that claim: check it, for lights from several sides,
+     * a point light among them, and a receiver seen from either side of the
+     * light (which flips the winding that is kept). */
+    {
+        dg_mesh_data sm;
+        dg_model_load_desc ld = {.center_and_scale = true};
+        if (dg_model_load(dgt_shared_path("models/suzanne.obj"), &ld, &sm) == DG_OK) {
+            dg_mesh *suzanne = make_mesh(ctx, &sm);
+            dg_mat4 model = dg_mat4_mul(dg_mat4_translate(dg_v3(0, 1.2f, 0)), dg_mat4_rotate(dg_v3(1, 0, 0), -0.785f));
+            dg_light ls[4];
+            memset(ls, 0, sizeof ls);
+            ls[0].direction = dg_v3(-0.5f, -0.6f, -0.7f);
+            ls[1].direction = dg_v3(0.7f, -0.5f, 0.3f);
+            ls[2].direction = dg_v3(0.05f, -1.0f, 0.1f);
+            ls[3].type = DG_LIGHT_POINT;
+            ls[3].position = dg_v3(0.6f, 3.5f, 1.4f);
+            const dg_vec3 eyes[2] = {dg_v3(0.4f, 3.6f, 3.4f), dg_v3(0.3f, -2.5f, 3.0f)}; /* above, below the floor */
+            int worst = 0, shadowed = 0;
+            for (int e = 0; e < 2; ++e)
+                for (int li = 0; li < 4; ++li) {
+                    DGT_CHECK_OK(dg_set_camera_look_at(ctx, eyes[e], dg_v3(0, 0, 0), dg_v3(0, 1, 0), 55.0f, 1.0f, 0.5f, 20.0f));
+                    DGT_CHECK_OK(dg_set_light(ctx, &ls[li]));
+                    dg_image img[2];
+                    for (int k = 0; k < 2; ++k) {
+                        dg_clear(ctx, background.x, background.y, background.z, 1);
+                        draw_unlit(ctx, unit_plane, floor_model, floor_color);
+                        dg_shadow_caster caster = {.mesh = suzanne, .model = model, .closed = k == 1};
+                        dg_shadow_receiver recv;
+                        memset(&recv, 0, sizeof recv);
+                        recv.plane = e == 0 ? floor_plane : dg_v4(0, -1, 0, 0); /* facing this eye */
+                        recv.mesh = unit_plane;
+                        recv.model = floor_model;
+                        dg_planar_shadow_desc sd;
+                        memset(&sd, 0, sizeof sd);
+                        sd.casters = &caster;
+                        sd.caster_count = 1;
+                        sd.receivers = &recv;
+                        sd.receiver_count = 1;
+                        dg_light lit = ls[li];
+                        if (e == 1) { /* the light below as well */
+                            lit.direction.y = -lit.direction.y;
+                            lit.position.y = -lit.position.y;
+                        }
+                        sd.light = &lit;
+                        DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
+                        img[k] = dgt_read(ctx);
+                    }
+                    const dg_vec3 dark = blend(floor_color, dg_v3(0, 0, 0), 0.5f);
+                    int differ = 0, dark_px = 0;
+                    for (int y = 0; y < H; ++y)
+                        for (int x = 0; x < W; ++x) {
+                            float a[4], b[4];
+                            dgt_pixel(&img[0], x, y, a);
+                            dgt_pixel(&img[1], x, y, b);
+                            if (fabsf(a[0] - b[0]) > kTol || fabsf(a[1] - b[1]) > kTol || fabsf(a[2] - b[2]) > kTol) ++differ;
+                            if (near_color(a, dark, kTol)) ++dark_px;
+                        }
+                    if (e == 0 && li == 0) dgt_save(&img[1], "shadow_planar_suzanne_closed");
+                    worst = differ > worst ? differ : worst;
+                    shadowed += dark_px;
+                    DGT_CHECK_MSG(dark_px > 200, "eye %d light %d: only %d shadow pixels", e, li, dark_px);
+                    /* the same pixels: at most a few on the outline, where edge coverage may differ */
+                    DGT_CHECK_MSG(differ <= 4, "eye %d light %d: %d pixels differ with the closed caster", e, li, differ);
+                    dg_image_free(&img[0]);
+                    dg_image_free(&img[1]);
+                }
+            printf("Suzanne as a closed caster: at most %d of %d shadow pixels differ\n", worst, shadowed);
+            dg_mesh_destroy(suzanne);
+        } else {
+            DGT_CHECK_MSG(0, "the shared Suzanne (%s) is missing", dgt_shared_path("models/suzanne.obj"));
+        }
     }
 
     dg_mesh_destroy(cube);

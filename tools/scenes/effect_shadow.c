@@ -104,7 +104,7 @@ static dg_result box_frame(dg_context *ctx, void *state, const dgs_params *p) {
     d.material = &bulb;
     d.unlit = true;
     if (r == DG_OK) r = dg_draw(ctx, &d);
-    dg_shadow_caster caster = {s->suzanne, monkey};
+    dg_shadow_caster caster = {.mesh = s->suzanne, .model = monkey, .closed = true}; /* see test_shadow_planar */
     dg_planar_shadow_desc sd;
     memset(&sd, 0, sizeof sd);
     sd.casters = &caster;
@@ -186,7 +186,7 @@ static dg_result floor_frame(dg_context *ctx, void *state, const dgs_params *p) 
     d.material = &m;
     d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
     if (r == DG_OK) r = dg_draw(ctx, &d);
-    dg_shadow_caster caster = {s->suzanne, d.model};
+    dg_shadow_caster caster = {.mesh = s->suzanne, .model = d.model, .closed = true}; /* see test_shadow_planar */
     dg_shadow_receiver recv;
     memset(&recv, 0, sizeof recv);
     recv.plane = dg_v4(0, 1, 0, 1.05f);
@@ -269,7 +269,8 @@ static dg_result map_frame(dg_context *ctx, void *state, const dgs_params *p) {
     dg_mat4 monkey = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f, 0.35f, 0.2f)), dg_mat4_rotate(dg_v3(0, 1, 0), 0.3f));
     dg_mat4 ring = dg_mat4_mul(dg_mat4_translate(dg_v3(1.1f, 0.1f, -0.3f)),
                                dg_mat4_mul(dg_mat4_rotate(dg_v3(0, 1, 0), p->time), dg_mat4_rotate(dg_v3(1, 0, 0), 1.1f)));
-    dg_shadow_caster casters[3] = {{s->hill, hill}, {s->suzanne, monkey}, {s->torus, ring}};
+    dg_shadow_caster casters[3] = {{.mesh = s->hill, .model = hill}, {.mesh = s->suzanne, .model = monkey},
+                                   {.mesh = s->torus, .model = ring}};
     dg_shadow_view view;
     memset(&view, 0, sizeof view);
     view.center = dg_v3(0, -0.3f, 0);

@@ -141,7 +141,7 @@ static dg_result showcase_frame(dg_context *ctx, void *state, const dgs_params *
     if (r == DG_OK) r = dg_draw(ctx, &d);
 
     /* shadows on the floor and on each wall, stencil-bounded by the receiver meshes */
-    dg_shadow_caster caster = {.mesh = s->suzanne, .model = suzanne_model};
+    dg_shadow_caster caster = {.mesh = s->suzanne, .model = suzanne_model, .closed = true}; /* see test_shadow_planar */
     dg_shadow_receiver receivers[4];
     memset(receivers, 0, sizeof receivers);
     receivers[0].plane = dg_plane_from_point_normal(dg_v3(0, -ROOM * 0.5f, 0), dg_v3(0, 1, 0));
