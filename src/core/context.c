@@ -628,6 +628,21 @@ void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
     glViewport(0, 0, width, height);
 }
 
+void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s) {
+    s->fbo = ctx->bound_fbo;
+    memcpy(s->viewport, ctx->viewport, sizeof s->viewport);
+    s->format = ctx->bound_format;
+}
+
+void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s) {
+    GLuint target = s->fbo ? s->fbo : ctx->default_fbo;
+    if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
+    ctx->bound_fbo = s->fbo;
+    ctx->bound_format = s->format;
+    memcpy(ctx->viewport, s->viewport, sizeof s->viewport);
+    glViewport(s->viewport[0], s->viewport[1], s->viewport[2], s->viewport[3]);
+}
+
 dg_result dg_context_bind_default(dg_context *ctx) {
     DGI_CHECK_CTX(ctx, "dg_context_bind_default");
     dgi_ensure_current(ctx);

@@ -74,6 +74,15 @@ dg_result dgi_gl_check(dg_context *ctx, const char *op);
 dg_result dgi_gl_check_always(dg_context *ctx, const char *op);
 /* Bind a framebuffer object and remember it (0 = the context's default). */
 void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height);
+/* The bound framebuffer, its format and the viewport, to restore after
+ * drawing offscreen (render targets, cube faces, shadow maps, volumes). */
+typedef struct dgi_fb_state {
+    GLuint fbo;
+    int viewport[4];
+    int format;
+} dgi_fb_state;
+void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s);
+void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s);
 /* Is the extension in the context's extension string? */
 bool dgi_has_extension(const char *extensions, const char *name);
 static inline bool dgi_is_fixed(const dg_context *ctx) { return ctx->backend == DG_BACKEND_FIXED; }

@@ -420,6 +420,8 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     dgi_fbo_api *f = &ctx->fbo;
     while (glGetError() != GL_NO_ERROR) {
     }
+    dgi_fb_state saved;
+    dgi_fb_save(ctx, &saved);
     f->gen_framebuffers(1, &rt->fbo);
     f->bind_framebuffer(GL_FRAMEBUFFER, rt->fbo);
     if (rt->color)
@@ -452,7 +454,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     if (r == DG_OK && status != GL_FRAMEBUFFER_COMPLETE)
         r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: framebuffer incomplete (status 0x%04x) for %dx%d format %d",
                      status, d.width, d.height, (int)d.color_format);
-    dgi_bind_framebuffer(ctx, ctx->bound_fbo, ctx->viewport[2], ctx->viewport[3]);
+    dgi_fb_restore(ctx, &saved); /* the caller's binding and viewport, origin included */
     if (r != DG_OK) {
         dg_render_target_destroy(rt);
         return r;

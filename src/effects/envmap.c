@@ -478,9 +478,8 @@ dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
     dg_context *ctx = env->ctx;
     dgi_ensure_current(ctx);
     dgi_render_state saved = ctx->render;
-    GLuint saved_fbo = ctx->bound_fbo;
-    int saved_vp[4] = {ctx->viewport[0], ctx->viewport[1], ctx->viewport[2], ctx->viewport[3]};
-    int saved_format = ctx->bound_format;
+    dgi_fb_state saved_fb;
+    dgi_fb_save(ctx, &saved_fb);
     dg_result r = dg_render_target_bind(env->rt);
     env->updating = true;
     for (int f = 0; f < 6 && r == DG_OK; ++f) {
@@ -494,8 +493,7 @@ dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
     }
     env->updating = false;
     ctx->render = saved; /* camera, light and fog as before */
-    dgi_bind_framebuffer(ctx, saved_fbo, saved_vp[2], saved_vp[3]);
-    ctx->bound_format = saved_format;
+    dgi_fb_restore(ctx, &saved_fb);
     if (r != DG_OK) return r;
     return dgi_gl_check(ctx, "dg_envmap_update");
 }

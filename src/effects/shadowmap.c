@@ -231,27 +231,6 @@ const dgi_shader_feature dgi_shader_feature_shadowmap = {
 
 /* ---- Objects ------------------------------------------------------------------- */
 
-typedef struct fbo_save {
-    GLuint fbo;
-    int viewport[4];
-    int format;
-} fbo_save;
-
-static fbo_save fbo_push(dg_context *ctx) {
-    fbo_save s;
-    s.fbo = ctx->bound_fbo;
-    memcpy(s.viewport, ctx->viewport, sizeof s.viewport);
-    s.format = ctx->bound_format;
-    return s;
-}
-
-static void fbo_pop(dg_context *ctx, const fbo_save *s) {
-    dgi_bind_framebuffer(ctx, s->fbo, s->viewport[2], s->viewport[3]);
-    memcpy(ctx->viewport, s->viewport, sizeof s->viewport);
-    glViewport(s->viewport[0], s->viewport[1], s->viewport[2], s->viewport[3]);
-    ctx->bound_format = s->format;
-}
-
 static void release_gl(dg_shadow_map *m) {
     dg_context *ctx = m->ctx;
     if (m->fbo) ctx->fbo.delete_framebuffers(1, &m->fbo);
@@ -334,13 +313,14 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
     dgi_ensure_current(ctx);
     while (glGetError() != GL_NO_ERROR) {
     }
-    fbo_save saved = fbo_push(ctx);
+    dgi_fb_state saved;
+    dgi_fb_save(ctx, &saved);
     bool ok = make_targets(m);
     if (!ok && d.storage == DG_SHADOW_MAP_AUTO && m->storage == DG_SHADOW_MAP_DEPTH_TEXTURE) {
         m->storage = DG_SHADOW_MAP_PACKED_RGBA8; /* a depth-only framebuffer some drivers refuse */
         ok = make_targets(m);
     }
-    fbo_pop(ctx, &saved);
+    dgi_fb_restore(ctx, &saved);
     if (!ok) {
         free(m);
         return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the shadow-map framebuffer (%dx%d) is incomplete on this context", fn,
@@ -454,7 +434,8 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     *m = tmp;
 
     dgi_ensure_current(ctx);
-    fbo_save saved = fbo_push(ctx);
+    dgi_fb_state saved;
+    dgi_fb_save(ctx, &saved);
     GLfloat clear[4];
     glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
     dgi_bind_framebuffer(ctx, m->fbo, m->size, m->size);
@@ -488,7 +469,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     glUseProgram(0);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glClearColor(clear[0], clear[1], clear[2], clear[3]);
-    fbo_pop(ctx, &saved);
+    dgi_fb_restore(ctx, &saved);
     m->rendered = true;
     return dgi_gl_check(ctx, fn);
 }

@@ -1242,13 +1242,9 @@ static dg_result gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
         rd.no_depth = true;
         rd.filter = d->nearest ? DG_FILTER_NEAREST : DG_FILTER_LINEAR;
         rd.wrap = DG_WRAP_CLAMP;
-        GLint fbo;
+        GLint fbo; /* the GL binding: the engine binds its own targets behind the context's record */
         glGetIntegerv(GL_FRAMEBUFFER_BINDING, &fbo);
-        int saved_bound = (int)g->ctx->bound_fbo, saved_vp[4];
-        memcpy(saved_vp, g->ctx->viewport, sizeof saved_vp);
-        dg_result r = dg_render_target_create(g->ctx, &rd, &g->color_rt);
-        g->ctx->bound_fbo = (GLuint)saved_bound;
-        memcpy(g->ctx->viewport, saved_vp, sizeof saved_vp);
+        dg_result r = dg_render_target_create(g->ctx, &rd, &g->color_rt); /* restores the context's record */
         glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)fbo);
         if (r != DG_OK) return r;
         g->color_nearest = d->nearest;

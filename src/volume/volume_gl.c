@@ -17,21 +17,6 @@ const char *dg_volume_method_name(dg_volume_method m) {
     return "unknown";
 }
 
-void dgi_fb_save(dg_context *ctx, dgi_fb_state *s) {
-    s->fbo = ctx->bound_fbo;
-    memcpy(s->viewport, ctx->viewport, sizeof s->viewport);
-    s->format = ctx->bound_format;
-}
-
-void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s) {
-    GLuint target = s->fbo ? s->fbo : ctx->default_fbo;
-    if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
-    ctx->bound_fbo = s->fbo;
-    ctx->bound_format = s->format;
-    memcpy(ctx->viewport, s->viewport, sizeof s->viewport);
-    glViewport(s->viewport[0], s->viewport[1], s->viewport[2], s->viewport[3]);
-}
-
 dg_volume_method dg_volume_renderer_method(const dg_volume_renderer *r) { return r ? r->method : DG_VOLUME_AUTO; }
 
 dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_desc *desc, dg_volume_renderer **out) {

@@ -32,14 +32,6 @@ typedef struct dgi_volume_frame {
     dg_volume_draw_desc draw;   /* defaults resolved                               */
 } dgi_volume_frame;
 
-/* Viewport and framebuffer binding to restore after drawing offscreen. */
-typedef struct dgi_fb_state {
-    GLuint fbo;
-    int viewport[4];
-    int format;
-} dgi_fb_state;
-void dgi_fb_save(dg_context *ctx, dgi_fb_state *s);
-void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s);
 
 #if defined(DMGL_HAVE_FIXED)
 dg_result dgi_fixed_sw_create(dg_volume_renderer *r, dgi_fixed_sw **out);
