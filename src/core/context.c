@@ -463,6 +463,8 @@ static void context_free(dg_context *ctx) {
     if (ctx->display != EGL_NO_DISPLAY && ctx->display != NULL && ctx->egl_context != EGL_NO_CONTEXT)
         eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context);
     if (ctx->adopted || ctx->egl_context != EGL_NO_CONTEXT || ctx->window) {
+        for (int i = 0; i < DGI_SLOT_COUNT; ++i)
+            if (ctx->slots[i].data && ctx->slots[i].destroy) ctx->slots[i].destroy(ctx, ctx->slots[i].data);
         dgi_shader_backend_destroy(ctx);
         dgi_fixed_backend_destroy(ctx);
         if (ctx->default_fbo && ctx->fbo.delete_framebuffers) {
@@ -471,6 +473,7 @@ static void context_free(dg_context *ctx) {
             ctx->fbo.delete_renderbuffers(2, rb);
         }
     }
+    for (int i = 0; i < DGI_SLOT_COUNT; ++i) free(ctx->slots[i].data);
     if (ctx->window) dgi_window_destroy(ctx);
     else if (!ctx->adopted) egl_destroy(ctx);
     free(ctx);
@@ -626,6 +629,16 @@ void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
     ctx->viewport[2] = width;
     ctx->viewport[3] = height;
     glViewport(0, 0, width, height);
+}
+
+void *dgi_context_slot(dg_context *ctx, dgi_slot_id id, size_t size, dgi_slot_destroy destroy) {
+    dgi_slot *s = &ctx->slots[id];
+    if (!s->data) {
+        s->data = dgi_calloc(1, size);
+        if (!s->data) return NULL;
+        s->destroy = destroy;
+    }
+    return s->data;
 }
 
 void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s) {

@@ -37,6 +37,21 @@ typedef struct dgi_render_state {
 struct dgi_shader_backend;
 struct dgi_fixed_backend;
 
+/* Per-context resources the effects share across their objects (programs,
+ * small textures): made on first use, destroyed with the context (current,
+ * before the backends). One id per kind of resource. */
+typedef enum dgi_slot_id {
+    DGI_SLOT_PLANAR_SHADOW, /* the flat shadow program           */
+    DGI_SLOT_SKY,           /* background programs, cube and lat-long */
+    DGI_SLOT_SHADOW_MAP,    /* the active shadow map, depth programs */
+    DGI_SLOT_COUNT
+} dgi_slot_id;
+typedef void (*dgi_slot_destroy)(struct dg_context *ctx, void *data);
+typedef struct dgi_slot {
+    void *data;
+    dgi_slot_destroy destroy;
+} dgi_slot;
+
 struct dg_context {
     dg_profile profile;
     dg_backend backend;
@@ -62,9 +77,16 @@ struct dg_context {
     double last_finish;
 
     dgi_render_state render;
+    dgi_slot slots[DGI_SLOT_COUNT];
     struct dgi_shader_backend *shader;
     struct dgi_fixed_backend *fixed;
 };
+
+/* The context's resource `id`: `size` zeroed bytes made on the first call
+ * (destroy runs on them when the context goes), NULL out of memory. */
+void *dgi_context_slot(dg_context *ctx, dgi_slot_id id, size_t size, dgi_slot_destroy destroy);
+/* The resource if it was made, else NULL (makes nothing). */
+static inline void *dgi_context_slot_peek(const dg_context *ctx, dgi_slot_id id) { return ctx->slots[id].data; }
 
 /* Make ctx current if it is not (cheap: compares EGL's current context). */
 void dgi_ensure_current(dg_context *ctx);

@@ -25,8 +25,6 @@ typedef struct envmap_scratch {
     uint8_t *sphere_rgba; /* fixed fallback: resampled sphere map          */
     float sphere_rot[9];  /* view rotation the sphere map was made for     */
     bool sphere_valid;
-    dgi_program sky;      /* shader: background program                    */
-    bool sky_ready;
 } envmap_scratch;
 
 struct dg_envmap {
@@ -447,7 +445,6 @@ void dg_envmap_destroy(dg_envmap *env) {
     dg_render_target_destroy(env->rt);
     if (env->owns_tex) dg_texture_destroy(env->tex);
     if (env->scratch) {
-        if (env->scratch->sky_ready) dgi_program_destroy(&env->scratch->sky);
         free(env->scratch->coords);
         free(env->scratch->sphere_rgba);
         free(env->scratch);
@@ -636,15 +633,30 @@ static const char *k_sky_fs =
     "#endif\n"
     "}\n";
 
+/* The background programs (cube, lat-long), one per context. */
+typedef struct sky_slot {
+    dgi_program prog[2];
+    bool ready[2];
+} sky_slot;
+
+static void sky_slot_destroy(dg_context *ctx, void *data) {
+    (void)ctx;
+    sky_slot *s = data;
+    for (int i = 0; i < 2; ++i)
+        if (s->ready[i]) dgi_program_destroy(&s->prog[i]);
+}
+
 static dg_result sky_shader(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
-    envmap_scratch *sc = env->scratch;
-    if (!sc->sky_ready) {
-        const char *defines = env->sample == SAMPLE_CUBE ? "#define DG_ENVMAP_VARIANT 0\n" : "#define DG_ENVMAP_VARIANT 1\n";
-        dg_result r = dgi_program_build(ctx, "envmap background", k_sky_vs, k_sky_fs, defines, &sc->sky);
+    sky_slot *slot = dgi_context_slot(ctx, DGI_SLOT_SKY, sizeof *slot, sky_slot_destroy);
+    if (!slot) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_draw_background: out of memory");
+    const int v = env->sample == SAMPLE_CUBE ? 0 : 1;
+    if (!slot->ready[v]) {
+        const char *defines = v == 0 ? "#define DG_ENVMAP_VARIANT 0\n" : "#define DG_ENVMAP_VARIANT 1\n";
+        dg_result r = dgi_program_build(ctx, "envmap background", k_sky_vs, k_sky_fs, defines, &slot->prog[v]);
         if (r != DG_OK) return r;
-        sc->sky_ready = true;
+        slot->ready[v] = true;
     }
-    dgi_program *p = &sc->sky;
+    dgi_program *p = &slot->prog[v];
     dgi_program_use(p);
     dgi_set_mat4(p, "u_inv_rot_proj", inv);
     dgi_set_texture(p, env->sample == SAMPLE_CUBE ? "u_env_cube" : "u_env_map", env->tex, 0);

@@ -102,11 +102,6 @@ dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
 
 /* ---- The shadow pass ---------------------------------------------------- */
 
-/* The flat-colour program lives in the shader backend's program cache
- * (destroyed with the context) under a key no lit-shader key uses: lit keys
- * use bits 0..52 only. Looked up every call because the cache may evict. */
-#define SHADOW_FLAT_KEY (0x8000000000000000ull | 0x53484457ull)
-
 /* Fog: the shadow colour is fogged like the receiver under it (the
  * flattened point lies on the receiver, so it has the receiver's fog
  * distance); blending c_fogged over fog(receiver) with alpha a gives
@@ -138,25 +133,27 @@ static const char *k_flat_fs = "uniform vec4 u_color;\n"
                                "    gl_FragColor = vec4(c, u_color.a);\n"
                                "}\n";
 
+typedef struct flat_slot {
+    dgi_program prog;
+    bool ready;
+} flat_slot;
+
+static void flat_slot_destroy(dg_context *ctx, void *data) {
+    (void)ctx;
+    flat_slot *fs = data;
+    if (fs->ready) dgi_program_destroy(&fs->prog);
+}
+
+/* One flat program per context, made on first use. */
 static dg_result flat_program(dg_context *ctx, dgi_program **out) {
-    struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
-    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
-    for (int i = 0; i < b->lit_count; ++i)
-        if (b->lit[i].key == SHADOW_FLAT_KEY) {
-            *out = &b->lit[i].prog;
-            return DG_OK;
-        }
-    if (b->lit_count == DGI_MAX_LIT_PROGRAMS) { /* evict the oldest, as the lit cache does */
-        dgi_program_destroy(&b->lit[0].prog);
-        memmove(&b->lit[0], &b->lit[1], sizeof b->lit[0] * (DGI_MAX_LIT_PROGRAMS - 1));
-        b->lit_count--;
+    flat_slot *fs = dgi_context_slot(ctx, DGI_SLOT_PLANAR_SHADOW, sizeof *fs, flat_slot_destroy);
+    if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
+    if (!fs->ready) {
+        dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, NULL, &fs->prog);
+        if (r != DG_OK) return r;
+        fs->ready = true;
     }
-    dgi_lit_program *slot = &b->lit[b->lit_count];
-    dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, NULL, &slot->prog);
-    if (r != DG_OK) return r;
-    slot->key = SHADOW_FLAT_KEY;
-    b->lit_count++;
-    *out = &slot->prog;
+    *out = &fs->prog;
     return DG_OK;
 }
 

@@ -2,8 +2,9 @@
  * texture (or packed into RGBA8 without one), looked up with PCF in the lit
  * shader through the `shadowmap` feature (fs_shadow hook).
  *
- * The shadow map is context state kept here, in a small registry keyed by
- * context (dg_set_shadow_map), because dg_draw_desc has no field for it.
+ * The shadow map is context state (dg_set_shadow_map), kept in the
+ * context's resource slot with the depth programs, because dg_draw_desc
+ * has no field for it.
  *
  * PCF: a box of `width` texels centred on the lookup point, integrated
  * exactly over the texels it overlaps: (width+1)^2 nearest comparisons
@@ -23,7 +24,6 @@
 #include "dmgl/effect_shadow.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <string.h>
 
 struct dg_shadow_map {
@@ -32,66 +32,32 @@ struct dg_shadow_map {
     dg_shadow_map_storage storage;
     float darkness, bias_scale;
     GLuint fbo, tex, depth_rb;
-    dgi_program depth_prog;
     bool rendered, perspective;
     dg_mat4 view, proj, tex_proj;
     float znear, zfar;
     float texel_const, texel_per_depth, texel_world;
 };
 
-/* ---- Registry: the shadow map of each context ---------------------------- */
+/* ---- Per context: the active shadow map and the depth programs ------------ */
 
-#define DGI_MAX_SHADOW_CONTEXTS 64
-static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
-/* Entries also hold the EGL context handle: a context destroyed with its
- * map still set, and a new one allocated at the same address, must not
- * inherit the stale entry (there is no context-destruction hook here). */
-static struct {
-    const dg_context *ctx;
-    EGLContext egl;
-    dg_shadow_map *map;
-} g_active[DGI_MAX_SHADOW_CONTEXTS];
+typedef struct sm_slot {
+    dg_shadow_map *active;
+    dgi_program depth[2]; /* depth texture, packed RGBA8 */
+    bool ready[2];
+} sm_slot;
 
-static dg_shadow_map *registry_get(const dg_context *ctx) {
-    dg_shadow_map *m = NULL;
-    pthread_mutex_lock(&g_lock);
-    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
-        if (g_active[i].ctx == ctx && g_active[i].egl == ctx->egl_context) m = g_active[i].map;
-    pthread_mutex_unlock(&g_lock);
-    return m;
+static void sm_slot_destroy(dg_context *ctx, void *data) {
+    (void)ctx;
+    sm_slot *s = data;
+    for (int i = 0; i < 2; ++i)
+        if (s->ready[i]) dgi_program_destroy(&s->depth[i]);
 }
 
-/* map NULL removes ctx's entry. False when the table is full. */
-static bool registry_set(const dg_context *ctx, dg_shadow_map *map) {
-    bool ok = false;
-    pthread_mutex_lock(&g_lock);
-    int free_slot = -1;
-    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i) {
-        if (g_active[i].ctx == ctx) { /* this context, or a stale entry at its address */
-            g_active[i].ctx = map ? ctx : NULL;
-            g_active[i].egl = ctx->egl_context;
-            g_active[i].map = map;
-            ok = true;
-            break;
-        }
-        if (!g_active[i].ctx && free_slot < 0) free_slot = i;
-    }
-    if (!ok && !map) ok = true;
-    if (!ok && free_slot >= 0) {
-        g_active[free_slot].ctx = ctx;
-        g_active[free_slot].egl = ctx->egl_context;
-        g_active[free_slot].map = map;
-        ok = true;
-    }
-    pthread_mutex_unlock(&g_lock);
-    return ok;
-}
+static sm_slot *slot_of(dg_context *ctx) { return dgi_context_slot(ctx, DGI_SLOT_SHADOW_MAP, sizeof(sm_slot), sm_slot_destroy); }
 
-static void registry_forget_map(const dg_shadow_map *map) {
-    pthread_mutex_lock(&g_lock);
-    for (int i = 0; i < DGI_MAX_SHADOW_CONTEXTS; ++i)
-        if (g_active[i].map == map) g_active[i].ctx = NULL, g_active[i].egl = NULL, g_active[i].map = NULL;
-    pthread_mutex_unlock(&g_lock);
+static dg_shadow_map *active_map(const dg_context *ctx) {
+    const sm_slot *s = dgi_context_slot_peek(ctx, DGI_SLOT_SHADOW_MAP);
+    return s ? s->active : NULL;
 }
 
 /* ---- Depth pass program ---------------------------------------------------- */
@@ -122,25 +88,42 @@ static const char *k_depth_fs = "varying vec2 v_zw;\n"
                                 "#endif\n"
                                 "}\n";
 
+/* The context's depth program for the storage (made on first use). */
+static dgi_program *depth_program(dg_context *ctx, bool packed) {
+    sm_slot *s = slot_of(ctx);
+    if (!s) {
+        dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_shadow_map: out of memory");
+        return NULL;
+    }
+    int k = packed ? 1 : 0;
+    if (!s->ready[k]) {
+        if (dgi_program_build(ctx, "shadow map depth", k_depth_vs, k_depth_fs, packed ? "#define DG_SM_PACKED 1\n" : NULL,
+                              &s->depth[k]) != DG_OK)
+            return NULL;
+        s->ready[k] = true;
+    }
+    return &s->depth[k];
+}
+
 /* ---- Lit shader feature ---------------------------------------------------- */
 
 static bool sm_enabled(dg_context *ctx, const dgi_draw_state *st) {
     if (!st->lit) return false;
-    dg_shadow_map *m = registry_get(ctx);
+    dg_shadow_map *m = active_map(ctx);
     return m && m->rendered;
 }
 
 /* Variant: box width (1..7, 0 = hard edges) + 8 if packed + 16 if perspective. */
 static unsigned sm_variant(dg_context *ctx, const dgi_draw_state *st) {
     (void)st;
-    dg_shadow_map *m = registry_get(ctx);
+    dg_shadow_map *m = active_map(ctx);
     if (!m) return 0;
     return (unsigned)m->width + (m->storage == DG_SHADOW_MAP_PACKED_RGBA8 ? 8u : 0u) + (m->perspective ? 16u : 0u);
 }
 
 static void sm_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
     (void)st;
-    dg_shadow_map *m = registry_get(ctx);
+    dg_shadow_map *m = active_map(ctx);
     if (!m) return;
     glActiveTexture(GL_TEXTURE0 + (GLenum)*unit);
     glBindTexture(GL_TEXTURE_2D, m->tex);
@@ -326,10 +309,8 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
         return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the shadow-map framebuffer (%dx%d) is incomplete on this context", fn,
                         d.size, d.size);
     }
-    dg_result r = dgi_program_build(ctx, "shadow map depth", k_depth_vs, k_depth_fs,
-                                    m->storage == DG_SHADOW_MAP_PACKED_RGBA8 ? "#define DG_SM_PACKED 1\n" : NULL,
-                                    &m->depth_prog);
-    if (r != DG_OK) {
+    if (!depth_program(ctx, m->storage == DG_SHADOW_MAP_PACKED_RGBA8)) { /* compiled now: errors show here */
+        dg_result r = dg_last_error_code();
         release_gl(m);
         free(m);
         return r;
@@ -340,9 +321,9 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
 
 void dg_shadow_map_destroy(dg_shadow_map *m) {
     if (!m) return;
-    registry_forget_map(m);
+    sm_slot *slot = dgi_context_slot_peek(m->ctx, DGI_SLOT_SHADOW_MAP);
+    if (slot && slot->active == m) slot->active = NULL;
     dgi_ensure_current(m->ctx);
-    dgi_program_destroy(&m->depth_prog);
     release_gl(m);
     free(m);
 }
@@ -434,12 +415,14 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     *m = tmp;
 
     dgi_ensure_current(ctx);
+    bool packed = m->storage == DG_SHADOW_MAP_PACKED_RGBA8;
+    dgi_program *dp = depth_program(ctx, packed);
+    if (!dp) return dg_last_error_code();
     dgi_fb_state saved;
     dgi_fb_save(ctx, &saved);
     GLfloat clear[4];
     glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
     dgi_bind_framebuffer(ctx, m->fbo, m->size, m->size);
-    bool packed = m->storage == DG_SHADOW_MAP_PACKED_RGBA8;
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
     glDisable(GL_STENCIL_TEST);
@@ -450,14 +433,14 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     glColorMask(packed, packed, packed, packed);
     glClearColor(1, 1, 1, 1);
     glClear(GL_DEPTH_BUFFER_BIT | (packed ? GL_COLOR_BUFFER_BIT : 0));
-    dgi_program_use(&m->depth_prog);
+    dgi_program_use(dp);
     dg_mat4 vp = dg_mat4_mul(m->proj, m->view);
     glEnableVertexAttribArray(DGI_ATTR_POSITION);
     for (int i = 0; i < count; ++i) {
         const dg_mesh *mesh = casters[i].mesh;
         dg_mat4 model = mat_is_zero(&casters[i].model) ? dg_mat4_identity() : casters[i].model;
         dg_mat4 mvp = dg_mat4_mul(vp, model);
-        dgi_set_mat4(&m->depth_prog, "u_mvp", &mvp);
+        dgi_set_mat4(dp, "u_mvp", &mvp);
         glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
         glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
@@ -480,13 +463,18 @@ dg_result dg_set_shadow_map(dg_context *ctx, dg_shadow_map *map) {
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_set_shadow_map: the shadow map belongs to another context");
     if (map && !dgi_is_shader(ctx))
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_set_shadow_map: shadow maps need the shader backend (ES 2.0+)");
-    if (!registry_set(ctx, map))
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_set_shadow_map: more than %d contexts with a shadow map",
-                        DGI_MAX_SHADOW_CONTEXTS);
+    if (!map) {
+        sm_slot *s = dgi_context_slot_peek(ctx, DGI_SLOT_SHADOW_MAP);
+        if (s) s->active = NULL;
+        return DG_OK;
+    }
+    sm_slot *s = slot_of(ctx);
+    if (!s) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_set_shadow_map: out of memory");
+    s->active = map;
     return DG_OK;
 }
 
-dg_shadow_map *dg_get_shadow_map(const dg_context *ctx) { return ctx ? registry_get(ctx) : NULL; }
+dg_shadow_map *dg_get_shadow_map(const dg_context *ctx) { return ctx ? active_map(ctx) : NULL; }
 
 dg_result dg_shadow_map_get_info(const dg_shadow_map *m, dg_shadow_map_info *out) {
     DGI_CHECK_ARG(m, "dg_shadow_map_get_info", "shadow map is NULL");
