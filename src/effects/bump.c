@@ -275,13 +275,11 @@ static void plan_chain(const dgi_draw_state *st, bool fold_attenuation, bump_pla
     if (p->base) add_stage(p, BUMP_MUL_TEX, 0, 0, 0, 0);
 }
 
+extern const dgi_fixed_feature dgi_fixed_feature_bump;
 static int available_units(dg_context *ctx, const dgi_draw_state *st) {
     int units = ctx->caps.max_texture_units;
     if (g_unit_limit > 0 && g_unit_limit < units) units = g_unit_limit;
-    /* keep a unit for each effect that claims one after us */
-    if (st->desc->projector) units--;
-    if (st->desc->envmap) units--;
-    return units;
+    return units - dgi_fixed_units_after(ctx, st, &dgi_fixed_feature_bump); /* what the effects after us claim */
 }
 
 static dg_result plan_fixed(dg_context *ctx, const dgi_draw_state *st, bump_plan *p) {

@@ -920,11 +920,18 @@ static void env_fixed_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_p
     (void)fd; /* the draw disables every claimed unit (texgen, matrix, env mode) */
 }
 
+static int env_fixed_units(dg_context *ctx, const dgi_draw_state *st) {
+    (void)ctx;
+    (void)st;
+    return 1;
+}
+
 const dgi_fixed_feature dgi_fixed_feature_envmap = {
     .name = "envmap",
     .enabled = env_enabled,
     .check = env_fixed_check,
     .begin = env_fixed_begin,
     .end = env_fixed_end,
+    .units = env_fixed_units,
 };
 #endif

@@ -472,12 +472,18 @@ static void fx_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd
     reset_scales(g_draw.first_unit, g_draw.units);
 }
 
+static int fx_units(dg_context *ctx, const dgi_draw_state *st) {
+    (void)ctx;
+    return units_needed(st->desc->projector);
+}
+
 const dgi_fixed_feature dgi_fixed_feature_projector = {
     .name = "projector",
     .enabled = fx_enabled,
     .check = fx_check,
     .begin = fx_begin,
     .end = fx_end,
+    .units = fx_units,
 };
 #else
 typedef int dgi_projector_fixed_unused; /* ISO C: no empty translation unit */

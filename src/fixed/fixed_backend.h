@@ -26,10 +26,15 @@ typedef struct dgi_fixed_feature {
     dg_result (*prepare)(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd);
     dg_result (*begin)(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd);
     void (*end)(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd);
+    /* Texture units begin() claims for this draw (optional: none). The
+     * features before it in the list keep that many free. */
+    int (*units)(dg_context *ctx, const dgi_draw_state *st);
 } dgi_fixed_feature;
 
 extern const dgi_fixed_feature *const dgi_fixed_features[];
 extern const int dgi_fixed_feature_count;
+/* Texture units the enabled features after `self` claim in this draw. */
+int dgi_fixed_units_after(dg_context *ctx, const dgi_draw_state *st, const dgi_fixed_feature *self);
 
 struct dgi_fixed_backend {
     int reserved;

@@ -86,6 +86,17 @@ static void set_material(const dg_material *m, bool lit) {
     }
 }
 
+int dgi_fixed_units_after(dg_context *ctx, const dgi_draw_state *st, const dgi_fixed_feature *self) {
+    int n = 0;
+    bool after = false;
+    for (int i = 0; i < dgi_fixed_feature_count; ++i) {
+        const dgi_fixed_feature *f = dgi_fixed_features[i];
+        if (after && f->units && f->enabled && f->enabled(ctx, st)) n += f->units(ctx, st);
+        if (f == self) after = true;
+    }
+    return n;
+}
+
 dg_result dgi_fixed_draw(dg_context *ctx, const dgi_draw_state *st) {
     const dg_draw_desc *d = st->desc;
     bool enabled[8] = {false};
