@@ -67,6 +67,8 @@ typedef struct dg_draw_desc {
     const dg_bumpmap *bump;      /**< bump mapping (optional)                    */
     bool unlit;                  /**< colour = Kd * tex, no lighting             */
     bool no_fog;                 /**< ignore the context's fog for this draw     */
+    bool no_shadow_map;          /**< ignore the context's shadow map (dg_set_shadow_map)
+                                      for this draw: a lamp, a sky dome, a gizmo     */
     dg_blend blend;
     bool no_depth_test;
     bool no_depth_write;

@@ -108,7 +108,7 @@ static dgi_program *depth_program(dg_context *ctx, bool packed) {
 /* ---- Lit shader feature ---------------------------------------------------- */
 
 static bool sm_enabled(dg_context *ctx, const dgi_draw_state *st) {
-    if (!st->lit) return false;
+    if (!st->lit || st->desc->no_shadow_map) return false;
     dg_shadow_map *m = active_map(ctx);
     return m && m->rendered;
 }

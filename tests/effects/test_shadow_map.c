@@ -337,6 +337,17 @@ int main(int argc, char **argv) {
         dgt_pixel(&img, 4, 4, px);
         DGT_CHECK_NEAR(px[1], kAmbient * kKd + kKd, 2.0 / 255);
         dg_image_free(&img);
+        /* no_shadow_map: this draw ignores the map (the centre is fully lit)
+         * while it stays set for the others */
+        d.no_shadow_map = true;
+        dg_clear(ctx, 0, 0, 0, 1);
+        DGT_CHECK_OK(dg_draw(ctx, &d));
+        img = dgt_read(ctx);
+        dgt_pixel(&img, W / 2, H / 2, px);
+        DGT_CHECK_NEAR(px[1], kAmbient * kKd + kKd, 2.0 / 255);
+        DGT_CHECK(dg_get_shadow_map(ctx) == map);
+        dg_image_free(&img);
+        d.no_shadow_map = false;
         /* combines with fog in one draw: linear 0..10 at eye depth 5 halves
          * the shadowed colour towards red */
         dg_fog fog;
