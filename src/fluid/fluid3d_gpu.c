@@ -174,10 +174,14 @@ dg_result dgi_fluid3d_gpu_check(dg_context *ctx, int nx, int ny, int nz, dg_flui
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: grid %dx%dx%d does not fit an atlas of %d slices of %dx%d "
                             "within the context's texture size %d", fn, nx, ny, nz, td, tw, th, c->max_texture_size);
     } else {
-        if (fits3d)
-            *storage = DG_FLUID3D_STORAGE_TEXTURE_3D;
-        else if (fits_atlas)
+        /* the atlas first: a pass is one draw into one target, where 3D
+         * textures take a draw and a framebuffer change per layer (at 32^3
+         * on llvmpipe 6x fewer steps per second; on tiled GPUs each layer is
+         * a render pass) */
+        if (fits_atlas)
             *storage = DG_FLUID3D_STORAGE_ATLAS;
+        else if (fits3d)
+            *storage = DG_FLUID3D_STORAGE_TEXTURE_3D;
         else
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: grid %dx%dx%d is beyond the context's texture limits "
                             "(3D %d, 2D %d)", fn, nx, ny, nz, c->max_3d_texture_size, c->max_texture_size);
