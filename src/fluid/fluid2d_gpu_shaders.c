@@ -600,6 +600,13 @@ static void put(gen *g, const char *fmt, ...) {
 
 static int iabs_(int x) { return x < 0 ? -x : x; }
 
+/* 0.5 - k as a GLSL literal, from integers only (a printf %f would follow
+ * the application's locale, and a decimal comma breaks the shader). */
+static void half_minus(int k, char out[16]) {
+    if (k <= 0) snprintf(out, 16, "%d.5", -k);
+    else snprintf(out, 16, "-%d.5", k - 1);
+}
+
 /* Names of offset (x, y): o = x + 8 (offsets stay within +-DGI_F2_MAX_FUSED). */
 #define OX(x) ((x) + 8)
 
@@ -622,10 +629,15 @@ char *dgi_f2_jacobi_source(int fused) {
     for (int y = -(F - 1); y <= F - 1; ++y)
         for (int x = -(F - 1); x <= F - 1; ++x) {
             if (iabs_(x) + iabs_(y) > F - 1) continue;
+            /* the left / bottom face of the grid's first column / row is a
+             * closed wall: cell c + x is past it when c.x > 0.5 - x */
+            char bx[16], by[16];
+            half_minus(x, bx);
+            half_minus(y, by);
             put(&g,
-                "  float d%d_%d = (T%d_%d.x - (c.x + %d.0 > 0.5 ? T%d_%d.x : 0.0)) + "
-                "(T%d_%d.y - (c.y + %d.0 > 0.5 ? T%d_%d.y : 0.0));\n",
-                OX(x), OX(y), OX(x), OX(y), x, OX(x - 1), OX(y), OX(x), OX(y), y, OX(x), OX(y - 1));
+                "  float d%d_%d = (T%d_%d.x - (c.x > %s ? T%d_%d.x : 0.0)) + "
+                "(T%d_%d.y - (c.y > %s ? T%d_%d.y : 0.0));\n",
+                OX(x), OX(y), OX(x), OX(y), bx, OX(x - 1), OX(y), OX(x), OX(y), by, OX(x), OX(y - 1));
         }
     for (int s = 1; s <= F; ++s) {
         int r = F - s;
