@@ -69,6 +69,26 @@ void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pit
     dg_set_camera_look_at(ctx, eye, dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45.0f, aspect, 0.1f, 100.0f);
 }
 
+void dgs_reference_camera(dg_context *ctx, const dgs_params *p) { dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f); }
+
+dg_result dgs_reference_light(dg_context *ctx) {
+    dg_light light;
+    memset(&light, 0, sizeof light);
+    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
+    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
+    return dg_set_light(ctx, &light);
+}
+
+dg_material dgs_reference_material(void) {
+    dg_material m = dg_material_default();
+    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
+    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
+    m.shininess = 40.0f;
+    return m;
+}
+
+dg_mat4 dgs_reference_model(const dgs_params *p) { return dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f); }
+
 int dgs_mkdirs(const char *path) {
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s", path);

@@ -88,4 +88,12 @@ double dgs_median(double *samples, int n);
 /* A standard orbit camera looking at the origin. */
 void dgs_orbit_camera(dg_context *ctx, const dgs_params *p, float yaw, float pitch, float distance);
 
+/* The reference scene ("lit_suzanne"), which the effect bench scenes start
+ * from so that each ratio measures the effect alone: its camera, its light
+ * (set on ctx), Suzanne's material and her turn at p->time. */
+void dgs_reference_camera(dg_context *ctx, const dgs_params *p);
+dg_result dgs_reference_light(dg_context *ctx);
+dg_material dgs_reference_material(void);
+dg_mat4 dgs_reference_model(const dgs_params *p);
+
 #endif

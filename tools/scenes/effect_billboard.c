@@ -103,24 +103,15 @@ static float hash01(uint32_t i) {
     return (float)(i >> 8) / 16777216.0f;
 }
 
-static void set_light(dg_context *ctx) {
-    dg_light light;
-    memset(&light, 0, sizeof light);
-    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
-    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
-    dg_set_light(ctx, &light);
-}
+static void set_light(dg_context *ctx) { dgs_reference_light(ctx); }
 
-static dg_result draw_suzanne(dg_context *ctx, const dg_mesh *suzanne, float time) {
-    dg_material m = dg_material_default();
-    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
-    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
-    m.shininess = 40.0f;
+static dg_result draw_suzanne(dg_context *ctx, const dg_mesh *suzanne, const dgs_params *p) {
+    dg_material m = dgs_reference_material();
     dg_draw_desc d;
     memset(&d, 0, sizeof d);
     d.mesh = suzanne;
     d.material = &m;
-    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * time - 0.35f);
+    d.model = dgs_reference_model(p);
     return dg_draw(ctx, &d);
 }
 
@@ -207,7 +198,7 @@ static dg_result foliage_frame(dg_context *ctx, void *state, const dgs_params *p
         r = dg_set_fog(ctx, &fog);
     } else { /* the camera and Suzanne of lit_suzanne, which the bench compares with */
         dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
-        dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+        dgs_reference_camera(ctx, p);
     }
     set_light(ctx);
     if (s->forest) {
@@ -220,7 +211,7 @@ static dg_result foliage_frame(dg_context *ctx, void *state, const dgs_params *p
         d.model = dg_mat4_translate(dg_v3(0, -1.0f, 0));
         if (r == DG_OK) r = dg_draw(ctx, &d);
     }
-    if (r == DG_OK) r = draw_suzanne(ctx, s->suzanne, p->time);
+    if (r == DG_OK) r = draw_suzanne(ctx, s->suzanne, p);
     /* Foliage: alpha-tested, depth-written, no sorting needed. */
     dg_billboard_draw_desc bd;
     memset(&bd, 0, sizeof bd);
@@ -312,7 +303,7 @@ static dg_result cloud_frame(dg_context *ctx, void *state, const dgs_params *p) 
     dg_clear(ctx, 0.05f, 0.05f, 0.08f, 1.0f);
     dgs_orbit_camera(ctx, p, 0.2f * p->time, 0.25f, 5.0f);
     set_light(ctx);
-    dg_result r = draw_suzanne(ctx, s->suzanne, p->time);
+    dg_result r = draw_suzanne(ctx, s->suzanne, p);
     /* A swirl: inner particles orbit faster (angular speed ~ r^-1.5). */
     const float t = p->time;
     for (int i = 0; i < s->count; ++i) {

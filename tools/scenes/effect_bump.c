@@ -179,22 +179,19 @@ static dg_result suzanne_init(dg_context *ctx, void *state, const dgs_params *p)
 static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p) {
     suzanne_state *s = state;
     dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
-    dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+    dgs_reference_camera(ctx, p);
     float a = 1.5f * p->time;
     dg_light light;
     memset(&light, 0, sizeof light);
     light.direction = dg_v3(-0.9f * sinf(a), -0.6f, -0.9f * cosf(a));
     light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
     dg_result r = dg_set_light(ctx, &light);
-    dg_material m = dg_material_default();
-    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
-    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
-    m.shininess = 40.0f;
+    dg_material m = dgs_reference_material();
     dg_draw_desc d;
     memset(&d, 0, sizeof d);
     d.mesh = s->suzanne;
     d.material = &m;
-    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
+    d.model = dgs_reference_model(p);
     d.bump = DGS_IS_BASELINE(p) ? NULL : s->bump;
     if (r == DG_OK) r = dg_draw(ctx, &d);
     return r;

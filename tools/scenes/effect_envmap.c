@@ -75,13 +75,7 @@ static dg_result make_env(dg_context *ctx, dg_envmap_kind kind, float strength, 
     return r;
 }
 
-static void set_light(dg_context *ctx) {
-    dg_light light;
-    memset(&light, 0, sizeof light);
-    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
-    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
-    dg_set_light(ctx, &light);
-}
+static void set_light(dg_context *ctx) { dgs_reference_light(ctx); }
 
 static dg_material chrome(void) {
     dg_material m = dg_material_default();
@@ -109,7 +103,7 @@ static dg_result static_init(dg_context *ctx, void *state, const dgs_params *p) 
  * measures is the reflection alone. */
 static dg_result static_draw(dg_context *ctx, static_state *s, const dgs_params *p) {
     dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
-    dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
+    dgs_reference_camera(ctx, p);
     set_light(ctx);
     dg_material m = chrome();
     dg_draw_desc d;
@@ -117,7 +111,7 @@ static dg_result static_draw(dg_context *ctx, static_state *s, const dgs_params 
     d.mesh = s->suzanne;
     d.material = &m;
     d.envmap = s->env;
-    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
+    d.model = dgs_reference_model(p);
     return dg_draw(ctx, &d);
 }
 

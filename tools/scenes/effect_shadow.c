@@ -163,16 +163,9 @@ static dg_result floor_init(dg_context *ctx, void *state, const dgs_params *p) {
 static dg_result floor_frame(dg_context *ctx, void *state, const dgs_params *p) {
     floor_state *s = state;
     dg_clear(ctx, 0.12f, 0.13f, 0.16f, 1.0f);
-    dgs_orbit_camera(ctx, p, 0.0f, 0.15f, 3.2f);
-    dg_light light;
-    memset(&light, 0, sizeof light);
-    light.direction = dg_v3(-0.5f, -0.6f, -0.7f);
-    light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
-    dg_result r = dg_set_light(ctx, &light);
-    dg_material m = dg_material_default();
-    m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
-    m.specular = dg_v3(0.5f, 0.5f, 0.5f);
-    m.shininess = 40.0f;
+    dgs_reference_camera(ctx, p);
+    dg_result r = dgs_reference_light(ctx);
+    dg_material m = dgs_reference_material();
     dg_material fm = dg_material_default();
     fm.diffuse = dg_v4(0.6f, 0.6f, 0.62f, 1.0f);
     dg_mat4 floor_model = dg_mat4_translate(dg_v3(0, -1.05f, 0));
@@ -184,7 +177,7 @@ static dg_result floor_frame(dg_context *ctx, void *state, const dgs_params *p) 
     if (r == DG_OK) r = dg_draw(ctx, &d);
     d.mesh = s->suzanne;
     d.material = &m;
-    d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
+    d.model = dgs_reference_model(p);
     if (r == DG_OK) r = dg_draw(ctx, &d);
     dg_shadow_caster caster = {.mesh = s->suzanne, .model = d.model, .closed = true}; /* see test_shadow_planar */
     dg_shadow_receiver recv;
