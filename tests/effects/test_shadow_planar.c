@@ -144,6 +144,25 @@ static void draw_unlit(dg_context *ctx, const dg_mesh *mesh, dg_mat4 model, dg_v
     DGT_CHECK_OK(dg_draw(ctx, &d));
 }
 
+/* The shadows of one caster on one mesh receiver, with the defaults
+ * (opacity 0.5, black); light NULL: the context's light. */
+static dg_result shadow_on_mesh(dg_context *ctx, dg_shadow_caster caster, dg_vec4 plane, const dg_mesh *mesh,
+                                dg_mat4 model, const dg_light *light) {
+    dg_shadow_receiver recv;
+    memset(&recv, 0, sizeof recv);
+    recv.plane = plane;
+    recv.mesh = mesh;
+    recv.model = model;
+    dg_planar_shadow_desc sd;
+    memset(&sd, 0, sizeof sd);
+    sd.casters = &caster;
+    sd.caster_count = 1;
+    sd.receivers = &recv;
+    sd.receiver_count = 1;
+    sd.light = light;
+    return dg_draw_planar_shadows(ctx, &sd);
+}
+
 static const float kTol = 2.0f / 255.0f;
 
 int main(int argc, char **argv) {
@@ -185,18 +204,7 @@ int main(int argc, char **argv) {
         dg_clear(ctx, background.x, background.y, background.z, 1);
         draw_unlit(ctx, unit_plane, floor_model, floor_color);
         dg_shadow_caster caster = {.mesh = cube, .model = cube_model, .closed = run >= 2};
-        dg_shadow_receiver recv;
-        memset(&recv, 0, sizeof recv);
-        recv.plane = floor_plane;
-        recv.mesh = unit_plane;
-        recv.model = floor_model;
-        dg_planar_shadow_desc sd;
-        memset(&sd, 0, sizeof sd);
-        sd.casters = &caster;
-        sd.caster_count = 1;
-        sd.receivers = &recv;
-        sd.receiver_count = 1; /* light NULL: the context's light; opacity 0: default 0.5; black */
-        DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
+        DGT_CHECK_OK(shadow_on_mesh(ctx, caster, floor_plane, unit_plane, floor_model, NULL));
         dg_image img = dgt_read(ctx);
         if (run < 2) dgt_save(&img, li == 0 ? "shadow_planar_point" : "shadow_planar_directional");
         poly sil;
@@ -239,21 +247,8 @@ int main(int argc, char **argv) {
     draw_unlit(ctx, unit_plane, floor_model, floor_color);
     draw_unlit(ctx, cube, cube_model, dg_v3(1, 0, 0));
     dg_image before = dgt_read(ctx);
-    {
-        dg_shadow_caster caster = {.mesh = cube, .model = cube_model};
-        dg_shadow_receiver recv;
-        memset(&recv, 0, sizeof recv);
-        recv.plane = floor_plane;
-        recv.mesh = unit_plane;
-        recv.model = floor_model;
-        dg_planar_shadow_desc sd;
-        memset(&sd, 0, sizeof sd);
-        sd.casters = &caster;
-        sd.caster_count = 1;
-        sd.receivers = &recv;
-        sd.receiver_count = 1;
-        DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
-    }
+    DGT_CHECK_OK(shadow_on_mesh(ctx, (dg_shadow_caster){.mesh = cube, .model = cube_model}, floor_plane, unit_plane,
+                                floor_model, NULL));
     dg_image after = dgt_read(ctx);
     int red = 0, changed = 0;
     for (int y = 0; y < H; ++y)
@@ -617,24 +612,13 @@ int main(int argc, char **argv) {
                         dg_clear(ctx, background.x, background.y, background.z, 1);
                         draw_unlit(ctx, unit_plane, floor_model, floor_color);
                         dg_shadow_caster caster = {.mesh = suzanne, .model = model, .closed = k == 1};
-                        dg_shadow_receiver recv;
-                        memset(&recv, 0, sizeof recv);
-                        recv.plane = e == 0 ? floor_plane : dg_v4(0, -1, 0, 0); /* facing this eye */
-                        recv.mesh = unit_plane;
-                        recv.model = floor_model;
-                        dg_planar_shadow_desc sd;
-                        memset(&sd, 0, sizeof sd);
-                        sd.casters = &caster;
-                        sd.caster_count = 1;
-                        sd.receivers = &recv;
-                        sd.receiver_count = 1;
                         dg_light lit = ls[li];
                         if (e == 1) { /* the light below as well */
                             lit.direction.y = -lit.direction.y;
                             lit.position.y = -lit.position.y;
                         }
-                        sd.light = &lit;
-                        DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &sd));
+                        const dg_vec4 plane = e == 0 ? floor_plane : dg_v4(0, -1, 0, 0); /* facing this eye */
+                        DGT_CHECK_OK(shadow_on_mesh(ctx, caster, plane, unit_plane, floor_model, &lit));
                         img[k] = dgt_read(ctx);
                     }
                     const dg_vec3 dark = blend(floor_color, dg_v3(0, 0, 0), 0.5f);
