@@ -78,6 +78,11 @@ typedef struct dg_render_target_desc {
     bool depth;             /**< depth buffer (default true: set no_depth to drop it) */
     bool no_depth;
     bool stencil;           /**< stencil buffer (packed depth-stencil where required) */
+    /** The depth buffer as a texture shaders can sample (window depth
+     *  0..1 in its red channel; dg_render_target_depth_texture), e.g. for
+     *  DG_VOLUME_DEPTH_TEXTURE. ES 3, or ES 2 with GL_OES_depth_texture
+     *  (without stencil there); DG_ERR_UNSUPPORTED otherwise and on ES 1.1. */
+    bool depth_texture;
     dg_filter filter;
     dg_wrap wrap;           /**< default CLAMP for render targets */
     dg_texture *cube;       /**< render into a face of this cube texture instead (see dg_render_target_set_face) */
@@ -93,6 +98,9 @@ DG_API dg_result dg_render_target_bind(dg_render_target *rt);
 DG_API dg_result dg_render_target_set_face(dg_render_target *rt, dg_cube_face face);
 /** The colour texture (NULL for cube-face targets: use the cube). */
 DG_API dg_texture *dg_render_target_texture(dg_render_target *rt);
+/** The depth texture of a target made with depth_texture, else NULL. It is
+ *  written by drawing only: dg_texture_update refuses it. */
+DG_API const dg_texture *dg_render_target_depth_texture(const dg_render_target *rt);
 DG_API void dg_render_target_size(const dg_render_target *rt, int *width, int *height);
 
 /** Read the bound framebuffer's pixels (RGBA8, rows top to bottom). */

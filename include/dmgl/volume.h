@@ -274,10 +274,13 @@ typedef enum dg_volume_depth {
      *  depth texture and read per pixel, so rays stop at the scene exactly.
      *  ES 2 (no depth blit): documented fallback, the march is split into
      *  depth_slabs slabs, each drawn at its front depth with the depth test
-     *  on, so the scene hides the smoke behind it to within one slab. */
+     *  on, so the scene hides the smoke behind it to within one slab (exact
+     *  on ES 2 too: draw the scene into a render target with depth_texture
+     *  and use DG_VOLUME_DEPTH_TEXTURE). */
     DG_VOLUME_DEPTH_FRAMEBUFFER,
     /** depth_texture holds window-space depth (0..1) of the scene in its
-     *  red channel (a depth texture, or a float/8-bit colour texture). */
+     *  red channel (a depth texture, or a float/8-bit colour texture), e.g.
+     *  dg_texture_gl_name(dg_render_target_depth_texture(rt)). */
     DG_VOLUME_DEPTH_TEXTURE
 } dg_volume_depth;
 

@@ -224,6 +224,7 @@ void dg_texture_destroy(dg_texture *t) {
 dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
     DGI_CHECK_ARG(t, "dg_texture_update", "texture is NULL");
     DGI_CHECK_ARG(data, "dg_texture_update", "data is NULL");
+    if (t->depth) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_update: a render target's depth texture is written by drawing");
     int faces = t->type == DG_TEXTURE_CUBE ? 6 : 1;
     if (face < 0 || face >= faces)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_update: face %d out of range 0..%d", face, faces - 1);
@@ -362,6 +363,45 @@ dg_result dg_texture_cube_from_images(dg_context *ctx, const dg_image faces[6], 
 
 /* ---- render targets --------------------------------------------------- */
 
+/* A depth (or, with stencil, depth-stencil on ES 3) texture of the target's
+ * size, sampled without comparison and filtered NEAREST (depth textures
+ * are not filterable on ES 3 without comparison). */
+static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc *d, dg_texture **out) {
+    dg_texture *t = calloc(1, sizeof *t);
+    if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
+    t->ctx = ctx;
+    t->target = GL_TEXTURE_2D;
+    t->type = DG_TEXTURE_2D;
+    t->format = DG_FORMAT_R8;
+    t->width = d->width;
+    t->height = d->height;
+    t->depth = true;
+    if (ctx->caps.es3) {
+        t->internal_format = d->stencil ? GL_DEPTH24_STENCIL8 : GL_DEPTH_COMPONENT24;
+        t->gl_format = d->stencil ? GL_DEPTH_STENCIL : GL_DEPTH_COMPONENT;
+        t->gl_type = d->stencil ? GL_UNSIGNED_INT_24_8 : GL_UNSIGNED_INT;
+    } else { /* GL_OES_depth_texture: unsized */
+        t->internal_format = GL_DEPTH_COMPONENT;
+        t->gl_format = GL_DEPTH_COMPONENT;
+        t->gl_type = GL_UNSIGNED_INT;
+    }
+    glGenTextures(1, &t->name);
+    glBindTexture(GL_TEXTURE_2D, t->name);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, t->internal_format, d->width, d->height, 0, t->gl_format, t->gl_type, NULL);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    dg_result r = dgi_gl_check_always(ctx, "dg_render_target_create (depth texture)");
+    if (r != DG_OK) {
+        dg_texture_destroy(t);
+        return r;
+    }
+    *out = t;
+    return DG_OK;
+}
+
 dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
     DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
     *out = NULL;
@@ -391,6 +431,16 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA16F is not colour-renderable here (%s)",
                         caps->es3 ? "needs GL_EXT_color_buffer_(half_)float" : "needs GL_EXT_color_buffer_half_float");
     bool want_depth = !d.no_depth;
+    if (d.depth_texture) {
+        if (d.no_depth)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: depth_texture with no_depth");
+        if (!caps->depth_texture)
+            return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: depth textures need ES 3 or GL_OES_depth_texture%s",
+                            dgi_is_fixed(ctx) ? " (and a shader pipeline to read them; this is ES 1.1)" : "");
+        if (d.stencil && !caps->es3)
+            return dgi_fail(DG_ERR_UNSUPPORTED,
+                            "dg_render_target_create: a depth texture with stencil needs ES 3 (packed depth-stencil textures)");
+    }
     if (d.stencil && !caps->fbo_packed_depth_stencil && !caps->fbo_separate_depth_stencil)
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "dg_render_target_create: stencil needs packed depth-stencil (GL_OES_packed_depth_stencil) on this context");
@@ -428,7 +478,16 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
         f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, rt->color->name, 0);
     else
         f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X, d.cube->name, 0);
-    if (want_depth || d.stencil) {
+    if (d.depth_texture) {
+        r = make_depth_texture(ctx, &d, &rt->depth_tex);
+        if (r == DG_OK) {
+            f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, rt->depth_tex->name, 0);
+            if (d.stencil) {
+                f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_TEXTURE_2D, rt->depth_tex->name, 0);
+                rt->has_stencil = true;
+            }
+        }
+    } else if (want_depth || d.stencil) {
         f->gen_renderbuffers(1, &rt->depth_rb);
         f->bind_renderbuffer(GL_RENDERBUFFER, rt->depth_rb);
         if (d.stencil && caps->fbo_packed_depth_stencil) {
@@ -450,7 +509,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
         }
     }
     GLenum status = f->check_framebuffer_status(GL_FRAMEBUFFER);
-    r = dgi_gl_check_always(ctx, "dg_render_target_create");
+    if (r == DG_OK) r = dgi_gl_check_always(ctx, "dg_render_target_create");
     if (r == DG_OK && status != GL_FRAMEBUFFER_COMPLETE)
         r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: framebuffer incomplete (status 0x%04x) for %dx%d format %d",
                      status, d.width, d.height, (int)d.color_format);
@@ -472,6 +531,7 @@ void dg_render_target_destroy(dg_render_target *rt) {
     if (rt->depth_rb) ctx->fbo.delete_renderbuffers(1, &rt->depth_rb);
     if (rt->stencil_rb) ctx->fbo.delete_renderbuffers(1, &rt->stencil_rb);
     dg_texture_destroy(rt->color);
+    dg_texture_destroy(rt->depth_tex);
     free(rt);
 }
 
@@ -496,6 +556,7 @@ dg_result dg_render_target_set_face(dg_render_target *rt, dg_cube_face face) {
 }
 
 dg_texture *dg_render_target_texture(dg_render_target *rt) { return rt ? rt->color : NULL; }
+const dg_texture *dg_render_target_depth_texture(const dg_render_target *rt) { return rt ? rt->depth_tex : NULL; }
 
 void dg_render_target_size(const dg_render_target *rt, int *w, int *h) {
     if (w) *w = rt ? rt->width : 0;

@@ -15,6 +15,7 @@ struct dg_texture {
     bool mipmaps;
     GLint internal_format;
     GLenum gl_format, gl_type;
+    bool depth;           /* a render target's depth texture */
 };
 
 struct dg_render_target {
@@ -23,6 +24,7 @@ struct dg_render_target {
     GLuint depth_rb, stencil_rb;
     dg_texture *color;     /* owned, NULL for cube targets */
     dg_texture *cube;      /* not owned */
+    dg_texture *depth_tex; /* owned, with desc.depth_texture */
     int width, height;
     bool has_stencil;
 };

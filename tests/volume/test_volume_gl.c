@@ -191,9 +191,11 @@ static void test_against_cpu(void) {
 /* An opaque blue wall at z = zw (facing the camera, covering x < 0) drawn
  * into the depth buffer, then the uniform cube with depth compositing. Left
  * of the wall's edge the smoke ends at the wall: red = 0.85 (1 - T) with
- * T = exp(-sigma (0.5 - zw)); right of it the whole cube counts. es3 copies
- * the depth exactly (2 %); es2 uses 8 depth slabs: within one slab (1/8 of
- * the cube's depth). */
+ * T = exp(-sigma (0.5 - zw)); right of it the whole cube counts. Twice:
+ * with the bound framebuffer's depth (es3 copies it exactly, 2 %; es2 uses
+ * 8 depth slabs: within one slab, 1/8 of the cube's depth), then drawn into
+ * a render target with a depth texture passed as DG_VOLUME_DEPTH_TEXTURE,
+ * exact on es2 as well. */
 static void test_depth(void) {
     if (is_es1()) return; /* ray marching only */
     dg_volume *cube = vt_uniform_cube(16, 1.0f);
@@ -211,46 +213,67 @@ static void test_depth(void) {
     const float zw = 0.1f;
     dg_volume_image img;
     DGT_CHECK_OK(dg_volume_image_alloc(W, H, &img));
-    begin();
-    DGT_CHECK_OK(dg_set_camera(g_ctx, view.view, view.projection));
-    dg_material mat = dg_material_default();
-    mat.diffuse = dg_v4(0, 0, 1, 1);
-    dg_draw_desc dd;
-    memset(&dd, 0, sizeof dd);
-    dd.mesh = wall;
-    dd.material = &mat;
-    dd.unlit = true;
-    /* plane XZ -> facing +z, shifted to x in [-1, 0] */
-    dd.model = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f, 0.0f, zw)),
-                           dg_mat4_mul(dg_mat4_rotate(dg_v3(1, 0, 0), DG_PI / 2), dg_mat4_scale(dg_v3(1, 1, 2))));
-    DGT_CHECK_OK(dg_draw(g_ctx, &dd));
-    dg_volume_draw_desc vd;
-    memset(&vd, 0, sizeof vd);
-    vd.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
-    if (r) DGT_CHECK_OK(dg_volume_renderer_draw(r, cube, tf, &view, &vd));
-    read_back(&img);
-    save(&img, "depth");
-    const float *left = img.rgba + ((size_t)(H / 2) * W + W / 2 - 4) * 4;
-    const float *right = img.rgba + ((size_t)(H / 2) * W + W / 2 + 4) * 4;
-    double c = 0.85;
-    /* the rays are slightly oblique: path lengths from the analytic helper */
-    double L_left_front = 0.0, L_right = 0.0;
-    vt_cube_path(&view, W / 2 + 4, H / 2, W, H, 0.0, -1, &L_right);
-    vt_cube_path(&view, W / 2 - 4, H / 2, W, H, 0.0, -1, &L_left_front);
-    L_left_front *= (0.5 - zw) / 1.0; /* the front part, up to the wall */
-    double T_right = exp(-sigma * L_right);
-    DGT_CHECK_NEAR(right[0], c * (1.0 - T_right), 0.02 * c);
-    DGT_CHECK_NEAR(right[2], c * 0.88 / 0.85 * (1.0 - T_right), 0.02 * c); /* nothing blue behind */
-    if (dg_context_caps(g_ctx)->es3) {
-        double T = exp(-sigma * L_left_front);
-        DGT_CHECK_NEAR(left[0], c * (1.0 - T), 0.02 * T + 0.005);
-        DGT_CHECK_NEAR(left[2], 0.88 * (1.0 - T) + T, 0.02 * T + 0.005); /* the wall shows through */
-    } else {
-        double slab = 1.0 / 8.0;
-        double lo = c * (1.0 - exp(-sigma * (L_left_front - slab))), hi = c * (1.0 - exp(-sigma * (L_left_front + slab)));
-        DGT_CHECK_MSG(left[0] >= lo - 0.01 && left[0] <= hi + 0.01, "es2 depth slabs: red %.3f not in [%.3f, %.3f]",
-                      (double)left[0], lo, hi);
+    dg_render_target *depth_rt = NULL;
+    if (dg_context_caps(g_ctx)->depth_texture) {
+        dg_render_target_desc rd;
+        memset(&rd, 0, sizeof rd);
+        rd.width = W;
+        rd.height = H;
+        rd.color_format = dg_texture_format(dg_render_target_texture(g_rt));
+        rd.depth_texture = true;
+        DGT_CHECK_OK(dg_render_target_create(g_ctx, &rd, &depth_rt));
     }
+    for (int mode = 0; mode < (depth_rt ? 2 : 1); ++mode) {
+        DGT_CHECK_OK(dg_render_target_bind(mode ? depth_rt : g_rt));
+        dg_clear(g_ctx, 0, 0, 0, 0);
+        DGT_CHECK_OK(dg_set_camera(g_ctx, view.view, view.projection));
+        dg_material mat = dg_material_default();
+        mat.diffuse = dg_v4(0, 0, 1, 1);
+        dg_draw_desc dd;
+        memset(&dd, 0, sizeof dd);
+        dd.mesh = wall;
+        dd.material = &mat;
+        dd.unlit = true;
+        /* plane XZ -> facing +z, shifted to x in [-1, 0] */
+        dd.model = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f, 0.0f, zw)),
+                               dg_mat4_mul(dg_mat4_rotate(dg_v3(1, 0, 0), DG_PI / 2), dg_mat4_scale(dg_v3(1, 1, 2))));
+        DGT_CHECK_OK(dg_draw(g_ctx, &dd));
+        dg_volume_draw_desc vd;
+        memset(&vd, 0, sizeof vd);
+        if (mode == 0) {
+            vd.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
+        } else {
+            vd.depth = DG_VOLUME_DEPTH_TEXTURE;
+            vd.depth_texture = dg_texture_gl_name(dg_render_target_depth_texture(depth_rt));
+        }
+        if (r) DGT_CHECK_OK(dg_volume_renderer_draw(r, cube, tf, &view, &vd));
+        read_back(&img);
+        save(&img, mode ? "depth_texture" : "depth");
+        const float *left = img.rgba + ((size_t)(H / 2) * W + W / 2 - 4) * 4;
+        const float *right = img.rgba + ((size_t)(H / 2) * W + W / 2 + 4) * 4;
+        double c = 0.85;
+        /* the rays are slightly oblique: path lengths from the analytic helper */
+        double L_left_front = 0.0, L_right = 0.0;
+        vt_cube_path(&view, W / 2 + 4, H / 2, W, H, 0.0, -1, &L_right);
+        vt_cube_path(&view, W / 2 - 4, H / 2, W, H, 0.0, -1, &L_left_front);
+        L_left_front *= (0.5 - zw) / 1.0; /* the front part, up to the wall */
+        double T_right = exp(-sigma * L_right);
+        DGT_CHECK_NEAR(right[0], c * (1.0 - T_right), 0.02 * c);
+        DGT_CHECK_NEAR(right[2], c * 0.88 / 0.85 * (1.0 - T_right), 0.02 * c); /* nothing blue behind */
+        if (dg_context_caps(g_ctx)->es3 || mode == 1) {
+            double T = exp(-sigma * L_left_front);
+            DGT_CHECK_MSG(fabs(left[0] - c * (1.0 - T)) <= 0.02 * T + 0.005, "mode %d: red %.4f, expected %.4f", mode,
+                          (double)left[0], c * (1.0 - T));
+            DGT_CHECK_MSG(fabs(left[2] - (0.88 * (1.0 - T) + T)) <= 0.02 * T + 0.005, /* the wall shows through */
+                          "mode %d: blue %.4f, expected %.4f", mode, (double)left[2], 0.88 * (1.0 - T) + T);
+        } else {
+            double slab = 1.0 / 8.0;
+            double lo = c * (1.0 - exp(-sigma * (L_left_front - slab))), hi = c * (1.0 - exp(-sigma * (L_left_front + slab)));
+            DGT_CHECK_MSG(left[0] >= lo - 0.01 && left[0] <= hi + 0.01, "es2 depth slabs: red %.3f not in [%.3f, %.3f]",
+                          (double)left[0], lo, hi);
+        }
+    }
+    dg_render_target_destroy(depth_rt);
     dg_volume_image_free(&img);
     dg_mesh_destroy(wall);
     dg_volume_renderer_destroy(r);
