@@ -331,8 +331,8 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
 
 static const dgs_scene k_smoke = {
     .name = "fluid3d_smoke_gpu",
-    .title = "3D smoke from a rotating view, 32x48x32: simulated on the GPU engine (es3: 3D textures rendered slice "
-             "by slice; es2: half-float slice atlas; es1: CPU engine), ray marched / shear-warped",
+    .title = "3D smoke from a rotating view, 32x48x32: simulated on the GPU engine (slice atlas: float on es3, "
+             "half float on es2; es1: CPU engine), ray marched / shear-warped",
     .group = "volume",
     .profiles = DGS_ALL,
     .gallery_frames = 48,
