@@ -10,6 +10,7 @@ packages=(
   libassimp-dev                                         # OBJ / glTF models (optional module)
   libglfw3-dev xvfb xauth xdotool                       # window contexts, the viewer and its test
   doxygen                                               # the API reference (cmake --build build --target docs)
+  locales                                               # locale sources: the OBJ reader's decimal-comma test
 )
 if [ "${DMGL_WITH_WEB:-1}" = "1" ]; then
   packages+=(emscripten nodejs chromium curl python3)  # web build and its browser test (DMGL_WITH_WEB=0 skips)

@@ -5,6 +5,7 @@
 #include "dmgl/model.h"
 
 #if !defined(DMGL_HAVE_MODELS)
+#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -146,7 +147,16 @@ dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mes
     size_t n = strlen(path);
     if (n < 4 || strcmp(path + n - 4, ".obj"))
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_model_load: \"%s\": this build reads only OBJ (glTF and others need assimp)", path);
-    return load_obj(path, &d, out);
+    /* OBJ numbers use a decimal point whatever the application's locale
+     * (sscanf follows LC_NUMERIC): parse in the C locale, on this thread. */
+    locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    locale_t previous = c_locale ? uselocale(c_locale) : (locale_t)0;
+    dg_result r = load_obj(path, &d, out);
+    if (c_locale) {
+        uselocale(previous);
+        freelocale(c_locale);
+    }
+    return r;
 }
 #else
 typedef int dgi_model_obj_unused;

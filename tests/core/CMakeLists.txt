@@ -11,3 +11,16 @@ if(TARGET dmgl_tools_common)
   dmgl_test(test_reference SOURCES test_reference.c PROFILES ${DMGL_ALL_PROFILES})
   target_link_libraries(test_reference PRIVATE dmgl_tools_common)
 endif()
+
+# DMGL's own OBJ reader (builds without assimp), compiled into the test, in
+# the C locale and under a decimal-comma locale made by the script.
+if(NOT EMSCRIPTEN)
+  add_executable(test_obj_reader test_obj_reader.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
+  target_link_libraries(test_obj_reader PRIVATE dmgl_testlib m)
+  target_compile_options(test_obj_reader PRIVATE ${DMGL_WARNINGS})
+  target_include_directories(test_obj_reader PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  add_test(NAME test_obj_reader COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_obj_reader.sh $<TARGET_FILE:test_obj_reader>
+                                        ${DMGL_TEST_OUT}/obj_reader)
+  set_tests_properties(test_obj_reader PROPERTIES LABELS "cpu" TIMEOUT 120
+    ENVIRONMENT "DMGL_TEST_OUT=${DMGL_TEST_OUT};DMGL_SHARED_DIR=${DMGL_SHARED_DIR};DMGL_LOG=off")
+endif()
