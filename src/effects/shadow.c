@@ -107,21 +107,31 @@ dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
  * distance); blending c_fogged over fog(receiver) with alpha a gives
  * exactly fog(receiver*(1-a) + c*a). The eye position stays homogeneous
  * (the shadow matrix makes w != 1) and is divided per fragment. */
+/* DG_FLAT_FOG: the fogged variant; without it no varying is interpolated
+ * (the shadow of a detailed caster is mostly triangle setup). */
 static const char *k_flat_vs = "attribute vec3 a_position;\n"
                                "uniform mat4 u_model_view;\n"
                                "uniform mat4 u_proj;\n"
+                               "#ifdef DG_FLAT_FOG\n"
                                "varying vec4 v_eyeh;\n"
+                               "#endif\n"
                                "void main() {\n"
-                               "    v_eyeh = u_model_view * vec4(a_position, 1.0);\n"
-                               "    gl_Position = u_proj * v_eyeh;\n"
+                               "    vec4 eyeh = u_model_view * vec4(a_position, 1.0);\n"
+                               "#ifdef DG_FLAT_FOG\n"
+                               "    v_eyeh = eyeh;\n"
+                               "#endif\n"
+                               "    gl_Position = u_proj * eyeh;\n"
                                "}\n";
 static const char *k_flat_fs = "uniform vec4 u_color;\n"
+                               "#ifdef DG_FLAT_FOG\n"
                                "uniform vec3 u_fog_color;\n"
-                               "uniform vec4 u_fog; /* mode (-1 none, 0 linear, 1 exp, 2 exp2), density or start, end, radial */\n"
+                               "uniform vec4 u_fog; /* mode (0 linear, 1 exp, 2 exp2), density or start, end, radial */\n"
                                "varying vec4 v_eyeh;\n"
+                               "#endif\n"
                                "void main() {\n"
                                "    vec3 c = u_color.rgb;\n"
-                               "    if (u_fog.x >= 0.0) {\n"
+                               "#ifdef DG_FLAT_FOG\n"
+                               "    {\n"
                                "        vec3 e = v_eyeh.xyz / v_eyeh.w;\n"
                                "        float d = u_fog.w > 0.5 ? length(e) : abs(e.z);\n"
                                "        float f;\n"
@@ -130,30 +140,34 @@ static const char *k_flat_fs = "uniform vec4 u_color;\n"
                                "        else { float x = u_fog.y * d; f = exp(-x * x); }\n"
                                "        c = mix(u_fog_color, c, clamp(f, 0.0, 1.0));\n"
                                "    }\n"
+                               "#endif\n"
                                "    gl_FragColor = vec4(c, u_color.a);\n"
                                "}\n";
 
 typedef struct flat_slot {
-    dgi_program prog;
-    bool ready;
+    dgi_program prog[2]; /* plain, fogged */
+    bool ready[2];
 } flat_slot;
 
 static void flat_slot_destroy(dg_context *ctx, void *data) {
     (void)ctx;
     flat_slot *fs = data;
-    if (fs->ready) dgi_program_destroy(&fs->prog);
+    for (int i = 0; i < 2; ++i)
+        if (fs->ready[i]) dgi_program_destroy(&fs->prog[i]);
 }
 
-/* One flat program per context, made on first use. */
-static dg_result flat_program(dg_context *ctx, dgi_program **out) {
+/* The flat programs, one per context each, made on first use. */
+static dg_result flat_program(dg_context *ctx, bool fog, dgi_program **out) {
     flat_slot *fs = dgi_context_slot(ctx, DGI_SLOT_PLANAR_SHADOW, sizeof *fs, flat_slot_destroy);
     if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
-    if (!fs->ready) {
-        dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, NULL, &fs->prog);
+    const int k = fog ? 1 : 0;
+    if (!fs->ready[k]) {
+        dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, fog ? "#define DG_FLAT_FOG 1\n" : NULL,
+                                        &fs->prog[k]);
         if (r != DG_OK) return r;
-        fs->ready = true;
+        fs->ready[k] = true;
     }
-    *out = &fs->prog;
+    *out = &fs->prog[k];
     return DG_OK;
 }
 
@@ -496,7 +510,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     } else
 #endif
     {
-        r = flat_program(ctx, &fp.prog);
+        r = flat_program(ctx, fog != NULL, &fp.prog);
         if (r != DG_OK) {
             free(plans);
             return r;
@@ -509,8 +523,6 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
             float a = fog->mode == DG_FOG_LINEAR ? fog->start : fog->density;
             float b = fog->mode == DG_FOG_LINEAR ? fog->end : 0.0f;
             dgi_set_vec4(fp.prog, "u_fog", dg_v4((float)fog->mode, a, b, fog->distance == DG_FOG_DISTANCE_RADIAL ? 1.0f : 0.0f));
-        } else {
-            dgi_set_vec4(fp.prog, "u_fog", dg_v4(-1, 0, 0, 0));
         }
         glEnableVertexAttribArray(DGI_ATTR_POSITION);
     }
