@@ -75,6 +75,31 @@ int main(int argc, char **argv) {
     DGT_CHECK_MSG(right[0] > 1.0f - 2.0f / 255, "cleared depth %.4f, expected 1", right[0]);
     dg_image_free(&img);
 
+    /* ES 3: depth texture with stencil (a packed depth-stencil texture):
+     * stencil work such as planar shadows runs into it */
+    if (caps->es3) {
+        dg_render_target *rts = NULL;
+        rd.stencil = true;
+        DGT_CHECK_OK(dg_render_target_create(ctx, &rd, &rts));
+        if (rts) {
+            DGT_CHECK(dg_render_target_depth_texture(rts) != NULL);
+            DGT_CHECK_OK(dg_render_target_bind(rts));
+            dg_clear(ctx, 0, 0, 0, 1);
+            dg_light l;
+            memset(&l, 0, sizeof l);
+            l.direction = dg_v3(0.2f, -1.0f, -0.3f);
+            DGT_CHECK_OK(dg_set_light(ctx, &l));
+            dg_shadow_caster cs = {.mesh = plane, .model = dg_mat4_translate(dg_v3(0, 0.5f, 0))};
+            dg_shadow_receiver rc;
+            memset(&rc, 0, sizeof rc);
+            rc.plane = dg_v4(0, 0, 1, 0);
+            DGT_CHECK_OK(dg_draw_planar_shadows(ctx, &(dg_planar_shadow_desc){.casters = &cs, .caster_count = 1,
+                                                                               .receivers = &rc, .receiver_count = 1}));
+            DGT_CHECK_OK(dg_context_bind_default(ctx));
+            dg_render_target_destroy(rts);
+        }
+    }
+
     dg_mesh_destroy(plane);
     dg_render_target_destroy(rt);
     dg_context_destroy(ctx);
