@@ -641,6 +641,25 @@ void *dgi_context_slot(dg_context *ctx, dgi_slot_id id, size_t size, dgi_slot_de
     return s->data;
 }
 
+static void scratch_destroy(dg_context *ctx, void *data) {
+    (void)ctx;
+    free(((dgi_scratch *)data)->data);
+}
+
+void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes) {
+    dgi_scratch *s = dgi_context_slot(ctx, id, sizeof *s, scratch_destroy);
+    if (!s) return NULL;
+    if (s->size < bytes) {
+        size_t size = s->size ? s->size : 4096;
+        while (size < bytes) size *= 2;
+        void *p = realloc(s->data, size);
+        if (!p) return NULL;
+        s->data = p;
+        s->size = size;
+    }
+    return s->data;
+}
+
 void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s) {
     s->fbo = ctx->bound_fbo;
     memcpy(s->viewport, ctx->viewport, sizeof s->viewport);

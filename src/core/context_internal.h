@@ -44,6 +44,7 @@ typedef enum dgi_slot_id {
     DGI_SLOT_PLANAR_SHADOW, /* the flat shadow program           */
     DGI_SLOT_SKY,           /* background programs, cube and lat-long */
     DGI_SLOT_SHADOW_MAP,    /* the active shadow map, depth programs */
+    DGI_SLOT_BUMP_FIXED,    /* ES 1.1 bump mapping: the light-vector scratch */
     DGI_SLOT_COUNT
 } dgi_slot_id;
 typedef void (*dgi_slot_destroy)(struct dg_context *ctx, void *data);
@@ -85,6 +86,13 @@ struct dg_context {
 /* The context's resource `id`: `size` zeroed bytes made on the first call
  * (destroy runs on them when the context goes), NULL out of memory. */
 void *dgi_context_slot(dg_context *ctx, dgi_slot_id id, size_t size, dgi_slot_destroy destroy);
+/* A grow-only scratch buffer in slot id (a dgi_scratch), at least `bytes`
+ * long, kept for the next draws; NULL out of memory. */
+typedef struct dgi_scratch {
+    void *data;
+    size_t size;
+} dgi_scratch;
+void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes);
 /* The resource if it was made, else NULL (makes nothing). */
 static inline void *dgi_context_slot_peek(const dg_context *ctx, dgi_slot_id id) { return ctx->slots[id].data; }
 

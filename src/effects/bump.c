@@ -459,12 +459,12 @@ static dg_result bump_prepare(dg_context *ctx, const dgi_draw_state *st, dgi_fix
     if (r != DG_OK) return r;
     const dg_bumpmap *bump = st->desc->bump;
     uint32_t n = st->mesh->data.vertex_count;
-    uint8_t *rgba = dgi_calloc(n, 4);
+    /* the context's scratch: no allocation per draw */
+    uint8_t *rgba = dgi_context_scratch(ctx, DGI_SLOT_BUMP_FIXED, (size_t)n * 4);
     if (!rgba) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: out of memory for %u bump-map light vectors", n);
     light_vectors(st, &p, rgba);
     glBindBuffer(GL_ARRAY_BUFFER, bump->color_vbo);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)n * 4, rgba, GL_DYNAMIC_DRAW); /* ES 1.1 has no STREAM_DRAW */
-    free(rgba);
     glEnableClientState(GL_COLOR_ARRAY);
     glColorPointer(4, GL_UNSIGNED_BYTE, 0, (const void *)0);
     glBindBuffer(GL_ARRAY_BUFFER, st->mesh->vbo);
