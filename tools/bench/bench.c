@@ -51,6 +51,7 @@ struct dgb_bench {
 bool dgb_quick(const dgb_bench *b) { return b->quick; }
 int dgb_frames(const dgb_bench *b) { return b->frames; }
 bool dgb_wants(const dgb_bench *b, const char *name) { return !b->only || (name && strstr(name, b->only)); }
+const char *dgb_case_filter(const dgb_bench *b) { return b->only; }
 int dgb_warmup(const dgb_bench *b) { return b->warmup; }
 const char *dgb_shared_dir(const dgb_bench *b) { return b->shared; }
 const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
@@ -248,7 +249,8 @@ static void usage(FILE *f) {
                "after warm-up, each synchronised with glFinish.\n"
                "  --quick     few frames and sizes (a smoke run)\n"
                "  --frames N  timed frames per case (default 30, quick 5)\n"
-               "  --case TEXT effects suite: only the scenes whose name contains TEXT\n"
+               "  --case TEXT effects suite: only the scenes whose name contains TEXT (or the\n"
+               "              one scene named TEXT exactly)\n"
                "  --shared D  shared data folder with models/ (default ../shared)\n");
 }
 

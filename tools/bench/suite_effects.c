@@ -18,9 +18,13 @@ void dgb_suite_effects(dgb_bench *b) {
     const dgs_scene *base = dgs_find("lit_suzanne");
     const dgs_scene *cases[MAX_CASES];
     int n = 0;
+    /* --case: the scenes whose name contains the text, or only the one it names exactly */
+    const char *only = dgb_case_filter(b);
+    const dgs_scene *exact = only ? dgs_find(only) : NULL;
     for (int i = 0; i < dgs_count() && n < MAX_CASES; ++i) {
         const dgs_scene *s = dgs_get(i);
-        if (s->bench && s->group && !strcmp(s->group, "effects") && dgb_wants(b, s->name)) cases[n++] = s;
+        if (s->bench && s->group && !strcmp(s->group, "effects") && (exact ? s == exact : dgb_wants(b, s->name)))
+            cases[n++] = s;
     }
     for (int si = 0; si < 2; ++si) {
         int w = sizes[si][0], h = sizes[si][1];

@@ -11,6 +11,7 @@ typedef struct dgb_bench dgb_bench;
 /* Options of this run. */
 bool dgb_quick(const dgb_bench *b);        /* --quick: fewer frames/sizes */
 bool dgb_wants(const dgb_bench *b, const char *name); /* --case filter (true without one) */
+const char *dgb_case_filter(const dgb_bench *b);      /* the --case text, or NULL */
 int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm-up) */
 int dgb_warmup(const dgb_bench *b);
 const char *dgb_shared_dir(const dgb_bench *b);
