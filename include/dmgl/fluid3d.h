@@ -74,7 +74,7 @@ typedef enum dg_fluid3d_engine {
 typedef enum dg_fluid3d_storage {
     DG_FLUID3D_STORAGE_AUTO = 0,   /**< the atlas where it fits the 2D texture size (one draw per
                                         pass), else 3D textures (ES 3)                          */
-    DG_FLUID3D_STORAGE_TEXTURE_3D, /**< 3D textures, one layer rendered per draw (ES 3)        */
+    DG_FLUID3D_STORAGE_TEXTURE_3D, /**< 3D textures, up to 8 layers rendered per draw (ES 3, MRT) */
     DG_FLUID3D_STORAGE_ATLAS       /**< the z slices tiled in one 2D texture (ES 2.0 and up)   */
 } dg_fluid3d_storage;
 

@@ -1,10 +1,12 @@
 /* fluid3d GPU engine: the CPU engine's steps as fragment-shader passes over
  * floating-point render targets (see fluid3d_gpu_glsl.h for the layouts).
  *
- * ES 3.x: each field is a 3D texture of (n+2)^3 texels; a pass attaches one
- * layer after the other (glFramebufferTextureLayer) and draws one quad per
- * layer. ES 2.0 (or by choice): the (n+2) slices are tiles of one 2D atlas
- * and a pass draws all tiles' quads with one call. Obstacles are voxelised
+ * Layouts: by default (and on ES 2.0) the (n+2) slices are tiles of one 2D
+ * atlas and a pass draws all tiles' quads with one call. By choice on ES 3
+ * (or where the atlas does not fit), each field is a 3D texture of (n+2)^3
+ * texels; a pass attaches up to 8 consecutive layers to as many colour
+ * attachments (glFramebufferTextureLayer) and draws one quad for them, the
+ * fragment shader running the pass once per layer. Obstacles are voxelised
  * on the host (as for the CPU engine) and uploaded with their flags and
  * neighbour counts for every multigrid level. Nothing is read back inside a
  * step, except for the adaptive solve's checks.
@@ -20,6 +22,8 @@
 #include <time.h>
 
 #include "fluid/fluid3d_gpu_glsl.h"
+
+int dgi_f3_gpu_layers_per_draw = 0;
 
 #define G3_MAX_LEVELS 12
 #define G3_MAX_SPLATS_PER_PASS 16
@@ -78,6 +82,7 @@ typedef struct g3 {
     bool levels_ready;       /* multigrid levels 1.. exist (made at the first multigrid solve) */
     g3_tex solid, vort, force;
     GLuint fbo3d;
+    int layers;              /* 3D textures: layers written per draw (MRT), 1..8 */
     dgi_program prog[G3_P_COUNT];
     bool prog_ready[G3_P_COUNT];
     unsigned open_faces;
@@ -435,13 +440,28 @@ static dgi_program *program(g3 *g, int p) {
     char defines[128];
     snprintf(defines, sizeof defines, "%s#define F3_SPLATS %d\n", g->tex3d ? "#define F3_TEX3D 1\n" : "",
              g->splats_per_pass);
-    size_t n = strlen(g3_common) + strlen(g3_react) + strlen(pass_source(p)) + 1;
+    /* several layers per draw: the pass body becomes a function run once per
+     * layer, its results written to one colour attachment each */
+    char mrt_head[64] = "", mrt_tail[1024] = "";
+    if (g->layers > 1) {
+        snprintf(mrt_head, sizeof mrt_head, "#define main f3_layer_main\n");
+        size_t k = (size_t)snprintf(mrt_tail, sizeof mrt_tail, "#undef main\n");
+        for (int i = 1; i < g->layers; ++i)
+            k += (size_t)snprintf(mrt_tail + k, sizeof mrt_tail - k, "layout(location = %d) out vec4 f3_out%d;\n", i, i);
+        k += (size_t)snprintf(mrt_tail + k, sizeof mrt_tail - k, "void main() {\n  f3_layer_main();\n  vec4 first = dg_frag_color;\n");
+        for (int i = 1; i < g->layers; ++i)
+            k += (size_t)snprintf(mrt_tail + k, sizeof mrt_tail - k,
+                                  "  g_dz = %d.0;\n  f3_layer_main();\n  f3_out%d = dg_frag_color;\n", i, i);
+        snprintf(mrt_tail + k, sizeof mrt_tail - k, "  dg_frag_color = first;\n}\n");
+    }
+    size_t n = strlen(mrt_head) + strlen(g3_common) + strlen(g3_react) + strlen(pass_source(p)) + strlen(mrt_tail) + 1;
     char *fs = (char *)malloc(n);
     if (!fs) {
         dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
         return NULL;
     }
-    snprintf(fs, n, "%s%s%s", g3_common, (p == G3_P_ADVECT_SCAL || p == G3_P_MC_SCAL) ? g3_react : "", pass_source(p));
+    snprintf(fs, n, "%s%s%s%s%s", g3_common, mrt_head, (p == G3_P_ADVECT_SCAL || p == G3_P_MC_SCAL) ? g3_react : "",
+             pass_source(p), mrt_tail);
     dg_result r = dgi_program_build(g->ctx, g3_pass_names[p], g3_vs, fs, defines, &g->prog[p]);
     free(fs);
     if (r != DG_OK) return NULL;
@@ -480,11 +500,26 @@ static void draw(g3 *g, dgi_program *p, const g3_level *L, const g3_tex *dst, in
         glBindFramebuffer(GL_FRAMEBUFFER, g->fbo3d);
         glViewport(0, 0, L->tw, L->th);
         int k1 = region == G3_CELLS ? L->nz : L->nz + 1;
-        for (int k = 1; k <= k1; k++) {
-            glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, dst->name, 0, k);
+        const int N = g->layers;
+        for (int k = 1; k <= k1; k += N) {
+            /* layers k .. k + m - 1 on attachments 0 .. m - 1; outputs
+             * beyond the last layer go nowhere */
+            int m = k1 - k + 1 < N ? k1 - k + 1 : N;
+            GLenum bufs[8];
+            for (int i = 0; i < N; ++i) {
+                if (i < m) glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + (GLenum)i, dst->name, 0, k + i);
+                else if (i > 0) glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + (GLenum)i, 0, 0, 0);
+                bufs[i] = i < m ? GL_COLOR_ATTACHMENT0 + (GLenum)i : GL_NONE;
+            }
+            if (N > 1) glDrawBuffers(N, bufs);
             glUniform1f(slice, (float)k);
             glDrawArrays(GL_TRIANGLES, first, count);
             g->draws++;
+        }
+        if (N > 1) { /* back to one attachment: read-back and uploads use attachment 0 */
+            for (int i = 1; i < N; ++i) glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + (GLenum)i, 0, 0, 0);
+            const GLenum one = GL_COLOR_ATTACHMENT0;
+            glDrawBuffers(1, &one);
         }
     } else {
         glBindFramebuffer(GL_FRAMEBUFFER, dst->fbo);
@@ -1260,6 +1295,15 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
     save_state(g);
     dg_result r = DG_OK;
     if (g->tex3d) glGenFramebuffers(1, &g->fbo3d);
+    g->layers = 1;
+    if (g->tex3d) { /* as many layers per draw as the context writes at once, up to 8 */
+        GLint bufs = 1, atts = 1;
+        glGetIntegerv(GL_MAX_DRAW_BUFFERS, &bufs);
+        glGetIntegerv(GL_MAX_COLOR_ATTACHMENTS, &atts);
+        int n = bufs < atts ? bufs : atts;
+        g->layers = n > 8 ? 8 : n < 1 ? 1 : n;
+        if (dgi_f3_gpu_layers_per_draw > 0 && dgi_f3_gpu_layers_per_draw < g->layers) g->layers = dgi_f3_gpu_layers_per_draw;
+    }
     /* Levels as the CPU engine: halve (rounding up) while every axis has 8 cells or more. */
     level_dims(g, &g->lv[0], f->nx, f->ny, f->nz);
     g->levels = 1;

@@ -2,7 +2,8 @@
  * pass (src/fluid/fluid3d_cpu.c), written once for GLSL ES 1.00 and 3.00
  * (dgi_program_build adds the prelude) and for both layouts:
  *   F3_TEX3D defined: fields are 3D textures, read with texelFetch; a pass
- *                     draws one layer at a time (u_slice);
+ *                     draws layers u_slice.. (several per draw: the engine
+ *                     wraps main() to run once per layer, g_dz above u_slice);
  *   otherwise:        fields are 2D atlases of z slices, read texel-exactly
  *                     (texelFetch on ES 3, a NEAREST sample at the texel
  *                     centre on ES 2); a pass draws every slice's quad at once.
@@ -60,7 +61,10 @@ static const char *const g3_common =
     "#endif\n"
     /* The tile origin is the same at every vertex, but interpolation may
      * leave it a rounding error off an integer: round it. */
-    "vec3 cell() { vec3 o = floor(v_org + 0.5); return vec3(floor(gl_FragCoord.xy) - o.xy, o.z + u_slice); }\n"
+    /* F3_LAYERS: one draw writes that many consecutive layers (MRT); the
+     * pass body runs once per layer, g_dz layers above u_slice */
+    "float g_dz = 0.0;\n"
+    "vec3 cell() { vec3 o = floor(v_org + 0.5); return vec3(floor(gl_FragCoord.xy) - o.xy, o.z + u_slice + g_dz); }\n"
     "const vec3 X = vec3(1.0, 0.0, 0.0);\n"
     "const vec3 Y = vec3(0.0, 1.0, 0.0);\n"
     "const vec3 Z = vec3(0.0, 0.0, 1.0);\n"

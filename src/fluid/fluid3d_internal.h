@@ -54,6 +54,10 @@ dg_fluid3d_params dgi_fluid3d_resolve_params(const dg_fluid3d_params *in);
 /* Engines. */
 dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f);
 dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f);
+/* GPU engine, 3D textures: layers written per draw for simulations created
+ * from now on (0: as many as the context has colour attachments, up to 8;
+ * the bench compares 1). */
+extern int dgi_f3_gpu_layers_per_draw;
 /* Can the GPU engine hold this grid on ctx with this storage and format?
  * Resolves AUTO storage and format. Returns DG_ERR_UNSUPPORTED (with a message) when
  * the context cannot run the GPU engine at all. */

@@ -39,7 +39,7 @@ dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, c
                      "#define textureCube texture\n#define texture2DLod textureLod\n"
                      "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\nprecision highp sampler3D;\n"
                      "#define DG_DERIVATIVES 1\n"
-                     "out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
+                     "layout(location = 0) out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
     } else {
         vs_prelude = "#version 100\nprecision highp float;\n";
         /* #extension must precede any other code, so it lives in the prelude.

@@ -14,6 +14,7 @@
  * at 64^3. Plots: steps/s against grid size per engine, divergence against
  * solve time. */
 #include "bench.h"
+#include "fluid/fluid3d_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -169,6 +170,20 @@ static void steps_table(dgb_bench *b, double steps[NENGINES][NSIZES]) {
                 dgb_row(b, SUITE, cname, backend, "steps_per_cpu_s", 1.0 / cpu_t, "steps/s");
             }
             if (!gpu && e->threads == 1 && n == 32) dgb_row(b, SUITE, cname, backend, "target_steps_per_s", 500.0, "steps/s");
+            if (ei == 3 && n == 32) { /* 3D textures: several layers per draw (MRT) against one */
+                dgi_f3_gpu_layers_per_draw = 1;
+                dg_fluid3d *one = create(ctx, n, e, &smoke);
+                dgi_f3_gpu_layers_per_draw = 0;
+                int draws1 = 0;
+                double t1 = one ? time_steps_cpu(b, one, ctx, n, &draws1, NULL) : -1.0;
+                dg_fluid3d_destroy(one);
+                if (t1 > 0.0) {
+                    snprintf(cname, sizeof cname, "fluid3d %d^3 iters=20 smoke, one layer per draw", n);
+                    dgb_row(b, SUITE, cname, backend, "steps_per_s", 1.0 / t1, "steps/s");
+                    dgb_row(b, SUITE, cname, backend, "draws_per_step", draws1, "draws");
+                    dgb_row(b, SUITE, cname, backend, "layers_per_draw_speedup", t1 / t, "x");
+                }
+            }
         }
     }
 }
