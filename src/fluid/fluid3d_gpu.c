@@ -180,9 +180,9 @@ dg_result dgi_fluid3d_gpu_check(dg_context *ctx, int nx, int ny, int nz, dg_flui
                             "within the context's texture size %d", fn, nx, ny, nz, td, tw, th, c->max_texture_size);
     } else {
         /* the atlas first: a pass is one draw into one target, where 3D
-         * textures take a draw and a framebuffer change per layer (at 32^3
-         * on llvmpipe 6x fewer steps per second; on tiled GPUs each layer is
-         * a render pass) */
+         * textures take a draw and framebuffer changes per batch of up to 8
+         * layers (at 32^3 on llvmpipe about half the steps per second; on
+         * tiled GPUs each batch is a render pass) */
         if (fits_atlas)
             *storage = DG_FLUID3D_STORAGE_ATLAS;
         else if (fits3d)

@@ -137,36 +137,6 @@ const char *dgb_cpu_name(void) {
     return name;
 }
 
-double dgb_time_scene(dgb_bench *b, dg_context *ctx, const dgs_scene *s, int w, int h, const char *arg) {
-    dgs_params p;
-    memset(&p, 0, sizeof p);
-    p.width = w;
-    p.height = h;
-    p.dt = 1.0f / 30.0f;
-    p.shared_dir = b->shared;
-    p.arg = arg;
-    p.frame_count = b->warmup + b->frames;
-    void *state = s->state_size ? calloc(1, s->state_size) : NULL;
-    dg_context_bind_default(ctx);
-    dg_result r = s->init ? s->init(ctx, state, &p) : DG_OK;
-    double *t = calloc((size_t)b->frames, sizeof *t), med = -1.0;
-    for (int f = 0; r == DG_OK && f < b->warmup + b->frames; ++f) {
-        p.frame = f;
-        p.time = f * p.dt;
-        dg_context_bind_default(ctx);
-        dg_context_finish_frame(ctx);
-        r = s->frame(ctx, state, &p);
-        double dt = dg_context_finish_frame(ctx);
-        if (f >= b->warmup && t) t[f - b->warmup] = dt;
-    }
-    if (r == DG_OK && t) med = dgb_median(t, b->frames);
-    else fprintf(stderr, "  %s failed: %s\n", s->name, dg_last_error());
-    free(t);
-    if (s->destroy) s->destroy(ctx, state);
-    free(state);
-    return med;
-}
-
 /* A scene being timed: its state and animation clock. */
 typedef struct timed_scene {
     const dgs_scene *s;
@@ -214,6 +184,17 @@ static void timed_destroy(dg_context *ctx, timed_scene *ts) {
     if (ts->s && ts->s->destroy && ts->s->init) ts->s->destroy(ctx, ts->state);
     free(ts->state);
     free(ts->t);
+}
+
+double dgb_time_scene(dgb_bench *b, dg_context *ctx, const dgs_scene *s, int w, int h, const char *arg) {
+    timed_scene ts;
+    double med = -1.0;
+    if (timed_init(b, ctx, &ts, s, w, h, arg, b->warmup + b->frames)) {
+        timed_frames(ctx, &ts, b->warmup);
+        med = timed_frames(ctx, &ts, b->frames);
+    }
+    timed_destroy(ctx, &ts);
+    return med;
 }
 
 void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, const char *arg_a, const dgs_scene *c,

@@ -108,6 +108,13 @@ static double time_frames(dg_context *ctx, dg_fluid2d *f, int warm, int frames) 
     return m;
 }
 
+/* The best of `rounds` median frame times (other load only adds time). */
+static double best_frames(dg_context *ctx, dg_fluid2d *f, int warm, int frames, int rounds) {
+    double best = -1;
+    for (int round = 0; round < rounds; ++round) best = minf_(best, time_frames(ctx, f, round ? 2 : warm, frames));
+    return best;
+}
+
 /* The bare full-screen pass: copy one texel between two n x n targets of
  * the GPU engine's storage format, ping-pong, `passes` times. */
 static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
@@ -241,9 +248,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
             }
             if (g == 0) bare3 = minf_(bare3, bare_r);
             else bare2 = minf_(bare2, bare_r);
-            double ft = -1; /* best median of rounds, as for the steps */
-            for (int round = 0; round < (quick ? 2 : 3); ++round)
-                ft = minf_(ft, time_frames(gctx[g], f, round ? 2 : warm, frames));
+            double ft = best_frames(gctx[g], f, warm, frames, quick ? 2 : 3);
             dg_fluid2d_stats st;
             dg_fluid2d_get_stats(f, &st);
             gpu_step[g][c] = t;
@@ -273,9 +278,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         if (es1) {
             f = make(es1, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, n, it, DG_FLUID2D_PRESSURE_JACOBI, 1);
             if (f) {
-                double ft = -1;
-                for (int round = 0; round < (quick ? 2 : 3); ++round)
-                    ft = minf_(ft, time_frames(es1, f, round ? 2 : warm, frames));
+                double ft = best_frames(es1, f, warm, frames, quick ? 2 : 3);
                 row->cpu_fps = ft > 0 ? 1.0 / ft : 0;
                 dgb_row(b, SUITE, cname, "es1", "fps_render_256 (cpu engine)", row->cpu_fps, "frames/s");
                 dg_fluid2d_destroy(f);
