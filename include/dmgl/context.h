@@ -92,6 +92,8 @@ typedef struct dg_caps {
     int max_renderbuffer_size;
     int stencil_bits;                /**< of the default framebuffer                 */
     int depth_bits;
+    bool software_rasterizer;        /**< the renderer rasterises on the CPU (Mesa
+                                          llvmpipe or softpipe, SwiftShader)         */
 } dg_caps;
 
 /** Create a context as desc says (desc may be NULL for the defaults). */

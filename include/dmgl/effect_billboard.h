@@ -50,7 +50,15 @@
  *       Used when every visible billboard fits the largest point size
  *       (255 px on llvmpipe) and the projection has no skew; otherwise the
  *       batch is drawn as quads. dg_billboard_stats.point_sprites tells.
- *       Points cost llvmpipe about half of what two triangles do.
+ *       Points cost llvmpipe about half of what two triangles do. When all
+ *       billboards share one texture rectangle it is a uniform, not a
+ *       varying each point sets up.
+ *   On llvmpipe a batch over 32,768 primitives (points, or two triangles
+ *       per quad) is drawn in parts of that size with a glFlush between,
+ *       in the same order, so the same pixels: llvmpipe then rasterises
+ *       one part while it bins the next (100,000 points: about 1.3x
+ *       faster). dg_billboard_stats.draw_calls counts the parts. GPUs
+ *       always get one draw.
  * On every pipeline only the billboards that changed since the last draw are
  * re-uploaded when the order is unchanged. Batches above 16,384 billboards
  * need 32-bit indices (OES_element_index_uint on ES 1.1 / 2.0) where the
@@ -121,7 +129,8 @@ typedef struct dg_billboard_draw_desc {
 
 /** What the last dg_billboard_batch_draw did (for profiling and tests). */
 typedef struct dg_billboard_stats {
-    int draw_calls;            /**< GL draw calls issued by the last draw (1, or 0 when empty) */
+    int draw_calls;            /**< GL draw calls issued by the last draw (1; 0 when
+                                    empty; more on llvmpipe for big batches, see above) */
     int billboards;            /**< billboards drawn by the last draw                 */
     int rewritten;             /**< billboards whose GPU data the last draw rewrote   */
     bool sorted;               /**< the last draw sorted (or reused a sorted order)   */

@@ -78,6 +78,7 @@ struct dg_context {
     double last_finish;
 
     dgi_render_state render;
+    int draw_split; /* primitives per sub-draw of a big draw, 0 = never split (dgi_draw_split) */
     dgi_slot slots[DGI_SLOT_COUNT];
     struct dgi_shader_backend *shader;
     struct dgi_fixed_backend *fixed;
@@ -95,6 +96,26 @@ typedef struct dgi_scratch {
 void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes);
 /* The resource if it was made, else NULL (makes nothing). */
 static inline void *dgi_context_slot_peek(const dg_context *ctx, dgi_slot_id id) { return ctx->slots[id].data; }
+
+/* Big draws on llvmpipe: at most this many primitives between flushes.
+ * Measured there (2 cores, 1280x720, one run): 200k small triangles took
+ * 42-47 ms in one draw and 28-31 ms in 8; 100k points 23-25 and 17-18 ms
+ * in 4. Fewer than ~30 sub-draws of 16k+ primitives gain; more lose to the
+ * flushes. On GPUs a flush mid-frame costs a tile resolve: never split. */
+#define DGI_DRAW_SPLIT_LLVMPIPE 16384
+/* Tests force a split size through this (0: the context's own choice). */
+extern int dgi_draw_split_override;
+/* Primitives per sub-draw for this context, 0 for one draw. */
+int dgi_draw_split(const dg_context *ctx);
+/* glDrawArrays / glDrawElements for GL_POINTS, GL_LINES or GL_TRIANGLES,
+ * split into sub-draws of dgi_draw_split primitives with a glFlush between
+ * (same pixels: the order of primitives is kept). Other modes draw whole. */
+void dgi_draw_arrays(const dg_context *ctx, GLenum mode, GLint first, GLsizei count);
+void dgi_draw_elements(const dg_context *ctx, GLenum mode, GLsizei count, GLenum type, size_t byte_offset);
+/* Into how many parts a draw of `primitives` is split (1: not split). */
+int dgi_draw_parts(const dg_context *ctx, long long primitives);
+/* How many GL draws those make of `count` vertices or indices. */
+int dgi_draw_calls(const dg_context *ctx, GLenum mode, GLsizei count);
 
 /* Make ctx current if it is not (cheap: compares EGL's current context). */
 void dgi_ensure_current(dg_context *ctx);

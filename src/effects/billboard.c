@@ -101,6 +101,8 @@ struct dg_billboard_batch {
     int max_viewport[2];
     bool points_valid;
     int points_fit;           /* 0 quads, 1 points, 2 square unrotated points */
+    bool points_one_rect;     /* every billboard has the texture rectangle points_rect */
+    float points_rect[4];
     float points_key[9];
     uint64_t points_version;
     int points_count;
@@ -688,7 +690,9 @@ static const char *k_bb_vs =
     "#ifdef DG_BB_POINTS\n"
     "uniform vec2 u_eye_per_px;  /* eye units per pixel at clip w = 1: 2 / (P00 W), 2 / (P11 H) */\n"
     "uniform vec2 u_guard;       /* clip xy scale of the guard-band viewport */\n"
+    "#ifndef DG_BB_ONE_RECT\n"
     "varying vec4 v_rect;\n"
+    "#endif\n"
     "varying vec4 v_shape;       /* width, height in pixels, cos, sin */\n"
     "varying vec3 v_point;       /* point size, eye units per pixel (x, y) */\n"
     "void main() {\n"
@@ -707,7 +711,9 @@ static const char *k_bb_vs =
     "#endif\n"
     "    float pt = max(abs(c) * size_px.x + abs(s) * size_px.y, abs(s) * size_px.x + abs(c) * size_px.y);\n"
     "    gl_PointSize = pt;\n"
+    "#ifndef DG_BB_ONE_RECT\n"
     "    v_rect = a_extra1;\n"
+    "#endif\n"
     "    v_shape = vec4(size_px, c, s);\n"
     "    v_point = vec3(pt, u_eye_per_px * clip.w);\n"
     "    v_color = a_color;\n"
@@ -763,7 +769,12 @@ static const char *k_bb_fs_head =
     "varying vec4 v_color;\n"
     "varying vec3 v_eye_pos;\n"
     "#ifdef DG_BB_POINTS\n"
+    "#ifdef DG_BB_ONE_RECT\n"
+    "uniform vec4 u_rect;  /* the batch's one texture rectangle: no varying to set up per point */\n"
+    "#define v_rect u_rect\n"
+    "#else\n"
     "varying vec4 v_rect;\n"
+    "#endif\n"
     "varying vec4 v_shape;\n"
     "varying vec3 v_point;\n"
     "#else\n"
@@ -815,12 +826,15 @@ static const char *k_bb_fs_tail =
 
 /* Program slot: fog variant + 1 (0: no fog) in bits 0..2, texture bit 3,
  * alpha test bit 4, premultiplied fog bit 5, points in bits 6..7 (0 quads,
- * 1 points, 2 points that are all square and unrotated). */
+ * 1 points, 2 points that are all square and unrotated), bit 8 points that
+ * all share one texture rectangle. */
 static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool texture, bool alpha_test, int points,
-                             bool premultiplied, dgi_program **out) {
+                             bool one_rect, bool premultiplied, dgi_program **out) {
     if (fog_variant < -1 || fog_variant > 6) return dgi_fail(DG_ERR_STATE, "dg_billboard_batch_draw: unknown fog variant");
     bool premul_fog = premultiplied && fog_variant >= 0;
-    int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0) | (premul_fog ? 32 : 0) | (points << 6);
+    one_rect = one_rect && points;
+    int slot = (fog_variant + 1) | (texture ? 8 : 0) | (alpha_test ? 16 : 0) | (premul_fog ? 32 : 0) | (points << 6) |
+               (one_rect ? 256 : 0);
     for (int i = 0; i < b->program_count; ++i)
         if (b->programs[i].slot == slot) {
             *out = &b->programs[i].prog;
@@ -828,11 +842,11 @@ static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool textur
         }
     {
         char defines[512];
-        snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s%s%s", (int)b->style.mode,
+        snprintf(defines, sizeof defines, "#define DG_BB_MODE %d\n%s%s%s%s%s%s", (int)b->style.mode,
                  b->style.size_in_pixels ? "#define DG_BB_PIXELS 1\n" : "", texture ? "#define DG_BB_TEXTURE 1\n" : "",
                  alpha_test ? "#define DG_BB_ALPHA_TEST 1\n" : "",
                  points == 2 ? "#define DG_BB_POINTS 1\n#define DG_BB_SQUARE 1\n" : points ? "#define DG_BB_POINTS 1\n" : "",
-                 premul_fog ? "#define DG_BB_PREMULTIPLIED 1\n" : "");
+                 premul_fog ? "#define DG_BB_PREMULTIPLIED 1\n" : "", one_rect ? "#define DG_BB_ONE_RECT 1\n" : "");
         if (fog_variant >= 0) {
             size_t len = strlen(defines);
             /* the fog snippet reads v_eye_pos: points give it per fragment */
@@ -943,11 +957,12 @@ static int points_fit(dg_billboard_batch *b, const bb_camera *cam) {
         !memcmp(key, b->points_key, sizeof key))
         return b->points_fit;
     float limit = b->max_point_size, worst = 0;
-    bool square = true;
+    bool square = true, one_rect = true;
     const bb_rec *r = b->recs;
     for (int i = 0; i < b->count; ++i) {
         float w = r[i].shape[0], h = r[i].shape[1], c = fabsf(r[i].shape[2]), s = fabsf(r[i].shape[3]);
         square = square && w == h && s == 0.0f;
+        one_rect = one_rect && !memcmp(r[i].uv, r[0].uv, sizeof r[0].uv);
         float ext = fmaxf(c * w + s * h, s * w + c * h);
         if (!b->style.size_in_pixels) {
             float z = key[0] * r[i].pos[0] + key[1] * r[i].pos[1] + key[2] * r[i].pos[2] + key[3];
@@ -962,6 +977,8 @@ static int points_fit(dg_billboard_batch *b, const bb_camera *cam) {
     b->points_version = b->version;
     b->points_count = b->count;
     b->points_fit = worst <= limit ? (square ? 2 : 1) : 0;
+    b->points_one_rect = one_rect && b->count > 0;
+    if (b->points_one_rect) memcpy(b->points_rect, r[0].uv, sizeof b->points_rect);
     return b->points_fit;
 }
 
@@ -1069,7 +1086,8 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
     int point_mode = points_fit(b, cam);
     bool points = point_mode != 0;
     dgi_program *prog = NULL;
-    dg_result r = get_program(b, fog_variant, d->texture != NULL, d->alpha_test > 0, point_mode,
+    bool one_rect = points && b->points_one_rect;
+    dg_result r = get_program(b, fog_variant, d->texture != NULL, d->alpha_test > 0, point_mode, one_rect,
                               d->blend == DG_BLEND_PREMULTIPLIED, &prog);
     if (r != DG_OK) return r;
     int rewritten = 0;
@@ -1091,6 +1109,10 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
     if (points) {
         set_vec2(prog, "u_eye_per_px", cam->px_to_ndc[0] / cam->proj.m[0], cam->px_to_ndc[1] / cam->proj.m[5]);
         set_vec2(prog, "u_guard", (float)vp[2] / (float)(vp[2] + 2 * margin), (float)vp[3] / (float)(vp[3] + 2 * margin));
+        if (one_rect) {
+            const float *q = b->points_rect;
+            dgi_set_vec4(prog, "u_rect", dg_v4(q[0], q[1], q[2], q[3]));
+        }
     } else {
         dgi_set_vec3(prog, "u_eye", cam->eye);
         dgi_set_vec3(prog, "u_axis", b->style.axis);
@@ -1118,27 +1140,36 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
         glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
         if (b->path == BB_INSTANCED) {
             bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), false);
-            glDrawArrays(GL_POINTS, 0, n);
+            dgi_draw_arrays(ctx, GL_POINTS, 0, n);
         } else {
             /* the first of each billboard's four vertices */
             bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)(4 * sizeof(bb_vert_expanded)),
                                 false);
             if (d->sort) {
                 glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->point_ibo);
-                glDrawElements(GL_POINTS, n, itype, NULL);
+                dgi_draw_elements(ctx, GL_POINTS, n, itype, 0);
             } else {
-                glDrawArrays(GL_POINTS, 0, n);
+                dgi_draw_arrays(ctx, GL_POINTS, 0, n);
             }
         }
         glDisable(GL_SCISSOR_TEST);
         glViewport(vp[0], vp[1], vp[2], vp[3]);
+        b->stats.draw_calls = dgi_draw_calls(ctx, GL_POINTS, n);
     } else if (b->path == BB_INSTANCED) {
-        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
-        bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), true);
         glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
         glEnableVertexAttribArray(DGI_ATTR_UV);
         glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, 4, NULL);
-        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+        /* split like dgi_draw_arrays (two triangles per instance): ES 3.0
+         * has no base instance, so each part points the attributes further */
+        int parts = dgi_draw_parts(ctx, 2ll * n), chunk = (n + parts - 1) / parts;
+        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+        int calls = 0;
+        for (int first = 0; first < n; first += chunk, ++calls) {
+            if (first) glFlush();
+            bind_rec_attributes((const void *)((size_t)first * sizeof(bb_rec)), (GLsizei)sizeof(bb_rec), true);
+            glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n - first < chunk ? n - first : chunk);
+        }
+        b->stats.draw_calls = calls;
     } else {
         glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
         bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)sizeof(bb_vert_expanded), false);
@@ -1146,9 +1177,9 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
         glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, (GLsizei)sizeof(bb_vert_expanded),
                               (const void *)offsetof(bb_vert_expanded, corner));
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d->sort ? b->sorted_ibo : b->ibo);
-        glDrawElements(GL_TRIANGLES, n * 6, itype, NULL);
+        dgi_draw_elements(ctx, GL_TRIANGLES, n * 6, itype, 0);
+        b->stats.draw_calls = dgi_draw_calls(ctx, GL_TRIANGLES, n * 6);
     }
-    b->stats.draw_calls = 1;
     unbind_attributes(b->path == BB_INSTANCED && !points);
     for (int u = unit - 1; u >= 0; --u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
@@ -1305,8 +1336,9 @@ static dg_result fixed_draw(dg_billboard_batch *b, const dg_billboard_draw_desc 
     }
     if (r == DG_OK) {
         apply_depth_blend(d);
-        glDrawElements(GL_TRIANGLES, b->count * 6, b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT, NULL);
-        b->stats.draw_calls = 1;
+        GLenum itype = b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT;
+        dgi_draw_elements(ctx, GL_TRIANGLES, b->count * 6, itype, 0);
+        b->stats.draw_calls = dgi_draw_calls(ctx, GL_TRIANGLES, b->count * 6);
     }
     if (fog && ff->end) ff->end(ctx, &st, &fd);
     glDisable(GL_ALPHA_TEST);

@@ -453,7 +453,7 @@ static void light_pass(dg_context *ctx, const dgi_draw_state *st, const dg_proje
         glFogfv(GL_FOG_COLOR, black);
         glEnable(GL_FOG);
     }
-    glDrawElements(GL_TRIANGLES, st->mesh->index_count, st->mesh->index_type, 0);
+    dgi_draw_elements(ctx, GL_TRIANGLES, st->mesh->index_count, st->mesh->index_type, 0);
     if (st->fog) {
         const dg_vec3 c = st->render->fog.color;
         const float col[4] = {c.x, c.y, c.z, 1.0f};

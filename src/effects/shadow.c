@@ -198,14 +198,14 @@ static void flat_draw_mesh(flat_pass *fp, const dg_mesh *mesh, dg_mat4 world) {
         glMatrixMode(GL_MODELVIEW);
         glLoadMatrixf(mv.m);
         glVertexPointer(3, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-        glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+        dgi_draw_elements(fp->ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
         return;
     }
 #endif
     dg_mat4 mv = dg_mat4_mul(fp->view, world);
     dgi_set_mat4(fp->prog, "u_model_view", &mv);
     glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-    glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+    dgi_draw_elements(fp->ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
 }
 
 static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {

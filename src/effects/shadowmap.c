@@ -444,7 +444,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
         glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
         glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-        glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+        dgi_draw_elements(ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
     }
     glDisableVertexAttribArray(DGI_ATTR_POSITION);
     glBindBuffer(GL_ARRAY_BUFFER, 0);

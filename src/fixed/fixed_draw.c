@@ -157,7 +157,7 @@ dg_result dgi_fixed_draw(dg_context *ctx, const dgi_draw_state *st) {
         if (d->cull_back) glEnable(GL_CULL_FACE);
         else glDisable(GL_CULL_FACE);
         dgi_apply_blend(d->blend);
-        glDrawElements(GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+        dgi_draw_elements(ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
     }
     for (int i = dgi_fixed_feature_count - 1; i >= 0; --i)
         if (enabled[i] && dgi_fixed_features[i]->end) dgi_fixed_features[i]->end(ctx, st, &fd);

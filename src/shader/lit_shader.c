@@ -270,7 +270,7 @@ dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
     else glDisable(GL_CULL_FACE);
     dgi_apply_blend(d->blend);
     dgi_shader_bind_mesh_attributes(st->mesh);
-    glDrawElements(GL_TRIANGLES, st->mesh->index_count, st->mesh->index_type, 0);
+    dgi_draw_elements(ctx, GL_TRIANGLES, st->mesh->index_count, st->mesh->index_type, 0);
     dgi_shader_unbind_mesh_attributes();
     for (int u = unit - 1; u >= 0; --u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);

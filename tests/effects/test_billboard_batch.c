@@ -4,6 +4,8 @@
  * changed, and argument errors. */
 #include "dgtest.h"
 
+#include "core/context_internal.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -73,8 +75,10 @@ static void test_big_batches(dg_context *ctx) {
         DGT_CHECK_OK(dg_billboard_batch_draw(b, &dd));
         dg_billboard_stats st;
         DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
-        DGT_CHECK_MSG(st.draw_calls == 1 && st.billboards == n && st.sorted,
-                      "%d billboards: %d draw calls, %d drawn", n, st.draw_calls, st.billboards);
+        /* one draw call, or on llvmpipe the parts of a split big draw (test_draw_split) */
+        int calls = dgi_draw_parts(ctx, st.point_sprites ? n : 2ll * n);
+        DGT_CHECK_MSG(st.draw_calls == calls && st.billboards == n && st.sorted,
+                      "%d billboards: %d draw calls (expected %d), %d drawn", n, st.draw_calls, calls, st.billboards);
         /* The order is a permutation, back to front (z_eye ascending:
          * farthest first), ties in index order (stable). */
         uint32_t *order = malloc(sizeof *order * (size_t)n);
@@ -111,7 +115,7 @@ static void test_big_batches(dg_context *ctx) {
         dd.sort = false;
         DGT_CHECK_OK(dg_billboard_batch_draw(b, &dd));
         DGT_CHECK_OK(dg_billboard_batch_stats(b, &st));
-        DGT_CHECK(st.draw_calls == 1 && !st.sorted && st.total_draw_calls == 2);
+        DGT_CHECK(st.draw_calls == calls && !st.sorted && st.total_draw_calls == 2 * calls);
         DGT_CHECK_OK(dg_billboard_batch_order(b, order, 3));
         DGT_CHECK(order[0] == 0 && order[1] == 1 && order[2] == 2);
         free(order);
@@ -236,6 +240,46 @@ static void test_atlas(dg_context *ctx) {
     }
     DGT_CHECK_MSG(bad == 0, "%d atlas samples wrong", bad);
     dg_image_free(&img);
+
+    /* One rectangle for the whole batch (point sprites take it as a
+     * uniform), then one billboard changed to another cell: the batch must
+     * notice that its rectangles differ again. */
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 0) {
+            d.uv_rects = NULL;
+            DGT_CHECK_OK(dg_billboard_atlas_cell(4, 4, 5, &d.uv_rect));
+            DGT_CHECK_OK(dg_billboard_batch_set(b, 16, &d));
+        } else {
+            dg_billboard_data one;
+            memset(&one, 0, sizeof one);
+            one.positions = &pos[9];
+            DGT_CHECK_OK(dg_billboard_atlas_cell(4, 4, 14, &one.uv_rect));
+            one.size = d.size;
+            DGT_CHECK_OK(dg_billboard_batch_update(b, 9, 1, &one));
+        }
+        dg_clear(ctx, 0, 0, 0, 1);
+        DGT_CHECK_OK(dg_billboard_batch_draw(b, &dd));
+        img = dgt_read(ctx);
+        bad = 0;
+        for (int i = 0; i < 16; ++i) {
+            int cell = pass == 1 && i == 9 ? 14 : 5;
+            float cx, cy;
+            project(pos[i], &cx, &cy);
+            for (int q = 0; q < 4; ++q) {
+                int x = (int)floorf(cx + ((q % 2) ? 4.0f : -4.0f)), y = (int)floorf(cy + ((q / 2) ? 4.0f : -4.0f));
+                float c[4];
+                dgt_pixel(&img, x, y, c);
+                float er = (40 + (cell % 4) * 60) / 255.0f, eg = (40 + (cell / 4) * 60) / 255.0f, eb = q * 85 / 255.0f;
+                if (fabsf(c[0] - er) > 1.5f / 255 || fabsf(c[1] - eg) > 1.5f / 255 || fabsf(c[2] - eb) > 1.5f / 255) {
+                    if (bad++ < 4)
+                        fprintf(stderr, "shared rect, pass %d: billboard %d quarter %d: %.3f %.3f %.3f expected %.3f %.3f %.3f\n",
+                                pass, i, q, c[0], c[1], c[2], er, eg, eb);
+                }
+            }
+        }
+        DGT_CHECK_MSG(bad == 0, "shared rectangle, pass %d: %d samples wrong", pass, bad);
+        dg_image_free(&img);
+    }
     dg_billboard_batch_destroy(b);
     dg_texture_destroy(tex);
 }

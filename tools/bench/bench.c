@@ -42,6 +42,8 @@ struct dgb_bench {
     bool quick;
     int frames, warmup;
     const char *shared, *out, *only;
+    int profile_mask; /* --profile: 1 << (profile - DG_PROFILE_ES1); 0 = all */
+    int only_w, only_h; /* --size; 0 = the suite's sizes */
     row *rows;
     int nrows, cap;
     ctx_entry ctxs[24];
@@ -52,6 +54,10 @@ bool dgb_quick(const dgb_bench *b) { return b->quick; }
 int dgb_frames(const dgb_bench *b) { return b->frames; }
 bool dgb_wants(const dgb_bench *b, const char *name) { return !b->only || (name && strstr(name, b->only)); }
 const char *dgb_case_filter(const dgb_bench *b) { return b->only; }
+bool dgb_wants_profile(const dgb_bench *b, dg_profile p) {
+    return !b->profile_mask || (b->profile_mask & (1 << (p - DG_PROFILE_ES1)));
+}
+bool dgb_wants_size(const dgb_bench *b, int w, int h) { return !b->only_w || (b->only_w == w && b->only_h == h); }
 int dgb_warmup(const dgb_bench *b) { return b->warmup; }
 const char *dgb_shared_dir(const dgb_bench *b) { return b->shared; }
 const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
@@ -223,7 +229,8 @@ void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, cons
 }
 
 static void usage(FILE *f) {
-    fprintf(f, "usage: dmgl-bench [--suite NAME]... [--case TEXT] [--csv FILE] [--out DIR] [--quick] [--frames N]\n"
+    fprintf(f, "usage: dmgl-bench [--suite NAME]... [--case TEXT] [--profile P]... [--size WxH] [--csv FILE]\n"
+               "                  [--out DIR] [--quick] [--frames N]\n"
                "Suites: effects, fluid2d, volume (default: all). Prints markdown tables, writes\n"
                "CSV rows suite,case,backend,metric,value,unit (default out/bench/results.csv)\n"
                "and plot PNGs into DIR (default out/bench). Frame times are medians of N frames\n"
@@ -232,6 +239,8 @@ static void usage(FILE *f) {
                "  --frames N  timed frames per case (default 30, quick 5)\n"
                "  --case TEXT effects suite: only the scenes whose name contains TEXT (or the\n"
                "              one scene named TEXT exactly)\n"
+               "  --profile P effects suite: only profile P (es1, es2, es3; may repeat)\n"
+               "  --size WxH  effects suite: only that frame size (320x240 or 1280x720)\n"
                "  --shared D  shared data folder with models/ (default ../shared)\n");
 }
 
@@ -254,6 +263,21 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--quick")) b.quick = true;
         else if (!strcmp(a, "--case") && i + 1 < argc) b.only = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) frames = atoi(argv[++i]);
+        else if (!strcmp(a, "--profile") && i + 1 < argc) {
+            const char *name = argv[++i];
+            int bit = !strcmp(name, "es1") ? 1 : !strcmp(name, "es2") ? 2 : !strcmp(name, "es3") ? 4 : 0;
+            if (!bit) {
+                fprintf(stderr, "dmgl-bench: unknown profile %s (es1, es2 or es3)\n", name);
+                return 2;
+            }
+            b.profile_mask |= bit;
+        } else if (!strcmp(a, "--size") && i + 1 < argc) {
+            const char *size = argv[++i];
+            if (sscanf(size, "%dx%d", &b.only_w, &b.only_h) != 2 || b.only_w <= 0 || b.only_h <= 0) {
+                fprintf(stderr, "dmgl-bench: bad size %s (WxH)\n", size);
+                return 2;
+            }
+        }
         else {
             fprintf(stderr, "dmgl-bench: unknown argument %s\n", a);
             usage(stderr);

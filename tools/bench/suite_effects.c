@@ -28,12 +28,14 @@ void dgb_suite_effects(dgb_bench *b) {
     }
     for (int si = 0; si < 2; ++si) {
         int w = sizes[si][0], h = sizes[si][1];
+        if (!dgb_wants_size(b, w, h)) continue;
         double fps[3][MAX_CASES];
         const char *labels[MAX_CASES];
         for (int c = 0; c < n; ++c) labels[c] = cases[c]->name;
         for (int p = 0; p < 3; ++p) {
             dg_profile prof = (dg_profile)(DG_PROFILE_ES1 + p);
             for (int c = 0; c < n; ++c) fps[p][c] = 0;
+            if (!dgb_wants_profile(b, prof)) continue;
             dg_context *ctx = dgb_context_sized(b, prof, w, h);
             if (!ctx) continue;
             for (int c = 0; c < n; ++c) {

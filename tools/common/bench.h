@@ -12,6 +12,8 @@ typedef struct dgb_bench dgb_bench;
 bool dgb_quick(const dgb_bench *b);        /* --quick: fewer frames/sizes */
 bool dgb_wants(const dgb_bench *b, const char *name); /* --case filter (true without one) */
 const char *dgb_case_filter(const dgb_bench *b);      /* the --case text, or NULL */
+bool dgb_wants_profile(const dgb_bench *b, dg_profile p); /* --profile filter */
+bool dgb_wants_size(const dgb_bench *b, int w, int h);    /* --size filter */
 int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm-up) */
 int dgb_warmup(const dgb_bench *b);
 const char *dgb_shared_dir(const dgb_bench *b);
