@@ -53,12 +53,12 @@
  *       Points cost llvmpipe about half of what two triangles do. When all
  *       billboards share one texture rectangle it is a uniform, not a
  *       varying each point sets up.
- *   On llvmpipe a batch over 32,768 primitives (points, or two triangles
- *       per quad) is drawn in parts of that size with a glFlush between,
- *       in the same order, so the same pixels: llvmpipe then rasterises
- *       one part while it bins the next (100,000 points: about 1.3x
- *       faster). dg_billboard_stats.draw_calls counts the parts. GPUs
- *       always get one draw.
+ *   On llvmpipe a batch over 16,384 primitives (points, or two triangles
+ *       per quad) is drawn in equal parts of at most that many with a
+ *       glFlush between, in the same order, so the same pixels: llvmpipe
+ *       then rasterises one part while it bins the next (100,000 particles:
+ *       up to 1.7x faster). dg_billboard_stats.draw_calls counts the parts.
+ *       GPUs always get one draw.
  * On every pipeline only the billboards that changed since the last draw are
  * re-uploaded when the order is unchanged. Batches above 16,384 billboards
  * need 32-bit indices (OES_element_index_uint on ES 1.1 / 2.0) where the
