@@ -745,7 +745,7 @@ static dg_result gpu_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, const 
         if (g->ctx->caps.uint_index) {
             glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * sizeof(uint32_t)), mesh->indices,
                          GL_STREAM_DRAW);
-            glDrawElements(GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_INT, 0);
+            dgi_draw_elements(g->ctx, GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_INT, 0);
         } else {
             uint16_t *i16 = malloc(mesh->index_count * sizeof(uint16_t));
             if (!i16) {
@@ -756,7 +756,7 @@ static dg_result gpu_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, const 
             glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * sizeof(uint16_t)), i16,
                          GL_STREAM_DRAW);
             free(i16);
-            glDrawElements(GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_SHORT, 0);
+            dgi_draw_elements(g->ctx, GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_SHORT, 0);
         }
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     }

@@ -1,14 +1,16 @@
 /* Big draws split into parts with a flush between (llvmpipe, see
  * DGI_DRAW_SPLIT_LLVMPIPE) draw exactly the pixels of one draw: meshes
  * (lit, planar-shadow casters), billboards as points, instanced quads,
- * expanded quads and ES 1.1 quads, sorted and alpha-blended so a part drawn
+ * expanded quads and ES 1.1 quads, a mesh pushing the GPU fluid, sorted and alpha-blended so a part drawn
  * out of order or from the wrong offset would change the image. The split
  * size is forced small and odd so that parts end mid-quad. */
 #include "dgtest.h"
 
 #include "core/context_internal.h"
+#include "dmgl/dmgl.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define W 96
@@ -182,6 +184,47 @@ int main(int argc, char **argv) {
         }
         dg_image_free(&whole);
         dg_image_free(&parts);
+    }
+    /* the fluid2d GPU engine rasterises a moving mesh into its grid */
+    if (dgt_profile() != DG_PROFILE_ES1) {
+        DGT_CHECK_OK(dg_mesh_data_sphere(0.8f, 48, 24, &md));
+        dg_mat4 cur = dg_mat4_mul(dg_mat4_perspective(45.0f, 1.0f, 0.1f, 20.0f), dg_mat4_translate(dg_v3(0, 0, -4)));
+        dg_mat4 prev = dg_mat4_mul(cur, dg_mat4_translate(dg_v3(-0.06f, 0.02f, 0)));
+        float *field[2][2];
+        for (int k = 0; k < 2; ++k) {
+            dgi_draw_split_override = k ? SMALL : NEVER;
+            dg_fluid2d_desc fd;
+            memset(&fd, 0, sizeof fd);
+            fd.width = fd.height = 48;
+            fd.engine = DG_FLUID2D_ENGINE_GPU;
+            dg_fluid2d *fl = NULL;
+            DGT_CHECK_OK(dg_fluid2d_create(ctx, &fd, &fl));
+            DGT_CHECK_OK(dg_fluid2d_inject_mesh(fl, &md, prev, cur, 0.02f));
+            DGT_CHECK_OK(dg_fluid2d_step(fl, 0.02f));
+            field[k][0] = calloc(48 * 48 * 2, sizeof(float));
+            field[k][1] = calloc(48 * 48, sizeof(float));
+            DGT_CHECK_OK(dg_fluid2d_read(fl, DG_FLUID2D_VELOCITY_FACES, field[k][0], 48 * 48 * 2));
+            DGT_CHECK_OK(dg_fluid2d_read(fl, DG_FLUID2D_OBSTACLE, field[k][1], 48 * 48));
+            dg_fluid2d_destroy(fl);
+        }
+        int solid = 0, moving = 0, vel_diff = 0, obs_diff = 0;
+        for (int i = 0; i < 48 * 48; ++i) {
+            solid += field[0][1][i] > 0.5f;
+            obs_diff += field[0][1][i] != field[1][1][i];
+        }
+        for (int i = 0; i < 48 * 48 * 2; ++i) {
+            moving += field[0][0][i] != 0.0f;
+            vel_diff += field[0][0][i] != field[1][0][i];
+        }
+        DGT_CHECK_MSG(solid > 50 && moving > 50, "fluid: the mesh is rasterised (%d solid cells, %d moving faces)", solid,
+                      moving);
+        DGT_CHECK_MSG(vel_diff == 0 && obs_diff == 0, "fluid: %d velocity and %d obstacle values differ in parts",
+                      vel_diff, obs_diff);
+        for (int k = 0; k < 2; ++k) {
+            free(field[k][0]);
+            free(field[k][1]);
+        }
+        dg_mesh_data_free(&md);
     }
     dgi_draw_split_override = 0;
     dg_texture_destroy(tex);
