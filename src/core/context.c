@@ -326,12 +326,12 @@ static dg_result read_caps(dg_context *ctx) {
     c->multiple_render_targets = es3;
     c->standard_derivatives = es3 || (es2 && dgi_has_extension(exts, "GL_OES_standard_derivatives"));
     c->uint_index = es3 || dgi_has_extension(exts, "GL_OES_element_index_uint");
-    c->software_rasterizer = strstr(c->renderer, "llvmpipe") || strstr(c->renderer, "softpipe") ||
-                             strstr(c->renderer, "SwiftShader");
+    bool llvmpipe = strstr(c->renderer, "llvmpipe") != NULL;
+    c->software_rasterizer = llvmpipe || strstr(c->renderer, "softpipe") || strstr(c->renderer, "SwiftShader");
     /* llvmpipe bins a draw on the calling thread and its worker threads
      * rasterise only at a flush; big draws split by flushes overlap the
      * two and keep each scene's bins in cache (dgi_draw_split). */
-    ctx->draw_split = strstr(c->renderer, "llvmpipe") ? DGI_DRAW_SPLIT_LLVMPIPE : 0;
+    ctx->draw_split = llvmpipe ? DGI_DRAW_SPLIT_LLVMPIPE : 0;
 
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &c->max_texture_size);
     if (c->cube_map) glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &c->max_cube_map_size);

@@ -114,6 +114,9 @@ void dgi_draw_arrays(const dg_context *ctx, GLenum mode, GLint first, GLsizei co
 void dgi_draw_elements(const dg_context *ctx, GLenum mode, GLsizei count, GLenum type, size_t byte_offset);
 /* Into how many parts a draw of `primitives` is split (1: not split). */
 int dgi_draw_parts(const dg_context *ctx, long long primitives);
+/* Items (instances, quads) per part when `items` of `primitives_per_item`
+ * are drawn in equal parts; `items` when not split. */
+int dgi_draw_part_items(const dg_context *ctx, int items, int primitives_per_item);
 /* How many GL draws those make of `count` vertices or indices. */
 int dgi_draw_calls(const dg_context *ctx, GLenum mode, GLsizei count);
 

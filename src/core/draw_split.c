@@ -23,14 +23,17 @@ int dgi_draw_parts(const dg_context *ctx, long long primitives) {
     return (int)((primitives + split - 1) / split);
 }
 
-/* Vertices per sub-draw (equal parts of at most dgi_draw_split
- * primitives), or 0 to draw `count` whole. */
+int dgi_draw_part_items(const dg_context *ctx, int items, int primitives_per_item) {
+    int parts = dgi_draw_parts(ctx, (long long)items * primitives_per_item);
+    return (items + parts - 1) / parts;
+}
+
+/* Vertices per sub-draw, or 0 to draw `count` whole. */
 static GLsizei chunk_vertices(const dg_context *ctx, GLenum mode, GLsizei count) {
     int per = vertices_per_primitive(mode);
     if (per == 0) return 0;
-    GLsizei prims = count / per, parts = dgi_draw_parts(ctx, prims);
-    if (parts <= 1) return 0;
-    return (prims + parts - 1) / parts * per;
+    GLsizei prims = count / per, part = dgi_draw_part_items(ctx, prims, 1);
+    return part < prims ? part * per : 0;
 }
 
 int dgi_draw_calls(const dg_context *ctx, GLenum mode, GLsizei count) {

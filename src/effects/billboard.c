@@ -1161,7 +1161,7 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
         glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, 4, NULL);
         /* split like dgi_draw_arrays (two triangles per instance): ES 3.0
          * has no base instance, so each part points the attributes further */
-        int parts = dgi_draw_parts(ctx, 2ll * n), chunk = (n + parts - 1) / parts;
+        int chunk = dgi_draw_part_items(ctx, n, 2);
         glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
         int calls = 0;
         for (int first = 0; first < n; first += chunk, ++calls) {
