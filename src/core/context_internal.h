@@ -79,6 +79,9 @@ struct dg_context {
 
     dgi_render_state render;
     int draw_split; /* primitives per sub-draw of a big draw, 0 = never split (dgi_draw_split) */
+    /* A tiling software rasteriser (llvmpipe): its tile size in pixels and
+     * its worker threads, one tile per thread at a time (0: not one). */
+    int raster_tile, raster_threads;
     dgi_slot slots[DGI_SLOT_COUNT];
     struct dgi_shader_backend *shader;
     struct dgi_fixed_backend *fixed;

@@ -16,6 +16,16 @@
  * adds one prediction per advected field; the fixed-point path doubles the
  * draws that write both halves.
  *
+ * Bands: llvmpipe rasterises 64x64-pixel tiles, one tile per thread, so a
+ * grid within one tile (64x64 and smaller) runs every pass on one core.
+ * There the field textures hold the grid in B bands of h / B rows side by
+ * side (a 64x64 grid as 128x32): the same texels, over B tiles. The
+ * shaders map cells to texels (DG_BANDS), and sample bilinearly by hand,
+ * since the texture unit would filter across a band's edge. Measured at
+ * 64x64 on 2 cores (one run): a 13-fetch pass 0.21 -> 0.15 ms, a one-fetch
+ * pass unchanged at 0.11 ms. Obstacles, multigrid levels and the colour
+ * target stay plain; GPUs always get one band.
+ *
  * Why two sweeps per pass: on llvmpipe a pass costs ~0.1 ms before any
  * work, and a fragment's sweep fetches 5 texels; two fused sweeps fetch 13
  * (the diamond of radius 2) and save a pass. Measured at 64x64 with 20
@@ -35,6 +45,7 @@
 #include <string.h>
 
 bool dgi_f2_gpu_force_manual_filter = false;
+int dgi_f2_gpu_bands = 0;
 int dgi_f2_gpu_fused_sweeps = DGI_F2_FUSED_SWEEPS;
 
 enum {
@@ -92,6 +103,8 @@ typedef struct prog {
 typedef struct gpu_f2 {
     dg_context *ctx;
     int w, h;
+    int bands;                   /* field textures: the grid in `bands` bands of th rows ... */
+    int tw, th;                  /* ... side by side: tw = w * bands, th = h / bands */
     bool fixed, hwlin;
     GLint ifmt;
     GLenum fmt, type;
@@ -234,7 +247,7 @@ static gtex *acquire(gpu_f2 *g) {
             g->tex[k].used = true;
             return &g->tex[k];
         }
-    gtex *t = tex_new(g, g->w, g->h, g->fixed, g->hwlin);
+    gtex *t = tex_new(g, g->tw, g->th, g->fixed, g->hwlin);
     if (t) t->pool = true;
     return t;
 }
@@ -270,8 +283,8 @@ static dgi_program *get_prog(gpu_f2 *g, int pass, unsigned variant) {
     unsigned sb = (variant >> V_SPLAT_SHIFT) & 7u;
     int nsplat = sb ? 1 << (sb - 1) : 0;
     snprintf(defines, sizeof defines,
-             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
-             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat,
+             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
+             k_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat, g->bands > 1 ? "#define DG_BANDS 1\n" : "",
              linear_pass(pass) ? "#define DG_LINEAR_PASS 1\n" : "", g->fixed ? "#define DG_FIXED 1\n" : "",
              g->hwlin ? "#define DG_HWLIN 1\n" : "", (variant & V_OBST) ? "#define DG_OBST 1\n" : "",
              (variant & V_MC) ? "#define DG_MC 1\n" : "", (variant & V_VORT) ? "#define DG_VORT 1\n" : "",
@@ -354,18 +367,19 @@ static void sampler_unit(dgi_program *p, const char *n, int unit) {
     if (l >= 0) glUniform1i(l, unit);
 }
 
-/* Use p for a w x h draw; true when its uniform values must be set (the
- * first draw with it since begin_gl, or another size): consecutive Jacobi
- * sweeps then only change the textures and the target. */
-static bool use_prog(gpu_f2 *g, dgi_program *p, int w, int h) {
+/* Use p for a draw over a w x h grid (or level) into a vw x vh target;
+ * true when its uniform values must be set (the first draw with it since
+ * begin_gl, or another size): consecutive Jacobi sweeps then only change
+ * the textures and the target. */
+static bool use_prog(gpu_f2 *g, dgi_program *p, int w, int h, int vw, int vh) {
     if (g->cur_prog != p) {
         dgi_program_use(p);
         g->cur_prog = p;
     }
-    if (g->cur_vw != w || g->cur_vh != h) {
-        glViewport(0, 0, w, h);
-        g->cur_vw = w;
-        g->cur_vh = h;
+    if (g->cur_vw != vw || g->cur_vh != vh) {
+        glViewport(0, 0, vw, vh);
+        g->cur_vw = vw;
+        g->cur_vh = vh;
     }
     for (int k = 0; k < g->nprog; ++k) {
         prog *pr = &g->progs[k];
@@ -379,9 +393,10 @@ static bool use_prog(gpu_f2 *g, dgi_program *p, int w, int h) {
     return true;
 }
 
-/* Uniforms and textures every pass may use. */
-static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int w, int h, const field *hat,
-                            bool bilinear) {
+/* Uniforms and textures every pass may use; the pass runs over a w x h
+ * grid or level, and field_out says it writes a field texture (banded). */
+static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int w, int h, bool field_out,
+                            const field *hat, bool bilinear) {
     const unsigned open = f->params.open_edges;
     if (g->hwlin) {
         set_filter(g->vp.h[0], bilinear, 0);
@@ -397,9 +412,15 @@ static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int 
         tex_unit(p, "u_s1", 3, g->s.h[1]);
         if (hat) tex_unit(p, "u_h1", 5, hat->h[1]);
     }
-    if (!use_prog(g, p, w, h)) return;
+    if (!use_prog(g, p, w, h, field_out ? g->tw : w, field_out ? g->th : h)) return;
     set2(p, "u_size", (float)w, (float)h);
     set2(p, "u_inv", 1.0f / (float)w, 1.0f / (float)h);
+    if (g->bands > 1) {
+        const float band[4] = {(float)g->w, (float)g->th, 1.0f / (float)g->th, 0.0f};
+        set4(p, "u_band", band);
+        set2(p, "u_tinv", 1.0f / (float)g->tw, 1.0f / (float)g->th);
+        set1(p, "u_oband", field_out ? 1.0f / (float)g->w : 0.0f);
+    }
     const float edges[4] = {(open & DG_FLUID2D_OPEN_LEFT) ? 0.0f : 1.0f, (open & DG_FLUID2D_OPEN_BOTTOM) ? 0.0f : 1.0f,
                             (open & DG_FLUID2D_OPEN_RIGHT) ? 1.0f : 0.0f, (open & DG_FLUID2D_OPEN_TOP) ? 1.0f : 0.0f};
     const float op[4] = {(open & DG_FLUID2D_OPEN_LEFT) ? 1.0f : 0.0f, (open & DG_FLUID2D_OPEN_RIGHT) ? 1.0f : 0.0f,
@@ -445,7 +466,7 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
             if (fresh[0] && d == 1) release(fresh[0]);
             return dg_last_error_code();
         }
-        common_uniforms(g, f, p, g->w, g->h, hat, linear_pass(pass));
+        common_uniforms(g, f, p, g->w, g->h, true, hat, linear_pass(pass));
         if (g->fixed) {
             set4(p, "u_out_lo", dst_is_s ? g->s_lo : g->vp_lo);
             set4(p, "u_out_span", dst_is_s ? g->s_span : g->vp_span);
@@ -552,14 +573,43 @@ static dg_result read_tex(gpu_f2 *g, const gtex *t, int w, int h, float *out_f, 
     return dgi_gl_check_always(g->ctx, "dg_fluid2d_read");
 }
 
+/* Between the banded layout of a field texture (tw x th texels of `size`
+ * bytes) and grid order (w x h): band b's rows are grid rows b th ... */
+static void unband(const gpu_f2 *g, const void *banded, void *grid, size_t size) {
+    const size_t row = (size_t)g->w * size;
+    for (int j = 0; j < g->h; ++j) {
+        int b = j / g->th, r = j - b * g->th;
+        memcpy((char *)grid + (size_t)j * row, (const char *)banded + ((size_t)r * (size_t)g->tw + (size_t)b * (size_t)g->w) * size, row);
+    }
+}
+static void band(const gpu_f2 *g, const void *grid, void *banded, size_t size) {
+    const size_t row = (size_t)g->w * size;
+    for (int j = 0; j < g->h; ++j) {
+        int b = j / g->th, r = j - b * g->th;
+        memcpy((char *)banded + ((size_t)r * (size_t)g->tw + (size_t)b * (size_t)g->w) * size, (const char *)grid + (size_t)j * row, row);
+    }
+}
+
+/* Read a field texture in grid order: w*h RGBA floats or bytes. */
+static dg_result read_field_tex(gpu_f2 *g, const gtex *t, float *out_f, uint8_t *out_b) {
+    if (g->bands == 1) return read_tex(g, t, g->w, g->h, out_f, out_b);
+    const size_t size = out_b ? 4 : 4 * sizeof(float);
+    void *tmp = malloc((size_t)g->w * (size_t)g->h * size);
+    if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
+    dg_result r = read_tex(g, t, g->tw, g->th, out_b ? NULL : tmp, out_b ? tmp : NULL);
+    if (r == DG_OK) unband(g, tmp, out_b ? (void *)out_b : (void *)out_f, size);
+    free(tmp);
+    return r;
+}
+
 /* Read a logical field as w*h*4 floats (decoded on the fixed path). */
 static dg_result read_field(gpu_f2 *g, const field *fl, const float lo[4], const float span[4], float *out) {
     const size_t n = (size_t)g->w * (size_t)g->h;
-    if (!g->fixed) return read_tex(g, fl->h[0], g->w, g->h, out, NULL);
+    if (!g->fixed) return read_field_tex(g, fl->h[0], out, NULL);
     uint8_t *b = malloc(4 * n);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     for (int half = 0; half < 2; ++half) {
-        dg_result r = read_tex(g, fl->h[half], g->w, g->h, NULL, b);
+        dg_result r = read_field_tex(g, fl->h[half], NULL, b);
         if (r != DG_OK) {
             free(b);
             return r;
@@ -573,27 +623,40 @@ static dg_result read_field(gpu_f2 *g, const field *fl, const float lo[4], const
     return DG_OK;
 }
 
-static dg_result upload_tex(gpu_f2 *g, const gtex *t, const float *rgba, const uint8_t *bytes) {
-    const size_t n = (size_t)g->w * (size_t)g->h * 4;
+/* Upload w x h RGBA texels (floats or bytes) in the texture's own order. */
+static dg_result upload_tex(gpu_f2 *g, const gtex *t, int w, int h, const float *rgba, const uint8_t *bytes) {
+    const size_t n = (size_t)w * (size_t)h * 4;
     glBindTexture(GL_TEXTURE_2D, t->tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     if (bytes) {
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, g->w, g->h, GL_RGBA, GL_UNSIGNED_BYTE, bytes);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bytes);
     } else if (g->type == GL_FLOAT) {
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, g->w, g->h, GL_RGBA, GL_FLOAT, rgba);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, rgba);
     } else {
         uint16_t *tmp = malloc(n * sizeof(uint16_t));
         if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
         for (size_t k = 0; k < n; ++k) tmp[k] = dgi_float_to_half(rgba[k]);
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, g->w, g->h, GL_RGBA, g->type, tmp);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, g->type, tmp);
         free(tmp);
     }
     glBindTexture(GL_TEXTURE_2D, 0);
     return dgi_gl_check_always(g->ctx, "dg_fluid2d_write");
 }
 
+/* Upload a field texture from grid order (w*h RGBA floats or bytes). */
+static dg_result upload_field_tex(gpu_f2 *g, const gtex *t, const float *rgba, const uint8_t *bytes) {
+    if (g->bands == 1) return upload_tex(g, t, g->w, g->h, rgba, bytes);
+    const size_t size = bytes ? 4 : 4 * sizeof(float);
+    void *tmp = malloc((size_t)g->w * (size_t)g->h * size);
+    if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
+    band(g, bytes ? (const void *)bytes : (const void *)rgba, tmp, size);
+    dg_result r = upload_tex(g, t, g->tw, g->th, bytes ? NULL : tmp, bytes ? tmp : NULL);
+    free(tmp);
+    return r;
+}
+
 static dg_result write_field(gpu_f2 *g, const field *fl, const float lo[4], const float span[4], const float *in) {
-    if (!g->fixed) return upload_tex(g, fl->h[0], in, NULL);
+    if (!g->fixed) return upload_field_tex(g, fl->h[0], in, NULL);
     const size_t n = (size_t)g->w * (size_t)g->h;
     uint8_t *b = malloc(4 * n);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
@@ -603,7 +666,7 @@ static dg_result write_field(gpu_f2 *g, const field *fl, const float lo[4], cons
             enc16(in[4 * k + 2 * (size_t)half], lo[2 * half], span[2 * half], &b[4 * k], &b[4 * k + 1]);
             enc16(in[4 * k + 2 * (size_t)half + 1], lo[2 * half + 1], span[2 * half + 1], &b[4 * k + 2], &b[4 * k + 3]);
         }
-        r = upload_tex(g, fl->h[half], NULL, b);
+        r = upload_field_tex(g, fl->h[half], NULL, b);
     }
     free(b);
     return r;
@@ -628,7 +691,7 @@ static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, cons
                 b[4 * k + 2 * (size_t)c + 1] = (uint8_t)(code & 255u);
             }
         }
-        dg_result r = upload_tex(g, t, NULL, b);
+        dg_result r = upload_tex(g, t, g->w, g->h, NULL, b);
         free(b);
         return r;
     }
@@ -640,7 +703,7 @@ static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, cons
             p[4 * k + 1] = vel ? vel[2 * k + 1] : 0.0f;
             p[4 * k + 2] = 1.0f;
         }
-    dg_result r = upload_tex(g, t, p, NULL);
+    dg_result r = upload_tex(g, t, g->w, g->h, p, NULL);
     free(p);
     return r;
 }
@@ -861,7 +924,7 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
     dgi_program *p = get_prog(g, pass, variant);
     if (!p) return dg_last_error_code();
     int tl = pass == PASS_MG_RESTRICT ? l + 1 : l; /* target level */
-    common_uniforms(g, f, p, g->lw[l], g->lh[l], NULL, false);
+    common_uniforms(g, f, p, g->lw[l], g->lh[l], l == 0 && pass != PASS_MG_RESTRICT, NULL, false);
     set1(p, "u_level0", l == 0 ? 1.0f : 0.0f);
     if (l > 0) tex_unit(p, "u_lev", 4, g->lev[l][0]);
     if (pass == PASS_MG_PROLONG) {
@@ -1253,7 +1316,7 @@ static dg_result gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     dgi_program *p = get_prog(g, PASS_COLOR, g->obs_cur ? V_OBST : 0u);
     dg_result r = p ? DG_OK : dg_last_error_code();
     if (p) {
-        common_uniforms(g, f, p, g->w, g->h, NULL, false);
+        common_uniforms(g, f, p, g->w, g->h, false, NULL, false);
         color_uniforms(g, f, p, d);
         glBindFramebuffer(GL_FRAMEBUFFER, g->color_rt->fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -1270,8 +1333,12 @@ static void gpu_info(const dg_fluid2d *f, dg_fluid2d_info *out) {
     out->manual_filtering = !g->hwlin;
     out->texture_bytes = texture_bytes(g);
     out->minimal_bytes = (size_t)g->w * (size_t)g->h * bpv * (8 + (g->obs_cur ? 3 : 0));
-    snprintf(out->path, sizeof out->path, "gpu %s %s %s", dg_profile_name(g->ctx->profile),
-             dg_fluid2d_storage_name(f->desc.storage), g->hwlin ? "linear" : "manual bilinear");
+    if (g->bands > 1)
+        snprintf(out->path, sizeof out->path, "gpu %s %s %s, %d bands", dg_profile_name(g->ctx->profile),
+                 dg_fluid2d_storage_name(f->desc.storage), g->hwlin ? "linear" : "manual bilinear", g->bands);
+    else
+        snprintf(out->path, sizeof out->path, "gpu %s %s %s", dg_profile_name(g->ctx->profile),
+                 dg_fluid2d_storage_name(f->desc.storage), g->hwlin ? "linear" : "manual bilinear");
 }
 
 static void gpu_destroy(dg_fluid2d *f) {
@@ -1299,6 +1366,29 @@ static const dgi_fluid2d_engine gpu_engine = {
     gpu_inject_mesh, gpu_read_solid, gpu_measure_divergence, gpu_render, gpu_info,
 };
 
+/* Bands of a w x h grid: enough for its field textures to cover as many
+ * llvmpipe tiles as the rasteriser has threads, when the grid alone covers
+ * fewer; whole rows per band, at least 4; 1 elsewhere. */
+static int choose_bands(const dg_context *ctx, int w, int h) {
+    const int max = ctx->caps.max_texture_size;
+    if (dgi_f2_gpu_bands > 0) {
+        int b = dgi_f2_gpu_bands;
+        return (h % b == 0 && (long)w * b <= max) ? b : 1;
+    }
+    const int tile = ctx->raster_tile, threads = ctx->raster_threads;
+    if (tile <= 0 || threads < 2) return 1;
+#define TILES(x, y) ((((x) + tile - 1) / tile) * (((y) + tile - 1) / tile))
+    if (TILES(w, h) >= threads) return 1;
+    int best = 1;
+    for (int b = 2; b <= 16; b *= 2) {
+        if (h % b != 0 || h / b < 4 || (long)w * b > max) break;
+        best = b;
+        if (TILES(w * b, h / b) >= threads) break;
+    }
+#undef TILES
+    return best;
+}
+
 dg_result dgi_fluid2d_gpu_init(dg_fluid2d *f) {
     static const char *fn = "dg_fluid2d_create";
     gpu_f2 *g = dgi_calloc(1, sizeof *g);
@@ -1307,6 +1397,9 @@ dg_result dgi_fluid2d_gpu_init(dg_fluid2d *f) {
     g->ctx = ctx;
     g->w = f->w;
     g->h = f->h;
+    g->bands = choose_bands(ctx, f->w, f->h);
+    g->tw = g->w * g->bands;
+    g->th = g->h / g->bands;
     g->fixed = f->desc.storage == DG_FLUID2D_STORAGE_FIXED8;
     g->fused = dgi_f2_gpu_fused_sweeps >= 1 && dgi_f2_gpu_fused_sweeps <= DGI_F2_MAX_FUSED ? dgi_f2_gpu_fused_sweeps
                                                                                          : DGI_F2_FUSED_SWEEPS;
@@ -1325,7 +1418,8 @@ dg_result dgi_fluid2d_gpu_init(dg_fluid2d *f) {
             return r;
         }
         g->texel_bytes = f32 ? 16 : 8;
-        g->hwlin = (f32 ? ctx->caps.float_linear : ctx->caps.half_float_linear) && !dgi_f2_gpu_force_manual_filter;
+        g->hwlin = (f32 ? ctx->caps.float_linear : ctx->caps.half_float_linear) && !dgi_f2_gpu_force_manual_filter &&
+                   g->bands == 1;
     }
     const dg_fluid2d_fixed_ranges *fr = &f->desc.fixed_ranges;
     const float vp_lo[4] = {-fr->velocity, -fr->velocity, -fr->pressure, 0.0f};

@@ -18,6 +18,10 @@ extern const char *const dgi_f2_mesh_fs;
 /* Tests set this to run the manual bilinear filtering where the texture
  * unit could filter (so that the fallback is exercised on this machine). */
 extern bool dgi_f2_gpu_force_manual_filter;
+/* Bands of the field layout for simulations created from now on (tests
+ * force 1 = plain, or more where the rows divide; 0: the engine's choice,
+ * see fluid2d_gpu.c). */
+extern int dgi_f2_gpu_bands;
 /* Jacobi sweeps per pass of simulations created from now on (the bench
  * compares 1 with the default). */
 extern int dgi_f2_gpu_fused_sweeps;

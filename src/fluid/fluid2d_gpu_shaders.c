@@ -11,9 +11,12 @@
  *   DG_OBST     obstacles present (the obstacle texture is read)
  *   DG_MC       MacCormack advection
  *   DG_VORT     vorticity confinement
+ *   DG_BANDS    the field textures hold the grid in bands side by side
+ *               (fluid2d_gpu.c says why): field_tc() maps a cell to its
+ *               texel, frag_cell() a fragment of a field target to its cell
  * The formulas follow the CPU engine (fluid2d_cpu.c) term by term; the
- * comments there explain them. Cell (i, j) is texel (i, j); a fragment's
- * cell is floor(gl_FragCoord.xy). */
+ * comments there explain them. Without bands cell (i, j) is texel (i, j)
+ * and a fragment's cell is floor(gl_FragCoord.xy). */
 #include "fluid/fluid2d_gpu.h"
 
 #include <stdarg.h>
@@ -73,10 +76,34 @@ const char *const dgi_f2_fs_parts[] = {
      * cheaper than texelFetch); texelFetch where the pass filters the
      * fields linearly (DG_LINEAR_PASS on ES 3: a linear sample at a centre
      * is exact only where the coordinate arithmetic is). */
+    "#ifdef DG_BANDS\n"
+    /* Band b = floor(j / bh) holds rows b bh .. (b + 1) bh - 1 at columns
+     * b w ..: cell (i, j) is texel (i + b w, j - b bh). Cells are clamped
+     * to the grid first (the texture's edge clamp would read a neighbour
+     * band); +0.5 keeps the floor off the band boundaries' rounding. */
+    "uniform vec4 u_band;\n"   /* w, bh, 1 / bh, 0 */
+    "uniform vec2 u_tinv;\n"   /* 1 / the field texture's size */
+    "uniform float u_oband;\n" /* 1 / w when this pass writes a field, 0 when it writes a plain target */
+    "vec2 field_tc(vec2 c) {\n"
+    "  c = clamp(c, vec2(0.0), u_size - 1.0);\n"
+    "  float b = floor((c.y + 0.5) * u_band.z);\n"
+    "  return (c + vec2(b * u_band.x + 0.5, 0.5 - b * u_band.y)) * u_tinv;\n"
+    "}\n"
+    "vec2 frag_cell() {\n"
+    "  vec2 f = floor(gl_FragCoord.xy);\n"
+    "  float b = floor((f.x + 0.5) * u_oband);\n"
+    "  return f + vec2(-b * u_band.x, b * u_band.y);\n"
+    "}\n"
+    "#define FETCH(t, c) texture2D(t, ((c) + 0.5) * u_inv)\n"
+    "#define FFETCH(t, c) texture2D(t, field_tc(c))\n"
+    "#else\n"
+    "#define frag_cell() floor(gl_FragCoord.xy)\n"
     "#if defined(DG_GLSL3) && defined(DG_LINEAR_PASS)\n"
     "#define FETCH(t, c) texelFetch(t, ivec2(clamp(c, vec2(0.0), u_size - 1.0)), 0)\n"
     "#else\n"
     "#define FETCH(t, c) texture2D(t, ((c) + 0.5) * u_inv)\n"
+    "#endif\n"
+    "#define FFETCH(t, c) FETCH(t, c)\n"
     "#endif\n"
     "#ifdef DG_FIXED\n"
     ,
@@ -94,15 +121,15 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform vec2 u_obs_lo, u_obs_span;\n"
     "uniform sampler2D u_vp0, u_vp1, u_s0, u_s1, u_h0, u_h1, u_obs;\n"
     "vec4 VPt(vec2 c) {\n"
-    "  return vec4(dec2(FETCH(u_vp0, c), u_vp_lo.xy, u_vp_span.xy), dec2(FETCH(u_vp1, c), u_vp_lo.zw, u_vp_span.zw)); }\n"
+    "  return vec4(dec2(FFETCH(u_vp0, c), u_vp_lo.xy, u_vp_span.xy), dec2(FFETCH(u_vp1, c), u_vp_lo.zw, u_vp_span.zw)); }\n"
     "vec4 St(vec2 c) {\n"
-    "  return vec4(dec2(FETCH(u_s0, c), u_s_lo.xy, u_s_span.xy), dec2(FETCH(u_s1, c), u_s_lo.zw, u_s_span.zw)); }\n"
+    "  return vec4(dec2(FFETCH(u_s0, c), u_s_lo.xy, u_s_span.xy), dec2(FFETCH(u_s1, c), u_s_lo.zw, u_s_span.zw)); }\n"
     "#ifdef DG_HAT_S\n"
     "vec4 Ht(vec2 c) {\n"
-    "  return vec4(dec2(FETCH(u_h0, c), u_s_lo.xy, u_s_span.xy), dec2(FETCH(u_h1, c), u_s_lo.zw, u_s_span.zw)); }\n"
+    "  return vec4(dec2(FFETCH(u_h0, c), u_s_lo.xy, u_s_span.xy), dec2(FFETCH(u_h1, c), u_s_lo.zw, u_s_span.zw)); }\n"
     "#else\n"
     "vec4 Ht(vec2 c) {\n"
-    "  return vec4(dec2(FETCH(u_h0, c), u_vp_lo.xy, u_vp_span.xy), dec2(FETCH(u_h1, c), u_vp_lo.zw, u_vp_span.zw)); }\n"
+    "  return vec4(dec2(FFETCH(u_h0, c), u_vp_lo.xy, u_vp_span.xy), dec2(FFETCH(u_h1, c), u_vp_lo.zw, u_vp_span.zw)); }\n"
     "#endif\n"
     ,
     /* obstacle: code 0 = fluid, else velocity = lo + span * (code - 1) / 65534 */
@@ -118,9 +145,9 @@ const char *const dgi_f2_fs_parts[] = {
     "}\n"
     "#else\n"
     "uniform sampler2D u_vp0, u_s0, u_h0, u_obs;\n"
-    "vec4 VPt(vec2 c) { return FETCH(u_vp0, c); }\n"
-    "vec4 St(vec2 c) { return FETCH(u_s0, c); }\n"
-    "vec4 Ht(vec2 c) { return FETCH(u_h0, c); }\n"
+    "vec4 VPt(vec2 c) { return FFETCH(u_vp0, c); }\n"
+    "vec4 St(vec2 c) { return FFETCH(u_s0, c); }\n"
+    "vec4 Ht(vec2 c) { return FFETCH(u_h0, c); }\n"
     "vec3 Ot(vec2 c) { return FETCH(u_obs, c).xyz; }\n"
     "void store(vec4 v) { gl_FragColor = v; }\n"
     "#endif\n"
@@ -259,7 +286,7 @@ const char *const dgi_f2_fs_parts[] = {
     "#endif\n"
     "}\n"
     "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
+    "  vec2 c = frag_cell();\n"
     "  float dt = u_dt;\n"
     /* the neighbourhood, each texel fetched once */
     "  vec4 C = VPt(c);\n"
@@ -337,7 +364,7 @@ const char *const dgi_f2_fs_parts[] = {
     /* ---- gradient subtraction ---------------------------------------------- */
     "#ifdef DG_PASS_GRADIENT\n"
     "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
+    "  vec2 c = frag_cell();\n"
     "  vec4 C = VPt(c), R = VPt(c + vec2(1.0, 0.0)), T = VPt(c + vec2(0.0, 1.0));\n"
     "  float k = kind_at(c), kr = kind_at(c + vec2(1.0, 0.0)), kt = kind_at(c + vec2(0.0, 1.0));\n"
     "  float u = C.x, v = C.y;\n"
@@ -354,7 +381,7 @@ const char *const dgi_f2_fs_parts[] = {
     "uniform vec4 u_burn;\n" /* amount (rate * dt), ignition, heat, 0 */
     "uniform vec3 u_smoke;\n" /* burn_smoke * smoke colour */
     "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
+    "  vec2 c = frag_cell();\n"
     "  float dt = u_dt;\n"
     "  float uc = u_at_centre(c), vc = v_at_centre(c);\n"
     "  vec2 bk = vec2(c.x - dt * uc, c.y - dt * vc);\n"
@@ -501,7 +528,7 @@ const char *const dgi_f2_fs_parts[] = {
      * their black neighbours; black cells first redo the red neighbours'
      * updates, then their own. */
     "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
+    "  vec2 c = frag_cell();\n"
     "  bool red = mod(c.x + c.y, 2.0) < 0.5;\n"
     "  if (red) { out_level(c, gs_old(c)); return; }\n"
     "  vec3 cc = cell(c), l = cell(c + vec2(-1.0, 0.0)), r = cell(c + vec2(1.0, 0.0));\n"
@@ -537,7 +564,7 @@ const char *const dgi_f2_fs_parts[] = {
     /* e += bilinear interpolation of the coarse correction (cell centred) */
     "vec4 Ct(vec2 c) { return texture2D(u_coarse, (c + 0.5) * u_cinv); }\n"
     "void main() {\n"
-    "  vec2 c = floor(gl_FragCoord.xy);\n"
+    "  vec2 c = frag_cell();\n"
     "  vec3 cc = cell(c);\n"
     "  float e = cc.x;\n"
     "  if (cc.z == 0.0) {\n"
@@ -614,7 +641,7 @@ char *dgi_f2_jacobi_source(int fused) {
     if (fused < 1 || fused > DGI_F2_MAX_FUSED) return NULL;
     const int F = fused;
     gen g = {0};
-    put(&g, "#ifdef DG_PASS_JACOBI\nvoid main() {\n  vec2 c = floor(gl_FragCoord.xy);\n");
+    put(&g, "#ifdef DG_PASS_JACOBI\nvoid main() {\n  vec2 c = frag_cell();\n");
     /* texels and kinds of the diamond of radius F */
     for (int y = -F; y <= F; ++y)
         for (int x = -F; x <= F; ++x) {

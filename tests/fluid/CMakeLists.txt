@@ -2,4 +2,5 @@
 # shader profiles, rendering on every profile.
 dmgl_test(test_fluid2d_cpu SOURCES test_fluid2d_cpu.c)
 dmgl_test(test_fluid2d_gpu SOURCES test_fluid2d_gpu.c PROFILES es2 es3)
+dmgl_test(test_fluid2d_bands SOURCES test_fluid2d_bands.c PROFILES es2 es3)
 dmgl_test(test_fluid2d_render SOURCES test_fluid2d_render.c PROFILES ${DMGL_ALL_PROFILES})

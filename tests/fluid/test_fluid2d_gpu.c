@@ -1,7 +1,8 @@
 /* fluid2d GPU engine against the CPU engine: the same inputs, K steps,
  * every field compared within a tolerance set by the storage precision;
  * on each storage path the context offers (float, half, forced 16-bit
- * fixed point) and with the manual bilinear fallback forced. */
+ * fixed point), with the manual bilinear fallback forced, and in the plain
+ * and the banded field layouts. */
 #include "f2_util.h"
 #include "fluid/fluid2d_gpu.h"
 
@@ -74,15 +75,17 @@ typedef struct pair {
 
 #define N 32
 
-static bool open_pair(dg_context *ctx, dg_fluid2d_storage storage, bool manual, pair *pr) {
+static bool open_pair(dg_context *ctx, dg_fluid2d_storage storage, bool manual, int bands, pair *pr) {
     memset(pr, 0, sizeof *pr);
     dg_fluid2d_desc d = f2_desc(N, N);
     DGT_CHECK_OK(dg_fluid2d_create(NULL, &d, &pr->cpu));
     d.engine = DG_FLUID2D_ENGINE_GPU;
     d.storage = storage;
     dgi_f2_gpu_force_manual_filter = manual;
+    dgi_f2_gpu_bands = bands;
     dg_result r = dg_fluid2d_create(ctx, &d, &pr->gpu);
     dgi_f2_gpu_force_manual_filter = false;
+    dgi_f2_gpu_bands = 0;
     const dg_caps *caps = dg_context_caps(ctx);
     if ((storage == DG_FLUID2D_STORAGE_FLOAT32 && !caps->float_render) ||
         (storage == DG_FLUID2D_STORAGE_HALF && !caps->half_float_render)) {
@@ -188,33 +191,40 @@ int main(int argc, char **argv) {
      * stored value to 11 significant bits and 16-bit fixed point to
      * range / 65534, and these errors feed back through the steps
      * (measured 1.5e-2 and 7e-3; bound 3e-2). */
-    /* Every scenario on the context's own path; the other paths with the
-     * scenarios that exercise what differs there (each shader variant costs
-     * llvmpipe a fraction of a second to compile). Scenario bits: 1 smoke,
-     * 2 vorticity, 4 obstacles, 8 fire + MacCormack, 16 multigrid, 32 mesh. */
+    /* Every scenario on the context's own path, in the plain layout with
+     * the texture unit's filter (what GPUs run) and in the engine's own
+     * choice here (on llvmpipe: bands, test_fluid2d_bands); the other paths
+     * with the scenarios that exercise what differs there (each shader
+     * variant costs llvmpipe a fraction of a second to compile). Scenario
+     * bits: 1 smoke, 2 vorticity, 4 obstacles, 8 fire + MacCormack,
+     * 16 multigrid, 32 mesh. Bands: 0 the engine's choice, 1 plain. */
     const dg_caps *caps = dg_context_caps(ctx);
     const dg_fluid2d_storage own = caps->float_render ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF;
     const struct {
         dg_fluid2d_storage storage;
         bool manual;
+        int bands;
         double tol;
         unsigned scenarios;
-    } paths[] = {{own, false, own == DG_FLUID2D_STORAGE_FLOAT32 ? 1e-4 : 3e-2, 63},
-                 {DG_FLUID2D_STORAGE_FLOAT32, true, 1e-4, 1 | 4 | 8},
-                 {DG_FLUID2D_STORAGE_HALF, own == DG_FLUID2D_STORAGE_HALF, 3e-2, own == DG_FLUID2D_STORAGE_HALF ? 1 | 8 : 1},
-                 {DG_FLUID2D_STORAGE_FIXED8, false, 3e-2, 1 | 4 | 8 | 16 | 32}};
+    } paths[] = {{own, false, 1, own == DG_FLUID2D_STORAGE_FLOAT32 ? 1e-4 : 3e-2, 63},
+                 {own, false, 0, own == DG_FLUID2D_STORAGE_FLOAT32 ? 1e-4 : 3e-2, 63},
+                 {DG_FLUID2D_STORAGE_FLOAT32, true, 1, 1e-4, 1 | 4 | 8},
+                 {DG_FLUID2D_STORAGE_HALF, own == DG_FLUID2D_STORAGE_HALF, 0, 3e-2,
+                  own == DG_FLUID2D_STORAGE_HALF ? 1 | 8 : 1},
+                 {DG_FLUID2D_STORAGE_FIXED8, false, 0, 3e-2, 1 | 4 | 8 | 16 | 32}};
     for (size_t p = 0; p < sizeof paths / sizeof paths[0]; ++p) {
         g_worst = 0;
         g_ran = 0;
         pair pr;
-        if (open_pair(ctx, paths[p].storage, paths[p].manual, &pr)) {
+        if (open_pair(ctx, paths[p].storage, paths[p].manual, paths[p].bands, &pr)) {
             for (int k = 0; k < 6; ++k)
                 if (paths[p].scenarios & (1u << k)) run(&pr, &sc[k], paths[p].storage, paths[p].tol);
         }
         close_pair(&pr);
         if (g_ran)
-            printf("== %s%s: worst relative difference %.3g (tolerance %.3g)\n", dg_fluid2d_storage_name(paths[p].storage),
-                   paths[p].manual ? " manual" : "", g_worst, paths[p].tol);
+            printf("== %s%s%s: worst relative difference %.3g (tolerance %.3g)\n",
+                   dg_fluid2d_storage_name(paths[p].storage), paths[p].manual ? " manual" : "",
+                   paths[p].bands == 1 ? " plain" : "", g_worst, paths[p].tol);
         else
             printf("== %s: not offered by this context (clear DG_ERR_UNSUPPORTED checked)\n",
                    dg_fluid2d_storage_name(paths[p].storage));

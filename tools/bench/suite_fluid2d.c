@@ -115,9 +115,9 @@ static double best_frames(dg_context *ctx, dg_fluid2d *f, int warm, int frames, 
     return best;
 }
 
-/* The bare full-screen pass: copy one texel between two n x n targets of
+/* The bare full-screen pass: copy one texel between two w x h targets of
  * the GPU engine's storage format, ping-pong, `passes` times. */
-static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
+static double bare_pass_wh_ms(dg_context *ctx, int w, int h, bool f32, int passes) {
     dg_context_make_current(ctx);
     GLint ifmt;
     GLenum fmt, type;
@@ -129,7 +129,7 @@ static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
         glBindTexture(GL_TEXTURE_2D, tex[k]);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, ifmt, n, n, 0, fmt, type, NULL);
+        glTexImage2D(GL_TEXTURE_2D, 0, ifmt, w, h, 0, fmt, type, NULL);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo[k]);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex[k], 0);
     }
@@ -149,8 +149,8 @@ static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
         glEnableVertexAttribArray(0);
         dgi_program_use(&p);
         glUniform1i(dgi_uniform(&p, "u_t"), 0);
-        glUniform2f(dgi_uniform(&p, "u_inv"), 1.0f / (float)n, 1.0f / (float)n);
-        glViewport(0, 0, n, n);
+        glUniform2f(dgi_uniform(&p, "u_inv"), 1.0f / (float)w, 1.0f / (float)h);
+        glViewport(0, 0, w, h);
         glDisable(GL_BLEND);
         glDisable(GL_DEPTH_TEST);
         glActiveTexture(GL_TEXTURE0);
@@ -176,6 +176,20 @@ static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
     glDeleteTextures(2, tex);
     dg_context_bind_default(ctx);
     return ms;
+}
+
+static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
+    return bare_pass_wh_ms(ctx, n, n, f32, passes);
+}
+
+/* The bands of a GPU simulation's field layout (fluid2d_gpu.c), from its path. */
+static int bands_of(dg_fluid2d *f) {
+    dg_fluid2d_info info;
+    dg_fluid2d_get_info(f, &info);
+    const char *p = strstr(info.path, " bands");
+    if (!p) return 1;
+    while (p > info.path && p[-1] >= '0' && p[-1] <= '9') --p;
+    return atoi(p) > 0 ? atoi(p) : 1;
 }
 
 /* The plain C Jacobi sweep on an n x n grid, milliseconds per sweep. */
@@ -303,7 +317,9 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
      * rounds alternating with the bare pass, best of rounds: a Jacobi pass
      * is the difference / 100, the other passes (velocity, gradient,
      * scalars) share the rest of the 2-sweep step. Then the 20-sweep step
-     * with one sweep per pass against the default, same rounds. */
+     * with one sweep per pass, and in the plain layout where the engine
+     * chose bands, against the default, same rounds; and the bare pass in
+     * the engine's layout. */
     for (int g = 0; g < 2; ++g) {
         dg_context *ctx = g == 0 ? es3 : es2;
         if (!ctx) continue;
@@ -315,14 +331,22 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         dgi_f2_gpu_fused_sweeps = 1;
         dg_fluid2d *single = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
         dgi_f2_gpu_fused_sweeps = DGI_F2_FUSED_SWEEPS;
-        if (f2 && f202 && fused && single) {
-            double t2 = -1, t202 = -1, bare = -1, tf = -1, ts = -1;
+        dgi_f2_gpu_bands = 1;
+        dg_fluid2d *plain = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dgi_f2_gpu_bands = 0;
+        const int bands = fused ? bands_of(fused) : 1;
+        if (f2 && f202 && fused && single && plain) {
+            double t2 = -1, t202 = -1, bare = -1, tf = -1, ts = -1, tp = -1, bare_b = -1;
             for (int round = 0; round < (quick ? 3 : 6); ++round) {
                 t2 = minf_(t2, time_steps(ctx, f2, round ? 0 : 5, quick ? 10 : 30));
                 t202 = minf_(t202, time_steps(ctx, f202, round ? 0 : 2, quick ? 3 : 8));
                 bare = minf_(bare, bare_pass_ms(ctx, 64, g == 0, quick ? 100 : 300));
                 tf = minf_(tf, time_steps(ctx, fused, round ? 0 : 5, quick ? 10 : 30));
                 ts = minf_(ts, time_steps(ctx, single, round ? 0 : 5, quick ? 10 : 30));
+                if (bands > 1) {
+                    tp = minf_(tp, time_steps(ctx, plain, round ? 0 : 5, quick ? 10 : 30));
+                    bare_b = minf_(bare_b, bare_pass_wh_ms(ctx, 64 * bands, 64 / bands, g == 0, quick ? 100 : 300));
+                }
             }
             dg_fluid2d_stats stats;
             dg_fluid2d_get_stats(f2, &stats);
@@ -337,11 +361,21 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
             dgb_row(b, SUITE, "fluid 64x64 velocity/gradient/scalar passes", be, "pass_vs_bare", other / bare, "x");
             dgb_row(b, SUITE, "fluid 64x64 iters=20, one sweep per pass", be, "steps_per_s", 1.0 / ts, "steps/s");
             dgb_row(b, SUITE, "fluid 64x64 iters=20, one sweep per pass", be, "fused_speedup", ts / tf, "x");
+            if (bands > 1) {
+                char bname[96];
+                snprintf(bname, sizeof bname, "bare full-screen pass 64x64 in %d bands (%dx%d)", bands, 64 * bands,
+                         64 / bands);
+                dgb_row(b, SUITE, bname, be, "pass_time", bare_b, "ms");
+                dgb_row(b, SUITE, cname, be, "pass_vs_bare_in_bands", jac / bare_b, "x");
+                dgb_row(b, SUITE, "fluid 64x64 iters=20, plain layout", be, "steps_per_s", 1.0 / tp, "steps/s");
+                dgb_row(b, SUITE, "fluid 64x64 iters=20, plain layout", be, "bands_speedup", tp / tf, "x");
+            }
         }
         dg_fluid2d_destroy(f2);
         dg_fluid2d_destroy(f202);
         dg_fluid2d_destroy(fused);
         dg_fluid2d_destroy(single);
+        dg_fluid2d_destroy(plain);
     }
     {
         /* The engine's own sweep (walls as ghosts, pointer swap, thread
