@@ -1368,7 +1368,7 @@ static const dgi_fluid2d_engine gpu_engine = {
 
 /* Bands of a w x h grid: enough for its field textures to cover as many
  * llvmpipe tiles as the rasteriser has threads, when the grid alone covers
- * fewer; whole rows per band, at least 4; 1 elsewhere. */
+ * fewer; whole rows per band, at least 4; 1 elsewhere (and on GPUs). */
 static int choose_bands(const dg_context *ctx, int w, int h) {
     const int max = ctx->caps.max_texture_size;
     if (dgi_f2_gpu_bands > 0) {
@@ -1378,12 +1378,13 @@ static int choose_bands(const dg_context *ctx, int w, int h) {
     const int tile = ctx->raster_tile, threads = ctx->raster_threads;
     if (tile <= 0 || threads < 2) return 1;
 #define TILES(x, y) ((((x) + tile - 1) / tile) * (((y) + tile - 1) / tile))
-    if (TILES(w, h) >= threads) return 1;
-    int best = 1;
-    for (int b = 2; b <= 16; b *= 2) {
+    int best = 1, most = TILES(w, h);
+    for (int b = 2; b <= 16 && most < threads; b *= 2) {
         if (h % b != 0 || h / b < 4 || (long)w * b > max) break;
-        best = b;
-        if (TILES(w * b, h / b) >= threads) break;
+        if (TILES(w * b, h / b) > most) { /* only bands that add tiles pay for their mapping */
+            best = b;
+            most = TILES(w * b, h / b);
+        }
     }
 #undef TILES
     return best;

@@ -158,7 +158,7 @@ int main(int argc, char **argv) {
         const struct {
             int w, h;
             bool banded;
-        } cases[] = {{64, 64, true}, {32, 32, true}, {64, 63, false}, {256, 256, false}};
+        } cases[] = {{64, 64, true}, {32, 32, true}, {64, 63, false}, {8, 8, false}, {256, 256, false}};
         bool llvmpipe = strstr(caps->renderer, "llvmpipe") != NULL;
         for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
             dg_fluid2d_desc d = f2_desc(cases[k].w, cases[k].h);
@@ -170,7 +170,8 @@ int main(int argc, char **argv) {
             dg_fluid2d_info info;
             dg_fluid2d_get_info(f, &info);
             printf("%dx%d: %s\n", cases[k].w, cases[k].h, info.path);
-            /* one band on GPUs, and on llvmpipe with one thread */
+            /* one band on GPUs, on llvmpipe with one thread, for an odd height
+             * and where no band count adds a tile (8x8 bands of 4 rows: one tile) */
             bool expect = cases[k].banded && llvmpipe && ctx->raster_threads >= 2;
             DGT_CHECK_MSG((strstr(info.path, "bands") != NULL) == expect, "%dx%d: path '%s'", cases[k].w, cases[k].h,
                           info.path);
