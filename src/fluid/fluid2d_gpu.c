@@ -46,6 +46,7 @@
 
 bool dgi_f2_gpu_force_manual_filter = false;
 int dgi_f2_gpu_bands = 0;
+dgi_f2_gpu_pass_profile *dgi_f2_gpu_profile = NULL;
 int dgi_f2_gpu_fused_sweeps = DGI_F2_FUSED_SWEEPS;
 
 enum {
@@ -62,6 +63,7 @@ enum {
     PASS_MG_PROLONG,
     PASS_COUNT
 };
+_Static_assert(PASS_COUNT <= DGI_F2_PROFILE_KINDS, "the profile has a slot per pass kind");
 static const char *const k_pass_define[PASS_COUNT] = {
     "DG_PASS_VEL",       "DG_PASS_PREDICT_VEL", "DG_PASS_JACOBI",     "DG_PASS_GRADIENT",
     "DG_PASS_SCALARS",   "DG_PASS_PREDICT_S",   "DG_PASS_COLOR",      "DG_PASS_COPY_OBS",
@@ -446,6 +448,25 @@ static void common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, int 
     }
 }
 
+/* The full-screen draw of a pass; with a profile attached (the bench), each
+ * pass alone between two glFinish, its time added to its kind. */
+static void draw_pass(gpu_f2 *g, int pass) {
+    dgi_f2_gpu_pass_profile *pr = dgi_f2_gpu_profile;
+    double t0 = 0.0;
+    if (pr) {
+        glFinish();
+        t0 = dg_time_seconds();
+    }
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    g->passes++;
+    if (pr) {
+        glFinish();
+        pr->ms[pass] += (dg_time_seconds() - t0) * 1000.0;
+        pr->count[pass]++;
+        pr->name[pass] = k_pass_define[pass] + 8;
+    }
+}
+
 typedef void (*uniform_fn)(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const void *arg);
 
 /* Run a pass that replaces logical field *dst (halves: bit 0 x,y; bit 1
@@ -473,8 +494,7 @@ static dg_result run_pass(gpu_f2 *g, dg_fluid2d *f, int pass, unsigned variant, 
         }
         if (fn) fn(g, f, p, arg);
         glBindFramebuffer(GL_FRAMEBUFFER, t->fbo);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        g->passes++;
+        draw_pass(g, pass);
     }
     if (!g->fixed) {
         if (release_old) release(dst->h[0]);
@@ -945,8 +965,7 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
         g->cur_vw = g->lw[tl];
         g->cur_vh = g->lh[tl];
     }
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    g->passes++;
+    draw_pass(g, pass);
     if (tl == 0) {
         release(g->vp.h[0]);
         g->vp.h[0] = g->vp.h[1] = target;

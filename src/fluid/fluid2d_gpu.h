@@ -22,6 +22,16 @@ extern bool dgi_f2_gpu_force_manual_filter;
  * force 1 = plain, or more where the rows divide; 0: the engine's choice,
  * see fluid2d_gpu.c). */
 extern int dgi_f2_gpu_bands;
+/* Per-pass timing for the bench: while set, every pass of every GPU
+ * simulation runs alone between two glFinish and adds its time to its
+ * kind (names without the DG_PASS_ prefix: "VEL", "JACOBI", ...). */
+#define DGI_F2_PROFILE_KINDS 16
+typedef struct dgi_f2_gpu_pass_profile {
+    double ms[DGI_F2_PROFILE_KINDS];
+    int count[DGI_F2_PROFILE_KINDS];
+    const char *name[DGI_F2_PROFILE_KINDS];
+} dgi_f2_gpu_pass_profile;
+extern dgi_f2_gpu_pass_profile *dgi_f2_gpu_profile;
 /* Jacobi sweeps per pass of simulations created from now on (the bench
  * compares 1 with the default). */
 extern int dgi_f2_gpu_fused_sweeps;

@@ -11,6 +11,9 @@
  *  - The bare cost of one full-screen pass (a one-fetch copy between two
  *    targets of the solver's format and size) and of one plain C Jacobi
  *    sweep, in the same run: each engine's figure as a ratio to its limit.
+ *  - Each kind of GPU pass alone (between two glFinish) against the bare
+ *    pass timed the same way; the plain field layout against the banded
+ *    one where the engine chose bands (fluid2d_gpu.c).
  *  - Texture memory of each simulation, and its ratio to the fields'
  *    minimal storage (8 values per cell at the storage's precision).
  * Cases are named "fluid WxH iters=N"; GPU rows carry the profile, CPU
@@ -116,8 +119,9 @@ static double best_frames(dg_context *ctx, dg_fluid2d *f, int warm, int frames, 
 }
 
 /* The bare full-screen pass: copy one texel between two w x h targets of
- * the GPU engine's storage format, ping-pong, `passes` times. */
-static double bare_pass_wh_ms(dg_context *ctx, int w, int h, bool f32, int passes) {
+ * the GPU engine's storage format, ping-pong, `passes` times (each alone
+ * between two glFinish when sync, as the engine's profiled passes). */
+static double bare_pass_sync_ms(dg_context *ctx, int w, int h, bool f32, int passes, bool sync) {
     dg_context_make_current(ctx);
     GLint ifmt;
     GLenum fmt, type;
@@ -161,6 +165,7 @@ static double bare_pass_wh_ms(dg_context *ctx, int w, int h, bool f32, int passe
                 glBindFramebuffer(GL_FRAMEBUFFER, fbo[k & 1]);
                 glBindTexture(GL_TEXTURE_2D, tex[(k + 1) & 1]);
                 glDrawArrays(GL_TRIANGLES, 0, 3);
+                if (sync) glFinish();
             }
             glFinish();
             double t = (dg_time_seconds() - t0) * 1000.0 / passes;
@@ -178,6 +183,9 @@ static double bare_pass_wh_ms(dg_context *ctx, int w, int h, bool f32, int passe
     return ms;
 }
 
+static double bare_pass_wh_ms(dg_context *ctx, int w, int h, bool f32, int passes) {
+    return bare_pass_sync_ms(ctx, w, h, f32, passes, false);
+}
 static double bare_pass_ms(dg_context *ctx, int n, bool f32, int passes) {
     return bare_pass_wh_ms(ctx, n, n, f32, passes);
 }
@@ -376,6 +384,43 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         dg_fluid2d_destroy(fused);
         dg_fluid2d_destroy(single);
         dg_fluid2d_destroy(plain);
+    }
+    /* Each kind of pass alone: the 64x64 simulation with 20 sweeps, every
+     * pass between two glFinish (dgi_f2_gpu_profile), against the bare pass
+     * timed the same way, rounds alternating, best round per kind. */
+    for (int g = 0; g < 2; ++g) {
+        dg_context *ctx = g == 0 ? es3 : es2;
+        if (!ctx) continue;
+        const char *be = g == 0 ? "es3" : "es2";
+        dg_fluid2d *f = make(ctx, DG_FLUID2D_ENGINE_GPU, g == 0 ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF,
+                             64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        if (!f) continue;
+        double best[DGI_F2_PROFILE_KINDS], bare = -1;
+        const char *names[DGI_F2_PROFILE_KINDS] = {0};
+        for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) best[k] = -1;
+        time_steps(ctx, f, 5, 5);
+        for (int round = 0; round < (quick ? 3 : 6); ++round) {
+            dgi_f2_gpu_pass_profile prof;
+            memset(&prof, 0, sizeof prof);
+            dgi_f2_gpu_profile = &prof;
+            time_steps(ctx, f, 0, quick ? 5 : 15);
+            dgi_f2_gpu_profile = NULL;
+            for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k)
+                if (prof.count[k]) {
+                    best[k] = minf_(best[k], prof.ms[k] / prof.count[k]);
+                    names[k] = prof.name[k];
+                }
+            bare = minf_(bare, bare_pass_sync_ms(ctx, 64, 64, g == 0, quick ? 100 : 300, true));
+        }
+        dgb_row(b, SUITE, "bare full-screen pass 64x64, each alone", be, "pass_time", bare, "ms");
+        for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) {
+            if (best[k] <= 0 || !names[k]) continue;
+            char cname[96];
+            snprintf(cname, sizeof cname, "fluid 64x64 iters=20 pass %s, alone", names[k]);
+            dgb_row(b, SUITE, cname, be, "pass_time", best[k], "ms");
+            dgb_row(b, SUITE, cname, be, "pass_vs_bare", best[k] / bare, "x");
+        }
+        dg_fluid2d_destroy(f);
     }
     {
         /* The engine's own sweep (walls as ghosts, pointer swap, thread
