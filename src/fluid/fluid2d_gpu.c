@@ -23,7 +23,8 @@
  * shaders map cells to texels (DG_BANDS), and sample bilinearly by hand,
  * since the texture unit would filter across a band's edge. Measured at
  * 64x64 on 2 cores (one run): a 13-fetch pass 0.21 -> 0.15 ms, a one-fetch
- * pass unchanged at 0.11 ms. Obstacles, multigrid levels and the colour
+ * pass unchanged at 0.11 ms; a 20-sweep step 1.2-1.8x the steps per second
+ * (bench: bands_speedup). Obstacles, multigrid levels and the colour
  * target stay plain; GPUs always get one band.
  *
  * Why two sweeps per pass: on llvmpipe a pass costs ~0.1 ms before any
