@@ -388,6 +388,10 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
     /* Each kind of pass alone: the 64x64 simulation with 20 sweeps, every
      * pass between two glFinish (dgi_f2_gpu_profile), against the bare pass
      * timed the same way, rounds alternating, best round per kind. */
+    double pass_ms[2][DGI_F2_PROFILE_KINDS], pass_bare[2] = {-1, -1};
+    const char *pass_name[DGI_F2_PROFILE_KINDS] = {0};
+    for (int g = 0; g < 2; ++g)
+        for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) pass_ms[g][k] = -1;
     for (int g = 0; g < 2; ++g) {
         dg_context *ctx = g == 0 ? es3 : es2;
         if (!ctx) continue;
@@ -413,8 +417,11 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
             bare = minf_(bare, bare_pass_sync_ms(ctx, 64, 64, g == 0, quick ? 100 : 300, true));
         }
         dgb_row(b, SUITE, "bare full-screen pass 64x64, each alone", be, "pass_time", bare, "ms");
+        pass_bare[g] = bare;
         for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) {
             if (best[k] <= 0 || !names[k]) continue;
+            pass_ms[g][k] = best[k];
+            pass_name[k] = names[k];
             char cname[96];
             snprintf(cname, sizeof cname, "fluid 64x64 iters=20 pass %s, alone", names[k]);
             dgb_row(b, SUITE, cname, be, "pass_time", best[k], "ms");
@@ -449,6 +456,29 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         const classic_row *r = &rows[c];
         printf("| %dx%d | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %s |\n", r->grid, r->grid, r->iters, r->gpu3_sps,
                r->gpu3_fps, r->gpu2_fps, r->cpu_sps, r->cpu_fps, classic_fps[c]);
+    }
+    if (pass_bare[0] > 0 || pass_bare[1] > 0) {
+        printf("\n### fluid2d: GPU passes of a 64x64 step with 20 sweeps, each alone, against the bare pass\n\n");
+        printf("| pass | es3 ms | es3 vs bare | es2 ms | es2 vs bare |\n|---|---:|---:|---:|---:|\n");
+        printf("| bare (one fetch) | %.3f | 1.00x | %.3f | 1.00x |\n", pass_bare[0], pass_bare[1]);
+        for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) {
+            if (!pass_name[k]) continue;
+            static const struct {
+                const char *kind, *what;
+            } what[] = {{"VEL", "velocity, forces, vorticity, fuel"},
+                        {"JACOBI", "pressure: two Jacobi sweeps"},
+                        {"GRADIENT", "gradient subtraction"},
+                        {"SCALARS", "dye, temperature, combustion"}};
+            const char *label = pass_name[k];
+            for (size_t w = 0; w < sizeof what / sizeof what[0]; ++w)
+                if (!strcmp(what[w].kind, pass_name[k])) label = what[w].what;
+            printf("| %s |", label);
+            for (int g = 0; g < 2; ++g) {
+                if (pass_ms[g][k] > 0 && pass_bare[g] > 0) printf(" %.3f | %.2fx |", pass_ms[g][k], pass_ms[g][k] / pass_bare[g]);
+                else printf(" | |");
+            }
+            printf("\n");
+        }
     }
 }
 
