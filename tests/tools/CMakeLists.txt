@@ -4,6 +4,13 @@ if(TARGET dmgl_tools_common)
   target_link_libraries(test_plot PRIVATE dmgl_tools_common)
 endif()
 
+# The benchmark runs every suite and writes its rows, tables and plots.
+if(TARGET dmgl-bench)
+  add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh $<TARGET_FILE:dmgl-bench>
+                                   ${CMAKE_BINARY_DIR}/test-bench ${DMGL_SHARED_DIR})
+  set_tests_properties(test_bench PROPERTIES LABELS "es1;es2;es3" TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
 # The installed package works from outside the tree (find_package and pkg-config).
 if(NOT EMSCRIPTEN AND NOT DMGL_SANITIZE)
   add_test(NAME test_package
