@@ -7,7 +7,8 @@
  * field must match bit for bit, on each storage path, for grids whose
  * bands end mid-stencil (a band of 4 rows is narrower than the fused
  * Jacobi diamond and the vorticity stencil), with obstacles, a moving
- * mesh, MacCormack, fire and multigrid. Also: the engine picks bands for
+ * mesh, MacCormack, fire and multigrid, and every render view drawn from
+ * them pixel for pixel. Also: the engine picks bands for
  * a one-tile grid on llvmpipe and none for an odd height, and write then
  * read round-trips through the banded layout. */
 #include "f2_util.h"
@@ -92,6 +93,7 @@ typedef struct scene {
     dg_fluid2d_pressure pressure;
     float vorticity;
     int iterations;
+    bool render; /* also compare the pictures of every view */
 } scene;
 
 static void compare_layouts(dg_context *ctx, int w, int h, int bands, dg_fluid2d_storage storage, const scene *sc) {
@@ -141,6 +143,38 @@ static void compare_layouts(dg_context *ctx, int w, int h, int bands, dg_fluid2d
     long bad = differing(banded, plain, what);
     printf("%-44s %s\n", what, bad ? "DIFFERS" : "identical");
     DGT_CHECK_MSG(bad == 0, "%s: %ld values differ from the plain layout", what, bad);
+    if (sc->render) {
+        /* every view drawn from the banded fields: the same pixels */
+        static const dg_fluid2d_view views[] = {DG_FLUID2D_VIEW_SMOKE, DG_FLUID2D_VIEW_VELOCITY, DG_FLUID2D_VIEW_PRESSURE,
+                                                DG_FLUID2D_VIEW_TEMPERATURE, DG_FLUID2D_VIEW_OBSTACLES};
+        for (size_t v = 0; v < sizeof views / sizeof views[0]; ++v) {
+            dg_image img[2];
+            for (int k = 0; k < 2; ++k) {
+                DGT_CHECK_OK(dg_context_bind_default(ctx));
+                dg_clear(ctx, 0.1f, 0.1f, 0.15f, 1.0f);
+                dg_fluid2d_render_desc rd;
+                memset(&rd, 0, sizeof rd);
+                rd.view = views[v];
+                rd.shade = true;
+                rd.nearest = true;
+                DGT_CHECK_OK(dg_fluid2d_render(k ? banded : plain, &rd));
+                img[k] = dgt_read(ctx);
+            }
+            long px = 0, lit = 0;
+            size_t n = (size_t)img[0].width * (size_t)img[0].height * 4;
+            for (size_t i = 0; img[0].pixels && img[1].pixels && i < n; ++i) {
+                px += img[0].pixels[i] != img[1].pixels[i];
+                lit += (i % 4 != 3) && img[0].pixels[i] > 60;
+            }
+            printf("  view %d: %ld bytes differ (%ld lit)\n", (int)views[v], px, lit);
+            DGT_CHECK_MSG(img[0].pixels && px == 0, "%s view %d: %ld bytes differ", what, (int)views[v], px);
+            /* obstacles only show where there are any; the others always show something */
+            if (views[v] != DG_FLUID2D_VIEW_OBSTACLES || sc->obstacles)
+                DGT_CHECK_MSG(lit > 0, "%s view %d: an empty picture", what, (int)views[v]);
+            dg_image_free(&img[0]);
+            dg_image_free(&img[1]);
+        }
+    }
     dg_fluid2d_destroy(plain);
     dg_fluid2d_destroy(banded);
 }
@@ -212,18 +246,21 @@ int main(int argc, char **argv) {
 
     /* Banded == plain, bit for bit. */
     const scene smoke = {"smoke+vorticity", false, false, false, DG_FLUID2D_ADVECT_SEMI_LAGRANGIAN,
-                         DG_FLUID2D_PRESSURE_JACOBI, 0.4f, 20};
+                         DG_FLUID2D_PRESSURE_JACOBI, 0.4f, 20, false};
     const scene obst = {"obstacles+odd sweeps", true, false, false, DG_FLUID2D_ADVECT_SEMI_LAGRANGIAN,
-                        DG_FLUID2D_PRESSURE_JACOBI, 0.0f, 7};
+                        DG_FLUID2D_PRESSURE_JACOBI, 0.0f, 7, false};
     const scene fire = {"fire+maccormack", false, false, true, DG_FLUID2D_ADVECT_MACCORMACK, DG_FLUID2D_PRESSURE_JACOBI,
-                        0.2f, 20};
+                        0.2f, 20, false};
+    const scene shown = {"obstacles+fire, rendered", true, false, true, DG_FLUID2D_ADVECT_SEMI_LAGRANGIAN,
+                         DG_FLUID2D_PRESSURE_JACOBI, 0.2f, 20, true};
     const scene mg = {"multigrid", true, false, false, DG_FLUID2D_ADVECT_SEMI_LAGRANGIAN, DG_FLUID2D_PRESSURE_MULTIGRID,
-                      0.0f, 2};
+                      0.0f, 2, false};
     const scene mesh = {"mesh", false, true, false, DG_FLUID2D_ADVECT_SEMI_LAGRANGIAN, DG_FLUID2D_PRESSURE_JACOBI, 0.0f,
-                        20};
+                        20, false};
     compare_layouts(ctx, 64, 64, 2, own, &smoke);
     compare_layouts(ctx, 64, 64, 2, own, &fire);
     compare_layouts(ctx, 64, 64, 2, own, &mesh);
+    compare_layouts(ctx, 64, 64, 2, own, &shown);
     compare_layouts(ctx, 32, 32, 8, own, &smoke); /* bands of 4 rows: narrower than the stencils */
     compare_layouts(ctx, 48, 40, 4, own, &obst);
     compare_layouts(ctx, 64, 64, 4, own, &mg);
