@@ -89,6 +89,15 @@ dg_material dgs_reference_material(void) {
 
 dg_mat4 dgs_reference_model(const dgs_params *p) { return dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f); }
 
+dg_draw_desc dgs_reference_draw(const dg_mesh *suzanne, const dg_material *m, const dgs_params *p) {
+    dg_draw_desc d;
+    memset(&d, 0, sizeof d);
+    d.mesh = suzanne;
+    d.material = m;
+    d.model = dgs_reference_model(p);
+    return d;
+}
+
 int dgs_mkdirs(const char *path) {
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s", path);

@@ -95,5 +95,8 @@ void dgs_reference_camera(dg_context *ctx, const dgs_params *p);
 dg_result dgs_reference_light(dg_context *ctx);
 dg_material dgs_reference_material(void);
 dg_mat4 dgs_reference_model(const dgs_params *p);
+/* The reference draw of `suzanne` in material *m (which must outlive the
+ * draw) at her turn at p->time; effects add their fields to it. */
+dg_draw_desc dgs_reference_draw(const dg_mesh *suzanne, const dg_material *m, const dgs_params *p);
 
 #endif

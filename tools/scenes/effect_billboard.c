@@ -107,11 +107,7 @@ static void set_light(dg_context *ctx) { dgs_reference_light(ctx); }
 
 static dg_result draw_suzanne(dg_context *ctx, const dg_mesh *suzanne, const dgs_params *p) {
     dg_material m = dgs_reference_material();
-    dg_draw_desc d;
-    memset(&d, 0, sizeof d);
-    d.mesh = suzanne;
-    d.material = &m;
-    d.model = dgs_reference_model(p);
+    dg_draw_desc d = dgs_reference_draw(suzanne, &m, p);
     return dg_draw(ctx, &d);
 }
 

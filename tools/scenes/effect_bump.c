@@ -187,11 +187,7 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
     light.ambient = dg_v3(0.15f, 0.15f, 0.18f);
     dg_result r = dg_set_light(ctx, &light);
     dg_material m = dgs_reference_material();
-    dg_draw_desc d;
-    memset(&d, 0, sizeof d);
-    d.mesh = s->suzanne;
-    d.material = &m;
-    d.model = dgs_reference_model(p);
+    dg_draw_desc d = dgs_reference_draw(s->suzanne, &m, p);
     d.bump = DGS_IS_BASELINE(p) ? NULL : s->bump;
     if (r == DG_OK) r = dg_draw(ctx, &d);
     return r;

@@ -106,12 +106,8 @@ static dg_result static_draw(dg_context *ctx, static_state *s, const dgs_params 
     dgs_reference_camera(ctx, p);
     set_light(ctx);
     dg_material m = chrome();
-    dg_draw_desc d;
-    memset(&d, 0, sizeof d);
-    d.mesh = s->suzanne;
-    d.material = &m;
+    dg_draw_desc d = dgs_reference_draw(s->suzanne, &m, p);
     d.envmap = s->env;
-    d.model = dgs_reference_model(p);
     return dg_draw(ctx, &d);
 }
 

@@ -96,11 +96,7 @@ static dg_result fog_suzanne(dg_context *ctx, void *state, const dgs_params *p) 
     fog.end = 4.6f;
     dg_result r = DGS_IS_BASELINE(p) ? dg_set_fog(ctx, NULL) : dg_set_fog(ctx, &fog);
     dg_material m = dgs_reference_material();
-    dg_draw_desc d;
-    memset(&d, 0, sizeof d);
-    d.mesh = s->suzanne;
-    d.material = &m;
-    d.model = dgs_reference_model(p);
+    dg_draw_desc d = dgs_reference_draw(s->suzanne, &m, p);
     if (r == DG_OK) r = dg_draw(ctx, &d);
     dg_set_fog(ctx, NULL);
     return r;

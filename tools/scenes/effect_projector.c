@@ -133,11 +133,7 @@ static dg_result frame_suzanne(dg_context *ctx, void *state, const dgs_params *p
     dgs_reference_camera(ctx, p);
     dgs_reference_light(ctx);
     dg_material m = dgs_reference_material();
-    dg_draw_desc d;
-    memset(&d, 0, sizeof d);
-    d.mesh = s->suzanne;
-    d.material = &m;
-    d.model = dgs_reference_model(p);
+    dg_draw_desc d = dgs_reference_draw(s->suzanne, &m, p);
     d.projector = attached(s, p);
     return dg_draw(ctx, &d);
 }
