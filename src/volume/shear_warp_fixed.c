@@ -165,11 +165,6 @@ static void build_table(dgi_fixed_sw *f, const dg_transfer_function *tf, double 
     }
 }
 
-static inline uint8_t to_byte(float v) {
-    v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
-    return (uint8_t)(v * 255.0f + 0.5f);
-}
-
 /* 8 bits with an ordered-dither threshold d in [0,1) instead of 0.5: the
  * rounding errors of neighbouring voxels cancel in the bilinear filter and
  * across slices, so the average is kept, thin smoke below 1/255 per slice
