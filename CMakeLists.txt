@@ -101,6 +101,14 @@ function(dmgl_configure_target tgt)
     $<$<BOOL:${DMGL_WITH_MODELS}>:DMGL_HAVE_MODELS=1>
     $<$<BOOL:${DMGL_WITH_GLFW}>:DMGL_HAVE_GLFW=1>
     $<$<OR:$<CONFIG:Debug>,$<BOOL:${DMGL_GL_CHECKS}>>:DMGL_GL_CHECKS=1>)
+  # Where dg_asset_dir() looks (after $DMGL_ASSET_DIR): the source tree's
+  # assets/, then the install tree's; the web page preloads them at /assets.
+  if(EMSCRIPTEN)
+    target_compile_definitions(${tgt} PRIVATE DMGL_SOURCE_ASSET_DIR="/assets" DMGL_INSTALL_ASSET_DIR="/assets")
+  else()
+    target_compile_definitions(${tgt} PRIVATE DMGL_SOURCE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
+      DMGL_INSTALL_ASSET_DIR="${CMAKE_INSTALL_FULL_DATADIR}/dmgl")
+  endif()
   if(EMSCRIPTEN)
     target_include_directories(${tgt} PRIVATE ${DMGL_STB_INCLUDE_DIR})
   else()
@@ -115,7 +123,7 @@ function(dmgl_configure_target tgt)
       target_link_libraries(${tgt} PRIVATE PkgConfig::GLFW)
     endif()
   endif()
-  target_link_libraries(${tgt} PRIVATE Threads::Threads m)
+  target_link_libraries(${tgt} PRIVATE Threads::Threads m ${CMAKE_DL_LIBS})
   set_target_properties(${tgt} PROPERTIES C_VISIBILITY_PRESET hidden OUTPUT_NAME dmgl)
 endfunction()
 
@@ -155,6 +163,7 @@ install(TARGETS dmgl dmgl_static EXPORT dmglTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/dmgl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dmgl)
 install(EXPORT dmglTargets NAMESPACE dmgl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmgl)
 configure_package_config_file(cmake/dmglConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dmglConfig.cmake

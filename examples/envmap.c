@@ -11,11 +11,12 @@ int main(int argc, char **argv) {
     dg_context *ctx;
     if (dg_context_create(&cd, &ctx) != DG_OK) return fprintf(stderr, "%s\n", dg_last_error()), 1;
 
+    char path[1024]; /* DMGL's own copy of the model, found from any working directory */
     dg_mesh_data data;
-    if (dg_model_load("../shared/models/suzanne.obj", &(dg_model_load_desc){.center_and_scale = true}, &data) == DG_OK)
-        dg_mesh_data_transform(&data, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4)); /* she looks 45 degrees down */
-    else
-        dg_mesh_data_sphere(1.0f, 48, 32, &data); /* no model: a sphere will do */
+    if (dg_asset_path("models/suzanne.obj", path, sizeof path) != DG_OK ||
+        dg_model_load(path, &(dg_model_load_desc){.center_and_scale = true}, &data) != DG_OK)
+        return fprintf(stderr, "%s\n", dg_last_error()), 1;
+    dg_mesh_data_transform(&data, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4)); /* she looks 45 degrees down */
     dg_mesh *mesh;
     dg_mesh_create(ctx, &data, &mesh);
     dg_mesh_data_free(&data);

@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
-./build/tools/dmgl-gallery --out out/gallery --shared "$(pwd)/../shared" "$@"
+./build/tools/dmgl-gallery --out out/gallery "$@"
 echo "open out/gallery/index.html"

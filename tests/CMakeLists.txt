@@ -1,7 +1,6 @@
 # Test suite. Rendering tests run once per profile and carry its label
 # (es1, es2, es3); pure CPU tests carry the label cpu.
 set(DMGL_TEST_OUT ${CMAKE_BINARY_DIR}/test-out)
-set(DMGL_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "Shared test data (models)")
 file(MAKE_DIRECTORY ${DMGL_TEST_OUT})
 
 add_library(dmgl_testlib STATIC common/dgtest.c)
@@ -30,7 +29,7 @@ function(dmgl_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set(env "DMGL_TEST_OUT=${DMGL_TEST_OUT}" "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}"
+  set(env "DMGL_TEST_OUT=${DMGL_TEST_OUT}"
           "DMGL_REFERENCE_DIR=${PROJECT_SOURCE_DIR}/tests/reference" "DMGL_LOG=off")
   if(T_PROFILES)
     foreach(p ${T_PROFILES})

@@ -9,7 +9,6 @@ target_link_options(dmgl-web PRIVATE
   -sEXPORTED_FUNCTIONS=_main,_dgw_select_scene,_dgw_set_push_mode,_dgw_set_fire
   -sEXPORTED_RUNTIME_METHODS=ccall -sMINIFY_HTML=0
   --shell-file ${CMAKE_CURRENT_SOURCE_DIR}/shell.html)
-# Suzanne rides along in the page's virtual file system (read by the OBJ reader).
-if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/models/suzanne.obj)
-  target_link_options(dmgl-web PRIVATE --preload-file ${PROJECT_SOURCE_DIR}/../shared/models/suzanne.obj@/shared/models/suzanne.obj)
-endif()
+# Suzanne rides along in the page's virtual file system at /assets, where
+# dg_asset_dir() looks on the web (read by the OBJ reader).
+target_link_options(dmgl-web PRIVATE --preload-file ${PROJECT_SOURCE_DIR}/assets/models/suzanne.obj@/assets/models/suzanne.obj)

@@ -295,7 +295,6 @@ int main(void) {
     g.params.height = g.height;
     g.params.dt = 1.0f / 60.0f;
     g.params.frame_count = 1 << 30;
-    g.params.shared_dir = "/shared";
     g.params.controls = &g.controls;
     dgs_register_all();
     install_input();

@@ -66,6 +66,18 @@ DG_API void dg_set_log_callback(dg_log_fn fn, void *user, dg_log_level min_level
 /** Library version string, e.g. "0.1.0". */
 DG_API const char *dg_version(void);
 
+/** Folder of DMGL's own assets (models/suzanne.obj, ...), found whatever the
+ *  working directory: $DMGL_ASSET_DIR when set, else share/dmgl beside the
+ *  installed library (<prefix>/lib/../share/dmgl, wherever the prefix is),
+ *  else the source tree's assets/ (a build-tree library), else the
+ *  configured <prefix>/share/dmgl. Never NULL. */
+DG_API const char *dg_asset_dir(void);
+/** Full path of the asset `relative` (e.g. "models/suzanne.obj") in out.
+ *  DG_ERR_IO when the file is not there (the message names the folders
+ *  tried), DG_ERR_INVALID_ARGUMENT for NULL, empty, absolute or ".." paths
+ *  or a buffer too small. */
+DG_API dg_result dg_asset_path(const char *relative, char *out, size_t out_size);
+
 #ifdef __cplusplus
 }
 #endif

@@ -57,7 +57,13 @@ static const char *join(const char *env, const char *fallback, const char *rel) 
     return buf[which];
 }
 
-const char *dgt_shared_path(const char *rel) { return join("DMGL_SHARED_DIR", "../shared", rel); }
+const char *dgt_asset_path(const char *rel) {
+    static char buf[2][4096];
+    static int which;
+    which ^= 1;
+    snprintf(buf[which], sizeof buf[which], "%s/%s", dg_asset_dir(), rel);
+    return buf[which];
+}
 const char *dgt_reference_path(const char *rel) { return join("DMGL_REFERENCE_DIR", "tests/reference", rel); }
 
 /* ---- GL helpers ---------------------------------------------------------- */

@@ -26,8 +26,9 @@ const char *dgt_profile_name(void);
 void dgt_record(int ok, const char *file, int line, const char *fmt, ...);
 /* Directory for test output (DMGL_TEST_OUT, default "test-out"). */
 const char *dgt_out_dir(void);
-/* Path of a file in ../shared (DMGL_SHARED_DIR), in a static buffer. */
-const char *dgt_shared_path(const char *relative);
+/* Path of one of DMGL's assets (dg_asset_dir(), e.g. "models/suzanne.obj"),
+ * in a static buffer (two alternate, so two may be used in one call). */
+const char *dgt_asset_path(const char *relative);
 /* Path of a reference image (DMGL_REFERENCE_DIR), in a static buffer. */
 const char *dgt_reference_path(const char *relative);
 

@@ -1,4 +1,5 @@
 dmgl_test(test_math SOURCES test_math.c)
+dmgl_test(test_assets SOURCES test_assets.c)
 dmgl_test(test_context SOURCES test_context.c PROFILES ${DMGL_ALL_PROFILES})
 dmgl_test(test_lit SOURCES test_lit.c PROFILES ${DMGL_ALL_PROFILES})
 dmgl_test(test_resources SOURCES test_resources.c PROFILES ${DMGL_ALL_PROFILES})
@@ -23,5 +24,5 @@ if(NOT EMSCRIPTEN)
   add_test(NAME test_obj_reader COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_obj_reader.sh $<TARGET_FILE:test_obj_reader>
                                         ${DMGL_TEST_OUT}/obj_reader)
   set_tests_properties(test_obj_reader PROPERTIES LABELS "cpu" TIMEOUT 120
-    ENVIRONMENT "DMGL_TEST_OUT=${DMGL_TEST_OUT};DMGL_SHARED_DIR=${DMGL_SHARED_DIR};DMGL_LOG=off")
+    ENVIRONMENT "DMGL_TEST_OUT=${DMGL_TEST_OUT};DMGL_LOG=off")
 endif()

@@ -52,7 +52,7 @@ static bool file_bounds(const char *path) {
 /* Everything checked under the current locale. */
 static void check_all(const char *label, dg_mesh_data *suzanne_out) {
     dg_mesh_data m;
-    const char *suz = dgt_shared_path("models/suzanne.obj");
+    const char *suz = dgt_asset_path("models/suzanne.obj");
     dg_result r = dg_model_load(suz, NULL, &m);
     DGT_CHECK_MSG(r == DG_OK, "%s: Suzanne: %s", label, dg_last_error());
     if (r == DG_OK) {
@@ -91,7 +91,7 @@ int main(int argc, char **argv) {
     dg_mesh_data c_suz, de_suz;
     memset(&c_suz, 0, sizeof c_suz);
     memset(&de_suz, 0, sizeof de_suz);
-    DGT_CHECK(file_bounds(dgt_shared_path("models/suzanne.obj")));
+    DGT_CHECK(file_bounds(dgt_asset_path("models/suzanne.obj")));
     check_all("C locale", &c_suz);
     const char *loc = setlocale(LC_ALL, "de_DE.UTF-8");
     DGT_CHECK_MSG(loc != NULL, "the de_DE.UTF-8 locale is missing (test_obj_reader.sh builds it with localedef; "

@@ -26,7 +26,6 @@ int main(int argc, char **argv) {
         p.height = 120;
         p.frame_count = 1;
         p.dt = 1.0f / 30;
-        p.shared_dir = getenv("DMGL_SHARED_DIR");
         void *state = calloc(1, s->state_size ? s->state_size : 1);
         dg_context_bind_default(ctx);
         DGT_CHECK_OK(s->init(ctx, state, &p));

@@ -177,7 +177,7 @@ int main(int argc, char **argv) {
         dg_model_load_desc ld;
         memset(&ld, 0, sizeof ld);
         ld.center_and_scale = true;
-        DGT_CHECK_OK(dg_model_load(dgt_shared_path("models/suzanne.obj"), &ld, &m));
+        DGT_CHECK_OK(dg_model_load(dgt_asset_path("models/suzanne.obj"), &ld, &m));
         DGT_CHECK_MSG(m.index_count / 3 == 3872, "Suzanne has %u triangles", m.index_count / 3);
         float rmax = 0;
         for (uint32_t i = 0; i < m.vertex_count; ++i)
@@ -190,11 +190,11 @@ int main(int argc, char **argv) {
         dg_mesh_destroy(gm);
         dg_mesh_data_free(&m);
         if (dg_model_loading_available()) {
-            DGT_CHECK_OK(dg_model_load(dgt_shared_path("models/suzanne.glb"), NULL, &m));
+            DGT_CHECK_OK(dg_model_load(dgt_asset_path("models/suzanne.glb"), NULL, &m));
             DGT_CHECK(m.index_count / 3 == 3872);
             dg_mesh_data_free(&m);
         } else {
-            DGT_CHECK_ERR(dg_model_load(dgt_shared_path("models/suzanne.glb"), NULL, &m), DG_ERR_UNSUPPORTED);
+            DGT_CHECK_ERR(dg_model_load(dgt_asset_path("models/suzanne.glb"), NULL, &m), DG_ERR_UNSUPPORTED);
         }
     }
     dg_context_destroy(ctx);

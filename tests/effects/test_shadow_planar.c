@@ -591,7 +591,7 @@ int main(int argc, char **argv) {
     {
         dg_mesh_data sm;
         dg_model_load_desc ld = {.center_and_scale = true};
-        if (dg_model_load(dgt_shared_path("models/suzanne.obj"), &ld, &sm) == DG_OK) {
+        if (dg_model_load(dgt_asset_path("models/suzanne.obj"), &ld, &sm) == DG_OK) {
             dg_mesh *suzanne = make_mesh(ctx, &sm);
             dg_mat4 model = dg_mat4_mul(dg_mat4_translate(dg_v3(0, 1.2f, 0)), dg_mat4_rotate(dg_v3(1, 0, 0), -0.785f));
             dg_light ls[4];
@@ -643,7 +643,7 @@ int main(int argc, char **argv) {
             printf("Suzanne as a closed caster: at most %d of %d shadow pixels differ\n", worst, shadowed);
             dg_mesh_destroy(suzanne);
         } else {
-            DGT_CHECK_MSG(0, "the shared Suzanne (%s) is missing", dgt_shared_path("models/suzanne.obj"));
+            DGT_CHECK_MSG(0, "the shared Suzanne (%s) is missing", dgt_asset_path("models/suzanne.obj"));
         }
     }
 

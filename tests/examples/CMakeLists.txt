@@ -6,14 +6,17 @@
 if(DMGL_BUILD_EXAMPLES)
   add_executable(check_example_image check_example_image.c)
   target_link_libraries(check_example_image PRIVATE dmgl_static m)
+  # Run from a folder with nothing in it: examples find their model wherever they start.
+  set(cwd ${CMAKE_BINARY_DIR}/test-out/examples-cwd)
+  file(MAKE_DIRECTORY ${cwd})
   foreach(tgt ${DMGL_EXAMPLE_TARGETS})
     foreach(p ${DMGL_ALL_PROFILES})
       set(png ${CMAKE_BINARY_DIR}/test-out/${tgt}.${p}.png)
       add_test(NAME ${tgt}.${p}
                COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_example.sh $<TARGET_FILE:${tgt}> ${p} ${png}
                        $<TARGET_FILE:check_example_image>
-               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # examples find ../shared from the repository root
-      set_tests_properties(${tgt}.${p} PROPERTIES LABELS "${p}" TIMEOUT 120 ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
+               WORKING_DIRECTORY ${cwd})
+      set_tests_properties(${tgt}.${p} PROPERTIES LABELS "${p}" TIMEOUT 120)
     endforeach()
   endforeach()
 endif()

@@ -344,7 +344,7 @@ static void test_mesh(void) {
 
     /* An open model (Suzanne has holes): solid cells stay within its bounds,
      * so no parity ray runs off across the grid. */
-    const char *path = dgt_shared_path("models/suzanne.obj");
+    const char *path = dgt_asset_path("models/suzanne.obj");
     dg_mesh_data monkey;
     memset(&monkey, 0, sizeof monkey);
     dg_model_load_desc ld;

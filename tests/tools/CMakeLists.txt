@@ -7,7 +7,7 @@ endif()
 # The benchmark runs every suite and writes its rows, tables and plots.
 if(TARGET dmgl-bench)
   add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh $<TARGET_FILE:dmgl-bench>
-                                   ${CMAKE_BINARY_DIR}/test-bench ${DMGL_SHARED_DIR})
+                                   ${CMAKE_BINARY_DIR}/test-bench)
   set_tests_properties(test_bench PROPERTIES LABELS "es1;es2;es3" TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
@@ -26,8 +26,7 @@ if(TARGET dmgl-viewer AND NOT DMGL_SANITIZE)
   add_test(NAME test_viewer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.sh $<TARGET_FILE:dmgl-viewer>
                    ${CMAKE_BINARY_DIR}/test-out/viewer $<TARGET_FILE:check_viewer_shots>)
-  set_tests_properties(test_viewer PROPERTIES LABELS "es3" TIMEOUT 120 RUN_SERIAL TRUE
-    ENVIRONMENT "DMGL_SHARED_DIR=${DMGL_SHARED_DIR}")
+  set_tests_properties(test_viewer PROPERTIES LABELS "es3" TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
 
 # The web build (Emscripten) in headless Chromium, WebGL 1 and WebGL 2.

@@ -1,9 +1,29 @@
 /* A program built outside the DMGL tree against the installed package. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <dmgl/dmgl.h>
+#include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-int main(void) {
+/* With an install prefix as argument: the installed library finds the
+ * installed assets (share/dmgl beside it), not the source tree's. */
+static int assets_installed(const char *prefix) {
+    char want[PATH_MAX], got[PATH_MAX], expected[PATH_MAX + 16], model[PATH_MAX];
+    snprintf(expected, sizeof expected, "%s/share/dmgl", prefix);
+    if (!realpath(expected, want) || !realpath(dg_asset_dir(), got) || strcmp(want, got)) {
+        fprintf(stderr, "assets: dg_asset_dir() is %s, expected %s\n", dg_asset_dir(), expected);
+        return 0;
+    }
+    if (dg_asset_path("models/suzanne.obj", model, sizeof model) != DG_OK) {
+        fprintf(stderr, "assets: %s\n", dg_last_error());
+        return 0;
+    }
+    return 1;
+}
+
+int main(int argc, char **argv) {
+    if (argc > 1 && !assets_installed(argv[1])) return 1;
     dg_context *ctx = NULL;
     dg_context_desc cd;
     memset(&cd, 0, sizeof cd);

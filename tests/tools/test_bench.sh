@@ -4,9 +4,9 @@
 # values, the classic fluid2d table, the per-pass table and the plots.
 # A smoke run: it checks that the numbers exist, never what they are.
 set -euo pipefail
-bench="$1"; out="$2"; shared="$3"
+bench="$1"; out="$2"
 rm -rf "$out"; mkdir -p "$out"
-"$bench" --quick --suite effects --case fog_suzanne --suite fluid2d --suite volume --shared "$shared" \
+"$bench" --quick --suite effects --case fog_suzanne --suite fluid2d --suite volume \
   --out "$out" --csv "$out/results.csv" > "$out/stdout.md" 2> "$out/stderr.log" ||
   { echo "dmgl-bench failed:"; tail -20 "$out/stderr.log"; exit 1; }
 fail=0 total=0

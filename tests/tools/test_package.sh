@@ -10,10 +10,12 @@ ls "$work"/prefix/lib*/libdmgl.so* >/dev/null
 ls "$work"/prefix/lib*/libdmgl.a >/dev/null
 cmake -S "$src_dir/package" -B "$work/cmake-app" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/cmake-app" >/dev/null
-LD_LIBRARY_PATH="$(echo "$work"/prefix/lib*)" "$work/cmake-app/outside_app"
+test -f "$work/prefix/share/dmgl/models/suzanne.obj"
+test -f "$work/prefix/share/dmgl/NOTICE.md"
+LD_LIBRARY_PATH="$(echo "$work"/prefix/lib*)" "$work/cmake-app/outside_app" "$work/prefix"
 export PKG_CONFIG_PATH="$(echo "$work"/prefix/lib*)/pkgconfig"
 cc -std=c11 -o "$work/pc-app" "$src_dir/outside_app.c" $(pkg-config --cflags --libs dmgl)
-LD_LIBRARY_PATH="$(echo "$work"/prefix/lib*)" "$work/pc-app"
+LD_LIBRARY_PATH="$(echo "$work"/prefix/lib*)" "$work/pc-app" "$work/prefix"
 # static linking through pkg-config's private requirements
 cc -std=c11 -o "$work/pc-app-static" "$src_dir/outside_app.c" $(pkg-config --cflags dmgl) \
    "$(echo "$work"/prefix/lib*)/libdmgl.a" $(pkg-config --libs --static dmgl | sed 's/-ldmgl//')

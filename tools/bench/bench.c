@@ -41,7 +41,7 @@ typedef struct ctx_entry {
 struct dgb_bench {
     bool quick;
     int frames, warmup;
-    const char *shared, *out, *only;
+    const char *assets, *out, *only; /* assets: NULL = dg_asset_dir() */
     int profile_mask; /* --profile: 1 << (profile - DG_PROFILE_ES1); 0 = all */
     int only_w, only_h; /* --size; 0 = the suite's sizes */
     row *rows;
@@ -59,7 +59,7 @@ bool dgb_wants_profile(const dgb_bench *b, dg_profile p) {
 }
 bool dgb_wants_size(const dgb_bench *b, int w, int h) { return !b->only_w || (b->only_w == w && b->only_h == h); }
 int dgb_warmup(const dgb_bench *b) { return b->warmup; }
-const char *dgb_shared_dir(const dgb_bench *b) { return b->shared; }
+const char *dgb_asset_dir(const dgb_bench *b) { return b->assets; }
 const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
 
 void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char *backend, const char *metric,
@@ -159,7 +159,7 @@ static bool timed_init(dgb_bench *b, dg_context *ctx, timed_scene *ts, const dgs
     ts->p.width = w;
     ts->p.height = h;
     ts->p.dt = 1.0f / 30.0f;
-    ts->p.shared_dir = b->shared;
+    ts->p.asset_dir = b->assets;
     ts->p.arg = arg;
     ts->p.frame_count = frame_count;
     ts->state = s->state_size ? calloc(1, s->state_size) : NULL;
@@ -241,14 +241,14 @@ static void usage(FILE *f) {
                "              one scene named TEXT exactly)\n"
                "  --profile P effects suite: only profile P (es1, es2, es3; may repeat)\n"
                "  --size WxH  effects suite: only that frame size (320x240 or 1280x720)\n"
-               "  --shared D  shared data folder with models/ (default ../shared)\n");
+               "  --assets D  folder with models/ (default: DMGL's own, dg_asset_dir())\n");
 }
 
 int main(int argc, char **argv) {
     dgb_bench b;
     memset(&b, 0, sizeof b);
     b.out = "out/bench";
-    b.shared = getenv("DMGL_SHARED_DIR") ? getenv("DMGL_SHARED_DIR") : "../shared";
+    b.assets = NULL;
     const char *csv = NULL, *suites[16];
     int nsuites = 0, frames = 0;
     for (int i = 1; i < argc; ++i) {
@@ -259,7 +259,7 @@ int main(int argc, char **argv) {
         } else if (!strcmp(a, "--suite") && i + 1 < argc && nsuites < 16) suites[nsuites++] = argv[++i];
         else if (!strcmp(a, "--csv") && i + 1 < argc) csv = argv[++i];
         else if (!strcmp(a, "--out") && i + 1 < argc) b.out = argv[++i];
-        else if (!strcmp(a, "--shared") && i + 1 < argc) b.shared = argv[++i];
+        else if (!strcmp(a, "--assets") && i + 1 < argc) b.assets = argv[++i];
         else if (!strcmp(a, "--quick")) b.quick = true;
         else if (!strcmp(a, "--case") && i + 1 < argc) b.only = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) frames = atoi(argv[++i]);

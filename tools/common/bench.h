@@ -16,7 +16,7 @@ bool dgb_wants_profile(const dgb_bench *b, dg_profile p); /* --profile filter */
 bool dgb_wants_size(const dgb_bench *b, int w, int h);    /* --size filter */
 int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm-up) */
 int dgb_warmup(const dgb_bench *b);
-const char *dgb_shared_dir(const dgb_bench *b);
+const char *dgb_asset_dir(const dgb_bench *b);
 const char *dgb_out_dir(const dgb_bench *b);   /* where plots go (default out/bench) */
 
 /* Add one result row. backend: "es1", "es2", "es3" or "cpu". */

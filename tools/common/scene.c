@@ -38,19 +38,20 @@ unsigned dgs_profile_bit(dg_profile p) {
 
 dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out) {
     char path[4096];
-    snprintf(path, sizeof path, "%s/models/suzanne.obj", p && p->shared_dir ? p->shared_dir : "../shared");
+    dg_result r;
+    if (p && p->asset_dir) {
+        snprintf(path, sizeof path, "%s/models/suzanne.obj", p->asset_dir);
+    } else if ((r = dg_asset_path("models/suzanne.obj", path, sizeof path)) != DG_OK) {
+        return r;
+    }
     dg_model_load_desc d;
     memset(&d, 0, sizeof d);
     d.center_and_scale = true;
     dg_mesh_data md;
-    dg_result r = dg_model_load(path, &d, &md);
-    if (r != DG_OK) {
-        fprintf(stderr, "warning: Suzanne unavailable (%s): using a sphere\n", dg_last_error());
-        r = dg_mesh_data_sphere(1.0f, 48, 32, &md);
-        if (r != DG_OK) return r;
-    } else { /* the shared Suzanne looks 45 degrees down: turn her to face +Z, up +Y */
-        r = dg_mesh_data_transform(&md, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4));
-    }
+    r = dg_model_load(path, &d, &md);
+    if (r != DG_OK) return r; /* a scene without its subject is a failure, not a sphere */
+    /* The model looks 45 degrees down: turn her to face +Z, up +Y. */
+    r = dg_mesh_data_transform(&md, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4));
     if (r == DG_OK) r = dg_mesh_create(ctx, &md, out);
     dg_mesh_data_free(&md);
     return r;

@@ -46,7 +46,7 @@ typedef struct dgs_params {
     int frame_count;     /* frames the caller will render                  */
     float time;          /* seconds of scene time at this frame            */
     float dt;            /* scene seconds per frame (1/30 by default)      */
-    const char *shared_dir; /* ../shared, for models                      */
+    const char *asset_dir;  /* folder with models/; NULL: dg_asset_dir()    */
     const char *arg;     /* optional case argument (bench variants), may be NULL;
                             DGS_ARG_BASELINE asks for the same scene with its
                             effect turned off, the reference of the bench ratio */
@@ -78,8 +78,8 @@ void dgs_register_all(void);
 unsigned dgs_profile_bit(dg_profile profile);
 
 /* Helpers most scenes need. */
-/* Suzanne from shared/models (suzanne.obj), centred, unit radius; falls back
- * to a sphere (with a warning) when models are unavailable. */
+/* Suzanne (models/suzanne.obj in p->asset_dir, or in dg_asset_dir() when
+ * that is NULL), centred, unit radius; an error when the model is missing. */
 dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out);
 /* mkdir -p; 0 on success. */
 int dgs_mkdirs(const char *path);

@@ -23,14 +23,14 @@ typedef struct result {
 
 static void usage(FILE *f) {
     fprintf(f, "usage: dmgl-gallery [--out DIR] [--profile es1|es2|es3]... [--scene NAME]...\n"
-               "                    [--size WxH] [--frames N] [--shared DIR] [--list]\n"
+               "                    [--size WxH] [--frames N] [--assets DIR] [--list]\n"
                "Renders every scene on every profile into DIR (default out/gallery) as PNGs,\n"
                "animated PNGs for animated scenes, and index.html; prints frame times.\n"
                "  --profile P   only these profiles (repeatable; default: all available)\n"
                "  --scene NAME  only these scenes (repeatable)\n"
                "  --size WxH    output size (default 480x360)\n"
                "  --frames N    override the number of frames of animated scenes\n"
-               "  --shared DIR  shared data folder with models/ (default ../shared)\n"
+               "  --assets DIR  folder with models/ (default: DMGL's own, dg_asset_dir())\n"
                "  --list        list the scenes and exit\n");
 }
 
@@ -42,13 +42,13 @@ static bool selected(const char *name, char **list, int n) {
 }
 
 static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, const char *out, int w, int h,
-                      int frames_override, const char *shared, result *res) {
+                      int frames_override, const char *assets, result *res) {
     dgs_params p;
     memset(&p, 0, sizeof p);
     p.width = w;
     p.height = h;
     p.dt = 1.0f / 30.0f;
-    p.shared_dir = shared;
+    p.asset_dir = assets;
     p.frame_count = s->gallery_frames > 0 ? s->gallery_frames : 1;
     if (frames_override > 0 && p.frame_count > 1) p.frame_count = frames_override;
     void *state = s->state_size ? calloc(1, s->state_size) : NULL;
@@ -122,8 +122,7 @@ static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, co
 }
 
 int main(int argc, char **argv) {
-    const char *out = "out/gallery", *shared = getenv("DMGL_SHARED_DIR");
-    if (!shared) shared = "../shared";
+    const char *out = "out/gallery", *assets = NULL;
     char *profiles[8], *scenes[64];
     int nprof = 0, nscenes = 0, w = 480, h = 360, frames_override = 0;
     bool list = false;
@@ -135,7 +134,7 @@ int main(int argc, char **argv) {
         } else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(a, "--profile") && i + 1 < argc && nprof < 8) profiles[nprof++] = argv[++i];
         else if (!strcmp(a, "--scene") && i + 1 < argc && nscenes < 64) scenes[nscenes++] = argv[++i];
-        else if (!strcmp(a, "--shared") && i + 1 < argc) shared = argv[++i];
+        else if (!strcmp(a, "--assets") && i + 1 < argc) assets = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) frames_override = atoi(argv[++i]);
         else if (!strcmp(a, "--size") && i + 1 < argc) {
             if (sscanf(argv[++i], "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0 || w > 8192 || h > 8192) {
@@ -209,7 +208,7 @@ int main(int argc, char **argv) {
             ++done;
             if (!(s->profiles & dgs_profile_bit(plist[pi]))) continue;
             fprintf(stderr, "[%3d/%3d] %s %s ...\n", done, todo, pname, s->name);
-            run_scene(ctx, s, pname, out, w, h, frames_override, shared, r);
+            run_scene(ctx, s, pname, out, w, h, frames_override, assets, r);
             if (r->failed) {
                 ++failures;
                 fprintf(stderr, "          FAILED: %s\n", r->error);

@@ -44,7 +44,7 @@ static viewer g_v;
 
 static void usage(FILE *f) {
     fprintf(f, "usage: dmgl-viewer [--scene NAME] [--profile es1|es2|es3] [--size WxH] [--frames N]\n"
-               "                   [--screenshot-dir DIR] [--shared DIR] [--paused]\n"
+               "                   [--screenshot-dir DIR] [--assets DIR] [--paused]\n"
                "keys: N/B next/previous scene, 1/2/3 profile es1/es2/es3, arrows or left-drag orbit,\n"
                "      scroll or +/- zoom, right-drag push smoke, F (hold) add fire,\n"
                "      I/K pressure iterations +/-, G grid size, S solver (Jacobi/multigrid),\n"
@@ -261,7 +261,7 @@ int main(int argc, char **argv) {
     v->height = 600;
     v->shot_dir = ".";
     v->params.dt = 1.0f / 60.0f;
-    v->params.shared_dir = getenv("DMGL_SHARED_DIR") ? getenv("DMGL_SHARED_DIR") : "../shared";
+    v->params.asset_dir = NULL;
     v->params.controls = &v->controls;
     const char *scene = NULL;
     long max_frames = -1;
@@ -280,7 +280,7 @@ int main(int argc, char **argv) {
         } else if (!strcmp(argv[i], "--frames") && i + 1 < argc) max_frames = atol(argv[++i]);
         else if (!strcmp(argv[i], "--screenshot-dir") && i + 1 < argc) v->shot_dir = argv[++i];
         else if (!strcmp(argv[i], "--paused")) v->paused = true;
-        else if (!strcmp(argv[i], "--shared") && i + 1 < argc) v->params.shared_dir = argv[++i];
+        else if (!strcmp(argv[i], "--assets") && i + 1 < argc) v->params.asset_dir = argv[++i];
         else {
             fprintf(stderr, "dmgl-viewer: unknown argument %s\n", argv[i]);
             usage(stderr);
