@@ -1,4 +1,4 @@
-/* DMGL images in host memory: load/save PNG and JPEG, procedural images,
+/* DMGL images in host memory: load PNG and JPEG, save PNG, procedural images,
  * comparison with tolerances. GL-free.
  */
 #ifndef DMGL_IMAGE_H
@@ -18,9 +18,23 @@ typedef struct dg_image {
 
 DG_API dg_result dg_image_alloc(int width, int height, int channels, dg_image *out);
 DG_API void dg_image_free(dg_image *img);
-/** Load PNG, JPEG, BMP, TGA... as `channels` channels (0: as stored). */
+/** Load a PNG or JPEG file as `channels` channels (0, 1, 3 or 4; 0: as
+ *  stored, grey+alpha becomes RGBA). Other formats (BMP, TGA, GIF, PNM...)
+ *  are refused with DG_ERR_FORMAT naming the format found; truncated or
+ *  corrupt files give DG_ERR_FORMAT; an image whose header claims more
+ *  pixels than the pixel budget (or a side over 32768) is refused with
+ *  DG_ERR_UNSUPPORTED before anything is decoded or allocated. */
 DG_API dg_result dg_image_load(const char *path, int channels, dg_image *out);
+/** dg_image_load from `size` bytes in memory (the same checks). */
 DG_API dg_result dg_image_load_memory(const void *data, size_t size, int channels, dg_image *out);
+
+/** Default of the image pixel budget: 64 Mpixel (e.g. 8192x8192), 256 MiB
+ *  as RGBA. */
+#define DG_IMAGE_DEFAULT_PIXEL_BUDGET ((uint64_t)64 << 20)
+/** Largest width x height dg_image_load / dg_image_load_memory decode (for
+ *  every thread); 0 restores DG_IMAGE_DEFAULT_PIXEL_BUDGET. */
+DG_API void dg_set_image_pixel_budget(uint64_t max_pixels);
+DG_API uint64_t dg_image_pixel_budget(void);
 DG_API dg_result dg_image_save_png(const dg_image *img, const char *path);
 DG_API dg_result dg_image_copy(const dg_image *src, dg_image *out);
 /** Pointer to pixel (x, y), y from the top. */

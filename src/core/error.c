@@ -39,23 +39,38 @@ static const char *level_name(dg_log_level level) {
     }
 }
 
+/* Set while this thread runs the application's log callback: a callback may
+ * call DMGL, and a failure in there is recorded (dg_last_error) but not sent
+ * to the callback again, which would recurse without end. */
+static DGI_THREAD_LOCAL int g_in_callback;
+
 static void emit(dg_log_level level, const char *msg) {
     read_log_env();
     if (level < g_log_min) return;
-    if (g_log_fn) {
+    if (g_log_fn && !g_in_callback) {
+        g_in_callback = 1;
         g_log_fn(level, msg, g_log_user);
-    } else if (!g_log_off) {
+        g_in_callback = 0;
+    } else if (!g_log_fn && !g_log_off) {
         fprintf(stderr, "dmgl %s: %s\n", level_name(level), msg);
     }
 }
 
 dg_result dgi_fail(dg_result code, const char *fmt, ...) {
+    /* Formatted apart from g_last_message: the callback may raise errors of
+     * its own that overwrite it while it still reads `msg`. */
+    char msg[sizeof g_last_message];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(g_last_message, sizeof g_last_message, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    memcpy(g_last_message, msg, sizeof msg);
     g_last_code = code;
-    emit(DG_LOG_ERROR, g_last_message);
+    emit(DG_LOG_ERROR, msg);
+    if (!g_in_callback) { /* the error of this call is the last one, whatever the callback did */
+        memcpy(g_last_message, msg, sizeof msg);
+        g_last_code = code;
+    }
     return code;
 }
 

@@ -3,6 +3,7 @@
 #include "dmgl/image.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 #include <string.h>
@@ -16,7 +17,10 @@ dg_result dg_image_alloc(int w, int h, int c, dg_image *out) {
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_image_alloc: size %dx%d out of range 1..%d", w, h, DGI_MAX_IMAGE_DIM);
     if (c != 1 && c != 3 && c != 4)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_image_alloc: %d channels (1, 3 or 4 supported)", c);
-    out->pixels = dgi_calloc((size_t)w * (size_t)h, (size_t)c);
+    size_t count;
+    if (!dgi_size_mul_ok((size_t)w, (size_t)h, &count) || !dgi_size_mul_ok(count, (size_t)c, &count))
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_image_alloc: %dx%dx%d does not fit in memory here", w, h, c);
+    out->pixels = dgi_calloc(count, 1);
     if (!out->pixels) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_image_alloc: %dx%dx%d: out of memory", w, h, c);
     out->width = w;
     out->height = h;
@@ -30,63 +34,222 @@ void dg_image_free(dg_image *img) {
     memset(img, 0, sizeof *img);
 }
 
-static dg_result from_stb(unsigned char *data, int w, int h, int n, int want, const char *what, dg_image *out) {
-    if (!data) return dgi_fail(DG_ERR_FORMAT, "dg_image_load: %s: %s", what, stbi_failure_reason());
-    int c = want ? want : n;
+/* ---- loading: PNG and JPEG only --------------------------------------- */
+
+/* stb decodes a dozen formats and trusts their headers; DMGL promises PNG
+ * and JPEG, so everything else is refused by its magic bytes, and the two
+ * are walked here (chunks, markers) before stb sees them: truncated files,
+ * corrupt Huffman tables and images over the pixel budget never reach its
+ * allocator. */
+
+static uint64_t g_pixel_budget = DG_IMAGE_DEFAULT_PIXEL_BUDGET;
+
+void dg_set_image_pixel_budget(uint64_t max_pixels) {
+    g_pixel_budget = max_pixels ? max_pixels : DG_IMAGE_DEFAULT_PIXEL_BUDGET;
+}
+uint64_t dg_image_pixel_budget(void) { return g_pixel_budget; }
+
+static uint32_t be32(const uint8_t *p) { return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3]; }
+static uint32_t be16(const uint8_t *p) { return (uint32_t)p[0] << 8 | p[1]; }
+
+/* The format the magic bytes name, for the refusal message. */
+static const char *sniff_format(const uint8_t *d, size_t n) {
+    if (n >= 8 && !memcmp(d, "\x89PNG\r\n\x1a\n", 8)) return "PNG";
+    if (n >= 3 && d[0] == 0xFF && d[1] == 0xD8 && d[2] == 0xFF) return "JPEG";
+    if (n >= 4 && (!memcmp(d, "GIF8", 4))) return "GIF";
+    if (n >= 2 && d[0] == 'B' && d[1] == 'M') return "BMP";
+    if (n >= 4 && !memcmp(d, "8BPS", 4)) return "PSD";
+    if (n >= 4 && !memcmp(d, "\x53\x80\xF6\x34", 4)) return "Softimage PIC";
+    if (n >= 2 && d[0] == '#' && d[1] == '?') return "Radiance HDR";
+    if (n >= 2 && d[0] == 'P' && d[1] >= '1' && d[1] <= '7') return "PNM/PGM/PPM";
+    if (n >= 4 && !memcmp(d, "RIFF", 4)) return "RIFF (WebP?)";
+    if (n >= 4 && (!memcmp(d, "II*", 4) || !memcmp(d, "MM\0*", 4))) return "TIFF";
+    if (n >= 4 && !memcmp(d, "qoif", 4)) return "QOI";
+    return NULL;
+}
+
+/* Refuse an image over the budget from its header alone, before the rest
+ * of the file is even walked (a bomb is often truncated as well). */
+static dg_result check_budget(const char *fn, const char *what, const char *format, uint32_t w, uint32_t h) {
+    uint64_t pixels = (uint64_t)w * h;
+    if (pixels > g_pixel_budget)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: %s: %s of %ux%u pixels (%llu) exceeds the image pixel budget of %llu (dg_set_image_pixel_budget)", fn,
+                        what, format, w, h, (unsigned long long)pixels, (unsigned long long)g_pixel_budget);
+    if (w > DGI_MAX_IMAGE_DIM || h > DGI_MAX_IMAGE_DIM)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: %s: %s of %ux%u pixels: a side exceeds %d", fn, what, format, w, h, DGI_MAX_IMAGE_DIM);
+    return DG_OK;
+}
+
+/* PNG: signature, IHDR first, then chunks up to IEND inside the data. */
+static dg_result walk_png(const char *fn, const char *what, const uint8_t *d, size_t n, uint32_t *w, uint32_t *h) {
+    if (n < 8 + 25 || be32(d + 8) != 13 || memcmp(d + 12, "IHDR", 4))
+        return dgi_fail(DG_ERR_FORMAT, "%s: %s: PNG without a valid IHDR header (corrupt or truncated)", fn, what);
+    *w = be32(d + 16);
+    *h = be32(d + 20);
+    if (*w == 0 || *h == 0) return dgi_fail(DG_ERR_FORMAT, "%s: %s: PNG of %ux%u pixels", fn, what, *w, *h);
+    dg_result r = check_budget(fn, what, "PNG", *w, *h);
+    if (r != DG_OK) return r;
+    size_t pos = 8;
+    while (pos + 12 <= n) {
+        uint32_t len = be32(d + pos);
+        if (len > 0x7FFFFFFFu || (size_t)len > n - pos - 12)
+            return dgi_fail(DG_ERR_FORMAT, "%s: %s: PNG truncated (chunk \"%.4s\" of %u bytes at offset %zu runs past the %zu-byte file)",
+                            fn, what, (const char *)d + pos + 4, len, pos, n);
+        if (!memcmp(d + pos + 4, "IEND", 4)) return DG_OK;
+        pos += 12 + (size_t)len;
+    }
+    return dgi_fail(DG_ERR_FORMAT, "%s: %s: PNG truncated (no IEND chunk in %zu bytes)", fn, what, n);
+}
+
+/* JPEG: markers up to the first scan, the frame size from SOFn, Huffman
+ * tables within their bounds (counts over 256 overflow stb's tables), and
+ * an EOI after the scan data (where 0xFF is always stuffed or a marker). */
+static dg_result walk_jpeg(const char *fn, const char *what, const uint8_t *d, size_t n, uint32_t *w, uint32_t *h) {
+    size_t pos = 2;
+    bool have_frame = false;
+    while (pos + 4 <= n) {
+        if (d[pos] != 0xFF) return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG corrupt (no marker at offset %zu)", fn, what, pos);
+        uint8_t m = d[pos + 1];
+        if (m == 0xFF) { /* fill byte */
+            pos += 1;
+            continue;
+        }
+        if (m == 0x01 || (m >= 0xD0 && m <= 0xD8)) { /* markers without a length */
+            pos += 2;
+            continue;
+        }
+        if (m == 0xD9) return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG ends before its image data", fn, what);
+        uint32_t len = be16(d + pos + 2);
+        if (len < 2 || (size_t)len > n - pos - 2)
+            return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG truncated (segment 0x%02X of %u bytes at offset %zu runs past the %zu-byte file)",
+                            fn, what, m, len, pos, n);
+        const uint8_t *seg = d + pos + 4;
+        size_t seg_n = len - 2;
+        if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+            if (seg_n < 6) return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG frame header too short", fn, what);
+            *h = be16(seg + 1);
+            *w = be16(seg + 3);
+            if (*w == 0 || *h == 0)
+                return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG frame of %ux%u pixels (height from a DNL marker is not supported)", fn,
+                                what, *w, *h);
+            dg_result r = check_budget(fn, what, "JPEG", *w, *h);
+            if (r != DG_OK) return r;
+            have_frame = true;
+        } else if (m == 0xC4) {
+            size_t k = 0;
+            while (k < seg_n) {
+                if (seg_n - k < 17) return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG Huffman table truncated", fn, what);
+                if ((seg[k] >> 4) > 1 || (seg[k] & 15) > 3)
+                    return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG Huffman table class/id 0x%02X invalid", fn, what, seg[k]);
+                size_t codes = 0;
+                for (int i = 1; i <= 16; ++i) codes += seg[k + (size_t)i];
+                if (codes > 256 || codes > seg_n - k - 17)
+                    return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG Huffman table with %zu codes (at most 256, inside its segment)", fn,
+                                    what, codes);
+                k += 17 + codes;
+            }
+        } else if (m == 0xDA) {
+            if (!have_frame) return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG scan before any frame header", fn, what);
+            for (size_t q = pos + 2 + len; q + 1 < n; ++q)
+                if (d[q] == 0xFF && d[q + 1] == 0xD9) return DG_OK;
+            return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG truncated (no end-of-image marker after the scan data)", fn, what);
+        }
+        pos += 2 + (size_t)len;
+    }
+    return dgi_fail(DG_ERR_FORMAT, "%s: %s: JPEG truncated (ends in its headers, offset %zu of %zu)", fn, what, pos, n);
+}
+
+static dg_result decode(const char *fn, const char *what, const uint8_t *data, size_t size, int channels, dg_image *out) {
+    if (size > (size_t)INT32_MAX)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: %s: %zu bytes is more than an image file may have (2 GiB)", fn, what, size);
+    const char *format = sniff_format(data, size);
+    bool png = format && !strcmp(format, "PNG"), jpeg = format && !strcmp(format, "JPEG");
+    if (!png && !jpeg) {
+        if (format) return dgi_fail(DG_ERR_FORMAT, "%s: %s is a %s file: DMGL loads only PNG and JPEG", fn, what, format);
+        return dgi_fail(DG_ERR_FORMAT, "%s: %s is not a PNG or JPEG file (unrecognised first bytes; DMGL loads only PNG and JPEG)", fn,
+                        what);
+    }
+    uint32_t w = 0, h = 0;
+    dg_result r = png ? walk_png(fn, what, data, size, &w, &h) : walk_jpeg(fn, what, data, size, &w, &h);
+    if (r != DG_OK) return r;
+    int iw, ih, n;
+    if (!stbi_info_from_memory(data, (int)size, &iw, &ih, &n))
+        return dgi_fail(DG_ERR_FORMAT, "%s: %s: unreadable %s (%s)", fn, what, format, stbi_failure_reason());
+    unsigned char *pix = stbi_load_from_memory(data, (int)size, &iw, &ih, &n, channels);
+    if (!pix) return dgi_fail(DG_ERR_FORMAT, "%s: %s: corrupt %s (%s)", fn, what, format, stbi_failure_reason());
+    if ((uint32_t)iw != w || (uint32_t)ih != h) {
+        stbi_image_free(pix);
+        return dgi_fail(DG_ERR_FORMAT, "%s: %s: %s decoded as %dx%d, its header says %ux%u", fn, what, format, iw, ih, w, h);
+    }
+    int c = channels ? channels : n;
     if (c == 2) c = 4; /* grey+alpha has no format of ours: expand */
-    dg_result r = dg_image_alloc(w, h, c, out);
+    r = dg_image_alloc(iw, ih, c, out);
     if (r != DG_OK) {
-        stbi_image_free(data);
+        stbi_image_free(pix);
         return r;
     }
-    int src_c = want ? want : n;
+    int src_c = channels ? channels : n;
+    size_t count = (size_t)iw * (size_t)ih;
     if (src_c == c) {
-        memcpy(out->pixels, data, (size_t)w * h * c);
+        memcpy(out->pixels, pix, count * (size_t)c);
     } else { /* grey+alpha -> RGBA */
-        for (size_t i = 0; i < (size_t)w * h; ++i) {
-            out->pixels[i * 4 + 0] = out->pixels[i * 4 + 1] = out->pixels[i * 4 + 2] = data[i * 2];
-            out->pixels[i * 4 + 3] = data[i * 2 + 1];
+        for (size_t i = 0; i < count; ++i) {
+            out->pixels[i * 4 + 0] = out->pixels[i * 4 + 1] = out->pixels[i * 4 + 2] = pix[i * 2];
+            out->pixels[i * 4 + 3] = pix[i * 2 + 1];
         }
     }
-    stbi_image_free(data);
+    stbi_image_free(pix);
     return DG_OK;
 }
 
 dg_result dg_image_load(const char *path, int channels, dg_image *out) {
-    DGI_CHECK_ARG(out, "dg_image_load", "out is NULL");
+    static const char *fn = "dg_image_load";
+    DGI_CHECK_ARG(out, fn, "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(path, "dg_image_load", "path is NULL");
-    DGI_CHECK_ARG(channels == 0 || channels == 1 || channels == 3 || channels == 4, "dg_image_load",
-                  "channels must be 0, 1, 3 or 4");
+    DGI_CHECK_ARG(path, fn, "path is NULL");
+    DGI_CHECK_ARG(channels == 0 || channels == 1 || channels == 3 || channels == 4, fn, "channels must be 0, 1, 3 or 4");
     FILE *f = fopen(path, "rb");
-    if (!f) return dgi_fail(DG_ERR_IO, "dg_image_load: cannot open \"%s\"", path);
-    int w, h, n;
-    if (!stbi_info_from_file(f, &w, &h, &n)) {
+    if (!f) return dgi_fail(DG_ERR_IO, "%s: cannot open \"%s\"", fn, path);
+    long size = -1;
+    if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
+    if (size < 0 || fseek(f, 0, SEEK_SET) != 0) {
         fclose(f);
-        return dgi_fail(DG_ERR_FORMAT, "dg_image_load: \"%s\" is not a readable image (%s)", path, stbi_failure_reason());
+        return dgi_fail(DG_ERR_IO, "%s: cannot read \"%s\" (not a regular file?)", fn, path);
     }
-    if (w > DGI_MAX_IMAGE_DIM || h > DGI_MAX_IMAGE_DIM) {
+    if (size == 0) {
         fclose(f);
-        return dgi_fail(DG_ERR_FORMAT, "dg_image_load: \"%s\" is %dx%d, larger than %d", path, w, h, DGI_MAX_IMAGE_DIM);
+        return dgi_fail(DG_ERR_FORMAT, "%s: \"%s\" is empty", fn, path);
     }
-    unsigned char *data = stbi_load_from_file(f, &w, &h, &n, channels);
+    if ((unsigned long)size > (unsigned long)INT32_MAX) {
+        fclose(f);
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: \"%s\" is %ld bytes, more than an image file may have (2 GiB)", fn, path, size);
+    }
+    uint8_t *data = malloc((size_t)size);
+    if (!data) {
+        fclose(f);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: \"%s\": out of memory for %ld bytes", fn, path, size);
+    }
+    size_t got = fread(data, 1, (size_t)size, f);
     fclose(f);
-    return from_stb(data, w, h, n, channels, path, out);
+    if (got != (size_t)size) {
+        free(data);
+        return dgi_fail(DG_ERR_IO, "%s: short read of \"%s\"", fn, path);
+    }
+    char what[300];
+    snprintf(what, sizeof what, "\"%s\"", path);
+    dg_result r = decode(fn, what, data, (size_t)size, channels, out);
+    free(data);
+    return r;
 }
 
 dg_result dg_image_load_memory(const void *mem, size_t size, int channels, dg_image *out) {
-    DGI_CHECK_ARG(out, "dg_image_load_memory", "out is NULL");
+    static const char *fn = "dg_image_load_memory";
+    DGI_CHECK_ARG(out, fn, "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(mem && size > 0 && size < (size_t)1 << 31, "dg_image_load_memory", "data is NULL or size out of range");
-    DGI_CHECK_ARG(channels == 0 || channels == 1 || channels == 3 || channels == 4, "dg_image_load_memory",
-                  "channels must be 0, 1, 3 or 4");
-    int w, h, n;
-    if (!stbi_info_from_memory(mem, (int)size, &w, &h, &n))
-        return dgi_fail(DG_ERR_FORMAT, "dg_image_load_memory: not a readable image (%s)", stbi_failure_reason());
-    if (w > DGI_MAX_IMAGE_DIM || h > DGI_MAX_IMAGE_DIM)
-        return dgi_fail(DG_ERR_FORMAT, "dg_image_load_memory: %dx%d larger than %d", w, h, DGI_MAX_IMAGE_DIM);
-    unsigned char *data = stbi_load_from_memory(mem, (int)size, &w, &h, &n, channels);
-    return from_stb(data, w, h, n, channels, "memory", out);
+    DGI_CHECK_ARG(mem && size > 0, fn, "data is NULL or empty");
+    DGI_CHECK_ARG(channels == 0 || channels == 1 || channels == 3 || channels == 4, fn, "channels must be 0, 1, 3 or 4");
+    return decode(fn, "the data", mem, size, channels, out);
 }
 
 static bool image_valid(const dg_image *img) {
@@ -121,7 +284,7 @@ dg_result dg_image_checker(int w, int h, int cells, const uint8_t a[4], const ui
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             int cx = (int)((long long)x * cells / w), cy = (int)((long long)y * cells / h);
-            memcpy(dg_image_at(out, x, y), ((cx + cy) & 1) ? b : a, 4);
+            memcpy(dg_image_at(out, x, y), ((cx ^ cy) & 1) ? b : a, 4); /* parity without cx + cy, which overflows */
         }
     return DG_OK;
 }

@@ -5,6 +5,7 @@
 #include "dmgl/core.h"
 
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdlib.h>
 
 #if defined(__GNUC__)
@@ -36,6 +37,21 @@ static inline void *dgi_calloc(size_t count, size_t size) {
 static inline size_t dgi_mul_size(size_t a, size_t b) {
     if (a != 0 && b > (size_t)-1 / a) return 0;
     return a * b;
+}
+
+/* a * b into *out when it fits in a size_t (false on overflow): every size
+ * computed from caller-given counts goes through this or dgi_mul_size. */
+static inline bool dgi_size_mul_ok(size_t a, size_t b, size_t *out) {
+    if (a != 0 && b > (size_t)-1 / a) return false;
+    *out = a * b;
+    return true;
+}
+
+/* The rectangle x,y w x h is non-empty and lies inside 0,0 bound_w x bound_h.
+ * Sums are taken in 64 bits: `x + w > W` in int overflows near INT_MAX and
+ * lets a huge rectangle through. The one check for every rectangle. */
+static inline bool dgi_rect_in_bounds(int x, int y, int w, int h, int bound_w, int bound_h) {
+    return w > 0 && h > 0 && x >= 0 && y >= 0 && (long long)x + w <= bound_w && (long long)y + h <= bound_h;
 }
 
 /* A float that is neither NaN nor infinite. */

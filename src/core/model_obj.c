@@ -33,7 +33,9 @@ static bool fpush(fvec *a, const float *x, int k) {
 /* OBJ index (1-based, negative = from the end) -> 0-based or -1 */
 static long obj_index(long i, size_t count) {
     if (i > 0 && (size_t)i <= count) return i - 1;
-    if (i < 0 && (size_t)(-i) <= count) return (long)count + i;
+    /* magnitude in unsigned arithmetic: -i overflows for the most negative
+     * long, which strtol returns for any huge negative index */
+    if (i < 0 && 0ul - (unsigned long)i <= count) return (long)count + i;
     return -1;
 }
 
@@ -53,11 +55,11 @@ static dg_result load_obj(const char *path, const dg_model_load_desc *d, dg_mesh
                 r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" line %ld: bad vertex", path, lineno);
             else if (!fpush(&pos, x, 3)) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_model_load: out of memory");
         } else if (!strncmp(line, "vn ", 3)) {
-            if (sscanf(line + 3, "%f %f %f", &x[0], &x[1], &x[2]) != 3)
+            if (sscanf(line + 3, "%f %f %f", &x[0], &x[1], &x[2]) != 3 || !isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2]))
                 r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" line %ld: bad normal", path, lineno);
             else if (!fpush(&nrm, x, 3)) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_model_load: out of memory");
         } else if (!strncmp(line, "vt ", 3)) {
-            if (sscanf(line + 3, "%f %f", &x[0], &x[1]) < 1)
+            if (sscanf(line + 3, "%f %f", &x[0], &x[1]) < 1 || !isfinite(x[0]) || !isfinite(x[1]))
                 r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" line %ld: bad texture coordinate", path, lineno);
             else if (!fpush(&uv, x, 2)) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_model_load: out of memory");
         } else if (!strncmp(line, "f ", 2)) {

@@ -567,7 +567,7 @@ void dg_render_target_size(const dg_render_target *rt, int *w, int *h) {
 
 static dg_result check_rect(dg_context *ctx, const char *fn, int x, int y, int w, int h) {
     int vw = ctx->viewport[2], vh = ctx->viewport[3];
-    if (w <= 0 || h <= 0 || x < 0 || y < 0 || x + w > vw || y + h > vh)
+    if (!dgi_rect_in_bounds(x, y, w, h, vw, vh))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: rectangle %d,%d %dx%d outside the %dx%d framebuffer", fn, x, y, w, h, vw, vh);
     return DG_OK;
 }

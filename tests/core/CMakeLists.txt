@@ -26,3 +26,13 @@ if(NOT EMSCRIPTEN)
   set_tests_properties(test_obj_reader PROPERTIES LABELS "cpu" TIMEOUT 120
     ENVIRONMENT "DMGL_TEST_OUT=${DMGL_TEST_OUT};DMGL_LOG=off")
 endif()
+
+# Hardening: hostile rectangles, sizes, image files and a re-entrant log
+# callback (stb_image_write makes the PNG and JPEG inputs).
+dmgl_test(test_hardening_input SOURCES test_hardening_input.c PROFILES ${DMGL_ALL_PROFILES})
+target_link_libraries(test_hardening_input PRIVATE PkgConfig::STB)
+# The built-in OBJ reader against hostile face indices, compiled into the
+# test as test_obj_reader does.
+if(NOT EMSCRIPTEN)
+  dmgl_test(test_hardening_obj SOURCES test_hardening_obj.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
+endif()
