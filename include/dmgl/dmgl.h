@@ -4,6 +4,7 @@
 #define DMGL_DMGL_H
 
 #include "dmgl/core.h"
+#include "dmgl/hooks.h"
 #include "dmgl/math.h"
 #include "dmgl/context.h"
 #include "dmgl/image.h"

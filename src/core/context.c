@@ -262,18 +262,6 @@ static void copy_gl_string(char *dst, size_t n, GLenum name) {
 
 /* Fill ctx->caps from the current GL context, capped by the profile. */
 
-/* The worker threads llvmpipe starts: LP_NUM_THREADS, else one per CPU
- * (Mesa caps them at 16 in its default). */
-static int llvmpipe_threads(void) {
-    const char *env = getenv("LP_NUM_THREADS");
-    long n = env && *env ? strtol(env, NULL, 10) : 0;
-#if defined(_SC_NPROCESSORS_ONLN)
-    if (!env || !*env) n = sysconf(_SC_NPROCESSORS_ONLN);
-#endif
-    if (n < 1) n = 1;
-    return n > 16 ? 16 : (int)n;
-}
-
 static dg_result read_caps(dg_context *ctx) {
     dg_caps *c = &ctx->caps;
     memset(c, 0, sizeof *c);
@@ -341,17 +329,8 @@ static dg_result read_caps(dg_context *ctx) {
     c->multiple_render_targets = es3;
     c->standard_derivatives = es3 || (es2 && dgi_has_extension(exts, "GL_OES_standard_derivatives"));
     c->uint_index = es3 || dgi_has_extension(exts, "GL_OES_element_index_uint");
-    bool llvmpipe = strstr(c->renderer, "llvmpipe") != NULL;
-    c->software_rasterizer = llvmpipe || strstr(c->renderer, "softpipe") || strstr(c->renderer, "SwiftShader");
-    /* llvmpipe bins a draw on the calling thread and its worker threads
-     * rasterise only at a flush; big draws split by flushes overlap the
-     * two and keep each scene's bins in cache (dgi_draw_split). */
-    ctx->draw_split = llvmpipe ? DGI_DRAW_SPLIT_LLVMPIPE : 0;
-    /* llvmpipe rasterises 64x64-pixel tiles, each on one of its threads (as
-     * many as CPUs, or LP_NUM_THREADS): a target within one tile runs on one
-     * core (fluid2d lays small grids out over several, fluid2d_gpu.c). */
-    ctx->raster_tile = llvmpipe ? 64 : 0;
-    ctx->raster_threads = llvmpipe ? llvmpipe_threads() : 0;
+    c->software_rasterizer = strstr(c->renderer, "llvmpipe") || strstr(c->renderer, "softpipe") || strstr(c->renderer, "SwiftShader");
+    dgi_quirks_init(&ctx->quirks, c->renderer);
 
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &c->max_texture_size);
     if (c->cube_map) glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &c->max_cube_map_size);

@@ -4,6 +4,7 @@
 
 #include "core/gl.h"
 #include "core/internal.h"
+#include "core/quirks.h"
 #include "dmgl/context.h"
 #include "dmgl/render.h"
 #include "dmgl/effect_fog.h"
@@ -78,10 +79,7 @@ struct dg_context {
     double last_finish;
 
     dgi_render_state render;
-    int draw_split; /* primitives per sub-draw of a big draw, 0 = never split (dgi_draw_split) */
-    /* A tiling software rasteriser (llvmpipe): its tile size in pixels and
-     * its worker threads, one tile per thread at a time (0: not one). */
-    int raster_tile, raster_threads;
+    dgi_quirks quirks; /* driver workarounds, filled once at creation (core/quirks.h) */
     dgi_slot slots[DGI_SLOT_COUNT];
     struct dgi_shader_backend *shader;
     struct dgi_fixed_backend *fixed;
@@ -100,15 +98,9 @@ void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes);
 /* The resource if it was made, else NULL (makes nothing). */
 static inline void *dgi_context_slot_peek(const dg_context *ctx, dgi_slot_id id) { return ctx->slots[id].data; }
 
-/* Big draws on llvmpipe: at most this many primitives between flushes.
- * Measured there (2 cores, 1280x720, one run): 200k small triangles took
- * 42-47 ms in one draw and 28-31 ms in 8; 100k points 23-25 and 17-18 ms
- * in 4. Fewer than ~30 sub-draws of 16k+ primitives gain; more lose to the
- * flushes. On GPUs a flush mid-frame costs a tile resolve: never split. */
-#define DGI_DRAW_SPLIT_LLVMPIPE 16384
 /* Tests force a split size through this (0: the context's own choice). */
 extern int dgi_draw_split_override;
-/* Primitives per sub-draw for this context, 0 for one draw. */
+/* Primitives per sub-draw for this context (ctx->quirks), 0 for one draw. */
 int dgi_draw_split(const dg_context *ctx);
 /* glDrawArrays / glDrawElements for GL_POINTS, GL_LINES or GL_TRIANGLES,
  * split into sub-draws of dgi_draw_split primitives with a glFlush between

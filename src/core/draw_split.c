@@ -1,11 +1,11 @@
-/* Big draws split for llvmpipe (see DGI_DRAW_SPLIT_LLVMPIPE). */
+/* Big draws split for llvmpipe (dgi_quirks.split_large_draws). */
 #include "core/context_internal.h"
 
 int dgi_draw_split_override = 0;
 
 int dgi_draw_split(const dg_context *ctx) {
     if (dgi_draw_split_override > 0) return dgi_draw_split_override;
-    return ctx ? ctx->draw_split : 0;
+    return ctx && ctx->quirks.split_large_draws ? ctx->quirks.split_primitives : 0;
 }
 
 static int vertices_per_primitive(GLenum mode) {

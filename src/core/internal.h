@@ -27,11 +27,20 @@ void dgi_log(dg_log_level level, const char *fmt, ...) DGI_PRINTF(2, 3);
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s", fn, what);      \
     } while (0)
 
-/* Allocation that never returns uninitialised memory. */
-static inline void *dgi_calloc(size_t count, size_t size) {
-    if (count == 0 || size == 0) return NULL;
-    return calloc(count, size);
-}
+/* Host memory through the dg_set_allocator hook (malloc/free without one).
+ * Zero sizes give NULL; dgi_calloc never returns uninitialised memory and
+ * fails on count * size overflow; dgi_realloc needs the old size because a
+ * hook has no realloc (p stays valid when it fails). Memory from these goes
+ * back through dgi_free. */
+void *dgi_malloc(size_t size);
+void *dgi_calloc(size_t count, size_t size);
+void *dgi_realloc(void *p, size_t old_size, size_t new_size);
+void dgi_free(void *p);
+
+/* Internal consistency check (a DMGL bug, never bad input): calls the
+ * dg_set_assert_hook hook, which aborts by default. Kept in release builds. */
+#define DGI_ASSERT(cond) ((cond) ? (void)0 : dgi_assert_failed(#cond, __FILE__, __LINE__))
+void dgi_assert_failed(const char *expr, const char *file, int line);
 
 /* count * size without overflow; returns 0 on overflow. */
 static inline size_t dgi_mul_size(size_t a, size_t b) {

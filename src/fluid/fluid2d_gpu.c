@@ -1395,7 +1395,8 @@ static int choose_bands(const dg_context *ctx, int w, int h) {
         int b = dgi_f2_gpu_bands;
         return (h % b == 0 && (long)w * b <= max) ? b : 1;
     }
-    const int tile = ctx->raster_tile, threads = ctx->raster_threads;
+    if (!ctx->quirks.band_small_fluid_grids) return 1;
+    const int tile = ctx->quirks.raster_tile, threads = ctx->quirks.raster_threads;
     if (tile <= 0 || threads < 2) return 1;
 #define TILES(x, y) ((((x) + tile - 1) / tile) * (((y) + tile - 1) / tile))
     int best = 1, most = TILES(w, h);

@@ -206,7 +206,7 @@ int main(int argc, char **argv) {
             printf("%dx%d: %s\n", cases[k].w, cases[k].h, info.path);
             /* one band on GPUs, on llvmpipe with one thread, for an odd height
              * and where no band count adds a tile (8x8 bands of 4 rows: one tile) */
-            bool expect = cases[k].banded && llvmpipe && ctx->raster_threads >= 2;
+            bool expect = cases[k].banded && llvmpipe && ctx->quirks.raster_threads >= 2;
             DGT_CHECK_MSG((strstr(info.path, "bands") != NULL) == expect, "%dx%d: path '%s'", cases[k].w, cases[k].h,
                           info.path);
             /* the memory is the plain layout's: the same texels */
