@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
@@ -311,12 +312,25 @@ int main(int argc, char **argv) {
             stop_scene(v);
             dg_texture_destroy(v->overlay);
             v->overlay = NULL;
-            dg_context_destroy(v->ctx);
-            v->ctx = NULL;
+            /* The new window opens before the old one closes: GLFW then stays
+             * initialised (no glfwTerminate/glfwInit in between, which failed
+             * now and then under Xvfb with "glfwInit failed"). */
+            dg_context *old = v->ctx;
+            dg_profile old_profile = v->profile;
             v->profile = v->next_profile;
-            if (open_context(v) != DG_OK) {
-                fprintf(stderr, "dmgl-viewer: %s\n", dg_last_error());
-                return 1;
+            dg_result r = open_context(v);
+            for (int attempt = 1; r != DG_OK && attempt < 5; ++attempt) { /* a busy display: try again */
+                fprintf(stderr, "dmgl-viewer: %s (retrying)\n", dg_last_error());
+                struct timespec pause = {0, 200 * 1000 * 1000};
+                nanosleep(&pause, NULL);
+                r = open_context(v);
+            }
+            if (r != DG_OK) { /* keep the old window rather than quitting */
+                fprintf(stderr, "dmgl-viewer: cannot open %s: %s\n", dg_profile_name(v->profile), dg_last_error());
+                v->ctx = old;
+                v->profile = old_profile;
+            } else {
+                dg_context_destroy(old);
             }
             start_scene(v);
         }
