@@ -65,6 +65,19 @@ typedef struct dg_fluid2d dg_fluid2d;
 /** Splats queued between two steps, at most. */
 #define DG_FLUID2D_MAX_SPLATS 16
 
+/* Ranges the API accepts (beyond them a call fails with
+ * DG_ERR_INVALID_ARGUMENT and changes nothing). Inside them one step gives
+ * finite fields, and the GPU engine agrees with the CPU engine (the
+ * reference) to the storage's precision: float32 exactly up to rounding;
+ * half floats hold at most 65504 (larger values become infinite) and
+ * FIXED8 saturates at its dg_fluid2d_fixed_ranges. */
+#define DG_FLUID2D_MAX_DT 1000.0f            /**< seconds per step: 0 < dt <= this           */
+#define DG_FLUID2D_SPLAT_RADIUS_MIN 0.01f    /**< cells                                       */
+#define DG_FLUID2D_SPLAT_RADIUS_MAX 10000.0f /**< cells                                       */
+#define DG_FLUID2D_MAX_COORD 1e6f            /**< |splat position| in cells                   */
+#define DG_FLUID2D_MAX_AMOUNT 1e8f           /**< |splat velocity, dye, temperature, fuel|    */
+#define DG_FLUID2D_MAX_FORCE 1e4f            /**< vorticity, |buoyancy_*|, |gravity.*|        */
+
 typedef enum dg_fluid2d_engine {
     DG_FLUID2D_ENGINE_AUTO = 0, /**< GPU on a shader-backend context that can run a GPU path, else CPU */
     DG_FLUID2D_ENGINE_CPU,
@@ -181,7 +194,7 @@ DG_API int dg_fluid2d_field_components(dg_fluid2d_field field);
  *  amount * exp(-|x - position|^2 / radius^2). */
 typedef struct dg_fluid2d_splat {
     dg_vec2 position;            /**< grid space                                   */
-    float radius;                /**< cells, > 0                                   */
+    float radius;                /**< cells, DG_FLUID2D_SPLAT_RADIUS_MIN..MAX      */
     dg_vec2 velocity;            /**< cells/s added at the centre                  */
     dg_vec3 dye;                 /**< RGB added at the centre                      */
     float temperature;
@@ -235,8 +248,8 @@ DG_API dg_fluid2d_engine dg_fluid2d_get_engine(const dg_fluid2d *fluid);
 DG_API const char *dg_fluid2d_engine_name(dg_fluid2d_engine engine);
 DG_API const char *dg_fluid2d_storage_name(dg_fluid2d_storage storage);
 
-/** Advance by dt seconds (finite, > 0; no upper bound, the scheme is
- *  unconditionally stable). Splats and mesh obstacles given since the last
+/** Advance by dt seconds (0 < dt <= DG_FLUID2D_MAX_DT; the scheme is
+ *  unconditionally stable, the bound keeps forces * dt finite). Splats and mesh obstacles given since the last
  *  step take part in it and are cleared afterwards. */
 DG_API dg_result dg_fluid2d_step(dg_fluid2d *fluid, float dt);
 

@@ -63,6 +63,17 @@ typedef struct dg_fluid3d dg_fluid3d;
 /** Splats queued between two steps, at most. */
 #define DG_FLUID3D_MAX_SPLATS 16
 
+/* Ranges the API accepts, the same as fluid2d's (beyond them a call fails
+ * with DG_ERR_INVALID_ARGUMENT and changes nothing). Inside them one step
+ * gives finite fields, and the GPU engine agrees with the CPU engine (the
+ * reference) to the storage's precision (half floats hold at most 65504). */
+#define DG_FLUID3D_MAX_DT 1000.0f            /**< seconds per step: 0 < dt <= this           */
+#define DG_FLUID3D_SPLAT_RADIUS_MIN 0.01f    /**< cells                                       */
+#define DG_FLUID3D_SPLAT_RADIUS_MAX 10000.0f /**< cells                                       */
+#define DG_FLUID3D_MAX_COORD 1e6f            /**< |splat position| in cells                   */
+#define DG_FLUID3D_MAX_AMOUNT 1e8f           /**< |splat velocity, density, temperature, fuel| */
+#define DG_FLUID3D_MAX_FORCE 1e4f            /**< vorticity, |buoyancy_*|, |gravity.*|        */
+
 typedef enum dg_fluid3d_engine {
     DG_FLUID3D_ENGINE_AUTO = 0, /**< GPU engine on a shader context that can run it, else CPU */
     DG_FLUID3D_ENGINE_CPU,
@@ -181,7 +192,7 @@ DG_API int dg_fluid3d_field_components(dg_fluid3d_field field);
  *  value gains amount * exp(-|x - position|^2 / radius^2). */
 typedef struct dg_fluid3d_splat {
     dg_vec3 position;            /**< grid space                                   */
-    float radius;                /**< cells, > 0                                   */
+    float radius;                /**< cells, DG_FLUID3D_SPLAT_RADIUS_MIN..MAX      */
     dg_vec3 velocity;            /**< cells/s added at the centre                  */
     float density;               /**< smoke added at the centre                    */
     float temperature;
@@ -254,8 +265,8 @@ DG_API dg_fluid3d_engine dg_fluid3d_get_engine(const dg_fluid3d *fluid);
 DG_API const char *dg_fluid3d_engine_name(dg_fluid3d_engine engine);
 DG_API const char *dg_fluid3d_storage_name(dg_fluid3d_storage storage);
 
-/** Advance by dt seconds (finite, > 0; no upper bound, the scheme is
- *  unconditionally stable). Splats and mesh obstacles given since the last
+/** Advance by dt seconds (0 < dt <= DG_FLUID3D_MAX_DT; the scheme is
+ *  unconditionally stable, the bound keeps forces * dt finite). Splats and mesh obstacles given since the last
  *  step take part in it and are cleared afterwards. */
 DG_API dg_result dg_fluid3d_step(dg_fluid3d *fluid, float dt);
 

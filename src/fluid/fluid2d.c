@@ -125,6 +125,17 @@ dg_result dgi_f2_resolve_params(const dg_fluid2d_params *in, dg_fluid2d_params *
         if (!dgi_finite(any[k]) || fabsf(any[k]) > 1e9f)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: a force, ignition or colour parameter is NaN, Inf or huge",
                             fn);
+    /* Forces beyond DG_FLUID2D_MAX_FORCE overflow float within a step (1e9
+     * gave NaN on the GPU and 1e27 on the CPU). */
+    const float forces[] = {p.vorticity, p.buoyancy_temperature, p.buoyancy_density, p.gravity.x, p.gravity.y};
+    for (size_t k = 0; k < sizeof forces / sizeof forces[0]; ++k)
+        if (fabsf(forces[k]) > DG_FLUID2D_MAX_FORCE)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: vorticity, buoyancy and gravity must be within +-%g (got %g)", fn,
+                            (double)DG_FLUID2D_MAX_FORCE, (double)forces[k]);
+    if (fabsf(p.ignition_temperature) > DG_FLUID2D_MAX_AMOUNT || p.burn_heat > DG_FLUID2D_MAX_AMOUNT ||
+        p.burn_smoke > DG_FLUID2D_MAX_AMOUNT)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: ignition_temperature, burn_heat and burn_smoke must be within %g", fn,
+                        (double)DG_FLUID2D_MAX_AMOUNT);
     if (p.vorticity < 0.0f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: vorticity strength must be >= 0", fn);
     if (p.open_edges & ~DG_FLUID2D_OPEN_ALL)
@@ -297,8 +308,8 @@ dg_fluid2d_engine dg_fluid2d_get_engine(const dg_fluid2d *f) {
 dg_result dg_fluid2d_step(dg_fluid2d *f, float dt) {
     static const char *fn = "dg_fluid2d_step";
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid is NULL", fn);
-    if (!dgi_finite(dt) || dt <= 0.0f || dt > 1e6f)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be finite and > 0", fn, (double)dt);
+    if (!dgi_finite(dt) || dt <= 0.0f || dt > DG_FLUID2D_MAX_DT)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be in (0, %g] seconds", fn, (double)dt, (double)DG_FLUID2D_MAX_DT);
     double t0 = dg_time_seconds();
     dg_result r = f->engine->step(f, dt);
     f->splats.count = 0;
@@ -314,12 +325,22 @@ dg_result dg_fluid2d_step(dg_fluid2d *f, float dt) {
 dg_result dg_fluid2d_splat(dg_fluid2d *f, const dg_fluid2d_splat_desc *s) {
     static const char *fn = "dg_fluid2d_splat";
     if (!f || !s) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid or splat is NULL", fn);
-    const float v[] = {s->position.x, s->position.y, s->radius, s->velocity.x, s->velocity.y,
-                       s->dye.x,      s->dye.y,      s->dye.z,  s->temperature, s->fuel};
+    /* The radius bounds keep 1 / radius^2 finite (1e-30 filled the fields
+     * with NaN) and the CPU engine's cell box within int (1e9 was dropped
+     * there and applied on the GPU). */
+    if (!dgi_finite(s->radius) || s->radius < DG_FLUID2D_SPLAT_RADIUS_MIN || s->radius > DG_FLUID2D_SPLAT_RADIUS_MAX)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: radius %g outside %g..%g cells", fn, (double)s->radius,
+                        (double)DG_FLUID2D_SPLAT_RADIUS_MIN, (double)DG_FLUID2D_SPLAT_RADIUS_MAX);
+    const float pos[] = {s->position.x, s->position.y};
+    for (size_t k = 0; k < 2; ++k)
+        if (!dgi_finite(pos[k]) || fabsf(pos[k]) > DG_FLUID2D_MAX_COORD)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: position is NaN, infinite or beyond +-%g cells", fn,
+                            (double)DG_FLUID2D_MAX_COORD);
+    const float v[] = {s->velocity.x, s->velocity.y, s->dye.x, s->dye.y, s->dye.z, s->temperature, s->fuel};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k)
-        if (!dgi_finite(v[k]) || fabsf(v[k]) > 1e12f)
-            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: splat has a NaN, infinite or huge value", fn);
-    if (s->radius <= 0.0f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: radius %g must be > 0", fn, (double)s->radius);
+        if (!dgi_finite(v[k]) || fabsf(v[k]) > DG_FLUID2D_MAX_AMOUNT)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: velocity, dye, temperature or fuel is NaN, infinite or beyond +-%g",
+                            fn, (double)DG_FLUID2D_MAX_AMOUNT);
     if (f->splats.count >= DG_FLUID2D_MAX_SPLATS)
         return dgi_fail(DG_ERR_STATE, "%s: more than %d splats before one step", fn, DG_FLUID2D_MAX_SPLATS);
     f->splats.s[f->splats.count++] = *s;

@@ -62,27 +62,31 @@ static dg_result check_params(const char *fn, const dg_fluid3d_params *p) {
     if (p->multigrid_smooth < 0 || p->multigrid_smooth > 100)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.multigrid_smooth = %d is outside 0..100", fn, p->multigrid_smooth);
     DGI_CHECK_ARG((p->open_faces & ~DG_FLUID3D_OPEN_ALL) == 0, fn, "params.open_faces has bits beyond DG_FLUID3D_OPEN_ALL");
+    /* Bounds as fluid2d's: forces within DG_FLUID3D_MAX_FORCE (1e9 overflowed
+     * float within a step), rates and amounts within 1e6. */
+    const float F = DG_FLUID3D_MAX_FORCE, R = 1e6f, A = DG_FLUID3D_MAX_AMOUNT;
     struct {
         const char *name;
         float value;
         bool nonneg;
+        float limit;
     } f[] = {
-        {"divergence_target", p->divergence_target, true},
-        {"time_budget_ms", p->time_budget_ms, true},
-        {"vorticity", p->vorticity, true},
-        {"buoyancy_density", p->buoyancy_density, false},
-        {"buoyancy_temperature", p->buoyancy_temperature, false},
-        {"gravity.x", p->gravity.x, false},
-        {"gravity.y", p->gravity.y, false},
-        {"gravity.z", p->gravity.z, false},
-        {"velocity_dissipation", p->velocity_dissipation, true},
-        {"density_dissipation", p->density_dissipation, true},
-        {"temperature_dissipation", p->temperature_dissipation, true},
-        {"fuel_dissipation", p->fuel_dissipation, true},
-        {"burn_rate", p->burn_rate, true},
-        {"ignition_temperature", p->ignition_temperature, false},
-        {"burn_heat", p->burn_heat, false},
-        {"burn_smoke", p->burn_smoke, true},
+        {"divergence_target", p->divergence_target, true, R},
+        {"time_budget_ms", p->time_budget_ms, true, R},
+        {"vorticity", p->vorticity, true, F},
+        {"buoyancy_density", p->buoyancy_density, false, F},
+        {"buoyancy_temperature", p->buoyancy_temperature, false, F},
+        {"gravity.x", p->gravity.x, false, F},
+        {"gravity.y", p->gravity.y, false, F},
+        {"gravity.z", p->gravity.z, false, F},
+        {"velocity_dissipation", p->velocity_dissipation, true, R},
+        {"density_dissipation", p->density_dissipation, true, R},
+        {"temperature_dissipation", p->temperature_dissipation, true, R},
+        {"fuel_dissipation", p->fuel_dissipation, true, R},
+        {"burn_rate", p->burn_rate, true, R},
+        {"ignition_temperature", p->ignition_temperature, false, A},
+        {"burn_heat", p->burn_heat, false, A},
+        {"burn_smoke", p->burn_smoke, true, A},
     };
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
         if (!dgi_finite(f[i].value))
@@ -90,6 +94,9 @@ static dg_result check_params(const char *fn, const dg_fluid3d_params *p) {
         if (f[i].nonneg && f[i].value < 0.0f)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.%s = %g must not be negative", fn, f[i].name,
                             (double)f[i].value);
+        if (fabsf(f[i].value) > f[i].limit)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.%s = %g is beyond +-%g", fn, f[i].name, (double)f[i].value,
+                            (double)f[i].limit);
     }
     return DG_OK;
 }
@@ -297,8 +304,8 @@ static dg_result upload_obstacles(dg_fluid3d *f) {
 dg_result dg_fluid3d_step(dg_fluid3d *fluid, float dt) {
     static const char *fn = "dg_fluid3d_step";
     CHECK_FLUID(fluid, fn);
-    if (!dgi_finite(dt) || dt <= 0.0f)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt = %g must be finite and positive", fn, (double)dt);
+    if (!dgi_finite(dt) || dt <= 0.0f || dt > DG_FLUID3D_MAX_DT)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt = %g must be in (0, %g] seconds", fn, (double)dt, (double)DG_FLUID3D_MAX_DT);
     double t0 = now_seconds();
     dg_result r = DG_OK;
     if (fluid->obstacles_dirty || fluid->mesh_any != fluid->mesh_in_engine || fluid->mesh_any) r = upload_obstacles(fluid);
@@ -324,12 +331,20 @@ dg_result dg_fluid3d_splat(dg_fluid3d *fluid, const dg_fluid3d_splat_desc *s) {
     static const char *fn = "dg_fluid3d_splat";
     CHECK_FLUID(fluid, fn);
     DGI_CHECK_ARG(s, fn, "splat is NULL");
-    float v[] = {s->position.x, s->position.y, s->position.z, s->radius, s->velocity.x, s->velocity.y,
-                 s->velocity.z, s->density, s->temperature, s->fuel};
+    /* as fluid2d: 1 / radius^2 stays finite, the CPU cell box within int */
+    if (!dgi_finite(s->radius) || s->radius < DG_FLUID3D_SPLAT_RADIUS_MIN || s->radius > DG_FLUID3D_SPLAT_RADIUS_MAX)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: radius = %g outside %g..%g cells", fn, (double)s->radius,
+                        (double)DG_FLUID3D_SPLAT_RADIUS_MIN, (double)DG_FLUID3D_SPLAT_RADIUS_MAX);
+    float pos[] = {s->position.x, s->position.y, s->position.z};
+    for (size_t i = 0; i < 3; i++)
+        if (!dgi_finite(pos[i]) || fabsf(pos[i]) > DG_FLUID3D_MAX_COORD)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: position is NaN, infinite or beyond +-%g cells", fn,
+                            (double)DG_FLUID3D_MAX_COORD);
+    float v[] = {s->velocity.x, s->velocity.y, s->velocity.z, s->density, s->temperature, s->fuel};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-        DGI_CHECK_ARG(dgi_finite(v[i]), fn, "splat has a NaN or infinite value");
-    if (!(s->radius > 0.0f))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: radius = %g must be positive", fn, (double)s->radius);
+        if (!dgi_finite(v[i]) || fabsf(v[i]) > DG_FLUID3D_MAX_AMOUNT)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: velocity, density, temperature or fuel is NaN, infinite or beyond +-%g",
+                            fn, (double)DG_FLUID3D_MAX_AMOUNT);
     if (fluid->splat_count >= DG_FLUID3D_MAX_SPLATS)
         return dgi_fail(DG_ERR_STATE, "%s: %d splats are already queued for the next step (the most there can be)", fn,
                         DG_FLUID3D_MAX_SPLATS);
