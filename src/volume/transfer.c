@@ -4,6 +4,9 @@
 
 #include <math.h>
 #include <string.h>
+#include <stdatomic.h>
+
+static _Atomic uint64_t g_tf_serial;
 
 dg_transfer_function_desc dg_transfer_function_smoke(float extinction) {
     dg_transfer_function_desc d;
@@ -166,7 +169,9 @@ dg_result dg_transfer_function_create(const dg_transfer_function_desc *desc, dg_
     dg_transfer_function *tf = dgi_calloc(1, sizeof *tf);
     if (!tf) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     tf->desc = d;
-    tf->version = 1;
+    /* unique across transfer functions (renderers cache by pointer and
+     * version; a new one may reuse a destroyed one's address) */
+    tf->version = (atomic_fetch_add(&g_tf_serial, 1) + 1) << 32;
     build_tables(tf);
     *out = tf;
     return DG_OK;

@@ -4,6 +4,9 @@
 #include <float.h>
 #include <math.h>
 #include <string.h>
+#include <stdatomic.h>
+
+static _Atomic uint64_t g_volume_serial;
 
 /* ------------------------------------------------------------------------ */
 /* dg_volume                                                                  */
@@ -39,7 +42,9 @@ dg_result dg_volume_create(const dg_volume_desc *desc, dg_volume **out) {
     }
     memcpy(v->n, n, sizeof n);
     memcpy(v->spacing, sp, sizeof sp);
-    v->version = 1;
+    /* versions unique across volumes: renderers cache uploads by (pointer,
+     * version), and a new volume may get a destroyed one's address */
+    v->version = (atomic_fetch_add(&g_volume_serial, 1) + 1) << 32;
     *out = v;
     return DG_OK;
 }

@@ -191,6 +191,7 @@ static void test_transfer_function(void) {
     dg_transfer_function_desc td = dg_transfer_function_smoke(4.0f);
     dg_transfer_function *tf = NULL;
     DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
+    const uint64_t version0 = dg_transfer_function_version(tf); /* unique per transfer function */
     /* opacity over a step: 1 - exp(-sigma d), sigma = 4 * density */
     DGT_CHECK_NEAR(dg_transfer_function_alpha(tf, 0.5f, 0.1f), 1.0 - exp(-0.2), 1e-6);
     DGT_CHECK_NEAR(dg_transfer_function_alpha(tf, 2.0f, 0.1f), 1.0 - exp(-0.4), 1e-6); /* clamps at max */
@@ -217,7 +218,7 @@ static void test_transfer_function(void) {
     DGT_CHECK_NEAR(s.r, 0.5, 1e-6);
     DGT_CHECK_NEAR(s.b, 0.5, 1e-6);
     DGT_CHECK_NEAR(dg_transfer_function_eval(tf, 0.3f, 0.0f).extinction, 0.0, 1e-9);
-    DGT_CHECK(dg_transfer_function_version(tf) == 2);
+    DGT_CHECK(dg_transfer_function_version(tf) == version0 + 1);
     /* fire: emission rises with temperature */
     dg_transfer_function_desc fd = dg_transfer_function_fire(1.0f, 2.0f, 300.0f, 1500.0f);
     DGT_CHECK_OK(dg_transfer_function_set(tf, &fd));
@@ -341,6 +342,7 @@ static void test_bad_input(void) {
     dg_transfer_function_desc td = dg_transfer_function_smoke(4.0f);
     dg_transfer_function *tf = NULL;
     DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
+    const uint64_t version0 = dg_transfer_function_version(tf);
     dg_shear_warp *sw = NULL;
     DGT_CHECK_OK(dg_shear_warp_create(NULL, &sw));
     dg_volume_image img;
@@ -429,7 +431,7 @@ static void test_bad_input(void) {
     DGT_CHECK_ERR(dg_transfer_function_create(&b, &tf2), DG_ERR_INVALID_ARGUMENT);
     DGT_CHECK_ERR(dg_transfer_function_create(NULL, &tf2), DG_ERR_INVALID_ARGUMENT);
     DGT_CHECK(tf2 == NULL);
-    DGT_CHECK(dg_transfer_function_version(tf) == 1); /* failed sets left it alone */
+    DGT_CHECK(dg_transfer_function_version(tf) == version0); /* failed sets left it alone */
 
     dg_volume_image_free(&img);
     dg_shear_warp_destroy(sw);
