@@ -4,6 +4,11 @@ dmgl_test(test_fluid2d_cpu SOURCES test_fluid2d_cpu.c)
 dmgl_test(test_fluid2d_gpu SOURCES test_fluid2d_gpu.c PROFILES es2 es3)
 dmgl_test(test_fluid2d_bands SOURCES test_fluid2d_bands.c PROFILES es2 es3)
 dmgl_test(test_fluid2d_render SOURCES test_fluid2d_render.c PROFILES ${DMGL_ALL_PROFILES})
+# Known solutions (test-computed divergence, known-field projection, blob
+# advection, dissipation law, Taylor-Green convergence, buoyancy): the same
+# source on the CPU engine (cpu) and the GPU engine (es2, es3).
+dmgl_test(test_fluid2d_oracle SOURCES test_fluid2d_oracle.c)
+dmgl_test(test_fluid2d_oracle_gpu SOURCES test_fluid2d_oracle.c PROFILES es2 es3)
 # Hardening: the documented input ranges, refused beyond, finite and equal
 # on the CPU and GPU engines at the limits.
 dmgl_test(test_hardening_fluid SOURCES test_hardening_fluid.c PROFILES es2 es3)

@@ -1,3 +1,8 @@
 # Volume rendering tests: CPU renderers (cpu) and the GL renderers per profile.
 dmgl_test(test_volume_cpu SOURCES test_volume_cpu.c)
 dmgl_test(test_volume_gl SOURCES test_volume_gl.c PROFILES ${DMGL_ALL_PROFILES})
+# Two-layer closed-form composite on every renderer (CPU shear-warp and ray
+# cast: cpu; ES 1.1 shear-warp: es1; ray marching: es2, es3) and ray
+# marching against the converged CPU ray cast.
+dmgl_test(test_volume_oracle SOURCES test_volume_oracle.c)
+dmgl_test(test_volume_oracle_gl SOURCES test_volume_oracle.c PROFILES ${DMGL_ALL_PROFILES})
