@@ -1,7 +1,7 @@
 dmgl_test(test_fluid3d_cpu SOURCES test_fluid3d_cpu.c TIMEOUT 120)
 # es1: the CPU engine on an ES 1.1 context; es2 / es3: GPU engine == CPU engine.
 dmgl_test(test_fluid3d_gpu SOURCES test_fluid3d_gpu.c PROFILES ${DMGL_ALL_PROFILES} TIMEOUT 120)
-# Known solutions (test-computed divergence, known-field projection, blob
-# advection, dissipation law in dt): CPU engine (cpu), GPU engine (es2, es3).
+# Known solutions (test-computed divergence, known-field projection,
+# dissipation law in dt): CPU engine (cpu), GPU engine (es2, es3).
 dmgl_test(test_fluid3d_oracle SOURCES test_fluid3d_oracle.c)
 dmgl_test(test_fluid3d_oracle_gpu SOURCES test_fluid3d_oracle.c PROFILES es2 es3)
