@@ -140,7 +140,7 @@ static int compare_and_report(const dg_image *a, const dg_image *b, const char *
     return ok;
 }
 
-void dgt_check_reference(const dg_image *img, const char *name, int tol, double max_fraction) {
+void dgt_check_reference(const dg_image *img, const char *name, int max_abs, double max_rmse) {
     char ref[4096];
     snprintf(ref, sizeof ref, "%s", dgt_reference_path(""));
     size_t l = strlen(ref);
@@ -156,8 +156,29 @@ void dgt_check_reference(const dg_image *img, const char *name, int tol, double 
         DGT_CHECK_MSG(0, "reference image %s missing (run with DMGL_UPDATE_REFERENCES=1 and review it)", ref);
         return;
     }
-    DGT_CHECK_MSG(compare_and_report(img, &expected, name, ".actual", ".expected", tol, max_fraction),
-                  "image %s differs from its reference", name);
+    dg_image_diff diff;
+    dg_image dimg;
+    memset(&dimg, 0, sizeof dimg);
+    memset(&diff, 0, sizeof diff);
+    dg_result r = dg_image_compare(img, &expected, max_abs, &diff, &dimg);
+    /* both bounds hold: no pixel beyond max_abs and the RMSE within max_rmse */
+    bool ok = r == DG_OK && diff.max_abs <= max_abs && diff.rmse <= max_rmse;
+    printf("  reference %s: max diff %d (bound %d), RMSE %.5f (bound %.5f)\n", name, diff.max_abs, max_abs, diff.rmse,
+           max_rmse);
+    if (!ok) {
+        char path[4096];
+        out_path(path, sizeof path, name, ".actual");
+        dg_image_save_png(img, path);
+        out_path(path, sizeof path, name, ".expected");
+        dg_image_save_png(&expected, path);
+        if (dimg.pixels) {
+            out_path(path, sizeof path, name, ".diff");
+            dg_image_save_png(&dimg, path);
+        }
+    }
+    DGT_CHECK_MSG(ok, "image %s differs from its reference: max diff %d (bound %d), RMSE %.5f (bound %.5f)", name,
+                  diff.max_abs, max_abs, diff.rmse, max_rmse);
+    dg_image_free(&dimg);
     dg_image_free(&expected);
 }
 

@@ -77,11 +77,11 @@ dg_image dgt_read(dg_context *ctx);
 /* RGBA of pixel (x, y) of an image, y from the TOP. */
 void dgt_pixel(const dg_image *img, int x, int y, float rgba[4]);
 /* Compare img with the reviewed reference tests/reference/<name>.png.
- * Passes when max channel difference <= max_abs or (fraction of pixels off
- * by more than tol) <= max_fraction. On failure (or with no reference)
- * writes <out>/<name>.actual.png, .expected.png and .diff.png.
- * DMGL_UPDATE_REFERENCES=1 rewrites the reference instead. */
-void dgt_check_reference(const dg_image *img, const char *name, int tol, double max_fraction);
+ * Passes when both hold: every channel of every pixel within max_abs
+ * (0..255) and the RMSE (0..1 scale) within max_rmse. On failure (or with
+ * no reference) writes <out>/<name>.actual.png, .expected.png and
+ * .diff.png. DMGL_UPDATE_REFERENCES=1 rewrites the reference instead. */
+void dgt_check_reference(const dg_image *img, const char *name, int max_abs, double max_rmse);
 /* Compare two images (e.g. two backends) with the same rule, writing
  * <name>.a.png / .b.png / .diff.png on failure. */
 void dgt_check_similar(const dg_image *a, const dg_image *b, const char *name, int tol, double max_fraction);
