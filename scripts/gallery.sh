@@ -7,4 +7,4 @@ bash scripts/deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
 ./build/tools/dmgl-gallery --out out/gallery "$@"
-echo "open out/gallery/index.html"
+echo "open out/gallery/index.html (build and render: ${SECONDS} s)"

@@ -4,6 +4,18 @@ if(TARGET dmgl_tools_common)
   target_link_libraries(test_plot PRIVATE dmgl_tools_common)
 endif()
 
+# The gallery's contact sheet and stills: index.html well formed with every
+# link and image present, stills lit and framed, with/without pairs differ.
+find_program(DMGL_PYTHON3 python3)
+if(TARGET dmgl-gallery AND DMGL_PYTHON3 AND NOT DMGL_SANITIZE)
+  foreach(profile es1 es3)
+    add_test(NAME test_gallery_${profile}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_gallery.sh $<TARGET_FILE:dmgl-gallery>
+                     ${CMAKE_BINARY_DIR}/test-out/gallery-${profile} ${profile} ${CMAKE_CURRENT_SOURCE_DIR}/check_gallery.py)
+    set_tests_properties(test_gallery_${profile} PROPERTIES LABELS "${profile}" TIMEOUT 600)
+  endforeach()
+endif()
+
 # The benchmark runs every suite and writes its rows, tables and plots.
 if(TARGET dmgl-bench)
   add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh $<TARGET_FILE:dmgl-bench>

@@ -58,11 +58,16 @@ typedef struct dgs_scene {
     const char *title;   /* caption for the contact sheet                  */
     const char *group;   /* "core", "effects", "fluid2d", "volume"...      */
     unsigned profiles;   /* DGS_* mask of profiles the scene runs on       */
-    int gallery_frames;  /* frames the gallery renders (1: a still)        */
-    int gallery_save_every; /* save every Nth frame (0/1: each); last always saved */
+    int gallery_frames;  /* frames the gallery renders (1: a still; animations
+                            get at least 60, two seconds at 30 fps)        */
+    int gallery_save_every; /* unused by the gallery now (it keeps every frame of
+                            an animation); kept for the scenes that set it */
+    int gallery_still_frame; /* frame of an animation shown as its still (0: the last) */
     bool animate;        /* gallery also writes an animated PNG of the saved frames */
     bool bench;          /* part of the bench suite named by group         */
     bool has_baseline;   /* honours DGS_ARG_BASELINE (effect off, same scene) */
+    bool gallery_pair;   /* honours DGS_ARG_BASELINE for the gallery's with/without
+                            pair only (the bench keeps its usual reference) */
     size_t state_size;   /* bytes of zeroed state handed to the callbacks  */
     dg_result (*init)(dg_context *ctx, void *state, const dgs_params *p);
     dg_result (*frame)(dg_context *ctx, void *state, const dgs_params *p);

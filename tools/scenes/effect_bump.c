@@ -226,6 +226,7 @@ static const dgs_scene k_bump_suzanne = {
     .animate = true,
     .bench = true,
     .has_baseline = true, /* lit_suzanne's frame, with a moving light */
+    .gallery_still_frame = 10, /* the light from the front left: later frames are backlit */
     .state_size = sizeof(suzanne_state),
     .init = suzanne_init,
     .frame = suzanne_frame,

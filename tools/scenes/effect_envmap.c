@@ -18,7 +18,32 @@
 static float clamp01(float x) { return x < 0 ? 0 : x > 1 ? 1 : x; }
 static dg_vec3 mix3(dg_vec3 a, dg_vec3 b, float t) { return dg_vec3_lerp(a, b, clamp01(t)); }
 
-/* The panorama's colour in world direction d (unit). */
+/* Value noise on a lattice (hash of the corners, smooth interpolation). */
+static float lattice(int x, int y) {
+    unsigned h = (unsigned)x * 374761393u + (unsigned)y * 668265263u;
+    h = (h ^ (h >> 13)) * 1274126177u;
+    return (float)((h ^ (h >> 16)) & 0xffff) / 65535.0f;
+}
+static float value_noise(float x, float y) {
+    int ix = (int)floorf(x), iy = (int)floorf(y);
+    float fx = x - ix, fy = y - iy;
+    fx = fx * fx * (3 - 2 * fx);
+    fy = fy * fy * (3 - 2 * fy);
+    float a = lattice(ix, iy), b = lattice(ix + 1, iy), c = lattice(ix, iy + 1), e = lattice(ix + 1, iy + 1);
+    return (a + (b - a) * fx) + ((c + (e - c) * fx) - (a + (b - a) * fx)) * fy;
+}
+/* Cloud cover 0..1 where direction d (d.y > 0) meets a cloud layer above. */
+static float clouds(dg_vec3 d) {
+    float k = 1.0f / fmaxf(d.y + 0.08f, 0.08f); /* the layer flattens towards the horizon */
+    float x = d.x * k * 1.6f, z = d.z * k * 1.6f, n = 0, amp = 0.5f;
+    for (int o = 0; o < 4; ++o, amp *= 0.5f, x *= 2.03f, z *= 2.03f) n += amp * value_noise(x + 17.0f * o, z - 9.0f * o);
+    float cover = clamp01((n - 0.45f) * 3.0f);
+    return cover * clamp01(d.y * 6.0f); /* thinning into the haze at the horizon */
+}
+
+/* The panorama's colour in world direction d (unit): a sky with a sun and
+ * clouds, hills on the horizon and a checkered plain below, so that every
+ * reflection shows something. */
 static dg_vec3 environment(dg_vec3 d) {
     const dg_vec3 sun = dg_vec3_normalize(dg_v3(0.45f, 0.5f, -0.75f));
     const dg_vec3 horizon = {0.80f, 0.86f, 0.95f}, zenith = {0.16f, 0.34f, 0.74f};
@@ -29,6 +54,9 @@ static dg_vec3 environment(dg_vec3 d) {
         dg_vec3 c = mix3(horizon, zenith, sqrtf(fmaxf(d.y, 0)));
         float s = fmaxf(dg_vec3_dot(d, sun), 0);
         float glow = powf(s, 12) * 0.35f + (s > 0.9993f ? 2.0f : powf(s, 400) * 0.8f);
+        float cloud = clouds(d); /* white, grey underneath, lit towards the sun */
+        c = mix3(c, mix3(dg_v3(0.70f, 0.72f, 0.78f), dg_v3(1.0f, 0.98f, 0.94f), 0.5f + 0.5f * s), cloud * 0.9f);
+        glow *= 1.0f - 0.8f * cloud;
         return dg_v3(fminf(c.x + glow, 1), fminf(c.y + glow * 0.92f, 1), fminf(c.z + glow * 0.75f, 1));
     }
     if (d.y >= 0) { /* hills, lighter towards the top (haze) */
@@ -107,7 +135,7 @@ static dg_result static_draw(dg_context *ctx, static_state *s, const dgs_params 
     set_light(ctx);
     dg_material m = chrome();
     dg_draw_desc d = dgs_reference_draw(s->suzanne, &m, p);
-    d.envmap = s->env;
+    d.envmap = DGS_IS_BASELINE(p) ? NULL : s->env; /* the gallery's pair: the same chrome, nothing reflected */
     return dg_draw(ctx, &d);
 }
 
@@ -152,14 +180,15 @@ static dg_result latlong_frame(dg_context *ctx, void *state, const dgs_params *p
     dg_clear(ctx, 0, 0, 0, 1);
     /* looking towards -X: atan2's branch cut (phi = pi) runs through the
      * sphere's reflection and the sky, the image seam (phi = 0) behind */
-    dgs_orbit_camera(ctx, p, -1.9f + 0.3f * p->time, 0.12f, 4.2f);
+    /* both whole in the frame: the sphere in front, Suzanne behind beside it */
+    dgs_orbit_camera(ctx, p, -1.9f + 0.3f * p->time, 0.12f, 5.6f);
     set_light(ctx);
     dg_material mirror = dg_material_default();
     dg_draw_desc d;
     memset(&d, 0, sizeof d);
     d.mesh = s->sphere;
     d.material = &mirror;
-    d.envmap = s->env;
+    d.envmap = DGS_IS_BASELINE(p) ? NULL : s->env;
     d.model = dg_mat4_translate(dg_v3(0, 0, 0.7f));
     dg_result r = dg_draw(ctx, &d);
     dg_material gold = chrome();
@@ -238,7 +267,7 @@ static dg_result sphere_frame(dg_context *ctx, void *state, const dgs_params *p)
     memset(&d, 0, sizeof d);
     d.mesh = s->suzanne;
     d.material = &m;
-    d.envmap = s->env;
+    d.envmap = DGS_IS_BASELINE(p) ? NULL : s->env;
     d.model = dg_mat4_rotate(dg_v3(0, 1, 0), 0.6f * p->time - 0.35f);
     return dg_draw(ctx, &d);
 }
@@ -354,16 +383,18 @@ static dg_result dynamic_frame(dg_context *ctx, void *state, const dgs_params *p
     s->time = p->time;
     set_light(ctx);
     /* every frame: the six faces from the mirror's centre, then the view */
-    dg_result r = dg_envmap_update(s->mirror, dg_v3(0, 0, 0));
+    bool baseline = DGS_IS_BASELINE(p); /* the gallery's pair: a plain sphere, no faces rendered */
+    dg_result r = baseline ? DG_OK : dg_envmap_update(s->mirror, dg_v3(0, 0, 0));
     dg_clear(ctx, 0, 0, 0, 1);
-    dgs_orbit_camera(ctx, p, 0.35f + 0.1f * p->time, 0.22f, 5.0f);
+    /* far enough back that the orbiting objects stay in the frame */
+    dgs_orbit_camera(ctx, p, 0.35f + 0.1f * p->time, 0.3f, 6.6f);
     if (r == DG_OK) r = draw_surroundings(ctx, s);
     dg_material m = chrome();
     dg_draw_desc d;
     memset(&d, 0, sizeof d);
     d.mesh = s->sphere;
     d.material = &m;
-    d.envmap = s->mirror;
+    d.envmap = baseline ? NULL : s->mirror;
     return r == DG_OK ? dg_draw(ctx, &d) : r;
 }
 
@@ -385,6 +416,7 @@ static const dgs_scene k_static = {
     .profiles = DGS_ALL,
     .gallery_frames = 1,
     .bench = true,
+    .gallery_pair = true,
     .state_size = sizeof(static_state),
     .init = static_init,
     .frame = static_frame,
@@ -398,6 +430,7 @@ static const dgs_scene k_static_sky = {
     .profiles = DGS_ALL,
     .gallery_frames = 1,
     .bench = true,
+    .gallery_pair = true,
     .state_size = sizeof(static_state),
     .init = static_init,
     .frame = static_sky_frame,
@@ -410,6 +443,7 @@ static const dgs_scene k_latlong = {
     .group = "effects",
     .profiles = DGS_ALL,
     .gallery_frames = 1,
+    .gallery_pair = true,
     .state_size = sizeof(latlong_state),
     .init = latlong_init,
     .frame = latlong_frame,
@@ -422,6 +456,7 @@ static const dgs_scene k_sphere = {
     .group = "effects",
     .profiles = DGS_ALL,
     .gallery_frames = 1,
+    .gallery_pair = true,
     .state_size = sizeof(sphere_state),
     .init = sphere_init,
     .frame = sphere_frame,
@@ -437,6 +472,7 @@ static const dgs_scene k_dynamic = {
     .gallery_save_every = 8,
     .animate = true,
     .bench = true,
+    .gallery_pair = true,
     .state_size = sizeof(dynamic_state),
     .init = dynamic_init,
     .frame = dynamic_frame,

@@ -23,7 +23,8 @@ static dg_result fog_draw(dg_context *ctx, fog_state *s, const dgs_params *p, dg
     const dg_vec3 fog_color = {0.62f, 0.66f, 0.72f};
     dg_clear(ctx, fog_color.x, fog_color.y, fog_color.z, 1.0f);
     float aspect = (float)p->width / (float)p->height;
-    dg_set_camera_look_at(ctx, dg_v3(1.8f, 1.2f, 4.0f), dg_v3(-0.5f, 0.2f, -6.0f), dg_v3(0, 1, 0), 50.0f, aspect, 0.1f,
+    /* the nearest Suzanne whole in the frame, the row fading into the fog behind her */
+    dg_set_camera_look_at(ctx, dg_v3(2.2f, 1.3f, 6.6f), dg_v3(-0.6f, -0.1f, -5.0f), dg_v3(0, 1, 0), 45.0f, aspect, 0.1f,
                           100.0f);
     dg_light light;
     memset(&light, 0, sizeof light);

@@ -72,19 +72,22 @@ static void pose(float t, dg_vec3 *pos, dg_vec3 *target) {
 static dg_result proj_init_mode(dg_context *ctx, proj_state *s, const dgs_params *p, bool room, dg_projector_mode mode,
                                 bool attenuation) {
     dg_result r = dgs_load_suzanne(ctx, p, &s->suzanne);
-    if (r == DG_OK && room) r = make_plane(ctx, 12.0f, &s->floor);
-    if (r == DG_OK && room) r = make_plane(ctx, 12.0f, &s->wall);
+    /* wider than the view: the room shows no edge of its floor or wall */
+    if (r == DG_OK && room) r = make_plane(ctx, 20.0f, &s->floor);
+    if (r == DG_OK && room) r = make_plane(ctx, 20.0f, &s->wall);
     if (r == DG_OK) r = make_slide(ctx, &s->slide);
     if (r != DG_OK) return r;
     dg_projector_desc d;
     memset(&d, 0, sizeof d);
     pose(0, &d.position, &d.target);
     d.up = dg_v3(0, 1, 0);
-    d.fovy_deg = room ? 34.0f : 26.0f;
+    /* modulate lights only what the slide covers: a wide slide so the dark
+     * room is seen, not guessed (its still averaged 8/255 at 34 degrees) */
+    d.fovy_deg = !room ? 26.0f : mode == DG_PROJECTOR_MODULATE ? 64.0f : 34.0f;
     d.aspect = 1.0f;
     d.slide = s->slide;
     d.mode = mode;
-    d.intensity = mode == DG_PROJECTOR_ADD ? 0.9f : 2.2f;
+    d.intensity = mode == DG_PROJECTOR_ADD ? 0.9f : 2.8f;
     d.attenuation = attenuation;
     d.constant_attenuation = 0.2f;
     d.quadratic_attenuation = 0.08f;
@@ -146,7 +149,7 @@ static dg_result frame_room(dg_context *ctx, void *state, const dgs_params *p) {
     dg_projector_get_desc(s->proj, &pd);
     bool dark = pd.mode == DG_PROJECTOR_MODULATE;
     dg_clear(ctx, 0.05f, 0.05f, 0.07f, 1.0f);
-    dgs_orbit_camera(ctx, p, -0.1f, 0.22f, 5.6f);
+    dgs_orbit_camera(ctx, p, -0.1f, 0.26f, 7.2f); /* the slide whole wherever the projector swings */
     dg_light light;
     memset(&light, 0, sizeof light);
     light.direction = dg_v3(-0.3f, -1.0f, -0.5f);
@@ -210,6 +213,7 @@ static const dgs_scene k_room = {
     .animate = true,
     .bench = true,
     .has_baseline = true,
+    .gallery_still_frame = 1, /* the slide facing the room; at the end of the swing it runs off the left */
     .state_size = sizeof(proj_state),
     .init = init_room,
     .frame = frame_room,

@@ -23,6 +23,10 @@ static float orbit_angle(const dgs_params *p) {
     return 0.9f * p->time;
 }
 
+/* The same frame without shadows: "no_shadows" times the pass alone in the
+ * bench, the baseline is the gallery's "without" image. */
+static bool no_shadows(const dgs_params *p) { return p->arg && (!strcmp(p->arg, "no_shadows") || DGS_IS_BASELINE(p)); }
+
 static dg_result box_init(dg_context *ctx, void *state, const dgs_params *p) {
     box_state *s = state;
     dg_result r = dgs_load_suzanne(ctx, p, &s->suzanne);
@@ -113,8 +117,9 @@ static dg_result box_frame(dg_context *ctx, void *state, const dgs_params *p) {
     sd.receiver_count = 4;
     sd.color = dg_v3(0.02f, 0.02f, 0.05f);
     sd.opacity = 0.55f;
-    /* arg "no_shadows": the same scene without the shadow pass, to time the pass alone */
-    if (r == DG_OK && !(p->arg && !strcmp(p->arg, "no_shadows"))) r = dg_draw_planar_shadows(ctx, &sd);
+    /* arg "no_shadows" (the bench) or the baseline (the gallery's pair): the
+     * same scene without the shadow pass */
+    if (r == DG_OK && !no_shadows(p)) r = dg_draw_planar_shadows(ctx, &sd);
     return r;
 }
 
@@ -135,6 +140,7 @@ static const dgs_scene k_planar = {
     .gallery_save_every = 2,
     .animate = true,
     .bench = true,
+    .gallery_pair = true,
     .state_size = sizeof(box_state),
     .init = box_init,
     .frame = box_frame,
@@ -192,7 +198,7 @@ static dg_result floor_frame(dg_context *ctx, void *state, const dgs_params *p) 
     sd.receivers = &recv;
     sd.receiver_count = 1;
     sd.opacity = 0.6f;
-    if (r == DG_OK && !(p->arg && !strcmp(p->arg, "no_shadows"))) r = dg_draw_planar_shadows(ctx, &sd);
+    if (r == DG_OK && !no_shadows(p)) r = dg_draw_planar_shadows(ctx, &sd);
     return r;
 }
 
@@ -210,6 +216,7 @@ static const dgs_scene k_floor = {
     .profiles = DGS_ALL,
     .gallery_frames = 1,
     .bench = true,
+    .gallery_pair = true,
     .state_size = sizeof(floor_state),
     .init = floor_init,
     .frame = floor_frame,
@@ -269,7 +276,7 @@ static dg_result map_frame(dg_context *ctx, void *state, const dgs_params *p) {
     view.center = dg_v3(0, -0.3f, 0);
     view.radius = 2.8f;
     /* arg "no_shadows": the same draws without the shadow map, to time it alone */
-    bool shadows = !(p->arg && !strcmp(p->arg, "no_shadows"));
+    bool shadows = !no_shadows(p);
     if (r == DG_OK && shadows) r = dg_shadow_map_render(s->map, &view, casters, 3);
     if (r == DG_OK && shadows) r = dg_set_shadow_map(ctx, s->map);
     dg_material mats[3];
@@ -309,6 +316,8 @@ static const dgs_scene k_map = {
     .gallery_save_every = 2,
     .animate = true,
     .bench = true,
+    .gallery_pair = true,
+    .gallery_still_frame = 12, /* the sun behind the camera's left: the shadows fall towards it */
     .state_size = sizeof(map_state),
     .init = map_init,
     .frame = map_frame,

@@ -229,7 +229,7 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     if (r == DG_OK) r = pointer_splat(s->fluid, p, dg_v3(0.3f, 0.3f, 0.3f));
     if (r == DG_OK) r = dg_fluid2d_step(s->fluid, dt);
     if (r != DG_OK) return r;
-    dg_clear(ctx, 0.02f, 0.02f, 0.03f, 1.0f);
+    dg_clear(ctx, 0.10f, 0.10f, 0.14f, 1.0f); /* a night sky, not black: the still reads before the fire grows */
     dg_fluid2d_render_desc rd;
     memset(&rd, 0, sizeof rd);
     rd.density_scale = 3.0f;

@@ -226,8 +226,8 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     }
     if (r == DG_OK) r = hand_over(s);
     if (r != DG_OK) return r;
-    dg_clear(ctx, 0.02f, 0.02f, 0.03f, 1.0f);
-    dgs_orbit_camera(ctx, p, 0.6f + 0.2f * p->time, 0.12f, 2.2f);
+    dg_clear(ctx, 0.10f, 0.10f, 0.14f, 1.0f); /* a night sky, not black */
+    dgs_orbit_camera(ctx, p, 0.6f + 0.2f * p->time, 0.12f, 2.0f);
     r = draw_ball(ctx, s, dg_v3(18.0f, 22.0f, 18.0f), 4.8f, dg_v4(0.45f, 0.42f, 0.4f, 1.0f));
     if (r != DG_OK) return r;
     dg_volume_view v = volume_view(s);

@@ -164,10 +164,10 @@ static dg_result smoke_frame(dg_context *ctx, void *state, const dgs_params *p) 
 
 static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     smoke_state *s = state;
-    dg_clear(ctx, 0.02f, 0.02f, 0.03f, 1.0f);
+    dg_clear(ctx, 0.10f, 0.10f, 0.14f, 1.0f); /* a night sky, not black: the gallery's stills stay readable */
     dg_result r = dg_volume_fill_smoke(s->vol, p->time);
     if (r != DG_OK) return r;
-    dgs_orbit_camera(ctx, p, 0.4f + 0.3f * p->time, 0.15f, 2.0f);
+    dgs_orbit_camera(ctx, p, 0.4f + 0.3f * p->time, 0.15f, 1.6f); /* the whole flame, base included, large */
     dg_volume_view v;
     memset(&v, 0, sizeof v);
     return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, NULL);
@@ -304,7 +304,7 @@ static dg_result sim_frame(dg_context *ctx, void *state, const dgs_params *p) {
     if (r == DG_OK) r = dg_volume_touch(s->vol);
     if (r != DG_OK) return r;
     if (s->fire)
-        dg_clear(ctx, 0.02f, 0.02f, 0.03f, 1.0f);
+        dg_clear(ctx, 0.10f, 0.10f, 0.14f, 1.0f);
     else
         background(ctx);
     dgs_orbit_camera(ctx, p, 0.5f + 0.25f * p->time, 0.15f, 1.6f);
