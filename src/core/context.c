@@ -463,6 +463,8 @@ static dg_result try_platform(dg_context *ctx, dg_platform platform, int es_majo
     return r;
 }
 
+static void context_release(dg_context *ctx);
+
 static void context_free(dg_context *ctx) {
     if (!ctx) return;
     if (ctx->display != EGL_NO_DISPLAY && ctx->display != NULL && ctx->egl_context != EGL_NO_CONTEXT)
@@ -478,10 +480,51 @@ static void context_free(dg_context *ctx) {
             ctx->fbo.delete_renderbuffers(2, rb);
         }
     }
-    for (int i = 0; i < DGI_SLOT_COUNT; ++i) free(ctx->slots[i].data);
+    for (int i = 0; i < DGI_SLOT_COUNT; ++i) {
+        free(ctx->slots[i].data);
+        ctx->slots[i].data = NULL;
+    }
     if (ctx->window) dgi_window_destroy(ctx);
     else if (!ctx->adopted) egl_destroy(ctx);
+    /* Objects still alive keep the struct (gone) until they are destroyed. */
+    ctx->gone = true;
+    context_release(ctx);
+}
+
+static void context_release(dg_context *ctx) {
+    if (--ctx->refs > 0) return;
+    free(ctx->objects);
     free(ctx);
+}
+
+void dgi_context_attach(dg_context *ctx, const void *object) {
+    if (!ctx || !object) return;
+    if (ctx->object_count == ctx->object_cap) {
+        int cap = ctx->object_cap ? 2 * ctx->object_cap : 16;
+        const void **p = realloc(ctx->objects, (size_t)cap * sizeof *p);
+        if (!p) return; /* untracked: its context then outlives it (never the reverse) */
+        ctx->objects = p;
+        ctx->object_cap = cap;
+    }
+    ctx->objects[ctx->object_count++] = object;
+    ctx->refs++;
+}
+
+bool dgi_context_has(const dg_context *ctx, const void *object) {
+    if (!ctx || !object) return false;
+    for (int i = ctx->object_count - 1; i >= 0; --i)
+        if (ctx->objects[i] == object) return true;
+    return false;
+}
+
+void dgi_context_detach(dg_context *ctx, const void *object) {
+    if (!ctx || !object) return;
+    for (int i = ctx->object_count - 1; i >= 0; --i) /* the newest go first, usually */
+        if (ctx->objects[i] == object) {
+            ctx->objects[i] = ctx->objects[--ctx->object_count];
+            context_release(ctx);
+            return;
+        }
 }
 
 dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
@@ -499,6 +542,7 @@ dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create: unknown profile or platform");
 
     dg_context *ctx = calloc(1, sizeof *ctx);
+    if (ctx) ctx->refs = 1; /* the application's */
     if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create: out of memory");
     ctx->profile = desc.profile;
     ctx->width = desc.width;
@@ -569,6 +613,7 @@ dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
     if (!glGetString(GL_VERSION))
         return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_create_from_current: no OpenGL ES context is current");
     dg_context *ctx = calloc(1, sizeof *ctx);
+    if (ctx) ctx->refs = 1; /* the application's */
     if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create_from_current: out of memory");
     ctx->adopted = true;
     ctx->profile = profile;
@@ -593,9 +638,22 @@ dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
     return DG_OK;
 }
 
-void dg_context_destroy(dg_context *ctx) { context_free(ctx); }
+void dg_context_destroy(dg_context *ctx) {
+    if (ctx && ctx->gone) return; /* destroyed already; objects keep the struct */
+    context_free(ctx);
+}
 
 void dgi_ensure_current(dg_context *ctx) {
+    if (ctx && ctx->gone) {
+        /* An object outlived its context: its GL names are dead (or, for an
+         * adopted context, belong to that context only). Unless that adopted
+         * context is current, make none current on this thread so the
+         * names reach no other context: GL calls then do nothing. */
+        if (ctx->adopted && eglGetCurrentContext() == ctx->egl_context) return;
+        EGLDisplay dpy = eglGetCurrentDisplay();
+        if (dpy != EGL_NO_DISPLAY) eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        return;
+    }
     if (!ctx || ctx->window) {
         if (ctx && ctx->window) dgi_window_make_current(ctx);
         return;

@@ -83,6 +83,16 @@ struct dg_context {
     dgi_slot slots[DGI_SLOT_COUNT];
     struct dgi_shader_backend *shader;
     struct dgi_fixed_backend *fixed;
+    /* Lifetimes (docs/guide/errors.md): the live objects made on the
+     * context (dgi_context_attach), each holding a reference, plus one for
+     * the application. dg_context_destroy releases the GL side, marks the
+     * context gone and drops the application's reference; the struct goes
+     * with the last object, so one destroyed after its context never reads
+     * freed memory. */
+    const void **objects;
+    int object_count, object_cap;
+    int refs;
+    bool gone;
 };
 
 /* The context's resource `id`: `size` zeroed bytes made on the first call
@@ -143,9 +153,30 @@ static inline bool dgi_es3(const dg_context *ctx) { return ctx->caps.es3; }
 void dgi_shader_backend_destroy(dg_context *ctx);
 void dgi_fixed_backend_destroy(dg_context *ctx);
 
+/* Every object made on ctx is attached once created (or once allocated) and
+ * detached by its destroy after its last GL call; detaching an object that
+ * was never attached (a create that failed early) does nothing. The last
+ * detach frees a gone context. */
+void dgi_context_attach(dg_context *ctx, const void *object);
+void dgi_context_detach(dg_context *ctx, const void *object);
+/* Is object attached to ctx, i.e. made on it and not destroyed? Effects
+ * check what they reference but do not own (a projector's slide) with it. */
+bool dgi_context_has(const dg_context *ctx, const void *object);
+/* The context was destroyed (objects made on it are detached: their calls
+ * return DG_ERR_NO_CONTEXT, their destroy frees host memory only). */
+static inline bool dgi_context_gone(const dg_context *ctx) { return ctx && ctx->gone; }
+
 #define DGI_CHECK_CTX(ctx, fn)                                                          \
     do {                                                                                \
         if (!(ctx)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: context is NULL", fn); \
+        if ((ctx)->gone)                                                                \
+            return dgi_fail(DG_ERR_NO_CONTEXT, "%s: its context was destroyed", fn);    \
+    } while (0)
+/* For entry points that take an object: its context must still exist. */
+#define DGI_CHECK_ALIVE(ctx, fn)                                                        \
+    do {                                                                                \
+        if ((ctx) && (ctx)->gone)                                                       \
+            return dgi_fail(DG_ERR_NO_CONTEXT, "%s: its context was destroyed", fn);    \
     } while (0)
 
 #endif

@@ -343,8 +343,10 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     dg_mesh *m = calloc(1, sizeof *m);
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
     m->ctx = ctx;
+    dgi_context_attach(ctx, m);
     dg_result r = dg_mesh_data_copy(data, &m->data);
     if (r != DG_OK) {
+        dgi_context_detach(ctx, m);
         free(m);
         return r;
     }
@@ -387,6 +389,7 @@ void dg_mesh_destroy(dg_mesh *m) {
     if (m->vbo) glDeleteBuffers(1, &m->vbo);
     if (m->ibo) glDeleteBuffers(1, &m->ibo);
     dg_mesh_data_free(&m->data);
+    dgi_context_detach(m->ctx, m);
     free(m);
 }
 

@@ -169,6 +169,7 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
     dg_texture *t = calloc(1, sizeof *t);
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_create: out of memory");
     t->ctx = ctx;
+    dgi_context_attach(ctx, t);
     t->type = d.type;
     t->target = d.type == DG_TEXTURE_CUBE ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
     t->format = d.format;
@@ -177,7 +178,7 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
     t->mipmaps = d.mipmaps;
     dg_result r = dgi_texture_gl_format(ctx, d.format, &t->internal_format, &t->gl_format, &t->gl_type);
     if (r != DG_OK) {
-        free(t);
+        dg_texture_destroy(t);
         return r;
     }
     while (glGetError() != GL_NO_ERROR) {
@@ -218,11 +219,13 @@ void dg_texture_destroy(dg_texture *t) {
         dgi_ensure_current(t->ctx);
         glDeleteTextures(1, &t->name);
     }
+    dgi_context_detach(t->ctx, t);
     free(t);
 }
 
 dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
     DGI_CHECK_ARG(t, "dg_texture_update", "texture is NULL");
+    DGI_CHECK_ALIVE(t->ctx, "dg_texture_update");
     DGI_CHECK_ARG(data, "dg_texture_update", "data is NULL");
     if (t->depth) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_texture_update: a render target's depth texture is written by drawing");
     int faces = t->type == DG_TEXTURE_CUBE ? 6 : 1;
@@ -370,6 +373,7 @@ static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc
     dg_texture *t = calloc(1, sizeof *t);
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
     t->ctx = ctx;
+    dgi_context_attach(ctx, t);
     t->target = GL_TEXTURE_2D;
     t->type = DG_TEXTURE_2D;
     t->format = DG_FORMAT_R8;
@@ -448,6 +452,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     dg_render_target *rt = calloc(1, sizeof *rt);
     if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
     rt->ctx = ctx;
+    dgi_context_attach(ctx, rt);
     rt->width = d.width;
     rt->height = d.height;
     rt->cube = d.cube;
@@ -463,6 +468,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
         td.render_target = true;
         r = dg_texture_create(ctx, &td, &rt->color);
         if (r != DG_OK) {
+            dgi_context_detach(ctx, rt);
             free(rt);
             return r;
         }
@@ -532,11 +538,13 @@ void dg_render_target_destroy(dg_render_target *rt) {
     if (rt->stencil_rb) ctx->fbo.delete_renderbuffers(1, &rt->stencil_rb);
     dg_texture_destroy(rt->color);
     dg_texture_destroy(rt->depth_tex);
+    dgi_context_detach(ctx, rt);
     free(rt);
 }
 
 dg_result dg_render_target_bind(dg_render_target *rt) {
     DGI_CHECK_ARG(rt, "dg_render_target_bind", "render target is NULL");
+    DGI_CHECK_ALIVE(rt->ctx, "dg_render_target_bind");
     dgi_ensure_current(rt->ctx);
     dgi_bind_framebuffer(rt->ctx, rt->fbo, rt->width, rt->height);
     rt->ctx->bound_format = rt->color ? (int)rt->color->format : (int)rt->cube->format;
@@ -545,6 +553,7 @@ dg_result dg_render_target_bind(dg_render_target *rt) {
 
 dg_result dg_render_target_set_face(dg_render_target *rt, dg_cube_face face) {
     DGI_CHECK_ARG(rt, "dg_render_target_set_face", "render target is NULL");
+    DGI_CHECK_ALIVE(rt->ctx, "dg_render_target_set_face");
     if (!rt->cube) return dgi_fail(DG_ERR_STATE, "dg_render_target_set_face: not a cube-map target");
     if ((unsigned)face > DG_CUBE_NEG_Z) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_set_face: face %d", (int)face);
     dgi_ensure_current(rt->ctx);

@@ -333,6 +333,7 @@ void dg_billboard_batch_destroy(dg_billboard_batch *b) {
     free(b->keys_tmp);
     free(b->idx_tmp);
     free(b->staging);
+    dgi_context_detach(b->ctx, b);
     free(b);
 }
 
@@ -441,6 +442,7 @@ dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_de
         dg_billboard_batch_destroy(b);
         return r;
     }
+    dgi_context_attach(ctx, b); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = b;
     return DG_OK;
 }
@@ -531,6 +533,7 @@ static void store_data(dg_billboard_batch *b, int first, int count, const dg_bil
 dg_result dg_billboard_batch_set(dg_billboard_batch *b, int count, const dg_billboard_data *data) {
     static const char *fn = "dg_billboard_batch_set";
     DGI_CHECK_ARG(b, fn, "batch is NULL");
+    DGI_CHECK_ALIVE(b->ctx, fn);
     if (count < 1 || count > b->capacity)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: count %d outside 1..capacity (%d)", fn, count, b->capacity);
     dg_result r = check_data(b, count, data, fn);
@@ -543,6 +546,7 @@ dg_result dg_billboard_batch_set(dg_billboard_batch *b, int count, const dg_bill
 dg_result dg_billboard_batch_update(dg_billboard_batch *b, int first, int count, const dg_billboard_data *data) {
     static const char *fn = "dg_billboard_batch_update";
     DGI_CHECK_ARG(b, fn, "batch is NULL");
+    DGI_CHECK_ALIVE(b->ctx, fn);
     if (first < 0 || count < 1 || count > b->capacity || first > b->capacity - count)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: range %d..%d+%d outside the capacity (%d)", fn, first, first, count,
                         b->capacity);
@@ -1358,6 +1362,7 @@ static dg_result fixed_draw(dg_billboard_batch *b, const dg_billboard_draw_desc 
 dg_result dg_billboard_batch_draw(dg_billboard_batch *b, const dg_billboard_draw_desc *desc) {
     static const char *fn = "dg_billboard_batch_draw";
     DGI_CHECK_ARG(b, fn, "batch is NULL");
+    DGI_CHECK_ALIVE(b->ctx, fn);
     dg_billboard_draw_desc d;
     memset(&d, 0, sizeof d);
     if (desc) d = *desc;

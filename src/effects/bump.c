@@ -77,6 +77,7 @@ dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bum
             return r != DG_OK ? r : dgi_fail(DG_ERR_GL, "%s: no buffer object", fn);
         }
     }
+    dgi_context_attach(ctx, b); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = b;
     return DG_OK;
 }
@@ -89,6 +90,7 @@ void dg_bumpmap_destroy(dg_bumpmap *b) {
     for (int i = 0; i < 4; ++i)
         if (b->mad_tex[i]) glDeleteTextures(1, &b->mad_tex[i]);
     dg_texture_destroy(b->owned);
+    dgi_context_detach(b->ctx, b);
     free(b);
 }
 
@@ -102,6 +104,8 @@ static bool bump_enabled(dg_context *ctx, const dgi_draw_state *st) {
 static dg_result bump_check(dg_context *ctx, const dgi_draw_state *st) {
     const dg_bumpmap *b = st->desc->bump;
     if (b->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the bump map belongs to another context");
+    if (!dgi_context_has(ctx, b->normal_map)) /* not owned unless generated */
+        return dgi_fail(DG_ERR_STATE, "dg_draw: the bump map's normal map texture was destroyed");
     return DG_OK;
 }
 

@@ -435,6 +435,7 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
         glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
         glBindTexture(env->tex->target, 0);
     }
+    dgi_context_attach(ctx, env); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = env;
     return DG_OK;
 }
@@ -450,6 +451,7 @@ void dg_envmap_destroy(dg_envmap *env) {
         free(env->scratch);
     }
     dg_image_free(&env->latlong);
+    dgi_context_detach(env->ctx, env);
     free(env);
 }
 
@@ -468,6 +470,7 @@ dg_texture *dg_envmap_texture(const dg_envmap *env) { return env ? env->tex : NU
 
 dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
     DGI_CHECK_ARG(env, "dg_envmap_update", "envmap is NULL");
+    DGI_CHECK_ALIVE(env->ctx, "dg_envmap_update");
     if (!env->dynamic) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: the envmap is not dynamic");
     if (env->updating) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: called from its own draw_scene");
     DGI_CHECK_ARG(dgi_finite(centre.x) && dgi_finite(centre.y) && dgi_finite(centre.z), "dg_envmap_update",
@@ -561,6 +564,8 @@ static dg_result env_check(dg_context *ctx, const dgi_draw_state *st) {
     if (env->updating)
         return dgi_fail(DG_ERR_STATE, "dg_draw: the envmap is being updated (draw_scene must not draw what reflects it)");
     if (!env->tex) return dgi_fail(DG_ERR_STATE, "dg_draw: the envmap has no texture");
+    if (!env->owns_tex && !dgi_context_has(ctx, env->tex))
+        return dgi_fail(DG_ERR_STATE, "dg_draw: the envmap's texture was destroyed");
     return DG_OK;
 }
 

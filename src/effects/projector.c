@@ -119,12 +119,14 @@ dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg
         dg_projector_destroy(p);
         return r;
     }
+    dgi_context_attach(ctx, p); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = p;
     return DG_OK;
 }
 
 dg_result dg_projector_update(dg_projector *p, const dg_projector_desc *desc) {
     DGI_CHECK_ARG(p, "dg_projector_update", "projector is NULL");
+    DGI_CHECK_ALIVE(p->ctx, "dg_projector_update");
     dg_projector tmp;
     memset(&tmp, 0, sizeof tmp);
     dg_result r = resolve(p->ctx, desc, p, "dg_projector_update", &tmp);
@@ -138,6 +140,7 @@ dg_result dg_projector_update(dg_projector *p, const dg_projector_desc *desc) {
 
 dg_result dg_projector_set_pose(dg_projector *p, dg_vec3 position, dg_vec3 target, dg_vec3 up) {
     DGI_CHECK_ARG(p, "dg_projector_set_pose", "projector is NULL");
+    DGI_CHECK_ALIVE(p->ctx, "dg_projector_set_pose");
     dg_projector_desc d = p->desc;
     d.position = position;
     d.target = target;
@@ -153,6 +156,7 @@ dg_result dg_projector_set_pose(dg_projector *p, dg_vec3 position, dg_vec3 targe
 
 dg_result dg_projector_load_slide(dg_projector *p, const char *path) {
     DGI_CHECK_ARG(p, "dg_projector_load_slide", "projector is NULL");
+    DGI_CHECK_ALIVE(p->ctx, "dg_projector_load_slide");
     DGI_CHECK_ARG(path, "dg_projector_load_slide", "path is NULL");
     dg_image img;
     memset(&img, 0, sizeof img);
@@ -181,6 +185,9 @@ dg_result dg_projector_load_slide(dg_projector *p, const char *path) {
 
 dg_result dg_projector_refresh_slide(dg_projector *p) {
     DGI_CHECK_ARG(p, "dg_projector_refresh_slide", "projector is NULL");
+    DGI_CHECK_ALIVE(p->ctx, "dg_projector_refresh_slide");
+    if (!dgi_context_has(p->ctx, p->desc.slide))
+        return dgi_fail(DG_ERR_STATE, "dg_projector_refresh_slide: the slide texture was destroyed");
     dgi_ensure_current(p->ctx);
     return sync(p, true);
 }
@@ -192,6 +199,7 @@ void dg_projector_destroy(dg_projector *p) {
     dgi_projector_fixed_release(p);
 #endif
     dg_texture_destroy(p->owned_slide);
+    dgi_context_detach(p->ctx, p);
     free(p);
 }
 
@@ -266,6 +274,8 @@ static unsigned proj_variant(dg_context *ctx, const dgi_draw_state *st) {
 static dg_result proj_check(dg_context *ctx, const dgi_draw_state *st) {
     const dg_projector *p = st->desc->projector;
     if (p->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the projector belongs to another context");
+    if (!dgi_context_has(ctx, p->desc.slide)) /* not owned: the application may have destroyed it */
+        return dgi_fail(DG_ERR_STATE, "dg_draw: the projector's slide texture was destroyed (dg_projector_update with a new one)");
     return DG_OK;
 }
 

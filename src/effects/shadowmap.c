@@ -315,6 +315,7 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
         free(m);
         return r;
     }
+    dgi_context_attach(ctx, m); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = m;
     return DG_OK;
 }
@@ -325,6 +326,7 @@ void dg_shadow_map_destroy(dg_shadow_map *m) {
     if (slot && slot->active == m) slot->active = NULL;
     dgi_ensure_current(m->ctx);
     release_gl(m);
+    dgi_context_detach(m->ctx, m);
     free(m);
 }
 
@@ -391,6 +393,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
                                int count) {
     const char *fn = "dg_shadow_map_render";
     DGI_CHECK_ARG(m, fn, "shadow map is NULL");
+    DGI_CHECK_ALIVE(m->ctx, fn);
     DGI_CHECK_ARG(view, fn, "view is NULL");
     DGI_CHECK_ARG(casters && count >= 1 && count <= 1 << 20, fn, "needs casters and 1 <= count <= 2^20");
     DGI_CHECK_ARG(v3_finite(view->center) && dgi_finite(view->radius) && view->radius > 0, fn,

@@ -238,6 +238,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     dg_fluid2d *f = dgi_calloc(1, sizeof *f);
     if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     f->ctx = ctx;
+    dgi_context_attach(ctx, f);
     f->w = d.width;
     f->h = d.height;
     f->desc = d;
@@ -245,6 +246,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     f->engine_kind = kind;
     r = kind == DG_FLUID2D_ENGINE_GPU ? dgi_fluid2d_gpu_init(f) : dgi_fluid2d_cpu_init(f);
     if (r != DG_OK) {
+        dgi_context_detach(ctx, f);
         free(f);
         return r;
     }
@@ -257,8 +259,22 @@ void dg_fluid2d_destroy(dg_fluid2d *f) {
     if (f->engine) f->engine->destroy(f);
     free(f->static_solid);
     free(f->static_vel);
+    dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
     free(f);
 }
+
+/* A GPU simulation whose context was destroyed is detached: its calls
+ * return DG_ERR_NO_CONTEXT (the CPU engine runs on, without rendering). */
+static dg_result dgi_f2_detached(const dg_fluid2d *f, const char *fn) {
+    if (f->engine_kind == DG_FLUID2D_ENGINE_GPU && dgi_context_gone(f->ctx))
+        return dgi_fail(DG_ERR_NO_CONTEXT, "%s: the simulation's context was destroyed", fn);
+    return DG_OK;
+}
+#define F2_CHECK_ATTACHED(f, fn)                        \
+    do {                                                \
+        dg_result attached_ = dgi_f2_detached((f), fn); \
+        if (attached_ != DG_OK) return attached_;       \
+    } while (0)
 
 dg_result dg_fluid2d_set_params(dg_fluid2d *f, const dg_fluid2d_params *params) {
     static const char *fn = "dg_fluid2d_set_params";
@@ -308,6 +324,7 @@ dg_fluid2d_engine dg_fluid2d_get_engine(const dg_fluid2d *f) {
 dg_result dg_fluid2d_step(dg_fluid2d *f, float dt) {
     static const char *fn = "dg_fluid2d_step";
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid is NULL", fn);
+    F2_CHECK_ATTACHED(f, fn);
     if (!dgi_finite(dt) || dt <= 0.0f || dt > DG_FLUID2D_MAX_DT)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be in (0, %g] seconds", fn, (double)dt, (double)DG_FLUID2D_MAX_DT);
     double t0 = dg_time_seconds();
@@ -350,6 +367,7 @@ dg_result dg_fluid2d_splat(dg_fluid2d *f, const dg_fluid2d_splat_desc *s) {
 dg_result dg_fluid2d_set_obstacles(dg_fluid2d *f, const uint8_t *solid, const float *velocity) {
     static const char *fn = "dg_fluid2d_set_obstacles";
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid is NULL", fn);
+    F2_CHECK_ATTACHED(f, fn);
     size_t n = (size_t)f->w * (size_t)f->h;
     if (!solid) {
         if (velocity) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: velocity given without a solid mask", fn);
@@ -383,6 +401,7 @@ dg_result dg_fluid2d_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, dg_mat
                                  float dt) {
     static const char *fn = "dg_fluid2d_inject_mesh";
     if (!f || !mesh) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid or mesh is NULL", fn);
+    F2_CHECK_ATTACHED(f, fn);
     if (!mesh->vertices || !mesh->indices || mesh->vertex_count == 0 || mesh->index_count == 0)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: mesh has no vertices or indices", fn);
     if (mesh->index_count % 3 != 0)
@@ -465,6 +484,7 @@ static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out
 dg_result dg_fluid2d_read(dg_fluid2d *f, dg_fluid2d_field field, float *out, size_t count) {
     static const char *fn = "dg_fluid2d_read";
     if (!f || !out) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid or out is NULL", fn);
+    F2_CHECK_ATTACHED(f, fn);
     int comps = dg_fluid2d_field_components(field);
     if (comps == 0) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown field %d", fn, (int)field);
     size_t need = (size_t)f->w * (size_t)f->h * (size_t)comps;
@@ -482,6 +502,7 @@ dg_result dg_fluid2d_read(dg_fluid2d *f, dg_fluid2d_field field, float *out, siz
 dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *data, size_t count) {
     static const char *fn = "dg_fluid2d_write";
     if (!f || !data) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid or data is NULL", fn);
+    F2_CHECK_ATTACHED(f, fn);
     int comps = dg_fluid2d_field_components(field);
     if (comps == 0) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown field %d", fn, (int)field);
     if (field == DG_FLUID2D_DIVERGENCE || field == DG_FLUID2D_VORTICITY || field == DG_FLUID2D_OBSTACLE)
@@ -516,6 +537,7 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
 
 dg_result dg_fluid2d_clear(dg_fluid2d *f) {
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_fluid2d_clear: fluid is NULL");
+    F2_CHECK_ATTACHED(f, "dg_fluid2d_clear");
     f->prev_burn_amount = 0.0f;
     f->splats.count = 0;
     return f->engine->clear(f);
@@ -523,6 +545,7 @@ dg_result dg_fluid2d_clear(dg_fluid2d *f) {
 
 dg_result dg_fluid2d_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *out) {
     if (!f || !out) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_fluid2d_measure_divergence: fluid or out is NULL");
+    F2_CHECK_ATTACHED(f, "dg_fluid2d_measure_divergence");
     return f->engine->measure_divergence(f, out);
 }
 
@@ -537,6 +560,7 @@ dg_result dg_fluid2d_render(dg_fluid2d *f, const dg_fluid2d_render_desc *desc_in
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid is NULL", fn);
     if (!f->ctx)
         return dgi_fail(DG_ERR_STATE, "%s: the simulation was created without a context, so it cannot render", fn);
+    DGI_CHECK_ALIVE(f->ctx, fn);
     dg_fluid2d_render_desc d;
     if (desc_in) d = *desc_in;
     else memset(&d, 0, sizeof d);

@@ -141,6 +141,7 @@ static void free_fluid(dg_fluid3d *f) {
     free(f->mesh_velocity);
     free(f->combined_solid);
     free(f->combined_velocity);
+    dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
     free(f);
 }
 
@@ -206,6 +207,7 @@ dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_flu
     dg_fluid3d *f = (dg_fluid3d *)calloc(1, sizeof *f);
     if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     f->ctx = ctx;
+    dgi_context_attach(ctx, f);
     f->nx = d.width;
     f->ny = d.height;
     f->nz = d.depth;
@@ -233,7 +235,13 @@ dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_flu
 
 void dg_fluid3d_destroy(dg_fluid3d *fluid) { free_fluid(fluid); }
 
-#define CHECK_FLUID(f, fn) DGI_CHECK_ARG((f) != NULL, fn, "fluid is NULL")
+/* A GPU simulation whose context was destroyed is detached: every call but
+ * destroy returns DG_ERR_NO_CONTEXT (the CPU engine runs on). */
+#define CHECK_FLUID(f, fn)                                                    \
+    do {                                                                      \
+        DGI_CHECK_ARG((f) != NULL, fn, "fluid is NULL");                      \
+        if ((f)->engine == DG_FLUID3D_ENGINE_GPU) DGI_CHECK_ALIVE((f)->ctx, fn); \
+    } while (0)
 
 dg_result dg_fluid3d_set_params(dg_fluid3d *fluid, const dg_fluid3d_params *params) {
     static const char *fn = "dg_fluid3d_set_params";

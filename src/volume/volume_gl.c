@@ -65,6 +65,7 @@ dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_de
         dg_volume_renderer_destroy(r);
         return res;
     }
+    dgi_context_attach(ctx, r); /* detached by its destroy (lifetimes: context_internal.h) */
     *out = r;
     return DG_OK;
 }
@@ -80,6 +81,7 @@ void dg_volume_renderer_destroy(dg_volume_renderer *r) {
     dg_texture_destroy(r->image_tex);
     dg_volume_image_free(&r->image);
     free(r->image_bytes);
+    dgi_context_detach(r->ctx, r);
     free(r);
 }
 
@@ -183,6 +185,7 @@ dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol, c
                                   const dg_volume_view *view, const dg_volume_draw_desc *draw) {
     static const char *fn = "dg_volume_renderer_draw";
     DGI_CHECK_ARG(r != NULL, fn, "renderer is NULL");
+    DGI_CHECK_ALIVE(r->ctx, fn);
     DGI_CHECK_ARG(tf != NULL, fn, "transfer function is NULL");
     dg_result res = dgi_volume_check(vol, fn);
     if (res != DG_OK) return res;
@@ -204,6 +207,7 @@ dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol, c
 dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, float y0, float x1, float y1) {
     static const char *fn = "dg_volume_renderer_draw_intermediate";
     DGI_CHECK_ARG(r != NULL, fn, "renderer is NULL");
+    DGI_CHECK_ALIVE(r->ctx, fn);
     DGI_CHECK_ARG(dgi_finite(x0) && dgi_finite(y0) && dgi_finite(x1) && dgi_finite(y1), fn,
                   "rectangle is not finite");
     dgi_ensure_current(r->ctx);

@@ -33,6 +33,8 @@ dmgl_test(test_hardening_input SOURCES test_hardening_input.c PROFILES ${DMGL_AL
 target_link_libraries(test_hardening_input PRIVATE PkgConfig::STB)
 # The built-in OBJ reader against hostile face indices, compiled into the
 # test as test_obj_reader does.
+# Objects that outlive their context: detached, NO_CONTEXT, no use-after-free.
+dmgl_test(test_hardening_lifetime SOURCES test_hardening_lifetime.c PROFILES ${DMGL_ALL_PROFILES})
 if(NOT EMSCRIPTEN)
   dmgl_test(test_hardening_obj SOURCES test_hardening_obj.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
 endif()
