@@ -1,5 +1,6 @@
 /* Procedural meshes, tangent generation and GPU meshes. */
 #include "core/mesh_internal.h"
+#include "core/model_internal.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -198,25 +199,35 @@ static bool mesh_valid(const dg_mesh_data *d) {
     return true;
 }
 
+/* v as a unit vector (zero stays zero), whatever its magnitude in double. */
+static dg_vec3 unit_dir(const double v[3]) {
+    double m = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
+    if (!(m > 0.0) || !isfinite(m)) return dg_v3(0, 0, 0);
+    double x = v[0] / m, y = v[1] / m, z = v[2] / m, l = sqrt(x * x + y * y + z * z);
+    return dg_v3((float)(x / l), (float)(y / l), (float)(z / l));
+}
+
 dg_result dg_mesh_data_compute_tangents(dg_mesh_data *d) {
     DGI_CHECK_ARG(mesh_valid(d), "dg_mesh_data_compute_tangents", "mesh data is NULL, empty or has bad indices");
     size_t n = d->vertex_count;
-    float *tan = dgi_calloc(n * 6, sizeof *tan); /* tangent xyz, bitangent xyz */
+    /* in double: the products of any two finite float differences are
+     * finite there, so huge (or tiny) positions and uvs give tangents */
+    double *tan = dgi_calloc(n * 6, sizeof *tan); /* tangent xyz, bitangent xyz */
     if (!tan) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_data_compute_tangents: out of memory");
     for (uint32_t t = 0; t < d->index_count; t += 3) {
         uint32_t i0 = d->indices[t], i1 = d->indices[t + 1], i2 = d->indices[t + 2];
         const dg_vertex *a = &d->vertices[i0], *b = &d->vertices[i1], *c = &d->vertices[i2];
-        float e1[3], e2[3];
+        double e1[3], e2[3];
         for (int k = 0; k < 3; ++k) {
-            e1[k] = b->position[k] - a->position[k];
-            e2[k] = c->position[k] - a->position[k];
+            e1[k] = (double)b->position[k] - a->position[k];
+            e2[k] = (double)c->position[k] - a->position[k];
         }
-        float du1 = b->uv[0] - a->uv[0], dv1 = b->uv[1] - a->uv[1];
-        float du2 = c->uv[0] - a->uv[0], dv2 = c->uv[1] - a->uv[1];
-        float det = du1 * dv2 - du2 * dv1;
-        if (fabsf(det) < 1e-12f) continue;
-        float inv = 1.0f / det;
-        float tv[3], bv[3];
+        double du1 = (double)b->uv[0] - a->uv[0], dv1 = (double)b->uv[1] - a->uv[1];
+        double du2 = (double)c->uv[0] - a->uv[0], dv2 = (double)c->uv[1] - a->uv[1];
+        double det = du1 * dv2 - du2 * dv1;
+        if (fabs(det) < 1e-12) continue;
+        double inv = 1.0 / det;
+        double tv[3], bv[3];
         for (int k = 0; k < 3; ++k) {
             tv[k] = (e1[k] * dv2 - e2[k] * dv1) * inv;
             bv[k] = (e2[k] * du1 - e1[k] * du2) * inv;
@@ -231,8 +242,8 @@ dg_result dg_mesh_data_compute_tangents(dg_mesh_data *d) {
     for (size_t i = 0; i < n; ++i) {
         dg_vertex *v = &d->vertices[i];
         dg_vec3 nn = dg_v3(v->normal[0], v->normal[1], v->normal[2]);
-        dg_vec3 t = dg_v3(tan[i * 6], tan[i * 6 + 1], tan[i * 6 + 2]);
-        dg_vec3 b = dg_v3(tan[i * 6 + 3], tan[i * 6 + 4], tan[i * 6 + 5]);
+        /* directions only: brought to unit scale before they meet floats */
+        dg_vec3 t = unit_dir(tan + i * 6), b = unit_dir(tan + i * 6 + 3);
         /* Gram-Schmidt against the normal */
         t = dg_vec3_sub(t, dg_vec3_scale(nn, dg_vec3_dot(nn, t)));
         if (dg_vec3_length(t) < 1e-8f) {
@@ -250,27 +261,44 @@ dg_result dg_mesh_data_compute_tangents(dg_mesh_data *d) {
 
 dg_result dg_mesh_data_compute_normals(dg_mesh_data *d) {
     DGI_CHECK_ARG(mesh_valid(d), "dg_mesh_data_compute_normals", "mesh data is NULL, empty or has bad indices");
-    for (uint32_t i = 0; i < d->vertex_count; ++i) memset(d->vertices[i].normal, 0, sizeof d->vertices[i].normal);
+    /* sums in double, as for the tangents: cross products of huge or tiny
+     * float edges neither overflow to NaN nor vanish */
+    double *sum = dgi_calloc((size_t)d->vertex_count * 3, sizeof *sum);
+    if (!sum) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_data_compute_normals: out of memory");
     for (uint32_t t = 0; t < d->index_count; t += 3) {
-        dg_vertex *a = &d->vertices[d->indices[t]], *b = &d->vertices[d->indices[t + 1]], *c = &d->vertices[d->indices[t + 2]];
-        dg_vec3 pa = dg_v3(a->position[0], a->position[1], a->position[2]);
-        dg_vec3 pb = dg_v3(b->position[0], b->position[1], b->position[2]);
-        dg_vec3 pc = dg_v3(c->position[0], c->position[1], c->position[2]);
-        dg_vec3 fn = dg_vec3_cross(dg_vec3_sub(pb, pa), dg_vec3_sub(pc, pa)); /* area weighted */
-        dg_vertex *vs[3] = {a, b, c};
-        for (int k = 0; k < 3; ++k) {
-            vs[k]->normal[0] += fn.x;
-            vs[k]->normal[1] += fn.y;
-            vs[k]->normal[2] += fn.z;
-        }
+        const float *pa = d->vertices[d->indices[t]].position, *pb = d->vertices[d->indices[t + 1]].position,
+                    *pc = d->vertices[d->indices[t + 2]].position;
+        double e1[3], e2[3];
+        for (int k = 0; k < 3; ++k) e1[k] = (double)pb[k] - pa[k], e2[k] = (double)pc[k] - pa[k];
+        double fn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                        e1[0] * e2[1] - e1[1] * e2[0]}; /* area weighted */
+        for (int v = 0; v < 3; ++v)
+            for (int k = 0; k < 3; ++k) sum[(size_t)d->indices[t + v] * 3 + k] += fn[k];
     }
     for (uint32_t i = 0; i < d->vertex_count; ++i) {
         float *nn = d->vertices[i].normal;
-        dg_vec3 v = dg_vec3_normalize(dg_v3(nn[0], nn[1], nn[2]));
+        dg_vec3 v = unit_dir(sum + (size_t)i * 3);
         if (dg_vec3_length(v) == 0.0f) v = dg_v3(0, 1, 0);
         nn[0] = v.x; nn[1] = v.y; nn[2] = v.z;
     }
+    free(sum);
     return DG_OK;
+}
+
+void dgi_mesh_data_center_and_scale(dg_mesh_data *d) {
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, c[3], radius = 0;
+    for (uint32_t i = 0; i < d->vertex_count; ++i)
+        for (int k = 0; k < 3; ++k) lo[k] = fmin(lo[k], d->vertices[i].position[k]), hi[k] = fmax(hi[k], d->vertices[i].position[k]);
+    for (int k = 0; k < 3; ++k) c[k] = 0.5 * lo[k] + 0.5 * hi[k];
+    for (uint32_t i = 0; i < d->vertex_count; ++i) {
+        const float *p = d->vertices[i].position;
+        double x = p[0] - c[0], y = p[1] - c[1], z = p[2] - c[2];
+        radius = fmax(radius, sqrt(x * x + y * y + z * z));
+    }
+    double s = radius > 0 ? 1.0 / radius : 1.0;
+    /* a uniform scale and a translation: normals and tangents stay */
+    for (uint32_t i = 0; i < d->vertex_count; ++i)
+        for (int k = 0; k < 3; ++k) d->vertices[i].position[k] = (float)((d->vertices[i].position[k] - c[k]) * s);
 }
 
 dg_result dg_mesh_data_bounds(const dg_mesh_data *d, dg_vec3 *mn, dg_vec3 *mx) {
@@ -343,10 +371,8 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     dg_mesh *m = calloc(1, sizeof *m);
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
     m->ctx = ctx;
-    dgi_context_attach(ctx, m);
     dg_result r = dg_mesh_data_copy(data, &m->data);
     if (r != DG_OK) {
-        dgi_context_detach(ctx, m);
         free(m);
         return r;
     }
@@ -389,7 +415,6 @@ void dg_mesh_destroy(dg_mesh *m) {
     if (m->vbo) glDeleteBuffers(1, &m->vbo);
     if (m->ibo) glDeleteBuffers(1, &m->ibo);
     dg_mesh_data_free(&m->data);
-    dgi_context_detach(m->ctx, m);
     free(m);
 }
 

@@ -2,6 +2,7 @@
  * positions, normals, texture coordinates and polygon faces (fanned into
  * triangles). Other formats need DMGL built with assimp. */
 #include "core/internal.h"
+#include "core/model_internal.h"
 #include "dmgl/model.h"
 
 #if !defined(DMGL_HAVE_MODELS)
@@ -39,9 +40,8 @@ static long obj_index(long i, size_t count) {
     return -1;
 }
 
-static dg_result load_obj(const char *path, const dg_model_load_desc *d, dg_mesh_data *out) {
-    FILE *f = fopen(path, "r");
-    if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
+/* Reads f (and closes it); path names it in messages. */
+static dg_result load_obj(FILE *f, const char *path, const dg_model_load_desc *d, dg_mesh_data *out) {
     fvec pos = {0}, nrm = {0}, uv = {0}, verts = {0}; /* verts: 8 floats per triangle corner */
     char line[4096];
     dg_result r = DG_OK;
@@ -112,19 +112,7 @@ static dg_result load_obj(const char *path, const dg_model_load_desc *d, dg_mesh
             out->indices[i] = (uint32_t)i;
         }
         if (d->z_up) r = dg_mesh_data_transform(out, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 2));
-        if (r == DG_OK && d->center_and_scale) {
-            dg_vec3 mn, mx;
-            dg_mesh_data_bounds(out, &mn, &mx);
-            dg_vec3 c = dg_vec3_scale(dg_vec3_add(mn, mx), 0.5f);
-            float radius = 0;
-            for (uint32_t i = 0; i < out->vertex_count; ++i) {
-                const float *p = out->vertices[i].position;
-                float l = dg_vec3_length(dg_vec3_sub(dg_v3(p[0], p[1], p[2]), c));
-                if (l > radius) radius = l;
-            }
-            float s = radius > 0 ? 1.0f / radius : 1.0f;
-            r = dg_mesh_data_transform(out, dg_mat4_mul(dg_mat4_scale(dg_v3(s, s, s)), dg_mat4_translate(dg_vec3_scale(c, -1))));
-        }
+        if (r == DG_OK && d->center_and_scale) dgi_mesh_data_center_and_scale(out);
         /* unwelded corners: smooth normals need a shared-vertex mesh, so keep
          * the file's normals (or flat ones) */
         if (r == DG_OK && !has_n) r = dg_mesh_data_compute_normals(out);
@@ -139,6 +127,20 @@ static dg_result load_obj(const char *path, const dg_model_load_desc *d, dg_mesh
     return r;
 }
 
+/* OBJ numbers use a decimal point whatever the application's locale
+ * (sscanf follows LC_NUMERIC): parse f (closed here) in the C locale, on
+ * this thread. */
+static dg_result load_obj_c_locale(FILE *f, const char *path, const dg_model_load_desc *d, dg_mesh_data *out) {
+    locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    locale_t previous = c_locale ? uselocale(c_locale) : (locale_t)0;
+    dg_result r = load_obj(f, path, d, out);
+    if (c_locale) {
+        uselocale(previous);
+        freelocale(c_locale);
+    }
+    return r;
+}
+
 dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
     memset(out, 0, sizeof *out);
@@ -149,16 +151,21 @@ dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mes
     size_t n = strlen(path);
     if (n < 4 || strcmp(path + n - 4, ".obj"))
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_model_load: \"%s\": this build reads only OBJ (glTF and others need assimp)", path);
-    /* OBJ numbers use a decimal point whatever the application's locale
-     * (sscanf follows LC_NUMERIC): parse in the C locale, on this thread. */
-    locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
-    locale_t previous = c_locale ? uselocale(c_locale) : (locale_t)0;
-    dg_result r = load_obj(path, &d, out);
-    if (c_locale) {
-        uselocale(previous);
-        freelocale(c_locale);
-    }
-    return r;
+    FILE *f = fopen(path, "r");
+    if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
+    return load_obj_c_locale(f, path, &d, out);
+}
+
+dg_result dgi_obj_load_memory(const void *text, size_t size, const dg_model_load_desc *desc, dg_mesh_data *out) {
+    DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_ARG(text && size > 0, "dg_model_load", "OBJ text is NULL or empty");
+    dg_model_load_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    FILE *f = fmemopen((void *)text, size, "r"); /* read only: the text is not written */
+    if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_model_load: cannot read %zu bytes of OBJ text", size);
+    return load_obj_c_locale(f, "memory", &d, out);
 }
 #else
 typedef int dgi_model_obj_unused;

@@ -1,5 +1,6 @@
 /* Model loading through assimp (optional module). */
 #include "core/internal.h"
+#include "core/model_internal.h"
 #include "dmgl/model.h"
 
 #include <assimp/cimport.h>
@@ -63,19 +64,12 @@ static void fill_node(const struct aiScene *s, const struct aiNode *node, dg_mat
     for (unsigned c = 0; c < node->mNumChildren; ++c) fill_node(s, node->mChildren[c], xf, out, vbase, ibase, has_uv);
 }
 
-dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out) {
-    DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
-    memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(path, "dg_model_load", "path is NULL");
-    dg_model_load_desc d;
-    memset(&d, 0, sizeof d);
-    if (desc) d = *desc;
-    FILE *f = fopen(path, "rb");
-    if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
-    fclose(f);
-    unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                     aiProcess_ValidateDataStructure | aiProcess_FindInvalidData;
-    const struct aiScene *scene = aiImportFile(path, flags);
+static const unsigned k_import_flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                                       aiProcess_FindInvalidData;
+
+/* The imported scene (released here) as one mesh; path names it in messages. */
+static dg_result from_scene(const struct aiScene *scene, const char *path, dg_model_load_desc d, dg_mesh_data *out) {
     if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
         dg_result r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\": %s", path, aiGetErrorString());
         if (scene) aiReleaseImport(scene);
@@ -107,22 +101,34 @@ dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mes
         for (int k = 0; k < 3; ++k)
             if (!isfinite(out->vertices[i].position[k])) r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\" has NaN positions", path);
     if (r == DG_OK && d.z_up) r = dg_mesh_data_transform(out, dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 2));
-    if (r == DG_OK && d.center_and_scale) {
-        dg_vec3 mn, mx;
-        dg_mesh_data_bounds(out, &mn, &mx);
-        dg_vec3 c = dg_vec3_scale(dg_vec3_add(mn, mx), 0.5f);
-        float radius = 0;
-        for (uint32_t i = 0; i < out->vertex_count; ++i) {
-            const float *p = out->vertices[i].position;
-            float l = dg_vec3_length(dg_vec3_sub(dg_v3(p[0], p[1], p[2]), c));
-            if (l > radius) radius = l;
-        }
-        float s = radius > 0 ? 1.0f / radius : 1.0f;
-        r = dg_mesh_data_transform(out, dg_mat4_mul(dg_mat4_scale(dg_v3(s, s, s)), dg_mat4_translate(dg_vec3_scale(c, -1))));
-    }
+    if (r == DG_OK && d.center_and_scale) dgi_mesh_data_center_and_scale(out);
     if (r == DG_OK && !d.keep_normals) r = dg_mesh_data_compute_normals(out);
     if (r == DG_OK && !has_uv) r = dg_mesh_data_spherical_uvs(out);
     if (r == DG_OK) r = dg_mesh_data_compute_tangents(out);
     if (r != DG_OK) dg_mesh_data_free(out);
     return r;
+}
+
+dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out) {
+    DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_ARG(path, "dg_model_load", "path is NULL");
+    dg_model_load_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    FILE *f = fopen(path, "rb");
+    if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
+    fclose(f);
+    return from_scene(aiImportFile(path, k_import_flags), path, d, out);
+}
+
+dg_result dgi_model_load_memory(const void *data, size_t size, const char *hint, const dg_model_load_desc *desc,
+                                dg_mesh_data *out) {
+    DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
+    memset(out, 0, sizeof *out);
+    DGI_CHECK_ARG(data && size > 0 && size <= 0x7fffffffu, "dg_model_load", "data is NULL or its size out of range");
+    dg_model_load_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    return from_scene(aiImportFileFromMemory(data, (unsigned)size, k_import_flags, hint ? hint : ""), "memory", d, out);
 }
