@@ -13,7 +13,10 @@
  *     pixels the floor's Lambert colour (material, ambient and directional
  *     light of the scene) fogged by the factor of the mode at the pixel's
  *     eye depth (camera and floor plane of the scene, ray-plane
- *     intersection); in lit_suzanne, the background holds the clear colour;
+ *     intersection); in lit_suzanne, the background holds the clear colour
+ *     and (es2/es3) the head's pixels the Blinn-Phong colour of the scene's
+ *     light and material at the normal of the model triangle each pixel's
+ *     ray hits;
  *  3. (es3 run) the es2 and es3 references against each other: the same
  *     shaders, so within a small bound. */
 #include "dgtest.h"
@@ -121,6 +124,96 @@ static int check_lit_background(const dg_image *img, double *worst) {
     return checked;
 }
 
+/* lit_suzanne on the shader backend: pixels inside the head, lit per pixel.
+ * The test loads the same model the way the scene does (centred, unit
+ * ball, turned -45 degrees about x, then the reference model rotation
+ * -0.35 about y at t = 0), casts each pixel's ray (camera on the orbit yaw
+ * 0, pitch 0.15, distance 3.2, 45 degrees), interpolates the hit
+ * triangle's normal and evaluates the documented Blinn-Phong of the
+ * reference light (direction (-0.5, -0.6, -0.7), white, ambient
+ * (0.15, 0.15, 0.18)) and material (diffuse (0.85, 0.55, 0.3), specular
+ * 0.5, shininess 40). Pixels next to a silhouette or a depth step are left
+ * out. Returns the pixels checked. */
+static int check_lit_head(const dg_image *img, double *worst) {
+    *worst = 0;
+    dg_model_load_desc ld;
+    memset(&ld, 0, sizeof ld);
+    ld.center_and_scale = true;
+    dg_mesh_data md;
+    memset(&md, 0, sizeof md);
+    if (dg_model_load(dgt_asset_path("models/suzanne.obj"), &ld, &md) != DG_OK) {
+        DGT_CHECK_MSG(0, "cannot load suzanne.obj: %s", dg_last_error());
+        return 0;
+    }
+    dg_mat4 m = dg_mat4_mul(dg_mat4_rotate(dg_v3(0, 1, 0), -0.35f), dg_mat4_rotate(dg_v3(1, 0, 0), -DG_PI / 4));
+    DGT_CHECK_OK(dg_mesh_data_transform(&md, m));
+    const vec3d eye = v3d(0, 3.2 * sin(0.15), 3.2 * cos(0.15));
+    const vec3d fwd = vnorm(vscale(eye, -1.0)), right = vnorm(vcross(fwd, v3d(0, 1, 0))), up = vcross(right, fwd);
+    const double t = tan(0.5 * 45.0 * 3.14159265358979 / 180.0), aspect = (double)W / H;
+    const vec3d l = vnorm(v3d(0.5, 0.6, 0.7));
+    const double kd[3] = {0.85, 0.55, 0.3}, amb[3] = {0.15, 0.15, 0.18};
+    int checked = 0;
+    /* nearest hit of the ray through (px, py): distance, normal */
+    double dist[3][3];
+    vec3d nrm[3][3];
+    for (int py = 30; py < 96; py += 5)
+        for (int px = 50; px < 112; px += 5) {
+            bool ok = true;
+            for (int dy = -1; dy <= 1 && ok; ++dy)
+                for (int dx = -1; dx <= 1 && ok; ++dx) {
+                    double nx = 2.0 * (px + dx + 0.5) / W - 1.0, ny = 1.0 - 2.0 * (py + dy + 0.5) / H;
+                    vec3d dir = vnorm(vadd(fwd, vadd(vscale(right, nx * t * aspect), vscale(up, ny * t))));
+                    double best = 1e30;
+                    vec3d bn = v3d(0, 0, 0);
+                    for (uint32_t k = 0; k + 2 < md.index_count; k += 3) {
+                        const dg_vertex *A = &md.vertices[md.indices[k]], *B = &md.vertices[md.indices[k + 1]],
+                                        *C = &md.vertices[md.indices[k + 2]];
+                        vec3d a = v3d(A->position[0], A->position[1], A->position[2]);
+                        vec3d e1 = vsub(v3d(B->position[0], B->position[1], B->position[2]), a);
+                        vec3d e2 = vsub(v3d(C->position[0], C->position[1], C->position[2]), a);
+                        vec3d pv = vcross(dir, e2);
+                        double det = vdot(e1, pv);
+                        if (fabs(det) < 1e-12) continue;
+                        vec3d tv = vsub(eye, a);
+                        double u = vdot(tv, pv) / det;
+                        if (u < 0 || u > 1) continue;
+                        vec3d qv = vcross(tv, e1);
+                        double v = vdot(dir, qv) / det;
+                        if (v < 0 || u + v > 1) continue;
+                        double s = vdot(e2, qv) / det;
+                        if (s <= 0 || s >= best) continue;
+                        best = s;
+                        double w0 = 1 - u - v;
+                        bn = v3d(w0 * A->normal[0] + u * B->normal[0] + v * C->normal[0],
+                                 w0 * A->normal[1] + u * B->normal[1] + v * C->normal[1],
+                                 w0 * A->normal[2] + u * B->normal[2] + v * C->normal[2]);
+                    }
+                    dist[dy + 1][dx + 1] = best;
+                    nrm[dy + 1][dx + 1] = bn;
+                    ok = best < 1e29;
+                }
+            if (!ok) continue;
+            /* smooth surroundings: no depth step over the 3 x 3 pixels */
+            for (int k = 0; k < 9 && ok; ++k) ok = fabs(dist[k / 3][k % 3] - dist[1][1]) < 0.03;
+            if (!ok) continue;
+            double nx = 2.0 * (px + 0.5) / W - 1.0, ny = 1.0 - 2.0 * (py + 0.5) / H;
+            vec3d dir = vnorm(vadd(fwd, vadd(vscale(right, nx * t * aspect), vscale(up, ny * t))));
+            vec3d n = vnorm(nrm[1][1]), v = vscale(dir, -1.0);
+            double ndl = vdot(n, l);
+            vec3d hv = vnorm(vadd(l, v));
+            double spec = ndl > 0 ? pow(fmax(vdot(n, hv), 0.0), 40.0) : 0.0;
+            float got[4];
+            dgt_pixel(img, px, py, got);
+            for (int k = 0; k < 3; ++k) {
+                double want = fmin(fmax(amb[k] * kd[k] + kd[k] * fmax(ndl, 0.0) + 0.5 * spec, 0.0), 1.0);
+                *worst = fmax(*worst, fabs(got[k] - want) * 255.0);
+            }
+            ++checked;
+        }
+    dg_mesh_data_free(&md);
+    return checked;
+}
+
 static void check_against_description(const char *scene, const char *profile) {
     dg_image ref;
     if (!load_reference(scene, profile, &ref)) {
@@ -137,6 +230,14 @@ static void check_against_description(const char *scene, const char *profile) {
     if (!strcmp(scene, "lit_suzanne")) {
         n = check_lit_background(&ref, &worst);
         tol = 1.0; /* the clear colour, rounded to 8 bits once */
+        DGT_CHECK_MSG(worst <= tol, "reference %s.%s.png: background off the clear colour by %.2f/255", scene,
+                      profile, worst);
+        if (strcmp(profile, "es1")) {
+            /* per pixel: measured worst 0.49/255 over 42 smooth head pixels */
+            n = check_lit_head(&ref, &worst);
+            tol = 1.5;
+            DGT_CHECK_MSG(n >= 30, "%s: only %d head pixels checked", scene, n);
+        }
     } else {
         int mode = strstr(scene, "linear") ? 0 : strstr(scene, "exp2") ? 2 : 1;
         n = check_fog_reference(&ref, mode, &worst, &sky);
