@@ -91,6 +91,9 @@ set(DMGL_DEV_EXCLUDE "" CACHE STRING "Regex of library sources to leave out (dev
 if(DMGL_DEV_EXCLUDE)
   list(FILTER DMGL_SOURCES EXCLUDE REGEX "${DMGL_DEV_EXCLUDE}")
 endif()
+# GLSL files under src/**/shaders/ embedded into one generated C file.
+include(cmake/dmgl_shaders.cmake)
+list(APPEND DMGL_SOURCES ${DMGL_SHADER_SOURCE})
 if(DMGL_WITH_MODELS)
   list(APPEND DMGL_SOURCES src/model/model_assimp.c)
 endif()
@@ -102,7 +105,7 @@ function(dmgl_configure_target tgt)
   target_include_directories(${tgt} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${DMGL_SHADER_GEN_DIR})
   target_compile_options(${tgt} PRIVATE ${DMGL_WARNINGS})
   target_compile_definitions(${tgt} PRIVATE
     $<$<BOOL:${DMGL_WITH_FIXED}>:DMGL_HAVE_FIXED=1>

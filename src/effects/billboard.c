@@ -12,6 +12,7 @@
  * The shader and the CPU compute the same corners (bb_basis mirrors the
  * vertex shader); see include/dmgl/effect_billboard.h for the formulas. */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
@@ -680,153 +681,7 @@ static dg_result ensure_sorted(dg_billboard_batch *b, const bb_camera *cam) {
  * the bounding square of the rotated rectangle and the fragment shader
  * maps gl_PointCoord back into the rectangle, discarding what lies outside,
  * so the covered pixels and texture coordinates are those of the quad. */
-static const char *k_bb_vs =
-    "attribute vec3 a_position;  /* pivot, world */\n"
-    "attribute vec4 a_extra0;    /* width, height, cos, sin */\n"
-    "attribute vec4 a_extra1;    /* u0, v0, u1, v1 */\n"
-    "attribute vec4 a_color;\n"
-    "uniform mat4 u_view;\n"
-    "uniform mat4 u_proj;\n"
-    "uniform vec2 u_pivot;\n"
-    "uniform vec2 u_px_to_ndc;\n"
-    "varying vec4 v_color;\n"
-    "varying vec3 v_eye_pos;\n"
-    "#ifdef DG_BB_POINTS\n"
-    "uniform vec2 u_eye_per_px;  /* eye units per pixel at clip w = 1: 2 / (P00 W), 2 / (P11 H) */\n"
-    "uniform vec2 u_guard;       /* clip xy scale of the guard-band viewport */\n"
-    "#ifndef DG_BB_ONE_RECT\n"
-    "varying vec4 v_rect;\n"
-    "#endif\n"
-    "varying vec4 v_shape;       /* width, height in pixels, cos, sin */\n"
-    "varying vec3 v_point;       /* point size, eye units per pixel (x, y) */\n"
-    "void main() {\n"
-    "    float c = a_extra0.z, s = a_extra0.w;\n"
-    "    vec2 off = -u_pivot * a_extra0.xy;  /* pivot to centre, billboard units */\n"
-    "    vec2 ro = vec2(c * off.x - s * off.y, s * off.x + c * off.y);\n"
-    "    vec4 eye = u_view * vec4(a_position, 1.0);\n"
-    "#ifdef DG_BB_PIXELS\n"
-    "    vec4 clip = u_proj * eye;\n"
-    "    clip.xy += ro * u_px_to_ndc * clip.w;\n"
-    "    vec2 size_px = a_extra0.xy;\n"
-    "#else\n"
-    "    eye.xy += ro;\n"
-    "    vec4 clip = u_proj * eye;\n"
-    "    vec2 size_px = a_extra0.xy / (u_eye_per_px * clip.w);\n"
-    "#endif\n"
-    "    float pt = max(abs(c) * size_px.x + abs(s) * size_px.y, abs(s) * size_px.x + abs(c) * size_px.y);\n"
-    "    gl_PointSize = pt;\n"
-    "#ifndef DG_BB_ONE_RECT\n"
-    "    v_rect = a_extra1;\n"
-    "#endif\n"
-    "    v_shape = vec4(size_px, c, s);\n"
-    "    v_point = vec3(pt, u_eye_per_px * clip.w);\n"
-    "    v_color = a_color;\n"
-    "    v_eye_pos = eye.xyz;\n"
-    "    gl_Position = vec4(clip.xy * u_guard, clip.zw);\n"
-    "}\n"
-    "#else\n"
-    "attribute vec2 a_uv;        /* corner, 0 or 1 */\n"
-    "uniform vec3 u_eye;\n"
-    "uniform vec3 u_axis;\n"
-    "uniform vec3 u_cam_right;   /* unit */\n"
-    "uniform vec3 u_fallback;    /* axial: right when looking along the axis */\n"
-    "varying vec2 v_uv;\n"
-    "void main() {\n"
-    "    vec2 l = (a_uv - 0.5 - u_pivot) * a_extra0.xy;\n"
-    "    vec2 rl = vec2(a_extra0.z * l.x - a_extra0.w * l.y, a_extra0.w * l.x + a_extra0.z * l.y);\n"
-    "    v_uv = mix(a_extra1.xy, a_extra1.zw, a_uv);\n"
-    "    v_color = a_color;\n"
-    "#if DG_BB_MODE == 0\n"
-    "    vec4 eye = u_view * vec4(a_position, 1.0);\n"
-    "#ifdef DG_BB_PIXELS\n"
-    "    vec4 clip = u_proj * eye;\n"
-    "    clip.xy += rl * u_px_to_ndc * clip.w;\n"
-    "    gl_Position = clip;\n"
-    "#else\n"
-    "    eye.xy += rl;\n"
-    "    gl_Position = u_proj * eye;\n"
-    "#endif\n"
-    "    v_eye_pos = eye.xyz;\n"
-    "#else\n"
-    "    vec3 to_eye = u_eye - a_position;\n"
-    "#if DG_BB_MODE == 1\n"
-    "    vec3 n = to_eye * inversesqrt(max(dot(to_eye, to_eye), 1e-30));\n"
-    "    vec3 r = cross(u_axis, n);\n"
-    "    float rr = dot(r, r);\n"
-    "    vec3 alt = u_cam_right - dot(u_cam_right, n) * n;\n"
-    "    r = rr > 1e-8 ? r * inversesqrt(rr) : alt * inversesqrt(max(dot(alt, alt), 1e-30));\n"
-    "    vec3 u = cross(n, r);\n"
-    "#else\n"
-    "    vec3 r = cross(u_axis, to_eye);\n"
-    "    float rr = dot(r, r);\n"
-    "    r = (rr > 1e-8 * dot(to_eye, to_eye) && rr > 0.0) ? r * inversesqrt(max(rr, 1e-30)) : u_fallback;\n"
-    "    vec3 u = u_axis;\n"
-    "#endif\n"
-    "    vec4 eye = u_view * vec4(a_position + r * rl.x + u * rl.y, 1.0);\n"
-    "    v_eye_pos = eye.xyz;\n"
-    "    gl_Position = u_proj * eye;\n"
-    "#endif\n"
-    "}\n"
-    "#endif\n";
 
-static const char *k_bb_fs_head =
-    "varying vec4 v_color;\n"
-    "varying vec3 v_eye_pos;\n"
-    "#ifdef DG_BB_POINTS\n"
-    "#ifdef DG_BB_ONE_RECT\n"
-    "uniform vec4 u_rect;  /* the batch's one texture rectangle: no varying to set up per point */\n"
-    "#define v_rect u_rect\n"
-    "#else\n"
-    "varying vec4 v_rect;\n"
-    "#endif\n"
-    "varying vec4 v_shape;\n"
-    "varying vec3 v_point;\n"
-    "#else\n"
-    "varying vec2 v_uv;\n"
-    "#endif\n"
-    "#ifdef DG_BB_TEXTURE\n"
-    "uniform sampler2D u_texture;\n"
-    "#endif\n"
-    "#ifdef DG_BB_ALPHA_TEST\n"
-    "uniform float u_alpha_ref;\n"
-    "#endif\n";
-static const char *k_bb_fs_main =
-    "void main() {\n"
-    "#ifdef DG_BB_POINTS\n"
-    "    vec2 q = vec2(gl_PointCoord.x - 0.5, 0.5 - gl_PointCoord.y); /* point units, y up */\n"
-    "#ifdef DG_BB_SQUARE\n"
-    "    vec2 l = q; /* square and unrotated: the point is the billboard */\n"
-    "#else\n"
-    "    vec2 qp = q * v_point.x; /* pixels */\n"
-    "    vec2 l = vec2(v_shape.z * qp.x + v_shape.w * qp.y, v_shape.z * qp.y - v_shape.w * qp.x) / v_shape.xy;\n"
-    "    if (abs(l.x) > 0.5 || abs(l.y) > 0.5) discard;\n"
-    "#endif\n"
-    "    vec2 v_uv = mix(v_rect.xy, v_rect.zw, l + 0.5);\n"
-    "#if defined(DG_FOG_VARIANT) && DG_FOG_VARIANT >= 3\n"
-    "    vec3 bb_eye_pos = v_eye_pos + vec3(q * v_point.x * v_point.yz, 0.0); /* radial fog: per fragment */\n"
-    "#else\n"
-    "    vec3 bb_eye_pos = v_eye_pos; /* depth is constant across a screen-aligned billboard */\n"
-    "#endif\n"
-    "#else\n"
-    "    vec3 bb_eye_pos = v_eye_pos;\n"
-    "#endif\n"
-    "    vec4 color = v_color;\n"
-    "#ifdef DG_BB_TEXTURE\n"
-    "    color *= texture2D(u_texture, v_uv);\n"
-    "#endif\n"
-    "#ifdef DG_BB_ALPHA_TEST\n"
-    "    if (color.a < u_alpha_ref) discard;\n"
-    "#endif\n"
-    "#ifdef DG_BB_PREMULTIPLIED\n"
-    "    float bb_alpha = color.a;\n"
-    "    color.rgb /= max(bb_alpha, 1e-4); /* fog the straight colour, then premultiply again */\n"
-    "#endif\n";
-static const char *k_bb_fs_tail =
-    "#ifdef DG_BB_PREMULTIPLIED\n"
-    "    color.rgb *= bb_alpha;\n"
-    "#endif\n"
-    "    gl_FragColor = color;\n"
-    "}\n";
 
 /* Program slot: fog variant + 1 (0: no fog) in bits 0..2, texture bit 3,
  * alpha test bit 4, premultiplied fog bit 5, points in bits 6..7 (0 quads,
@@ -857,20 +712,16 @@ static dg_result get_program(dg_billboard_batch *b, int fog_variant, bool textur
             snprintf(defines + len, sizeof defines - len, "#define DG_FEATURE_FOG 1\n#define DG_FOG_VARIANT %d\n",
                      fog_variant);
         }
-        const dgi_shader_feature *fog = &dgi_shader_feature_fog;
-        const char *fog_decl = fog_variant >= 0 && fog->fs_decl ? fog->fs_decl : "";
-        const char *fog_final = fog_variant >= 0 && fog->fs_final ? fog->fs_final : "";
-        static const char *k_eye_alias = "#define v_eye_pos bb_eye_pos\n";
-        static const char *k_eye_unalias = "#undef v_eye_pos\n";
-        size_t len = strlen(k_bb_fs_head) + strlen(fog_decl) + strlen(k_bb_fs_main) + strlen(k_eye_alias) +
-                     strlen(fog_final) + strlen(k_eye_unalias) + strlen(k_bb_fs_tail) + 1;
-        char *fs = malloc(len);
-        if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory");
-        snprintf(fs, len, "%s%s%s%s%s%s%s", k_bb_fs_head, fog_decl, k_bb_fs_main, k_eye_alias, fog_final, k_eye_unalias,
-                 k_bb_fs_tail);
+        /* the fog pieces read v_eye_pos, which points give per fragment as bb_eye_pos */
+        const bool fogged = fog_variant >= 0;
+        const char *const fs_fog[] = {dgi_shader_billboard_fs_head_glsl, dgi_shader_fog_fs_decl_glsl, dgi_shader_billboard_fs_main_glsl,
+                                      dgi_shader_billboard_eye_alias_glsl, dgi_shader_fog_fs_final_glsl,
+                                      dgi_shader_billboard_eye_unalias_glsl, dgi_shader_billboard_fs_tail_glsl, NULL};
+        const char *const fs_plain[] = {dgi_shader_billboard_fs_head_glsl, dgi_shader_billboard_fs_main_glsl,
+                                        dgi_shader_billboard_fs_tail_glsl, NULL};
         dgi_program prog;
-        dg_result r = dgi_program_build(b->ctx, "billboard shader", k_bb_vs, fs, defines, &prog);
-        free(fs);
+        dg_result r = dgi_program_build_parts(b->ctx, "billboard shader", DGI_GLSL(dgi_shader_billboard_vert),
+                                              fogged ? fs_fog : fs_plain, defines, &prog);
         if (r != DG_OK) return r;
         if (b->program_count == BB_PROGRAMS) { /* evict the oldest */
             dgi_program_destroy(&b->programs[0].prog);

@@ -6,6 +6,7 @@
  *    stages computes DOT3(normal map, colour) and the rest of the diffuse
  *    lighting (classic dgCombineImage). */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
@@ -138,32 +139,10 @@ static void bump_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st,
  * exactly as it was, and takes it through the interpolated frame. */
 const dgi_shader_feature dgi_shader_feature_bump = {
     .name = "bump",
-    .vs_decl = "uniform float u_bump_handedness;\n"
-               "varying vec3 v_bump_t;\n"
-               "varying vec3 v_bump_b;\n",
-    .vs_main =
-        "    {\n"
-        "        vec3 bump_vt = (u_model * vec4(a_tangent.xyz, 0.0)).xyz;\n"
-        "        vec3 bump_t = bump_vt - world_normal * dot(world_normal, bump_vt);\n"
-        "        if (dot(bump_t, bump_t) <= 1e-6 * dot(bump_vt, bump_vt))\n"
-        "            bump_t = cross(abs(world_normal.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0), world_normal);\n"
-        "        bump_t = normalize(bump_t);\n"
-        "        v_bump_t = bump_t;\n"
-        "        v_bump_b = (a_tangent.w < 0.0 ? -u_bump_handedness : u_bump_handedness) * cross(world_normal, bump_t);\n"
-        "    }\n",
-    .fs_decl = "uniform sampler2D u_bump_map;\n"
-               "varying vec3 v_bump_t;\n"
-               "varying vec3 v_bump_b;\n",
-    .fs_normal =
-        "    {\n"
-        "        vec3 bump_c = texture2D(u_bump_map, v_uv).rgb * (255.0 / 127.0) - (128.0 / 127.0);\n"
-        "        vec3 bump_n = bump_c.x * v_bump_t + bump_c.y * v_bump_b + bump_c.z * n;\n"
-        "        float bump_l2 = dot(bump_n, bump_n);\n"
-        "        if (bump_l2 > 1e-8) n = bump_n * inversesqrt(bump_l2);\n"
-        "#if DG_BUMP_VARIANT == 1 && defined(DG_LIT)\n" /* as on ES 1.1, where unlit draws ignore bump maps */
-        "        base = vec4(1.0);\n"
-        "#endif\n"
-        "    }\n",
+    .vs_decl = DGI_GLSL(dgi_shader_bump_vs_decl_glsl),
+    .vs_main = DGI_GLSL(dgi_shader_bump_vs_main_glsl),
+    .fs_decl = DGI_GLSL(dgi_shader_bump_fs_decl_glsl),
+    .fs_normal = DGI_GLSL(dgi_shader_bump_fs_normal_glsl),
     .enabled = bump_enabled,
     .variant = bump_variant,
     .check = bump_check,

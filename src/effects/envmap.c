@@ -2,6 +2,7 @@
  * from the scene every frame), reflection on both backends and a sky
  * background from the same map. Conventions in include/dmgl/effect_envmap.h. */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
@@ -500,54 +501,6 @@ dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
 
 /* ---- shader backend ------------------------------------------------------ */
 
-/* GLSL lookups shared by the lit-shader feature and the sky program. */
-#define ENV_GLSL_LOOKUP                                                                          \
-    "vec3 dg_env_latlong(sampler2D map, vec3 d) {\n"                                             \
-    "    d = normalize(d);\n"                                                                    \
-    "    float u = atan(d.z, d.x) * 0.1591549431;  /* phi / 2pi: jumps at phi = +-pi */\n"       \
-    "    float v = acos(clamp(d.y, -1.0, 1.0)) * 0.3183098862;\n"                                \
-    "    vec2 uv = vec2(u, 1.0 - v);\n"                                                          \
-    "#ifdef DG_GLSL3\n"                                                                          \
-    "    /* Gradients from the direction's derivatives, which have no jump:\n"                  \
-    "     * d atan2(z, x) = (x dz - z dx) / (x^2 + z^2), times sin(rho) so the\n"               \
-    "     * mip level follows the angle a pixel spans (rows shrink towards the\n"              \
-    "     * poles; the plain gradient would blur rho there). */\n"                             \
-    "    vec3 ddx = dFdx(d), ddy = dFdy(d);\n"                                                   \
-    "    float q = 0.1591549431 / max(sqrt(d.x * d.x + d.z * d.z), 1e-4);\n"                    \
-    "    vec2 gx = vec2((d.x * ddx.z - d.z * ddx.x) * q, -dFdx(v));\n"                           \
-    "    vec2 gy = vec2((d.x * ddy.z - d.z * ddy.x) * q, -dFdy(v));\n"                           \
-    "    return textureGrad(map, uv, gx, gy).rgb;\n"                                             \
-    "#else\n"                                                                                    \
-    "    return texture2D(map, uv).rgb;\n"                                                       \
-    "#endif\n"                                                                                   \
-    "}\n"                                                                                        \
-    "vec3 dg_env_sphere(sampler2D map, vec3 re) {\n"                                      \
-    "    float m = 2.0 * sqrt(re.x * re.x + re.y * re.y + (re.z + 1.0) * (re.z + 1.0));\n" \
-    "    return texture2D(map, re.xy / max(m, 1e-4) + 0.5).rgb;\n"                        \
-    "}\n"
-
-#define ENV_FS_DECL \
-    "uniform float u_env_strength;\n"      \
-    "#if DG_ENVMAP_VARIANT == 0\n"         \
-    "uniform samplerCube u_env_cube;\n"    \
-    "#else\n"                              \
-    "uniform sampler2D u_env_map;\n"       \
-    "uniform mat3 u_env_view;\n"           \
-    "#endif\n" ENV_GLSL_LOOKUP
-
-#define ENV_FS_COLOR \
-    "    {\n" \
-    "        vec3 env_r = reflect(-view_dir, n);  /* e - 2(n.e)n, world space */\n" \
-    "#if DG_ENVMAP_VARIANT == 0\n" \
-    "        vec3 env_c = textureCube(u_env_cube, env_r).rgb;\n" \
-    "#elif DG_ENVMAP_VARIANT == 1\n" \
-    "        vec3 env_c = dg_env_latlong(u_env_map, env_r);\n" \
-    "#else\n" \
-    "        vec3 env_c = dg_env_sphere(u_env_map, u_env_view * env_r);\n" \
-    "#endif\n" \
-    "        color.rgb = mix(color.rgb, env_c, u_env_strength);\n" \
-    "    }\n"
-
 static bool env_enabled(dg_context *ctx, const dgi_draw_state *st) {
     (void)ctx;
     return st->desc->envmap != NULL;
@@ -591,8 +544,9 @@ static void env_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, 
 
 const dgi_shader_feature dgi_shader_feature_envmap = {
     .name = "envmap",
-    .fs_decl = ENV_FS_DECL,
-    .fs_color = ENV_FS_COLOR,
+    /* the lookups are shared with the sky program */
+    .fs_decl = DGI_GLSL(dgi_shader_envmap_fs_decl_glsl, dgi_shader_envmap_lookup_glsl),
+    .fs_color = DGI_GLSL(dgi_shader_envmap_fs_color_glsl),
     .enabled = env_enabled,
     .variant = env_variant,
     .check = env_check,
@@ -608,35 +562,6 @@ static bool inverse_rotation_proj(const dg_mat4 *view, const dg_mat4 *proj, dg_m
     rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
     return dg_mat4_inverse(dg_mat4_mul(*proj, rot), out);
 }
-
-/* The view ray is linear in NDC for perspective and orthographic cameras
- * (w depends on depth only), so it is computed per vertex and
- * interpolated across the full-screen triangle (w = 1: screen-linear). */
-static const char *k_sky_vs =
-    "attribute vec2 a_position;\n"
-    "uniform mat4 u_inv_rot_proj;\n"
-    "varying vec3 v_dir;\n"
-    "void main() {\n"
-    "    vec4 n = u_inv_rot_proj * vec4(a_position, -1.0, 1.0);\n"
-    "    vec4 f = u_inv_rot_proj * vec4(a_position, 1.0, 1.0);\n"
-    "    v_dir = f.xyz / f.w - n.xyz / n.w;\n"
-    "    gl_Position = vec4(a_position, 1.0, 1.0);  /* the far plane */\n"
-    "}\n";
-
-static const char *k_sky_fs =
-    "#if DG_ENVMAP_VARIANT == 0\n"
-    "uniform samplerCube u_env_cube;\n"
-    "#else\n"
-    "uniform sampler2D u_env_map;\n"
-    "#endif\n"
-    "varying vec3 v_dir;\n" ENV_GLSL_LOOKUP
-    "void main() {\n"
-    "#if DG_ENVMAP_VARIANT == 0\n"
-    "    gl_FragColor = vec4(textureCube(u_env_cube, v_dir).rgb, 1.0);\n"
-    "#else\n"
-    "    gl_FragColor = vec4(dg_env_latlong(u_env_map, v_dir), 1.0);\n"
-    "#endif\n"
-    "}\n";
 
 /* The background programs (cube, lat-long), one per context. */
 typedef struct sky_slot {
@@ -657,7 +582,9 @@ static dg_result sky_shader(dg_context *ctx, const dg_envmap *env, const dg_mat4
     const int v = env->sample == SAMPLE_CUBE ? 0 : 1;
     if (!slot->ready[v]) {
         const char *defines = v == 0 ? "#define DG_ENVMAP_VARIANT 0\n" : "#define DG_ENVMAP_VARIANT 1\n";
-        dg_result r = dgi_program_build(ctx, "envmap background", k_sky_vs, k_sky_fs, defines, &slot->prog[v]);
+        dg_result r = dgi_program_build_parts(ctx, "envmap background", DGI_GLSL(dgi_shader_envmap_sky_vert),
+                                              DGI_GLSL(dgi_shader_envmap_lookup_glsl, dgi_shader_envmap_sky_frag), defines,
+                                              &slot->prog[v]);
         if (r != DG_OK) return r;
         slot->ready[v] = true;
     }

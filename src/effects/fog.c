@@ -2,6 +2,7 @@
  * Both use d = |z_eye| by default, so the two backends agree; the shader
  * can use radial distance instead. */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
@@ -71,26 +72,8 @@ static void fog_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, 
  * a large distance: that keeps the factor right under mediump (fp16). */
 const dgi_shader_feature dgi_shader_feature_fog = {
     .name = "fog",
-    .fs_decl = "uniform vec3 u_fog_color;\n"
-               "uniform vec3 u_fog_params; /* linear: start, end, 1/(end-start); exp: density */\n",
-    .fs_final = "    {\n"
-                "#if DG_FOG_VARIANT >= 3\n"
-                "        vec3 fp = abs(v_eye_pos);\n"
-                "        float fm = max(max(fp.x, fp.y), max(fp.z, 1e-4));\n"
-                "        float fog_d = fm * length(fp / fm);\n"
-                "#else\n"
-                "        float fog_d = abs(v_eye_pos.z);\n"
-                "#endif\n"
-                "#if DG_FOG_VARIANT == 0 || DG_FOG_VARIANT == 3\n"
-                "        float fog_f = (u_fog_params.y - fog_d) * u_fog_params.z;\n"
-                "#elif DG_FOG_VARIANT == 1 || DG_FOG_VARIANT == 4\n"
-                "        float fog_f = exp(-u_fog_params.x * fog_d);\n"
-                "#else\n"
-                "        float fog_x = u_fog_params.x * fog_d;\n"
-                "        float fog_f = exp(-fog_x * fog_x);\n"
-                "#endif\n"
-                "        color.rgb = mix(u_fog_color, color.rgb, clamp(fog_f, 0.0, 1.0));\n"
-                "    }\n",
+    .fs_decl = DGI_GLSL(dgi_shader_fog_fs_decl_glsl),
+    .fs_final = DGI_GLSL(dgi_shader_fog_fs_final_glsl),
     .enabled = fog_enabled,
     .variant = fog_variant,
     .bind = fog_bind,

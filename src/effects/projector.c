@@ -3,6 +3,7 @@
  * implementation is in projector_fixed.c. */
 #include "effects/projector_internal.h"
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 
 #include <math.h>
 #include <string.h>
@@ -300,31 +301,10 @@ static void proj_bind(dg_context *ctx, dgi_program *prog, const dgi_draw_state *
  * max(q, 1e-4) keeps the coordinates finite behind the projector. */
 const dgi_shader_feature dgi_shader_feature_projector = {
     .name = "projector",
-    .vs_decl = "uniform mat4 u_proj_tex;\n"
-               "varying vec4 v_proj_coord;\n",
-    .vs_main = "    v_proj_coord = u_proj_tex * obj_pos;\n",
-    .fs_decl = "uniform sampler2D u_proj_slide;\n"
-               "uniform vec4 u_proj_clamp;\n"
-               "uniform vec3 u_proj_tint;\n"
-               "uniform vec3 u_proj_att;\n"
-               "varying vec4 v_proj_coord;\n",
-    .fs_color = "    {\n"
-                "        float proj_q = v_proj_coord.w;\n"
-                "        vec2 proj_uv = v_proj_coord.xy / max(proj_q, 1e-4);\n"
-                "        vec3 proj_texel = texture2D(u_proj_slide, clamp(proj_uv, u_proj_clamp.xy, u_proj_clamp.zw)).rgb;\n"
-                "        bool proj_in = proj_q > 0.0 && proj_uv.x >= 0.0 && proj_uv.x <= 1.0\n"
-                "                       && proj_uv.y >= 0.0 && proj_uv.y <= 1.0;\n"
-                "        vec3 proj_light = proj_in ? proj_texel * u_proj_tint : vec3(0.0);\n"
-                "#if DG_PROJECTOR_VARIANT >= 2\n"
-                "        float proj_den = u_proj_att.x + proj_q * (u_proj_att.y + proj_q * u_proj_att.z);\n"
-                "        proj_light *= min(1.0, 1.0 / max(proj_den, 1e-6));\n"
-                "#endif\n"
-                "#if DG_PROJECTOR_VARIANT == 1 || DG_PROJECTOR_VARIANT == 3\n"
-                "        color.rgb = min(color.rgb + proj_light, 1.0);\n"
-                "#else\n"
-                "        color.rgb = min(color.rgb * proj_light, 1.0);\n"
-                "#endif\n"
-                "    }\n",
+    .vs_decl = DGI_GLSL(dgi_shader_projector_vs_decl_glsl),
+    .vs_main = DGI_GLSL(dgi_shader_projector_vs_main_glsl),
+    .fs_decl = DGI_GLSL(dgi_shader_projector_fs_decl_glsl),
+    .fs_color = DGI_GLSL(dgi_shader_projector_fs_color_glsl),
     .enabled = proj_enabled,
     .variant = proj_variant,
     .check = proj_check,

@@ -3,6 +3,7 @@
  * how a mesh is sent with a matrix and a flat colour differs (a tiny GLSL
  * program on ES 2/3, matrices + glColor on ES 1.1). */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
 #endif
@@ -109,40 +110,6 @@ dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
  * (the shadow matrix makes w != 1) and is divided per fragment. */
 /* DG_FLAT_FOG: the fogged variant; without it no varying is interpolated
  * (the shadow of a detailed caster is mostly triangle setup). */
-static const char *k_flat_vs = "attribute vec3 a_position;\n"
-                               "uniform mat4 u_model_view;\n"
-                               "uniform mat4 u_proj;\n"
-                               "#ifdef DG_FLAT_FOG\n"
-                               "varying vec4 v_eyeh;\n"
-                               "#endif\n"
-                               "void main() {\n"
-                               "    vec4 eyeh = u_model_view * vec4(a_position, 1.0);\n"
-                               "#ifdef DG_FLAT_FOG\n"
-                               "    v_eyeh = eyeh;\n"
-                               "#endif\n"
-                               "    gl_Position = u_proj * eyeh;\n"
-                               "}\n";
-static const char *k_flat_fs = "uniform vec4 u_color;\n"
-                               "#ifdef DG_FLAT_FOG\n"
-                               "uniform vec3 u_fog_color;\n"
-                               "uniform vec4 u_fog; /* mode (0 linear, 1 exp, 2 exp2), density or start, end, radial */\n"
-                               "varying vec4 v_eyeh;\n"
-                               "#endif\n"
-                               "void main() {\n"
-                               "    vec3 c = u_color.rgb;\n"
-                               "#ifdef DG_FLAT_FOG\n"
-                               "    {\n"
-                               "        vec3 e = v_eyeh.xyz / v_eyeh.w;\n"
-                               "        float d = u_fog.w > 0.5 ? length(e) : abs(e.z);\n"
-                               "        float f;\n"
-                               "        if (u_fog.x < 0.5) f = (u_fog.z - d) / (u_fog.z - u_fog.y);\n"
-                               "        else if (u_fog.x < 1.5) f = exp(-u_fog.y * d);\n"
-                               "        else { float x = u_fog.y * d; f = exp(-x * x); }\n"
-                               "        c = mix(u_fog_color, c, clamp(f, 0.0, 1.0));\n"
-                               "    }\n"
-                               "#endif\n"
-                               "    gl_FragColor = vec4(c, u_color.a);\n"
-                               "}\n";
 
 typedef struct flat_slot {
     dgi_program prog[2]; /* plain, fogged */
@@ -162,7 +129,7 @@ static dg_result flat_program(dg_context *ctx, bool fog, dgi_program **out) {
     if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
     const int k = fog ? 1 : 0;
     if (!fs->ready[k]) {
-        dg_result r = dgi_program_build(ctx, "planar shadow", k_flat_vs, k_flat_fs, fog ? "#define DG_FLAT_FOG 1\n" : NULL,
+        dg_result r = dgi_program_build(ctx, "planar shadow", dgi_shader_planar_shadow_vert, dgi_shader_planar_shadow_frag, fog ? "#define DG_FLAT_FOG 1\n" : NULL,
                                         &fs->prog[k]);
         if (r != DG_OK) return r;
         fs->ready[k] = true;

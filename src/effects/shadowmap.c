@@ -21,6 +21,7 @@
  * k*texel*tan(theta) nearer, and the box reaches (width+1)/2 texels each
  * way (sqrt(2) times that diagonally). */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 #include "dmgl/effect_shadow.h"
 
 #include <math.h>
@@ -62,31 +63,9 @@ static dg_shadow_map *active_map(const dg_context *ctx) {
 
 /* ---- Depth pass program ---------------------------------------------------- */
 
-static const char *k_depth_vs = "attribute vec3 a_position;\n"
-                                "uniform mat4 u_mvp;\n"
-                                "varying vec2 v_zw;\n"
-                                "void main() {\n"
-                                "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
-                                "    v_zw = gl_Position.zw;\n"
-                                "}\n";
 /* Packed: window depth z in [0,1) split into three exact base-255 digits
  * (floor, not fract tricks, so 8-bit rounding cannot carry). The depth
  * texture path writes no colour (there is no colour attachment). */
-static const char *k_depth_fs = "varying vec2 v_zw;\n"
-                                "void main() {\n"
-                                "#ifdef DG_SM_PACKED\n"
-                                "    float z = clamp(v_zw.x / v_zw.y * 0.5 + 0.5, 0.0, 0.99999);\n"
-                                "    float v = z * 255.0;\n"
-                                "    float r = floor(v);\n"
-                                "    v = (v - r) * 255.0;\n"
-                                "    float g = floor(v);\n"
-                                "    v = (v - g) * 255.0;\n"
-                                "    float b = floor(v);\n"
-                                "    gl_FragColor = vec4(r, g, b, 255.0) / 255.0;\n"
-                                "#else\n"
-                                "    gl_FragColor = vec4(1.0);\n"
-                                "#endif\n"
-                                "}\n";
 
 /* The context's depth program for the storage (made on first use). */
 static dgi_program *depth_program(dg_context *ctx, bool packed) {
@@ -97,7 +76,7 @@ static dgi_program *depth_program(dg_context *ctx, bool packed) {
     }
     int k = packed ? 1 : 0;
     if (!s->ready[k]) {
-        if (dgi_program_build(ctx, "shadow map depth", k_depth_vs, k_depth_fs, packed ? "#define DG_SM_PACKED 1\n" : NULL,
+        if (dgi_program_build(ctx, "shadow map depth", dgi_shader_shadowmap_depth_vert, dgi_shader_shadowmap_depth_frag, packed ? "#define DG_SM_PACKED 1\n" : NULL,
                               &s->depth[k]) != DG_OK)
             return NULL;
         s->ready[k] = true;
@@ -139,74 +118,8 @@ static void sm_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, i
 
 const dgi_shader_feature dgi_shader_feature_shadowmap = {
     .name = "shadowmap",
-    .fs_decl =
-        "#if DG_SHADOWMAP_VARIANT >= 16\n"
-        "#define DG_SM_PERSPECTIVE 1\n"
-        "#define DG_SM_V1 (DG_SHADOWMAP_VARIANT - 16)\n"
-        "#else\n"
-        "#define DG_SM_V1 DG_SHADOWMAP_VARIANT\n"
-        "#endif\n"
-        "#if DG_SM_V1 >= 8\n"
-        "#define DG_SM_PACKED 1\n"
-        "#define DG_SM_WIDTH (DG_SM_V1 - 8)\n"
-        "#else\n"
-        "#define DG_SM_WIDTH DG_SM_V1\n"
-        "#endif\n"
-        "#if defined(DG_GLSL3) || defined(DG_HIGHP)\n"
-        "uniform highp sampler2D u_shadow_map;\n"
-        "#else\n"
-        "uniform mediump sampler2D u_shadow_map;\n"
-        "#endif\n"
-        "uniform mat4 u_shadow_view;   /* world -> light view */\n"
-        "uniform mat4 u_shadow_proj;   /* light view -> shadow texture (xy in 0..1 after /w) */\n"
-        "uniform vec4 u_shadow_params; /* near, far, size, darkness */\n"
-        "uniform vec4 u_shadow_bias;   /* texel world size: const, per unit depth; slope, constant factor */\n"
-        "float dg_shadow_linear(vec2 uv) {\n"
-        "#ifdef DG_SM_PACKED\n"
-        "    float z = dot(texture2D(u_shadow_map, uv).rgb, vec3(1.0, 1.0 / 255.0, 1.0 / 65025.0));\n"
-        "#else\n"
-        "    float z = texture2D(u_shadow_map, uv).r;\n"
-        "#endif\n"
-        "    float zn = u_shadow_params.x, zf = u_shadow_params.y;\n"
-        "#ifdef DG_SM_PERSPECTIVE\n"
-        "    return 2.0 * zn * zf / (zf + zn - (2.0 * z - 1.0) * (zf - zn));\n"
-        "#else\n"
-        "    return zn + z * (zf - zn);\n"
-        "#endif\n"
-        "}\n"
-        "float dg_shadow_lit(vec3 to_light) {\n"
-        "    vec4 lv = u_shadow_view * vec4(v_world_pos, 1.0);\n"
-        "    float ref = -lv.z;\n"
-        "    vec4 sc = u_shadow_proj * lv;\n"
-        "    if (sc.w <= 0.0 || ref > u_shadow_params.y) return 1.0;\n"
-        "    vec2 uv = sc.xy / sc.w;\n"
-        "    if (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0) return 1.0;\n"
-        "    float c = clamp(dot(normalize(v_world_normal), to_light), 0.05, 1.0);\n"
-        "    float tan_t = min(sqrt(1.0 - c * c) / c, 10.0);\n"
-        "    float texel = u_shadow_bias.x + u_shadow_bias.y * ref;\n"
-        "    float test = ref - texel * (u_shadow_bias.w + u_shadow_bias.z * tan_t);\n"
-        "#if DG_SM_WIDTH == 0\n"
-        "    return test <= dg_shadow_linear(uv) ? 1.0 : 0.0;\n"
-        "#else\n"
-        "    /* texel i covers [i - 0.5, i + 0.5] in tc; the box [tc - w/2, tc + w/2] */\n"
-        "    vec2 start = uv * u_shadow_params.z - 0.5 * float(DG_SM_WIDTH);\n"
-        "    vec2 first = floor(start);\n"
-        "    vec2 fr = start - first;\n"
-        "    float lit = 0.0;\n"
-        "    for (int j = 0; j <= DG_SM_WIDTH; ++j) {\n"
-        "        float wy = j == 0 ? 1.0 - fr.y : (j == DG_SM_WIDTH ? fr.y : 1.0);\n"
-        "        for (int i = 0; i <= DG_SM_WIDTH; ++i) {\n"
-        "            float wx = i == 0 ? 1.0 - fr.x : (i == DG_SM_WIDTH ? fr.x : 1.0);\n"
-        "            vec2 t = (first + vec2(float(i), float(j)) + 0.5) / u_shadow_params.z;\n"
-        "            lit += test <= dg_shadow_linear(t) ? wx * wy : 0.0;\n"
-        "        }\n"
-        "    }\n"
-        "    return lit / float(DG_SM_WIDTH * DG_SM_WIDTH);\n"
-        "#endif\n"
-        "}\n",
-    .fs_shadow = "#ifdef DG_LIT\n"
-                 "    if (ndl > 0.0) shadow *= 1.0 - u_shadow_params.w * (1.0 - dg_shadow_lit(l));\n"
-                 "#endif\n",
+    .fs_decl = DGI_GLSL(dgi_shader_shadowmap_fs_decl_glsl),
+    .fs_shadow = DGI_GLSL(dgi_shader_shadowmap_fs_shadow_glsl),
     .enabled = sm_enabled,
     .variant = sm_variant,
     .bind = sm_bind,

@@ -2,6 +2,7 @@
  * effect features spliced in at fixed hooks, one cached program per
  * combination of enabled features and their variants. */
 #include "shader/shader_backend.h"
+#include "dgi_shaders.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -19,93 +20,27 @@ const dgi_shader_feature *const dgi_shader_features[] = {
 };
 const int dgi_shader_feature_count = (int)(sizeof dgi_shader_features / sizeof dgi_shader_features[0]);
 
-static const char *k_vs_head =
-    "attribute vec3 a_position;\n"
-    "attribute vec3 a_normal;\n"
-    "attribute vec2 a_uv;\n"
-    "attribute vec4 a_tangent;\n"
-    "uniform mat4 u_model;\n"
-    "uniform mat4 u_view;\n"
-    "uniform mat4 u_proj;\n"
-    "uniform mat3 u_normal_matrix;\n"
-    "varying vec3 v_world_pos;\n"
-    "varying vec3 v_world_normal;\n"
-    "varying vec3 v_eye_pos;\n"
-    "varying vec2 v_uv;\n";
 
-static const char *k_vs_main_head =
-    "void main() {\n"
-    "    vec4 obj_pos = vec4(a_position, 1.0);\n"
-    "    vec4 world_pos = u_model * obj_pos;\n"
-    "    vec4 eye_pos = u_view * world_pos;\n"
-    "    vec3 world_normal = normalize(u_normal_matrix * a_normal);\n"
-    "    v_world_pos = world_pos.xyz;\n"
-    "    v_world_normal = world_normal;\n"
-    "    v_eye_pos = eye_pos.xyz;\n"
-    "    v_uv = a_uv;\n"
-    "    gl_Position = u_proj * eye_pos;\n";
 
-static const char *k_fs_head =
-    "uniform vec4 u_kd;\n"
-    "uniform vec3 u_ks;\n"
-    "uniform vec3 u_ke;\n"
-    "uniform float u_shininess;\n"
-    "uniform vec3 u_eye;\n"
-    "uniform vec3 u_light_color;\n"
-    "uniform vec3 u_light_ambient;\n"
-    "uniform vec3 u_light_vector;  /* to the light (directional) or its position (point) */\n"
-    "uniform vec3 u_light_attenuation;\n"
-    "uniform float u_light_is_point;\n"
-    "#ifdef DG_BASE_TEXTURE\n"
-    "uniform sampler2D u_base_texture;\n"
-    "#endif\n"
-    "varying vec3 v_world_pos;\n"
-    "varying vec3 v_world_normal;\n"
-    "varying vec3 v_eye_pos;\n"
-    "varying vec2 v_uv;\n";
 
-static const char *k_fs_main_head =
-    "void main() {\n"
-    "    vec3 n = normalize(v_world_normal);\n"
-    "    vec3 view_dir = normalize(u_eye - v_world_pos);\n"
-    "    vec4 base = vec4(1.0);\n"
-    "#ifdef DG_BASE_TEXTURE\n"
-    "    base = texture2D(u_base_texture, v_uv);\n"
-    "#endif\n";
 
-static const char *k_fs_lighting =
-    "    float shadow = 1.0;\n"
-    "#ifdef DG_LIT\n"
-    "    vec3 to_light = u_light_vector - v_world_pos * u_light_is_point;\n"
-    "    float dist = length(to_light);\n"
-    "    vec3 l = to_light / max(dist, 1e-6);\n"
-    "    float att = 1.0;\n"
-    "    if (u_light_is_point > 0.5)\n"
-    "        att = 1.0 / max(u_light_attenuation.x + dist * (u_light_attenuation.y + dist * u_light_attenuation.z), 1e-6);\n"
-    "    float ndl = dot(n, l);\n"
-    "#endif\n";
 
-static const char *k_fs_lighting_tail =
-    "#ifdef DG_LIT\n"
-    "    vec3 h = normalize(l + view_dir);\n"
-    "    float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), u_shininess) : 0.0;\n"
-    "    vec3 lit = u_ke + att * (u_light_ambient * u_kd.rgb\n"
-    "             + shadow * u_light_color * (u_kd.rgb * max(ndl, 0.0) + u_ks * spec));\n"
-    "    lit = clamp(lit, 0.0, 1.0);\n"
-    "#else\n"
-    "    vec3 lit = clamp(u_kd.rgb + u_ke, 0.0, 1.0);\n"
-    "#endif\n"
-    "    vec4 color = vec4(lit, u_kd.a) * base;\n";
 
-#define DGI_SRC_MAX 32768
+/* A program's pieces in order, NULL-terminated (shader_util.h). */
+typedef struct piece_list {
+    const char *p[DGI_MAX_SHADER_PIECES + 2]; /* one over the limit is reported, then NULL */
+    int n;
+} piece_list;
 
-static void append(char *dst, size_t *len, const char *s) {
-    if (!s) return;
-    size_t n = strlen(s);
-    if (*len + n + 1 >= DGI_SRC_MAX) return; /* sources are far smaller; the compiler reports truncation */
-    memcpy(dst + *len, s, n + 1);
-    *len += n;
+static void add(piece_list *l, const char *const *pieces) {
+    for (; pieces && *pieces; ++pieces)
+        if (l->n < DGI_MAX_SHADER_PIECES + 1) l->p[l->n++] = *pieces;
 }
+
+/* The pieces of every enabled feature at one hook, in hook order. */
+#define ADD_HOOK(list, key, hook)                                                        \
+    for (int i_ = 0; i_ < dgi_shader_feature_count; ++i_)                               \
+        if ((key) & (1ull << i_)) add((list), dgi_shader_features[i_]->hook)
 
 static void upper_name(char *dst, size_t n, const char *name) {
     size_t i = 0;
@@ -113,18 +48,10 @@ static void upper_name(char *dst, size_t n, const char *name) {
     dst[i] = '\0';
 }
 
-static dg_result build_lit(dg_context *ctx, uint64_t key, bool base_texture, bool lit, const dgi_draw_state *st,
-                           dgi_program *out) {
-    (void)st;
-    char *vs = malloc(DGI_SRC_MAX), *fs = malloc(DGI_SRC_MAX);
+static dg_result build_lit(dg_context *ctx, uint64_t key, bool base_texture, bool lit, dgi_program *out) {
     char defines[2048];
-    if (!vs || !fs) {
-        free(vs);
-        free(fs);
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "lit shader: out of memory");
-    }
-    size_t vl = 0, fl = 0, dl = 0;
-    vs[0] = fs[0] = defines[0] = '\0';
+    size_t dl = 0;
+    defines[0] = '\0';
     dl += (size_t)snprintf(defines + dl, sizeof defines - dl, "%s%s", base_texture ? "#define DG_BASE_TEXTURE 1\n" : "",
                            lit ? "#define DG_LIT 1\n" : "");
     for (int i = 0; i < dgi_shader_feature_count; ++i) {
@@ -135,34 +62,27 @@ static dg_result build_lit(dg_context *ctx, uint64_t key, bool base_texture, boo
         dl += (size_t)snprintf(defines + dl, sizeof defines - dl, "#define DG_FEATURE_%s 1\n#define DG_%s_VARIANT %u\n", up,
                                up, variant);
     }
-    append(vs, &vl, k_vs_head);
-    append(fs, &fl, k_fs_head);
-    for (int i = 0; i < dgi_shader_feature_count; ++i)
-        if (key & (1ull << i)) {
-            append(vs, &vl, dgi_shader_features[i]->vs_decl);
-            append(fs, &fl, dgi_shader_features[i]->fs_decl);
-        }
-    append(vs, &vl, k_vs_main_head);
-    append(fs, &fl, k_fs_main_head);
-    for (int i = 0; i < dgi_shader_feature_count; ++i)
-        if (key & (1ull << i)) {
-            append(vs, &vl, dgi_shader_features[i]->vs_main);
-            append(fs, &fl, dgi_shader_features[i]->fs_normal);
-        }
-    append(vs, &vl, "}\n");
-    append(fs, &fl, k_fs_lighting);
-    for (int i = 0; i < dgi_shader_feature_count; ++i)
-        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_shadow);
-    append(fs, &fl, k_fs_lighting_tail);
-    for (int i = 0; i < dgi_shader_feature_count; ++i)
-        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_color);
-    for (int i = 0; i < dgi_shader_feature_count; ++i)
-        if (key & (1ull << i)) append(fs, &fl, dgi_shader_features[i]->fs_final);
-    append(fs, &fl, "    gl_FragColor = color;\n}\n");
-    dg_result r = dgi_program_build(ctx, "lit shader", vs, fs, defines, out);
-    free(vs);
-    free(fs);
-    return r;
+    piece_list vs = {{0}, 0}, fs = {{0}, 0};
+    add(&vs, DGI_GLSL(dgi_shader_lit_vs_head_glsl));
+    ADD_HOOK(&vs, key, vs_decl);
+    add(&vs, DGI_GLSL(dgi_shader_lit_vs_main_glsl));
+    ADD_HOOK(&vs, key, vs_main);
+    add(&vs, DGI_GLSL(dgi_shader_lit_vs_end_glsl));
+
+    add(&fs, DGI_GLSL(dgi_shader_lit_fs_head_glsl));
+    ADD_HOOK(&fs, key, fs_decl);
+    add(&fs, DGI_GLSL(dgi_shader_lit_fs_main_glsl));
+    ADD_HOOK(&fs, key, fs_normal);
+    add(&fs, DGI_GLSL(dgi_shader_lit_fs_lighting_glsl));
+    ADD_HOOK(&fs, key, fs_shadow);
+    add(&fs, DGI_GLSL(dgi_shader_lit_fs_lighting_tail_glsl));
+    ADD_HOOK(&fs, key, fs_color);
+    ADD_HOOK(&fs, key, fs_final);
+    add(&fs, DGI_GLSL(dgi_shader_lit_fs_end_glsl));
+    if (vs.n > DGI_MAX_SHADER_PIECES || fs.n > DGI_MAX_SHADER_PIECES)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "lit shader: more than %d pieces", DGI_MAX_SHADER_PIECES);
+    vs.p[vs.n] = fs.p[fs.n] = NULL;
+    return dgi_program_build_parts(ctx, "lit shader", vs.p, fs.p, defines, out);
 }
 
 struct dgi_shader_backend *dgi_shader_backend_get(dg_context *ctx) {
@@ -230,7 +150,7 @@ dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
             b->lit_count--;
         }
         dgi_lit_program *slot = &b->lit[b->lit_count];
-        dg_result r = build_lit(ctx, key, base_texture, st->lit, st, &slot->prog);
+        dg_result r = build_lit(ctx, key, base_texture, st->lit, &slot->prog);
         if (r != DG_OK) return r;
         slot->key = key;
         prog = &slot->prog;
@@ -286,23 +206,13 @@ dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
     return dgi_gl_check(ctx, "dg_draw");
 }
 
-static const char *k_quad_vs =
-    "attribute vec2 a_position;\n"
-    "attribute vec2 a_uv;\n"
-    "varying vec2 v_uv;\n"
-    "void main() { v_uv = a_uv; gl_Position = vec4(a_position, 0.0, 1.0); }\n";
-static const char *k_quad_fs =
-    "uniform sampler2D u_texture;\n"
-    "uniform vec4 u_tint;\n"
-    "varying vec2 v_uv;\n"
-    "void main() { gl_FragColor = texture2D(u_texture, v_uv) * u_tint; }\n";
 
 dg_result dgi_shader_draw_texture_rect(dg_context *ctx, const dg_texture *tex, const float rect[4], const float rgba[4],
                                        dg_blend blend) {
     struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_texture_rect: out of memory");
     if (!b->textured_quad_ready) {
-        dg_result r = dgi_program_build(ctx, "textured quad", k_quad_vs, k_quad_fs, NULL, &b->textured_quad);
+        dg_result r = dgi_program_build(ctx, "textured quad", dgi_shader_textured_quad_vert, dgi_shader_textured_quad_frag, NULL, &b->textured_quad);
         if (r != DG_OK) return r;
         b->textured_quad_ready = true;
     }

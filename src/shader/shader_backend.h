@@ -15,11 +15,15 @@
  *   fs_shadow           may scale `shadow` (direct light 0..1)
  *   fs_color            may change `color` after lighting (env, projector)
  *   fs_final            may change `color` last (fog)
- * The feature's variant (0..63) selects a compile-time variant; it becomes
+ * The lit program is composed of the pieces of src/shader/shaders/ and of
+ * the enabled features' pieces at these hooks, by the rule of
+ * shader_util.h. The feature's variant (0..63) selects a compile-time variant; it becomes
  * "#define DG_<UPPER NAME>_VARIANT n" and part of the cache key. */
 typedef struct dgi_shader_feature {
     const char *name;   /* also "#define DG_FEATURE_<NAME> 1" when enabled */
-    const char *vs_decl, *vs_main, *fs_decl, *fs_normal, *fs_shadow, *fs_color, *fs_final;
+    /* each a DGI_GLSL(...) list of pieces (src/effects/<effect>/shaders/), or NULL */
+    const char *const *vs_decl, *const *vs_main, *const *fs_decl, *const *fs_normal, *const *fs_shadow,
+        *const *fs_color, *const *fs_final;
     bool (*enabled)(dg_context *ctx, const dgi_draw_state *st);
     unsigned (*variant)(dg_context *ctx, const dgi_draw_state *st);              /* optional */
     dg_result (*check)(dg_context *ctx, const dgi_draw_state *st);               /* optional */

@@ -1,6 +1,8 @@
 #include "shader/shader_backend.h"
 
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const k_attribute_names[] = {"a_position", "a_normal", "a_uv",     "a_tangent",
@@ -24,46 +26,136 @@ static dg_result compile(GLenum type, const char *name, const char *const *parts
     return DG_OK;
 }
 
-dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, const char *fs, const char *defines,
-                            dgi_program *out) {
+/* The preludes (see the composition rule in shader_util.h). */
+static const char k_vs_prelude_300[] =
+    "#version 300 es\n#define DG_GLSL3 1\n#define attribute in\n#define varying out\n"
+    "#define texture2D texture\n#define textureCube texture\n#define texture2DLod textureLod\n"
+    "precision highp float;\nprecision highp int;\n";
+static const char k_fs_prelude_300[] =
+    "#version 300 es\n#define DG_GLSL3 1\n#define varying in\n#define texture2D texture\n"
+    "#define textureCube texture\n#define texture2DLod textureLod\n"
+    "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\nprecision highp sampler3D;\n"
+    "#define DG_DERIVATIVES 1\n"
+    "layout(location = 0) out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
+static const char k_vs_prelude_100[] = "#version 100\nprecision highp float;\n";
+
+/* ES 1.00 fragment prelude. #extension must precede any other code, so it
+ * lives here. Samplers default to lowp: float textures would be fetched at
+ * half precision on drivers that honour it (Mesa does), hence highp. */
+static void fs_prelude_100(char *buf, size_t n, bool derivatives, bool highp) {
+    snprintf(buf, n, "#version 100\n%s%s",
+             derivatives ? "#extension GL_OES_standard_derivatives : enable\n#define DG_DERIVATIVES 1\n" : "",
+             highp ? "#define DG_HIGHP 1\nprecision highp float;\nprecision highp sampler2D;\n" : "precision mediump float;\n");
+}
+
+/* Source strings of one stage: prelude, defines, then "#line 1 k" and piece
+ * k for each piece. Returns the count, 0 when there are too many pieces. */
+typedef struct stage_source {
+    const char *parts[2 + 2 * DGI_MAX_SHADER_PIECES];
+    char lines[DGI_MAX_SHADER_PIECES][16];
+} stage_source;
+
+static int compose(stage_source *src, const char *prelude, const char *defines, const char *const *pieces) {
+    int n = 0;
+    src->parts[n++] = prelude;
+    src->parts[n++] = defines ? defines : "";
+    for (int k = 0; pieces[k]; ++k) {
+        if (k == DGI_MAX_SHADER_PIECES) return 0;
+        snprintf(src->lines[k], sizeof src->lines[k], "#line 1 %d\n", k);
+        src->parts[n++] = src->lines[k];
+        src->parts[n++] = pieces[k];
+    }
+    return n;
+}
+
+/* ---- DMGL_SHADER_DUMP ------------------------------------------------------ */
+
+static uint64_t fnv1a(const char *const *parts, int n) {
+    uint64_t h = 1469598103934665603ull;
+    for (int i = 0; i < n; ++i)
+        for (const unsigned char *c = (const unsigned char *)parts[i]; *c; ++c) h = (h ^ *c) * 1099511628211ull;
+    return h;
+}
+
+/* Write the stage to DIR/<program>.<language>.<hash>.<vert|frag> unless a
+ * file of that text is there already. */
+static void dump_stage(const char *dir, const char *name, const char *lang, bool vertex, const char *prelude,
+                       const char *defines, const char *const *pieces) {
+    stage_source src;
+    int n = compose(&src, prelude, defines, pieces);
+    if (!n) return;
+    char clean[64];
+    size_t i = 0;
+    for (; name[i] && i + 1 < sizeof clean; ++i) {
+        char c = name[i];
+        clean[i] = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ? c : '_';
+    }
+    clean[i] = '\0';
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s.%s.%016llx.%s", dir, clean, lang, (unsigned long long)fnv1a(src.parts, n),
+             vertex ? "vert" : "frag");
+    FILE *f = fopen(path, "rb");
+    if (f) { /* once per distinct source */
+        fclose(f);
+        return;
+    }
+    f = fopen(path, "wb");
+    if (!f) {
+        dgi_log(DG_LOG_WARN, "DMGL_SHADER_DUMP: cannot write %s", path);
+        return;
+    }
+    for (int k = 0; k < n; ++k) fputs(src.parts[k], f);
+    fclose(f);
+}
+
+/* Every language the program can be built in, whatever this context is. */
+static void dump_program(const char *name, const char *const *vs, const char *const *fs, const char *defines) {
+    const char *dir = getenv("DMGL_SHADER_DUMP");
+    if (!dir || !*dir) return;
+    dump_stage(dir, name, "es100", true, k_vs_prelude_100, defines, vs);
+    for (int v = 0; v < 4; ++v) {
+        static const char *const langs[4] = {"es100_mediump", "es100_highp", "es100_mediump_deriv", "es100_highp_deriv"};
+        char prelude[256];
+        fs_prelude_100(prelude, sizeof prelude, v >= 2, v & 1);
+        dump_stage(dir, name, langs[v], false, prelude, defines, fs);
+    }
+    dump_stage(dir, name, "es300", true, k_vs_prelude_300, defines, vs);
+    dump_stage(dir, name, "es300", false, k_fs_prelude_300, defines, fs);
+}
+
+dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char *const *vs, const char *const *fs,
+                                  const char *defines, dgi_program *out) {
     memset(out, 0, sizeof *out);
     if (!dgi_is_shader(ctx)) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: shaders need the shader backend (ES 2.0+)", name);
     dgi_ensure_current(ctx);
-    const char *vs_prelude, *fs_prelude;
+    dump_program(name, vs, fs, defines);
     char fs_prelude_buf[256];
-    if (ctx->caps.es3) {
-        vs_prelude = "#version 300 es\n#define DG_GLSL3 1\n#define attribute in\n#define varying out\n"
-                     "#define texture2D texture\n#define textureCube texture\n#define texture2DLod textureLod\n"
-                     "precision highp float;\nprecision highp int;\n";
-        fs_prelude = "#version 300 es\n#define DG_GLSL3 1\n#define varying in\n#define texture2D texture\n"
-                     "#define textureCube texture\n#define texture2DLod textureLod\n"
-                     "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\nprecision highp sampler3D;\n"
-                     "#define DG_DERIVATIVES 1\n"
-                     "layout(location = 0) out vec4 dg_frag_color;\n#define gl_FragColor dg_frag_color\n";
-    } else {
-        vs_prelude = "#version 100\nprecision highp float;\n";
-        /* #extension must precede any other code, so it lives in the prelude.
-         * Samplers default to lowp: float textures would be fetched at half
-         * precision on drivers that honour it (Mesa does), hence highp. */
-        snprintf(fs_prelude_buf, sizeof fs_prelude_buf, "#version 100\n%s%s",
-                 ctx->caps.standard_derivatives ? "#extension GL_OES_standard_derivatives : enable\n#define DG_DERIVATIVES 1\n" : "",
-                 ctx->caps.highp_fragment ? "#define DG_HIGHP 1\nprecision highp float;\nprecision highp sampler2D;\n"
-                                           : "precision mediump float;\n");
+    const char *vs_prelude = k_vs_prelude_300, *fs_prelude = k_fs_prelude_300;
+    if (!ctx->caps.es3) {
+        vs_prelude = k_vs_prelude_100;
+        fs_prelude_100(fs_prelude_buf, sizeof fs_prelude_buf, ctx->caps.standard_derivatives, ctx->caps.highp_fragment);
         fs_prelude = fs_prelude_buf;
     }
-    const char *d = defines ? defines : "";
-    const char *vparts[] = {vs_prelude, d, "#line 1\n", vs};
-    const char *fparts[] = {fs_prelude, d, "#line 1\n", fs};
+    stage_source *vsrc = malloc(sizeof *vsrc), *fsrc = malloc(sizeof *fsrc);
+    if (!vsrc || !fsrc) {
+        free(vsrc);
+        free(fsrc);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", name);
+    }
+    int nv = compose(vsrc, vs_prelude, defines, vs), nf = compose(fsrc, fs_prelude, defines, fs);
+    dg_result r = DG_OK;
+    if (!nv || !nf) r = dgi_fail(DG_ERR_UNSUPPORTED, "%s: more than %d shader pieces", name, DGI_MAX_SHADER_PIECES);
     while (glGetError() != GL_NO_ERROR) {
     }
     GLuint v = 0, f = 0;
-    dg_result r = compile(GL_VERTEX_SHADER, name, vparts, 4, &v);
-    if (r != DG_OK) return r;
-    r = compile(GL_FRAGMENT_SHADER, name, fparts, 4, &f);
-    if (r != DG_OK) {
-        glDeleteShader(v);
-        return r;
+    if (r == DG_OK) r = compile(GL_VERTEX_SHADER, name, vsrc->parts, nv, &v);
+    if (r == DG_OK) {
+        r = compile(GL_FRAGMENT_SHADER, name, fsrc->parts, nf, &f);
+        if (r != DG_OK) glDeleteShader(v);
     }
+    free(vsrc);
+    free(fsrc);
+    if (r != DG_OK) return r;
     GLuint p = glCreateProgram();
     glAttachShader(p, v);
     glAttachShader(p, f);
@@ -81,6 +173,11 @@ dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, c
     }
     out->program = p;
     return dgi_gl_check_always(ctx, name);
+}
+
+dg_result dgi_program_build(dg_context *ctx, const char *name, const char *vs, const char *fs, const char *defines,
+                            dgi_program *out) {
+    return dgi_program_build_parts(ctx, name, DGI_GLSL(vs), DGI_GLSL(fs), defines, out);
 }
 
 void dgi_program_destroy(dgi_program *p) {

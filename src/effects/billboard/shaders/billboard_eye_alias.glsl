@@ -1,0 +1,1 @@
+#define v_eye_pos bb_eye_pos

@@ -1,0 +1,1 @@
+#undef v_eye_pos

@@ -1,0 +1,5 @@
+#ifdef DG_BB_PREMULTIPLIED
+    color.rgb *= bb_alpha;
+#endif
+    gl_FragColor = color;
+}

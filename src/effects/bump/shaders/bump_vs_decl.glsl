@@ -1,0 +1,3 @@
+uniform float u_bump_handedness;
+varying vec3 v_bump_t;
+varying vec3 v_bump_b;

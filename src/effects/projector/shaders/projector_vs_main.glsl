@@ -1,0 +1,1 @@
+    v_proj_coord = u_proj_tex * obj_pos;

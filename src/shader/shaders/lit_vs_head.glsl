@@ -1,0 +1,12 @@
+attribute vec3 a_position;
+attribute vec3 a_normal;
+attribute vec2 a_uv;
+attribute vec4 a_tangent;
+uniform mat4 u_model;
+uniform mat4 u_view;
+uniform mat4 u_proj;
+uniform mat3 u_normal_matrix;
+varying vec3 v_world_pos;
+varying vec3 v_world_normal;
+varying vec3 v_eye_pos;
+varying vec2 v_uv;
