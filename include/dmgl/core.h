@@ -37,7 +37,9 @@ typedef enum dg_result {
     DG_ERR_FORMAT,           /**< corrupt or unknown file contents           */
     DG_ERR_GL,               /**< the GL reported an error                   */
     DG_ERR_NO_CONTEXT,       /**< no context could be created or is current  */
-    DG_ERR_STATE             /**< call not valid in the current state        */
+    DG_ERR_STATE,            /**< call not valid in the current state        */
+    DG_ERR_CONTEXT_LOST      /**< the GL context was lost (a reset, destroyed behind DMGL,
+                                  the surface gone): docs/guide/errors.md */
 } dg_result;
 
 typedef enum dg_log_level {

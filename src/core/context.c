@@ -643,32 +643,69 @@ void dg_context_destroy(dg_context *ctx) {
     context_free(ctx);
 }
 
+/* Make none current on this thread: GL calls then do nothing. */
+static void release_current(void) {
+    EGLDisplay dpy = eglGetCurrentDisplay();
+    if (dpy != EGL_NO_DISPLAY) eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
+void dgi_context_mark_lost(dg_context *ctx, const char *how) {
+    if (!ctx || ctx->lost) return;
+    ctx->lost = true;
+    dgi_log(DG_LOG_WARN, "context lost (%s): calls return DG_ERR_CONTEXT_LOST; destroy its objects and the context", how);
+}
+
+bool dgi_context_lost(const dg_context *ctx) {
+    /* const for the const-taking entry points: only the current-context
+     * bookkeeping (and the loss flag) changes */
+    if (!ctx->lost) dgi_ensure_current((dg_context *)ctx);
+    return ctx->lost;
+}
+
+/* eglMakeCurrent failed with e: the context, its surface or its display is
+ * gone (lost: Android pause, an adopted context destroyed, a reset), or it
+ * is only busy on another thread (EGL_BAD_ACCESS, not a loss). */
+static void note_make_current_failure(dg_context *ctx, EGLint e) {
+    if (e == EGL_BAD_ACCESS) return;
+    char how[96];
+    snprintf(how, sizeof how, "eglMakeCurrent failed: %s", egl_error_name(e));
+    dgi_context_mark_lost(ctx, how);
+    release_current();
+}
+
 void dgi_ensure_current(dg_context *ctx) {
+    if (ctx && ctx->lost) { /* its EGL context is dead: what is current belongs to someone else */
+        if (!(ctx->adopted && eglGetCurrentContext() == ctx->egl_context)) release_current();
+        return;
+    }
     if (ctx && ctx->gone) {
         /* An object outlived its context: its GL names are dead (or, for an
          * adopted context, belong to that context only). Unless that adopted
          * context is current, make none current on this thread so the
          * names reach no other context: GL calls then do nothing. */
         if (ctx->adopted && eglGetCurrentContext() == ctx->egl_context) return;
-        EGLDisplay dpy = eglGetCurrentDisplay();
-        if (dpy != EGL_NO_DISPLAY) eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        release_current();
         return;
     }
     if (!ctx || ctx->window) {
         if (ctx && ctx->window) dgi_window_make_current(ctx);
         return;
     }
-    if (ctx->egl_context != EGL_NO_CONTEXT && eglGetCurrentContext() != ctx->egl_context)
-        eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context);
+    if (ctx->egl_context != EGL_NO_CONTEXT && eglGetCurrentContext() != ctx->egl_context &&
+        !eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context))
+        note_make_current_failure(ctx, eglGetError());
 }
 
 dg_result dg_context_make_current(dg_context *ctx) {
     DGI_CHECK_CTX(ctx, "dg_context_make_current");
     if (ctx->window) return dgi_window_make_current(ctx);
     if (ctx->egl_context == EGL_NO_CONTEXT) return DG_OK;
-    if (!eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context))
-        return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_make_current: eglMakeCurrent failed (%s)",
-                        egl_error_name(eglGetError()));
+    if (!eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context)) {
+        EGLint e = eglGetError();
+        note_make_current_failure(ctx, e);
+        return dgi_fail(ctx->lost ? DG_ERR_CONTEXT_LOST : DG_ERR_NO_CONTEXT, "dg_context_make_current: eglMakeCurrent failed (%s)",
+                        egl_error_name(e));
+    }
     return DG_OK;
 }
 
@@ -765,8 +802,29 @@ double dg_context_finish_frame(dg_context *ctx) {
     return dt;
 }
 
+/* GL_EXT_robustness / GL_KHR_robustness: a context created with reset
+ * notification reports a GPU reset here. Asked once per dg_clear (a frame),
+ * not per draw: the query may cost a driver round trip. */
+typedef GLenum (*dgi_reset_status_fn)(void);
+static void check_reset(dg_context *ctx) {
+    static dgi_reset_status_fn query;
+    if (ctx->robustness == 0) {
+        const char *ext = (const char *)glGetString(GL_EXTENSIONS);
+        bool has = ext && (dgi_has_extension(ext, "GL_EXT_robustness") || dgi_has_extension(ext, "GL_KHR_robustness"));
+        if (has && !query) query = (dgi_reset_status_fn)eglGetProcAddress("glGetGraphicsResetStatusEXT");
+        if (has && !query) query = (dgi_reset_status_fn)eglGetProcAddress("glGetGraphicsResetStatusKHR");
+        ctx->robustness = has && query ? 1 : -1;
+    }
+    if (ctx->robustness > 0 && query() != GL_NO_ERROR) {
+        dgi_context_mark_lost(ctx, "the GL reported a graphics reset");
+        release_current();
+    }
+}
+
 void dg_clear(dg_context *ctx, float r, float g, float b, float a) {
-    if (!ctx) return;
+    if (!ctx || ctx->gone || dgi_context_lost(ctx)) return;
+    check_reset(ctx);
+    if (ctx->lost) return;
     dgi_ensure_current(ctx);
     glClearColor(r, g, b, a);
     glClearDepthf(1.0f);
@@ -789,10 +847,16 @@ static const char *gl_error_name(GLenum e) {
 }
 
 dg_result dgi_gl_check_always(dg_context *ctx, const char *op) {
-    (void)ctx;
     GLenum first = glGetError();
-    if (first == GL_NO_ERROR) return DG_OK;
-    while (glGetError() != GL_NO_ERROR) {
+    if (first == GL_NO_ERROR) {
+        if (ctx && ctx->lost) return dgi_fail(DG_ERR_CONTEXT_LOST, "%s: the GL context was lost", op);
+        return DG_OK;
+    }
+    for (int k = 0; k < 64 && glGetError() != GL_NO_ERROR; ++k) { /* a lost context may repeat its error */
+    }
+    if (first == 0x0507 /* GL_CONTEXT_LOST (KHR_robustness) */) {
+        dgi_context_mark_lost(ctx, "GL_CONTEXT_LOST");
+        return dgi_fail(DG_ERR_CONTEXT_LOST, "%s: the GL context was lost", op);
     }
     return dgi_fail(first == GL_OUT_OF_MEMORY ? DG_ERR_OUT_OF_MEMORY : DG_ERR_GL, "%s: %s (0x%04x)", op,
                     gl_error_name(first), first);

@@ -93,6 +93,11 @@ struct dg_context {
     int object_count, object_cap;
     int refs;
     bool gone;
+    /* The GL context went away behind DMGL (eglMakeCurrent failed, a robust
+     * context reported a reset, GL_CONTEXT_LOST): every call but destroy
+     * returns DG_ERR_CONTEXT_LOST and sends no GL. */
+    bool lost;
+    signed char robustness; /* reset status query: 0 not looked up, 1 there, -1 absent */
 };
 
 /* The context's resource `id`: `size` zeroed bytes made on the first call
@@ -165,18 +170,26 @@ bool dgi_context_has(const dg_context *ctx, const void *object);
 /* The context was destroyed (objects made on it are detached: their calls
  * return DG_ERR_NO_CONTEXT, their destroy frees host memory only). */
 static inline bool dgi_context_gone(const dg_context *ctx) { return ctx && ctx->gone; }
+/* Makes ctx current and tells whether it is lost (detecting the loss). */
+bool dgi_context_lost(const dg_context *ctx);
+/* Record a loss found by `how` (logged once). */
+void dgi_context_mark_lost(dg_context *ctx, const char *how);
 
 #define DGI_CHECK_CTX(ctx, fn)                                                          \
     do {                                                                                \
         if (!(ctx)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: context is NULL", fn); \
         if ((ctx)->gone)                                                                \
             return dgi_fail(DG_ERR_NO_CONTEXT, "%s: its context was destroyed", fn);    \
+        if (dgi_context_lost(ctx))                                                      \
+            return dgi_fail(DG_ERR_CONTEXT_LOST, "%s: the GL context was lost", fn); \
     } while (0)
 /* For entry points that take an object: its context must still exist. */
 #define DGI_CHECK_ALIVE(ctx, fn)                                                        \
     do {                                                                                \
         if ((ctx) && (ctx)->gone)                                                       \
             return dgi_fail(DG_ERR_NO_CONTEXT, "%s: its context was destroyed", fn);    \
+        if ((ctx) && dgi_context_lost(ctx))                                             \
+            return dgi_fail(DG_ERR_CONTEXT_LOST, "%s: the GL context was lost", fn); \
     } while (0)
 
 #endif

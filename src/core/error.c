@@ -109,6 +109,7 @@ const char *dg_result_string(dg_result r) {
     case DG_ERR_GL: return "DG_ERR_GL";
     case DG_ERR_NO_CONTEXT: return "DG_ERR_NO_CONTEXT";
     case DG_ERR_STATE: return "DG_ERR_STATE";
+    case DG_ERR_CONTEXT_LOST: return "DG_ERR_CONTEXT_LOST";
     }
     return "DG_ERR_UNKNOWN";
 }

@@ -590,7 +590,7 @@ dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *
     if (r != DG_OK) return r;
     r = dg_image_alloc(w, h, 4, out);
     if (r != DG_OK) return r;
-    uint8_t *tmp = malloc((size_t)w * h * 4);
+    uint8_t *tmp = calloc((size_t)w * h, 4); /* zeroed: never uninitialised bytes, whatever the GL did */
     if (!tmp) {
         dg_image_free(out);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels: out of memory");
@@ -626,7 +626,7 @@ dg_result dg_read_pixels_float(dg_context *ctx, int x, int y, int w, int h, floa
             return dgi_gl_check_always(ctx, "dg_read_pixels_float");
         }
         if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
-            uint16_t *tmp = malloc(n * sizeof *tmp);
+            uint16_t *tmp = calloc(n, sizeof *tmp);
             if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
             glReadPixels(x, y, w, h, GL_RGBA, (GLenum)type, tmp);
             for (size_t i = 0; i < n; ++i) out[i] = dgi_half_to_float(tmp[i]);
@@ -635,7 +635,7 @@ dg_result dg_read_pixels_float(dg_context *ctx, int x, int y, int w, int h, floa
         }
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_read_pixels_float: float read-back unsupported on this context");
     }
-    uint8_t *tmp = malloc(n);
+    uint8_t *tmp = calloc(n, 1);
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
     glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
     for (size_t i = 0; i < n; ++i) out[i] = tmp[i] / 255.0f;

@@ -35,6 +35,8 @@ target_link_libraries(test_hardening_input PRIVATE PkgConfig::STB)
 # test as test_obj_reader does.
 # Objects that outlive their context: detached, NO_CONTEXT, no use-after-free.
 dmgl_test(test_hardening_lifetime SOURCES test_hardening_lifetime.c PROFILES ${DMGL_ALL_PROFILES})
+# An adopted context destroyed behind DMGL's back: DG_ERR_CONTEXT_LOST everywhere.
+dmgl_test(test_hardening_context_loss SOURCES test_hardening_context_loss.c PROFILES ${DMGL_ALL_PROFILES})
 if(NOT EMSCRIPTEN)
   dmgl_test(test_hardening_obj SOURCES test_hardening_obj.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
 endif()
