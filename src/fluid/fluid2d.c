@@ -256,7 +256,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
 
 void dg_fluid2d_destroy(dg_fluid2d *f) {
     if (!f) return;
-    if (f->engine) f->engine->destroy(f);
+    if (f->ops) f->ops->destroy(f);
     free(f->static_solid);
     free(f->static_vel);
     dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
@@ -290,7 +290,7 @@ dg_result dg_fluid2d_set_params(dg_fluid2d *f, const dg_fluid2d_params *params) 
     bool open_changed = p.open_edges != f->params.open_edges;
     f->params = p;
     f->desc.params = p;
-    if (open_changed) return f->engine->obstacles_changed(f);
+    if (open_changed) return f->ops->obstacles_changed(f);
     return DG_OK;
 }
 
@@ -308,7 +308,7 @@ dg_result dg_fluid2d_get_info(const dg_fluid2d *f, dg_fluid2d_info *out) {
     out->width = f->w;
     out->height = f->h;
     out->threads = 1;
-    f->engine->info(f, out);
+    f->ops->info(f, out);
     return DG_OK;
 }
 
@@ -328,7 +328,7 @@ dg_result dg_fluid2d_step(dg_fluid2d *f, float dt) {
     if (!dgi_finite(dt) || dt <= 0.0f || dt > DG_FLUID2D_MAX_DT)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be in (0, %g] seconds", fn, (double)dt, (double)DG_FLUID2D_MAX_DT);
     double t0 = dg_time_seconds();
-    dg_result r = f->engine->step(f, dt);
+    dg_result r = f->ops->step(f, dt);
     f->splats.count = 0;
     f->mesh_injected = false;
     if (r != DG_OK) return r;
@@ -375,7 +375,7 @@ dg_result dg_fluid2d_set_obstacles(dg_fluid2d *f, const uint8_t *solid, const fl
         free(f->static_vel);
         f->static_solid = NULL;
         f->static_vel = NULL;
-        return f->engine->obstacles_changed(f);
+        return f->ops->obstacles_changed(f);
     }
     if (velocity)
         for (size_t i = 0; i < 2 * n; ++i)
@@ -394,7 +394,7 @@ dg_result dg_fluid2d_set_obstacles(dg_fluid2d *f, const uint8_t *solid, const fl
     free(f->static_vel);
     f->static_solid = m;
     f->static_vel = vel;
-    return f->engine->obstacles_changed(f);
+    return f->ops->obstacles_changed(f);
 }
 
 dg_result dg_fluid2d_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, dg_mat4 prev_mvp, dg_mat4 cur_mvp,
@@ -414,7 +414,7 @@ dg_result dg_fluid2d_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, dg_mat
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: a matrix has NaN or infinite entries", fn);
     if (!dgi_finite(dt) || dt <= 0.0f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be finite and > 0", fn, (double)dt);
-    dg_result r = f->engine->inject_mesh(f, mesh, &prev_mvp, &cur_mvp, dt);
+    dg_result r = f->ops->inject_mesh(f, mesh, &prev_mvp, &cur_mvp, dt);
     if (r == DG_OK) f->mesh_injected = true;
     return r;
 }
@@ -422,7 +422,7 @@ dg_result dg_fluid2d_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, dg_mat
 /* ---- Fields ------------------------------------------------------------- */
 
 dg_result dgi_f2_read_raw(dg_fluid2d *f, dg_fluid2d_field field, float *out) {
-    return f->engine->read(f, field, out);
+    return f->ops->read(f, field, out);
 }
 
 static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out) {
@@ -436,8 +436,8 @@ static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out
         free(solid);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     }
-    dg_result r = f->engine->read(f, DG_FLUID2D_VELOCITY_FACES, faces);
-    if (r == DG_OK) r = f->engine->read_solid(f, solid);
+    dg_result r = f->ops->read(f, DG_FLUID2D_VELOCITY_FACES, faces);
+    if (r == DG_OK) r = f->ops->read_solid(f, solid);
     if (r != DG_OK) {
         free(faces);
         free(solid);
@@ -494,8 +494,8 @@ dg_result dg_fluid2d_read(dg_fluid2d *f, dg_fluid2d_field field, float *out, siz
     case DG_FLUID2D_VELOCITY:
     case DG_FLUID2D_DIVERGENCE:
     case DG_FLUID2D_VORTICITY: return derived_field(f, field, out);
-    case DG_FLUID2D_OBSTACLE: return f->engine->read_solid(f, out);
-    default: return f->engine->read(f, field, out);
+    case DG_FLUID2D_OBSTACLE: return f->ops->read_solid(f, out);
+    default: return f->ops->read(f, field, out);
     }
 }
 
@@ -515,7 +515,7 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
     for (size_t k = 0; k < need; ++k)
         if (!dgi_finite(data[k]) || fabsf(data[k]) > 1e12f)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: value %zu is NaN, infinite or huge", fn, k);
-    if (field != DG_FLUID2D_VELOCITY) return f->engine->write(f, field, data);
+    if (field != DG_FLUID2D_VELOCITY) return f->ops->write(f, field, data);
     float *faces = malloc(2 * n * sizeof(float));
     if (!faces) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     const unsigned open = f->params.open_edges;
@@ -530,7 +530,7 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
             faces[2 * c] = u;
             faces[2 * c + 1] = v;
         }
-    dg_result r = f->engine->write(f, DG_FLUID2D_VELOCITY_FACES, faces);
+    dg_result r = f->ops->write(f, DG_FLUID2D_VELOCITY_FACES, faces);
     free(faces);
     return r;
 }
@@ -540,13 +540,13 @@ dg_result dg_fluid2d_clear(dg_fluid2d *f) {
     F2_CHECK_ATTACHED(f, "dg_fluid2d_clear");
     f->prev_burn_amount = 0.0f;
     f->splats.count = 0;
-    return f->engine->clear(f);
+    return f->ops->clear(f);
 }
 
 dg_result dg_fluid2d_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *out) {
     if (!f || !out) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_fluid2d_measure_divergence: fluid or out is NULL");
     F2_CHECK_ATTACHED(f, "dg_fluid2d_measure_divergence");
-    return f->engine->measure_divergence(f, out);
+    return f->ops->measure_divergence(f, out);
 }
 
 dg_result dg_fluid2d_get_stats(const dg_fluid2d *f, dg_fluid2d_stats *out) {
@@ -587,5 +587,5 @@ dg_result dg_fluid2d_render(dg_fluid2d *f, const dg_fluid2d_render_desc *desc_in
         vp[2] = d.width;
         vp[3] = d.height;
     }
-    return f->engine->render(f, &d, vp);
+    return f->ops->render(f, &d, vp);
 }

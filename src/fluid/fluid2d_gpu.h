@@ -4,16 +4,13 @@
 
 #include "fluid/fluid2d_internal.h"
 
-extern const char *const dgi_f2_vs;
-/* The fragment source in parts (C compilers need not accept long literals), NULL-terminated. */
-extern const char *const dgi_f2_fs_parts[];
+/* The GLSL is in src/fluid/shaders/ (f2_*: dgi_shader_f2_* of
+ * dgi_shaders.h): one fragment source for every pass (f2_passes.glsl). */
 /* The Jacobi pass running `fused` sweeps (1..DGI_F2_MAX_FUSED) in one
- * draw, appended to the parts above; malloc'd, NULL on failure. */
+ * draw, appended to f2_passes.glsl; malloc'd, NULL on failure. */
 #define DGI_F2_MAX_FUSED 4
 #define DGI_F2_FUSED_SWEEPS 2 /* what the engine runs */
 char *dgi_f2_jacobi_source(int fused);
-extern const char *const dgi_f2_mesh_vs;
-extern const char *const dgi_f2_mesh_fs;
 
 /* Tests set this to run the manual bilinear filtering where the texture
  * unit could filter (so that the fallback is exercised on this machine). */

@@ -1,7 +1,7 @@
 /* fluid2d internals: the simulation object, the engine interface both
  * engines implement, and the numerics they share. Not installed.
  *
- * The GPU engine's shaders (fluid2d_gpu_shaders.c) spell out the same
+ * The GPU engine's shaders (src/fluid/shaders/f2_*) spell out the same
  * formulas as the CPU engine (fluid2d_cpu.c); where one changes, so must
  * the other (test_fluid2d_gpu compares them). */
 #ifndef DMGL_FLUID2D_INTERNAL_H
@@ -22,10 +22,12 @@ enum {
     DGI_F2_DIRICHLET = 2 /* cell on an open edge: q = 0, outside air */
 };
 
-/* What an engine does; the public functions validate arguments and then
+/* What an engine does (the library's ops-table pattern, see
+ * docs/architecture.md): picked once at creation, dgi_fluid2d_cpu_ops or
+ * dgi_fluid2d_gpu_ops; the public functions validate arguments and then
  * call these. Fields are exchanged as planar float arrays in the public
  * layout (x fastest, rows bottom to top). */
-typedef struct dgi_fluid2d_engine {
+typedef struct dgi_fluid2d_ops {
     const char *name;
     void (*destroy)(struct dg_fluid2d *f);
     dg_result (*step)(struct dg_fluid2d *f, float dt);
@@ -43,7 +45,7 @@ typedef struct dgi_fluid2d_engine {
     dg_result (*measure_divergence)(struct dg_fluid2d *f, dg_fluid2d_divergence *out);
     dg_result (*render)(struct dg_fluid2d *f, const dg_fluid2d_render_desc *desc, const int viewport[4]);
     void (*info)(const struct dg_fluid2d *f, dg_fluid2d_info *out);
-} dgi_fluid2d_engine;
+} dgi_fluid2d_ops;
 
 /* The queued splats of the next step. */
 typedef struct dgi_f2_splats {
@@ -53,7 +55,7 @@ typedef struct dgi_f2_splats {
 
 struct dg_fluid2d {
     dg_context *ctx;          /* may be NULL for the CPU engine */
-    const dgi_fluid2d_engine *engine;
+    const dgi_fluid2d_ops *ops;
     dg_fluid2d_engine engine_kind;
     int w, h;
     dg_fluid2d_desc desc;     /* resolved */
@@ -71,7 +73,8 @@ struct dg_fluid2d {
     void *impl;               /* engine data */
 };
 
-/* Engines. */
+/* Engines: their ops tables and creation (which sets f->ops). */
+extern const dgi_fluid2d_ops dgi_fluid2d_cpu_ops, dgi_fluid2d_gpu_ops;
 dg_result dgi_fluid2d_cpu_init(struct dg_fluid2d *f);
 dg_result dgi_fluid2d_gpu_init(struct dg_fluid2d *f);
 /* Can the GPU engine run on ctx with this storage? (reason for the error) */

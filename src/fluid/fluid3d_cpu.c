@@ -24,60 +24,15 @@
 #pragma GCC optimize("O3")
 #endif
 
-#include "fluid/fluid3d_internal.h"
-#include "fluid/fluid3d_pool.h"
+#include "fluid/fluid3d_cpu_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 
-#define F3_MAX_LEVELS 12
-#define F3_COARSEST_SWEEPS 24
-
-typedef struct f3_level {
-    int nx, ny, nz, sx, sy, sz;
-    long sxy;
-    size_t size;
-    float *x, *b, *r, *fl, *nn, *inv_n;
-    bool owns;                     /* level 0 borrows the engine's arrays */
-} f3_level;
-
-typedef struct f3_cpu {
-    int nx, ny, nz;
-    long sx, sy, sz;
-    long sxy;
-    size_t size;
-    float *u, *v, *w;                    /* state: face velocities            */
-    float *s;                            /* state: (density, temperature, fuel, 0) per cell,
-                                            interleaved like the GPU engine's texels */
-    float *u1, *v1, *w1, *s1;            /* advection output, then scratch    */
-    float *u2, *v2, *w2, *s2;            /* MacCormack / vorticity scratch    */
-    float *p, *p2, *div;
-    float *fl, *nn, *inv_n;
-    float *su, *sv, *sw;                 /* velocity of the solid in each cell */
-    int solid_cells;
-    unsigned open_faces;                 /* the mask fl's ghosts were built for */
-    bool obstacles_built;
-    f3_level lv[F3_MAX_LEVELS];
-    int levels;
-    dgi_f3_pool *pool;
-} f3_cpu;
-
-#define F3(f) ((f3_cpu *)(f)->impl)
-
 /* ------------------------------------------------------------------------ */
 /* Helpers                                                                   */
-
-/* min/max as compares (fminf/fmaxf are library calls on x86 because of
- * their NaN rules). clampf sends NaN to lo, so a bad value can never index
- * outside the grid. */
-static inline float minf(float a, float b) { return a < b ? a : b; }
-static inline float maxf(float a, float b) { return a > b ? a : b; }
-static inline float clampf(float x, float lo, float hi) {
-    x = x > lo ? x : lo;
-    return x < hi ? x : hi;
-}
 
 /* Fill the ghosts of a (comps floats per cell), outside the index box
  * [lo, hi] per axis, with the nearest value inside (clamp to edge). */
@@ -104,782 +59,6 @@ static void fill_clamp(float *a, long sx, long sy, long sz, int lox, int hix, in
     fill_clamp_n(a, 1, sx, sy, sz, lox, hix, loy, hiy, loz, hiz);
 }
 
-static inline float lerpf(float a, float b, float t) { return a + t * (b - a); }
-
-/* 1 / sqrt(x) for x >= 0 to float precision: a bit-level estimate refined
- * by three Newton steps. Unlike sqrtf (which may set errno, so compilers
- * keep it scalar) it vectorises. x = 0 gives a large finite value. */
-static inline float rsqrtf(float x) {
-    union {
-        float f;
-        uint32_t i;
-    } u;
-    x += 1e-30f;
-    u.f = x;
-    u.i = 0x5f375a86u - (u.i >> 1);
-    float y = u.f, h = 0.5f * x;
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    return y;
-}
-
-/* ------------------------------------------------------------------------ */
-/* Passes. Each runs over z slices [kb, ke) of its own range.               */
-
-typedef struct f3_pass {
-    f3_cpu *c;
-    const dg_fluid3d_params *prm;
-    float dt;
-    int color;                           /* red-black colour */
-    bool correct;                        /* scalars: the MacCormack correction pass */
-    f3_level *lv, *coarse;
-    const float *src;                    /* generic input  */
-    float *dst;                          /* generic output */
-} f3_pass;
-
-static inline void vel_at_center(const f3_cpu *c, long q, float *uu, float *vv, float *ww) {
-    *uu = 0.5f * (c->u[q] + c->u[q + 1]);
-    *vv = 0.5f * (c->v[q] + c->v[q + c->sx]);
-    *ww = 0.5f * (c->w[q] + c->w[q + c->sxy]);
-}
-
-/* Sampling ranges (index coordinates) of each staggered component. */
-typedef enum f3_comp { F3_U = 0, F3_V, F3_W, F3_C } f3_comp;
-
-static inline void comp_range(const f3_cpu *c, f3_comp comp, int *hx, int *hy, int *hz) {
-    *hx = c->nx + (comp == F3_U);
-    *hy = c->ny + (comp == F3_V);
-    *hz = c->nz + (comp == F3_W);
-}
-
-/* Advection works on chunks of a row: first the back-traced positions of
- * the chunk (plain arithmetic on contiguous arrays, which vectorises), then
- * the gathers of the trilinear samples. A position is kept as the lower
- * corner index per axis (clamped so the upper corner stays inside) and the
- * fraction towards the upper corner. */
-#define F3_CHUNK 64
-
-typedef struct f3_trace {
-    float fx[F3_CHUNK], fy[F3_CHUNK], fz[F3_CHUNK]; /* fractions                 */
-    int32_t base[F3_CHUNK];                         /* index of the lower corner */
-} f3_trace;
-
-/* Positions (x, y, z) = (i - s*uu, j - s*vv, k - s*ww) for the chunk,
- * clamped to [1, h] per axis. */
-static inline void trace_chunk(f3_trace *restrict t, int n, float i0, float j, float k, float s, const float *restrict uu,
-                               const float *restrict vv, const float *restrict ww, float hx, float hy, float hz,
-                               int32_t sx, int32_t sxy) {
-    for (int q = 0; q < n; q++) {
-        float x = clampf(i0 + (float)q - s * uu[q], 1.0f, hx);
-        float y = clampf(j - s * vv[q], 1.0f, hy);
-        float z = clampf(k - s * ww[q], 1.0f, hz);
-        /* x >= 1, so truncation is the floor. */
-        float xi = minf((float)(int)x, hx - 1.0f), yi = minf((float)(int)y, hy - 1.0f), zi = minf((float)(int)z, hz - 1.0f);
-        t->base[q] = (int32_t)xi + (int32_t)yi * sx + (int32_t)zi * sxy;
-        t->fx[q] = x - xi;
-        t->fy[q] = y - yi;
-        t->fz[q] = z - zi;
-    }
-}
-
-static inline long trace_base(const f3_trace *t, int q) { return t->base[q]; }
-
-static inline float trilerp(const float *p, int sx, long sxy, float fx, float fy, float fz) {
-    float c00 = lerpf(p[0], p[1], fx);
-    float c10 = lerpf(p[sx], p[sx + 1], fx);
-    float c01 = lerpf(p[sxy], p[sxy + 1], fx);
-    float c11 = lerpf(p[sxy + sx], p[sxy + sx + 1], fx);
-    return lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
-}
-
-static inline void corner_minmax(const float *p, int sx, long sxy, float *lo, float *hi) {
-    float a = minf(minf(p[0], p[1]), minf(p[sx], p[sx + 1]));
-    float b = minf(minf(p[sxy], p[sxy + 1]), minf(p[sxy + sx], p[sxy + sx + 1]));
-    float c = maxf(maxf(p[0], p[1]), maxf(p[sx], p[sx + 1]));
-    float d = maxf(maxf(p[sxy], p[sxy + 1]), maxf(p[sxy + sx], p[sxy + sx + 1]));
-    *lo = minf(a, b);
-    *hi = maxf(c, d);
-}
-
-/* The velocity at the chunk's sample points (faces of `comp`, or centres)
- * into the buffers bu, bv, bw; the component stored at the faces
- * themselves is pointed to in place rather than copied. */
-static inline void chunk_velocity(const f3_cpu *c, f3_comp comp, long q0, int n, float *restrict bu, float *restrict bv,
-                                  float *restrict bw, const float **uu, const float **vv, const float **ww) {
-    const long sx = c->sx;
-    const long sxy = c->sxy;
-    const float *restrict u = c->u + q0, *restrict v = c->v + q0, *restrict w = c->w + q0;
-    *uu = bu;
-    *vv = bv;
-    *ww = bw;
-    switch (comp) {
-    case F3_U:
-        *uu = u;
-        for (int q = 0; q < n; q++) {
-            bv[q] = 0.25f * (v[q - 1] + v[q] + v[q - 1 + sx] + v[q + sx]);
-            bw[q] = 0.25f * (w[q - 1] + w[q] + w[q - 1 + sxy] + w[q + sxy]);
-        }
-        break;
-    case F3_V:
-        *vv = v;
-        for (int q = 0; q < n; q++) {
-            bu[q] = 0.25f * (u[q - sx] + u[q] + u[q - sx + 1] + u[q + 1]);
-            bw[q] = 0.25f * (w[q - sx] + w[q] + w[q - sx + sxy] + w[q + sxy]);
-        }
-        break;
-    case F3_W:
-        *ww = w;
-        for (int q = 0; q < n; q++) {
-            bu[q] = 0.25f * (u[q - sxy] + u[q] + u[q - sxy + 1] + u[q + 1]);
-            bv[q] = 0.25f * (v[q - sxy] + v[q] + v[q - sxy + sx] + v[q + sx]);
-        }
-        break;
-    default:
-        for (int q = 0; q < n; q++) {
-            bu[q] = 0.5f * (u[q] + u[q + 1]);
-            bv[q] = 0.5f * (v[q] + v[q + sx]);
-            bw[q] = 0.5f * (w[q] + w[q + sxy]);
-        }
-        break;
-    }
-}
-
-/* Semi-Lagrangian advection of fields (one velocity component, or the
- * scalars sharing the centre back-trace): dst[f] = src[f] at x - dt u(x).
- * With fwd (MacCormack), the result is instead
- *     clamp(fwd + (src - fwd(x + dt u)) / 2, corners of src at x - dt u). */
-static void advect_fields(f3_pass *ps, f3_comp comp, int nf, const float *const *src, const float *const *fwd,
-                          float *const *dst, int kb, int ke) {
-    f3_cpu *c = ps->c;
-    int hx, hy, hz;
-    comp_range(c, comp, &hx, &hy, &hz);
-    const long sx = c->sx;
-    const long sxy = c->sxy;
-    const float dt = ps->dt;
-    f3_trace tf, tb;
-    float bu[F3_CHUNK], bv[F3_CHUNK], bw[F3_CHUNK];
-    const float *uu, *vv, *ww;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= hy; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            for (int i0 = 1; i0 <= hx; i0 += F3_CHUNK) {
-                int n = hx + 1 - i0 < F3_CHUNK ? hx + 1 - i0 : F3_CHUNK;
-                long q0 = row + i0;
-                chunk_velocity(c, comp, q0, n, bu, bv, bw, &uu, &vv, &ww);
-                trace_chunk(&tf, n, (float)i0, (float)j, (float)k, dt, uu, vv, ww, (float)hx, (float)hy, (float)hz, sx, (int32_t)sxy);
-                if (!fwd) {
-                    for (int f = 0; f < nf; f++) {
-                        const float *a = src[f];
-                        float *out = dst[f] + q0;
-                        for (int q = 0; q < n; q++)
-                            out[q] = trilerp(a + trace_base(&tf, q), sx, sxy, tf.fx[q], tf.fy[q], tf.fz[q]);
-                    }
-                    continue;
-                }
-                trace_chunk(&tb, n, (float)i0, (float)j, (float)k, -dt, uu, vv, ww, (float)hx, (float)hy, (float)hz, sx,
-                            (int32_t)sxy);
-                for (int f = 0; f < nf; f++) {
-                    const float *a = src[f], *b = fwd[f];
-                    float *out = dst[f] + q0;
-                    for (int q = 0; q < n; q++) {
-                        float lo, hi;
-                        corner_minmax(a + trace_base(&tf, q), sx, sxy, &lo, &hi);
-                        float back = trilerp(b + trace_base(&tb, q), sx, sxy, tb.fx[q], tb.fy[q], tb.fz[q]);
-                        out[q] = clampf(b[q0 + q] + 0.5f * (a[q0 + q] - back), lo, hi);
-                    }
-                }
-            }
-        }
-}
-
-static void task_advect_velocity(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    /* u and v faces span z cells 1..nz, w faces 1..nz+1: the last slice of
-     * the range also takes the top w wall. */
-    int kw = ke + (ke == c->nz + 1);
-    advect_fields(ps, F3_U, 1, (const float *const[]){c->u}, NULL, (float *const[]){c->u1}, kb, ke);
-    advect_fields(ps, F3_V, 1, (const float *const[]){c->v}, NULL, (float *const[]){c->v1}, kb, ke);
-    advect_fields(ps, F3_W, 1, (const float *const[]){c->w}, NULL, (float *const[]){c->w1}, kb, kw);
-}
-
-static void task_maccormack_velocity(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    int kw = ke + (ke == c->nz + 1);
-    advect_fields(ps, F3_U, 1, (const float *const[]){c->u}, (const float *const[]){c->u1}, (float *const[]){c->u2}, kb, ke);
-    advect_fields(ps, F3_V, 1, (const float *const[]){c->v}, (const float *const[]){c->v1}, (float *const[]){c->v2}, kb, ke);
-    advect_fields(ps, F3_W, 1, (const float *const[]){c->w}, (const float *const[]){c->w1}, (float *const[]){c->w2}, kb, kw);
-}
-
-/* Trilinear sample of the interleaved scalars (4 floats per cell). */
-static inline void trilerp4(const float *restrict p, long sx4, long sxy4, float fx, float fy, float fz, float *restrict out) {
-    for (int c = 0; c < 4; c++) {
-        float c00 = lerpf(p[c], p[4 + c], fx);
-        float c10 = lerpf(p[sx4 + c], p[sx4 + 4 + c], fx);
-        float c01 = lerpf(p[sxy4 + c], p[sxy4 + 4 + c], fx);
-        float c11 = lerpf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c], fx);
-        out[c] = lerpf(lerpf(c00, c10, fy), lerpf(c01, c11, fy), fz);
-    }
-}
-
-static inline void minmax4(const float *restrict p, long sx4, long sxy4, float *restrict lo, float *restrict hi) {
-    for (int c = 0; c < 4; c++) {
-        float a = minf(minf(p[c], p[4 + c]), minf(p[sx4 + c], p[sx4 + 4 + c]));
-        float b = minf(minf(p[sxy4 + c], p[sxy4 + 4 + c]), minf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c]));
-        float d = maxf(maxf(p[c], p[4 + c]), maxf(p[sx4 + c], p[sx4 + 4 + c]));
-        float e = maxf(maxf(p[sxy4 + c], p[sxy4 + 4 + c]), maxf(p[sxy4 + sx4 + c], p[sxy4 + sx4 + 4 + c]));
-        lo[c] = minf(a, b);
-        hi[c] = maxf(d, e);
-    }
-}
-
-/* Combustion and dissipation of one cell's scalars (after advection):
- * fuel in a cell hotter than the ignition temperature burns; nothing stays
- * inside solids. */
-typedef struct f3_react {
-    float kd, kt, kf, burn_max, ign, heat, smoke;
-} f3_react;
-
-static inline f3_react react_params(const dg_fluid3d_params *prm, float dt) {
-    f3_react r;
-    r.kd = 1.0f / (1.0f + prm->density_dissipation * dt);
-    r.kt = 1.0f / (1.0f + prm->temperature_dissipation * dt);
-    r.kf = 1.0f / (1.0f + prm->fuel_dissipation * dt);
-    r.burn_max = prm->burn_rate * dt;
-    r.ign = prm->ignition_temperature;
-    r.heat = prm->burn_heat;
-    r.smoke = prm->burn_smoke;
-    return r;
-}
-
-static inline void react(const f3_react *r, const float *in, float fl, float *out) {
-    float T = in[1], F = in[2];
-    float burned = T > r->ign ? (F < r->burn_max ? F : r->burn_max) : 0.0f;
-    out[0] = (in[0] + r->smoke * burned) * r->kd * fl;
-    out[1] = (T + r->heat * burned) * r->kt * fl;
-    out[2] = (F - burned) * r->kf * fl;
-    out[3] = 0.0f;
-}
-
-/* Scalars: one back-trace per cell for all three. Semi-Lagrangian writes
- * s1 (reacted unless MacCormack follows); MacCormack corrects s1 into s2
- * and reacts. */
-static void advect_scalars(f3_pass *ps, bool maccormack, int kb, int ke) {
-    f3_cpu *c = ps->c;
-    const long sx = c->sx, sxy = c->sxy, sx4 = 4 * sx, sxy4 = 4 * sxy;
-    const float dt = ps->dt;
-    const f3_react rc = react_params(ps->prm, dt);
-    const bool mc = ps->correct;
-    f3_trace tf, tb;
-    float bu[F3_CHUNK], bv[F3_CHUNK], bw[F3_CHUNK];
-    const float *uu, *vv, *ww;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            for (int i0 = 1; i0 <= c->nx; i0 += F3_CHUNK) {
-                int n = c->nx + 1 - i0 < F3_CHUNK ? c->nx + 1 - i0 : F3_CHUNK;
-                long q0 = row + i0;
-                chunk_velocity(c, F3_C, q0, n, bu, bv, bw, &uu, &vv, &ww);
-                trace_chunk(&tf, n, (float)i0, (float)j, (float)k, dt, uu, vv, ww, (float)c->nx, (float)c->ny,
-                            (float)c->nz, (int32_t)sx, (int32_t)sxy);
-                const float *fl = c->fl + q0;
-                if (!mc) {
-                    float *out = c->s1 + 4 * q0;
-                    for (int q = 0; q < n; q++) {
-                        float v[4];
-                        trilerp4(c->s + 4 * (long)tf.base[q], sx4, sxy4, tf.fx[q], tf.fy[q], tf.fz[q], v);
-                        if (maccormack)
-                            memcpy(out + 4 * q, v, sizeof v);
-                        else
-                            react(&rc, v, fl[q], out + 4 * q);
-                    }
-                    continue;
-                }
-                trace_chunk(&tb, n, (float)i0, (float)j, (float)k, -dt, uu, vv, ww, (float)c->nx, (float)c->ny,
-                            (float)c->nz, (int32_t)sx, (int32_t)sxy);
-                const float *src = c->s + 4 * q0, *fwd = c->s1 + 4 * q0;
-                float *out = c->s2 + 4 * q0;
-                for (int q = 0; q < n; q++) {
-                    float lo[4], hi[4], back[4], v[4];
-                    minmax4(c->s + 4 * (long)tf.base[q], sx4, sxy4, lo, hi);
-                    trilerp4(c->s1 + 4 * (long)tb.base[q], sx4, sxy4, tb.fx[q], tb.fy[q], tb.fz[q], back);
-                    for (int ch = 0; ch < 4; ch++)
-                        v[ch] = clampf(fwd[4 * q + ch] + 0.5f * (src[4 * q + ch] - back[ch]), lo[ch], hi[ch]);
-                    react(&rc, v, fl[q], out + 4 * q);
-                }
-            }
-        }
-}
-
-static void task_advect_scalars(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    advect_scalars(ps, ps->prm->advection == DG_FLUID3D_ADVECT_MACCORMACK, kb, ke);
-}
-
-static void task_maccormack_scalars(void *arg, int kb, int ke) {
-    f3_pass ps = *(f3_pass *)arg;
-    ps.correct = true;
-    advect_scalars(&ps, true, kb, ke);
-}
-
-static void center_velocity_row(int nx, long sx, long sxy, const float *restrict u, const float *restrict v,
-                                const float *restrict w, float *restrict cu, float *restrict cv, float *restrict cw) {
-    for (int i = 1; i <= nx; i++) {
-        cu[i] = 0.5f * (u[i] + u[i + 1]);
-        cv[i] = 0.5f * (v[i] + v[i + sx]);
-        cw[i] = 0.5f * (w[i] + w[i + sxy]);
-    }
-}
-
-/* Centred velocity (for vorticity) into u1, v1, w1. */
-static void task_center_velocity(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * c->sx + (long)k * c->sxy;
-            center_velocity_row(c->nx, c->sx, c->sxy, c->u + row, c->v + row, c->w + row, c->u1 + row, c->v1 + row,
-                                c->w1 + row);
-        }
-}
-
-static void vorticity_row(int nx, long sx, long sxy, const float *restrict cu, const float *restrict cv,
-                          const float *restrict cw, float *restrict o4) {
-    for (int i = 1; i <= nx; i++) {
-        float wx = 0.5f * ((cw[i + sx] - cw[i - sx]) - (cv[i + sxy] - cv[i - sxy]));
-        float wy = 0.5f * ((cu[i + sxy] - cu[i - sxy]) - (cw[i + 1] - cw[i - 1]));
-        float wz = 0.5f * ((cv[i + 1] - cv[i - 1]) - (cu[i + sx] - cu[i - sx]));
-        float q = wx * wx + wy * wy + wz * wz;
-        o4[4 * i] = wx;
-        o4[4 * i + 1] = wy;
-        o4[4 * i + 2] = wz;
-        o4[4 * i + 3] = q * rsqrtf(q);
-    }
-}
-
-/* Vorticity (central differences of the centred velocity) and its
- * magnitude into s1, interleaved (wx, wy, wz, |w|). */
-static void task_vorticity(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * c->sx + (long)k * c->sxy;
-            vorticity_row(c->nx, c->sx, c->sxy, c->u1 + row, c->v1 + row, c->w1 + row, c->s1 + 4 * row);
-        }
-}
-
-/* One row of the centred force (restrict parameters let the compiler
- * vectorise it): o4 interleaved vorticity, s4 interleaved scalars. */
-static void force_row(int nx, long sx, long sxy, float eps, float alpha, float beta, const float *restrict o4,
-                      const float *restrict s4, const float *restrict fl, float *restrict fx, float *restrict fy,
-                      float *restrict fz) {
-    const long sx4 = 4 * sx, sxy4 = 4 * sxy;
-    for (int i = 1; i <= nx; i++) {
-        const float *o = o4 + 4 * i;
-        float gx = 0.5f * (o[4 + 3] - o[-4 + 3]);
-        float gy = 0.5f * (o[sx4 + 3] - o[-sx4 + 3]);
-        float gz = 0.5f * (o[sxy4 + 3] - o[-sxy4 + 3]);
-        float inv = rsqrtf(gx * gx + gy * gy + gz * gz);
-        gx *= inv;
-        gy *= inv;
-        gz *= inv;
-        float s = eps * fl[i];
-        fx[i] = s * (gy * o[2] - gz * o[1]);
-        fy[i] = s * (gz * o[0] - gx * o[2]) + (beta * s4[4 * i + 1] - alpha * s4[4 * i]) * fl[i];
-        fz[i] = s * (gx * o[1] - gy * o[0]);
-    }
-}
-
-static void buoyancy_row(int nx, float alpha, float beta, const float *restrict s4, const float *restrict fl,
-                         float *restrict fx, float *restrict fy, float *restrict fz) {
-    for (int i = 1; i <= nx; i++) {
-        fx[i] = 0.0f;
-        fy[i] = (beta * s4[4 * i + 1] - alpha * s4[4 * i]) * fl[i];
-        fz[i] = 0.0f;
-    }
-}
-
-/* Centred force: vorticity confinement eps * (N x omega), N = grad|w|/|grad|w||,
- * plus buoyancy along +Y; into u1, v1, w1 (zero in solids). */
-static void task_center_force(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    const dg_fluid3d_params *prm = ps->prm;
-    float eps = prm->vorticity, alpha = prm->buoyancy_density, beta = prm->buoyancy_temperature;
-    long sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            if (eps != 0.0f)
-                force_row(c->nx, sx, sxy, eps, alpha, beta, c->s1 + 4 * row, c->s + 4 * row, c->fl + row, c->u1 + row,
-                          c->v1 + row, c->w1 + row);
-            else
-                buoyancy_row(c->nx, alpha, beta, c->s + 4 * row, c->fl + row, c->u1 + row, c->v1 + row, c->w1 + row);
-        }
-}
-
-/* Faces between two interior cells gain dt * (average of the centred
- * forces on both sides + gravity). */
-static void task_apply_force(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    float dt = ps->dt;
-    const dg_fluid3d_params *prm = ps->prm;
-    float gx = prm->gravity.x * dt, gy = prm->gravity.y * dt, gz = prm->gravity.z * dt;
-    float h = 0.5f * dt;
-    long sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
-            const float *restrict fx = c->u1 + row, *restrict fy = c->v1 + row, *restrict fz = c->w1 + row;
-            for (int i = 2; i <= c->nx; i++) u[i] += h * (fx[i - 1] + fx[i]) + gx;
-            if (j >= 2)
-                for (int i = 1; i <= c->nx; i++) v[i] += h * (fy[i - sx] + fy[i]) + gy;
-            if (k >= 2)
-                for (int i = 1; i <= c->nx; i++) w[i] += h * (fz[i - sxy] + fz[i]) + gz;
-        }
-}
-
-/* Faces touching a solid cell or a closed wall take the solid's velocity. */
-static void task_boundary(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    long sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++) {
-        for (int j = 1; j <= c->ny + 1; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict fl = c->fl + row;
-            if (j <= c->ny && k <= c->nz) {
-                float *restrict u = c->u + row;
-                const float *restrict s = c->su + row;
-                for (int i = 1; i <= c->nx + 1; i++) {
-                    float open = fl[i] * fl[i - 1];
-                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * s[i - 1];
-                    u[i] = open * u[i] + (1.0f - open) * sv;
-                }
-            }
-            if (k <= c->nz) {
-                float *restrict v = c->v + row;
-                const float *restrict s = c->sv + row;
-                const float *restrict flb = c->fl + row - sx;
-                const float *restrict sb = c->sv + row - sx;
-                for (int i = 1; i <= c->nx; i++) {
-                    float open = fl[i] * flb[i];
-                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * sb[i];
-                    v[i] = open * v[i] + (1.0f - open) * sv;
-                }
-            }
-            if (j <= c->ny) {
-                float *restrict w = c->w + row;
-                const float *restrict s = c->sw + row;
-                const float *restrict flb = c->fl + row - sxy;
-                const float *restrict sb = c->sw + row - sxy;
-                for (int i = 1; i <= c->nx; i++) {
-                    float open = fl[i] * flb[i];
-                    float sv = (1.0f - fl[i]) * s[i] + fl[i] * sb[i];
-                    w[i] = open * w[i] + (1.0f - open) * sv;
-                }
-            }
-        }
-    }
-}
-
-static void task_divergence(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    long sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict u = c->u + row, *restrict v = c->v + row, *restrict w = c->w + row;
-            const float *restrict vn = c->v + row + sx, *restrict wn = c->w + row + sxy;
-            const float *restrict fl = c->fl + row;
-            float *restrict div = ps->dst + row;
-            for (int i = 1; i <= c->nx; i++)
-                div[i] = fl[i] * ((u[i + 1] - u[i]) + (vn[i] - v[i]) + (wn[i] - w[i]));
-        }
-}
-
-static void task_subtract_gradient(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_cpu *c = ps->c;
-    long sx = c->sx;
-    long sxy = c->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= c->ny + 1; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict p = c->p + row, *restrict fl = c->fl + row;
-            if (j <= c->ny && k <= c->nz) {
-                float *restrict u = c->u + row;
-                for (int i = 1; i <= c->nx + 1; i++) u[i] -= fl[i] * fl[i - 1] * (p[i] - p[i - 1]);
-            }
-            if (k <= c->nz) {
-                float *restrict v = c->v + row;
-                const float *restrict pb = p - sx, *restrict flb = fl - sx;
-                for (int i = 1; i <= c->nx; i++) v[i] -= fl[i] * flb[i] * (p[i] - pb[i]);
-            }
-            if (j <= c->ny) {
-                float *restrict w = c->w + row;
-                const float *restrict pb = p - sxy, *restrict flb = fl - sxy;
-                for (int i = 1; i <= c->nx; i++) w[i] -= fl[i] * flb[i] * (p[i] - pb[i]);
-            }
-        }
-}
-
-/* ------------------------------------------------------------------------ */
-/* Pressure: Jacobi and multigrid                                           */
-
-static void task_jacobi(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_level *L = ps->lv;
-    long sx = L->sx;
-    long sxy = L->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= L->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict p = ps->src + row;
-            const float *restrict b = L->b + row, *restrict inv = L->inv_n + row;
-            float *restrict out = ps->dst + row;
-            for (int i = 1; i <= L->nx; i++)
-                out[i] = inv[i] * (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - b[i]);
-        }
-}
-
-/* The Jacobi update of n cells from x (read only) into out. */
-static void relax_row(int n, long sx, long sxy, const float *x, const float *restrict b, const float *restrict inv,
-                      float *restrict out) {
-    for (int i = 0; i < n; i++)
-        out[i] = inv[i] * (x[i - 1] + x[i + 1] + x[i - sx] + x[i + sx] + x[i - sxy] + x[i + sxy] - b[i]);
-}
-
-/* One colour of red-black Gauss-Seidel in place: cells with
- * (i + j + k) % 2 == color. Same-colour cells never neighbour each other,
- * so slices may run in parallel, and a row chunk can be computed for every
- * cell at once (vectorised, from cells of the other colour only) before the
- * cells of this colour are stored. */
-static void task_rbgs(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_level *L = ps->lv;
-    long sx = L->sx;
-    long sxy = L->sxy;
-    float tmp[F3_CHUNK];
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= L->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            int first = 1 + ((ps->color + j + k + 1) & 1);
-            for (int i0 = 1; i0 <= L->nx; i0 += F3_CHUNK) {
-                int n = L->nx + 1 - i0 < F3_CHUNK ? L->nx + 1 - i0 : F3_CHUNK;
-                long q0 = row + i0;
-                relax_row(n, sx, sxy, L->x + q0, L->b + q0, L->inv_n + q0, tmp);
-                float *x = L->x + q0;
-                for (int q = ((first - i0) & 1); q < n; q += 2) x[q] = tmp[q];
-            }
-        }
-}
-
-/* r = b - A x in fluid cells (A x = sum of neighbours - n x). */
-static void task_residual(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_level *L = ps->lv;
-    long sx = L->sx;
-    long sxy = L->sxy;
-    for (int k = kb; k < ke; k++)
-        for (int j = 1; j <= L->ny; j++) {
-            long row = (long)j * sx + (long)k * sxy;
-            const float *restrict p = L->x + row, *restrict b = L->b + row, *restrict nn = L->nn + row;
-            const float *restrict fl = L->fl + row;
-            float *restrict r = L->r + row;
-            for (int i = 1; i <= L->nx; i++)
-                r[i] = fl[i] * (b[i] - (p[i - 1] + p[i + 1] + p[i - sx] + p[i + sx] + p[i - sxy] + p[i + sxy] - nn[i] * p[i]));
-        }
-}
-
-/* Coarse right-hand side: the coarse operator with spacing 2h is four times
- * the fine one, so b_c = 4 * mean of the 8 children's residuals. Also clears
- * the coarse solution. Runs over coarse slices. */
-static void task_restrict(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_level *F = ps->lv, *C = ps->coarse;
-    for (int K = kb; K < ke; K++)
-        for (int J = 1; J <= C->ny; J++)
-            for (int I = 1; I <= C->nx; I++) {
-                float s = 0.0f;
-                for (int dk = 0; dk < 2; dk++) {
-                    int k = 2 * K - 1 + dk;
-                    if (k > F->nz) continue;
-                    for (int dj = 0; dj < 2; dj++) {
-                        int j = 2 * J - 1 + dj;
-                        if (j > F->ny) continue;
-                        const float *r = F->r + (long)j * F->sx + (long)k * F->sxy;
-                        int i = 2 * I - 1;
-                        s += r[i];
-                        if (i + 1 <= F->nx) s += r[i + 1];
-                    }
-                }
-                long q = I + (long)J * C->sx + (long)K * C->sxy;
-                C->b[q] = 0.5f * s * C->fl[q];
-                C->x[q] = 0.0f;
-            }
-}
-
-/* Fine x += trilinear interpolation of the coarse correction over the coarse
- * fluid cells (weights renormalised; closed-wall ghosts weigh nothing, open
- * ones contribute zero). Runs over fine slices. */
-static void task_prolong(void *arg, int kb, int ke) {
-    f3_pass *ps = (f3_pass *)arg;
-    f3_level *F = ps->lv, *C = ps->coarse;
-    for (int k = kb; k < ke; k++) {
-        int K0 = (k + 1) / 2, K1 = (k & 1) ? K0 - 1 : K0 + 1;
-        for (int j = 1; j <= F->ny; j++) {
-            int J0 = (j + 1) / 2, J1 = (j & 1) ? J0 - 1 : J0 + 1;
-            for (int i = 1; i <= F->nx; i++) {
-                long q = i + (long)j * F->sx + (long)k * F->sxy;
-                if (F->fl[q] == 0.0f) continue;
-                int I0 = (i + 1) / 2, I1 = (i & 1) ? I0 - 1 : I0 + 1;
-                float num = 0.0f, den = 0.0f;
-                for (int a = 0; a < 8; a++) {
-                    int I = (a & 1) ? I1 : I0, J = (a & 2) ? J1 : J0, K = (a & 4) ? K1 : K0;
-                    float wgt = ((a & 1) ? 0.25f : 0.75f) * ((a & 2) ? 0.25f : 0.75f) * ((a & 4) ? 0.25f : 0.75f);
-                    long qc = I + (long)J * C->sx + (long)K * C->sxy;
-                    float fw = wgt * C->fl[qc];
-                    num += fw * C->x[qc];
-                    den += fw;
-                }
-                if (den > 0.0f) F->x[q] += num / den;
-            }
-        }
-    }
-}
-
-static void run(f3_cpu *c, dgi_f3_task task, f3_pass *ps, int kb, int ke) {
-    dgi_f3_pool_run(c->pool, task, ps, kb, ke);
-}
-
-static void smooth(f3_cpu *c, f3_level *L, int sweeps) {
-    f3_pass ps = {0};
-    ps.c = c;
-    ps.lv = L;
-    for (int s = 0; s < sweeps; s++)
-        for (int color = 0; color < 2; color++) {
-            ps.color = color;
-            run(c, task_rbgs, &ps, 1, L->nz + 1);
-        }
-}
-
-static void vcycle(f3_cpu *c, int l, int nu) {
-    f3_level *L = &c->lv[l];
-    if (l == c->levels - 1) {
-        smooth(c, L, F3_COARSEST_SWEEPS);
-        return;
-    }
-    f3_level *C = &c->lv[l + 1];
-    smooth(c, L, nu);
-    f3_pass ps = {0};
-    ps.c = c;
-    ps.lv = L;
-    ps.coarse = C;
-    run(c, task_residual, &ps, 1, L->nz + 1);
-    run(c, task_restrict, &ps, 1, C->nz + 1);
-    vcycle(c, l + 1, nu);
-    run(c, task_prolong, &ps, 1, L->nz + 1);
-    smooth(c, L, nu);
-}
-
-/* Fine-grid sweep equivalents of one V-cycle (for stats and fair
- * comparisons): smoothing sweeps plus residual, restriction and
- * prolongation, each level weighted by its size. */
-static int vcycle_work(const f3_cpu *c, int nu) {
-    double w = 0.0, fine = (double)c->lv[0].nx * c->lv[0].ny * c->lv[0].nz;
-    for (int l = 0; l < c->levels; l++) {
-        double cells = (double)c->lv[l].nx * c->lv[l].ny * c->lv[l].nz;
-        double sweeps = l == c->levels - 1 ? F3_COARSEST_SWEEPS : 2.0 * nu + 2.0;
-        w += sweeps * cells / fine;
-    }
-    return (int)ceil(w);
-}
-
-static double now_ms(void) {
-    struct timespec ts;
-    timespec_get(&ts, TIME_UTC);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
-/* Largest |b - A x| over the fluid cells: the divergence the velocity will
- * have once the gradient of the current pressure is subtracted. */
-static float max_residual(f3_cpu *c) {
-    f3_level *L = &c->lv[0];
-    f3_pass ps = {0};
-    ps.c = c;
-    ps.lv = L;
-    run(c, task_residual, &ps, 1, L->nz + 1);
-    float mx = 0.0f;
-    for (int k = 1; k <= L->nz; k++)
-        for (int j = 1; j <= L->ny; j++) {
-            const float *r = L->r + (long)j * L->sx + (long)k * L->sxy;
-            for (int i = 1; i <= L->nx; i++) {
-                float a = fabsf(r[i]);
-                mx = a > mx ? a : mx;
-            }
-        }
-    return mx;
-}
-
-static void jacobi_sweeps(f3_cpu *c, int sweeps) {
-    f3_pass ps = {0};
-    ps.c = c;
-    ps.lv = &c->lv[0];
-    for (int it = 0; it < sweeps; it++) {
-        ps.src = c->p;
-        ps.dst = c->p2;
-        run(c, task_jacobi, &ps, 1, c->nz + 1);
-        float *tmp = c->p;
-        c->p = c->p2;
-        c->p2 = tmp;
-    }
-    c->lv[0].x = c->p;
-    c->lv[0].r = c->p2;
-}
-
-static void solve_pressure(dg_fluid3d *f) {
-    f3_cpu *c = F3(f);
-    const dg_fluid3d_params *prm = &f->params;
-    f3_level *L0 = &c->lv[0];
-    if (prm->cold_start) memset(c->p, 0, sizeof(float) * c->size);
-    bool mg = prm->pressure == DG_FLUID3D_PRESSURE_MULTIGRID;
-    int cap = prm->iterations;
-    int block = prm->adaptive == DG_FLUID3D_ADAPTIVE_OFF ? cap : prm->check_interval;
-    if (block < 1) block = 1;
-    /* Fine-grid sweep equivalents of one iteration. */
-    int work = mg ? (c->levels > 1 ? vcycle_work(c, prm->multigrid_smooth) : 2 * prm->multigrid_smooth + 1) : 1;
-    double t0 = now_ms();
-    int done = 0;
-    if (prm->adaptive == DG_FLUID3D_ADAPTIVE_DIVERGENCE && max_residual(c) <= prm->divergence_target) cap = 0;
-    while (done < cap) {
-        int n = block < cap - done ? block : cap - done;
-        if (!mg)
-            jacobi_sweeps(c, n);
-        else if (c->levels > 1)
-            for (int cyc = 0; cyc < n; cyc++) vcycle(c, 0, prm->multigrid_smooth);
-        else
-            smooth(c, L0, n * (2 * prm->multigrid_smooth + 1));
-        done += n;
-        if (prm->adaptive == DG_FLUID3D_ADAPTIVE_DIVERGENCE && max_residual(c) <= prm->divergence_target) break;
-        if (prm->adaptive == DG_FLUID3D_ADAPTIVE_TIME && now_ms() - t0 >= prm->time_budget_ms) break;
-    }
-    f->stats.pressure_seconds = 1e-3 * (now_ms() - t0);
-    f->stats.iterations = done;
-    f->stats.pressure_work = done * work;
-}
-
-/* ------------------------------------------------------------------------ */
 /* Obstacles                                                                 */
 
 static void level_flags(f3_level *L, unsigned open) {
@@ -965,11 +144,11 @@ static dg_result cpu_set_obstacles(dg_fluid3d *f, const uint8_t *solid, const fl
 
 /* Vorticity of the centred velocity into s1 (wx, wy, wz, |w|). */
 static void compute_vorticity(f3_cpu *c, f3_pass *ps) {
-    run(c, task_center_velocity, ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_center_velocity, ps, 1, c->nz + 1);
     fill_clamp(c->u1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
     fill_clamp(c->v1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
     fill_clamp(c->w1, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
-    run(c, task_vorticity, ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_vorticity, ps, 1, c->nz + 1);
 }
 
 static void swap(float **a, float **b) {
@@ -985,7 +164,7 @@ static void fill_velocity_ghosts(f3_cpu *c) {
 }
 
 static void enforce_boundary(f3_cpu *c, f3_pass *ps) {
-    run(c, task_boundary, ps, 1, c->nz + 2);
+    f3_run(c, dgi_f3_cpu_boundary, ps, 1, c->nz + 2);
 }
 
 static dg_result cpu_step(dg_fluid3d *f, float dt) {
@@ -999,12 +178,12 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
 
     /* 1. Advection by the current (projected) velocity. */
     fill_velocity_ghosts(c);
-    run(c, task_advect_velocity, &ps, 1, c->nz + 1);
-    run(c, task_advect_scalars, &ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_advect_velocity, &ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_advect_scalars, &ps, 1, c->nz + 1);
     if (prm->advection == DG_FLUID3D_ADVECT_MACCORMACK) {
         /* The forward results are in u1.. / d1..; the corrected ones go to u2.. / d2.. */
-        run(c, task_maccormack_velocity, &ps, 1, c->nz + 1);
-        run(c, task_maccormack_scalars, &ps, 1, c->nz + 1);
+        f3_run(c, dgi_f3_cpu_maccormack_velocity, &ps, 1, c->nz + 1);
+        f3_run(c, dgi_f3_cpu_maccormack_scalars, &ps, 1, c->nz + 1);
         swap(&c->u, &c->u2);
         swap(&c->v, &c->v2);
         swap(&c->w, &c->w2);
@@ -1035,18 +214,18 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
         fill_clamp_n(c->s1, 4, c->sx, c->sy, c->sz, 1, c->nx, 1, c->ny, 1, c->nz);
     }
     if (prm->vorticity != 0.0f || buoyant || gravity) {
-        run(c, task_center_force, &ps, 1, c->nz + 1);
-        run(c, task_apply_force, &ps, 1, c->nz + 1);
+        f3_run(c, dgi_f3_cpu_center_force, &ps, 1, c->nz + 1);
+        f3_run(c, dgi_f3_cpu_apply_force, &ps, 1, c->nz + 1);
     }
 
     /* 4. Obstacles and walls, 5. projection. */
     enforce_boundary(c, &ps);
     ps.dst = c->div;
-    run(c, task_divergence, &ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_divergence, &ps, 1, c->nz + 1);
     c->lv[0].x = c->p;
     c->lv[0].r = c->p2;
-    solve_pressure(f);
-    run(c, task_subtract_gradient, &ps, 1, c->nz + 2);
+    dgi_f3_cpu_solve_pressure(f);
+    f3_run(c, dgi_f3_cpu_subtract_gradient, &ps, 1, c->nz + 2);
     f->stats.solid_cells = c->solid_cells;
     return DG_OK;
 }
@@ -1119,7 +298,7 @@ static dg_result cpu_read(dg_fluid3d *f, dg_fluid3d_field field, float *out) {
     const float *a = scalar_array(c, field, &stride);
     if (field == DG_FLUID3D_DIVERGENCE) {
         ps.dst = c->p2;
-        run(c, task_divergence, &ps, 1, c->nz + 1);
+        f3_run(c, dgi_f3_cpu_divergence, &ps, 1, c->nz + 1);
         a = ps.dst;
     } else if (field == DG_FLUID3D_OBSTACLE) {
         a = c->fl;
@@ -1202,7 +381,7 @@ static dg_result cpu_divergence(dg_fluid3d *f, dg_fluid3d_divergence *out) {
     f3_pass ps = {0};
     ps.c = c;
     ps.dst = c->p2;
-    run(c, task_divergence, &ps, 1, c->nz + 1);
+    f3_run(c, dgi_f3_cpu_divergence, &ps, 1, c->nz + 1);
     double s2 = 0.0, mx = 0.0;
     long fluid = 0;
     for (int k = 1; k <= c->nz; k++)
@@ -1258,7 +437,7 @@ static void cpu_info(const dg_fluid3d *f, dg_fluid3d_info *out) {
     snprintf(out->path, sizeof out->path, "cpu %d thread%s", out->threads, out->threads == 1 ? "" : "s");
 }
 
-static const dgi_fluid3d_ops cpu_ops = {
+const dgi_fluid3d_ops dgi_fluid3d_cpu_ops = {
     cpu_destroy, cpu_set_obstacles, cpu_step, cpu_splat, cpu_read, cpu_write, cpu_clear, cpu_divergence, cpu_texture_info,
     cpu_info,
 };
@@ -1289,7 +468,7 @@ dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f) {
     f3_cpu *c = (f3_cpu *)calloc(1, sizeof *c);
     if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     f->impl = c;
-    f->ops = &cpu_ops;
+    f->ops = &dgi_fluid3d_cpu_ops;
     c->nx = f->nx;
     c->ny = f->ny;
     c->nz = f->nz;

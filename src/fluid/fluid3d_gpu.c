@@ -1,5 +1,5 @@
 /* fluid3d GPU engine: the CPU engine's steps as fragment-shader passes over
- * floating-point render targets (see fluid3d_gpu_glsl.h for the layouts).
+ * floating-point render targets (see src/fluid/shaders/f3_common.glsl for the layouts).
  *
  * Layouts: by default (and on ES 2.0) the (n+2) slices are tiles of one 2D
  * atlas and a pass draws all tiles' quads with one call. By choice on ES 3
@@ -376,7 +376,7 @@ static void gpu_destroy(dg_fluid3d *f) {
     f->impl = NULL;
 }
 
-static const dgi_fluid3d_ops gpu_ops = {
+const dgi_fluid3d_ops dgi_fluid3d_gpu_ops = {
     gpu_destroy, gpu_set_obstacles, gpu_step, gpu_splat, gpu_read, gpu_write, gpu_clear, gpu_divergence, gpu_texture_info,
     gpu_info,
 };
@@ -401,7 +401,7 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
     g3 *g = (g3 *)calloc(1, sizeof *g);
     if (!g) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     f->impl = g;
-    f->ops = &gpu_ops;
+    f->ops = &dgi_fluid3d_gpu_ops;
     g->ctx = f->ctx;
     g->es3 = f->ctx->caps.es3;
     g->tex3d = f->storage == DG_FLUID3D_STORAGE_TEXTURE_3D;

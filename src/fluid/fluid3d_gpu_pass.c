@@ -9,7 +9,7 @@
 
 #include <time.h>
 
-#include "fluid/fluid3d_gpu_glsl.h"
+#include "dgi_shaders.h"
 
 static const char *const g3_pass_names[G3_P_COUNT] = {
     "fluid3d advect velocity", "fluid3d maccormack velocity", "fluid3d advect scalars", "fluid3d maccormack scalars",
@@ -19,20 +19,20 @@ static const char *const g3_pass_names[G3_P_COUNT] = {
 
 static const char *pass_source(int p) {
     switch (p) {
-    case G3_P_ADVECT_VEL: return g3_fs_advect_velocity;
-    case G3_P_MC_VEL: return g3_fs_maccormack_velocity;
-    case G3_P_ADVECT_SCAL: return g3_fs_advect_scalars;
-    case G3_P_MC_SCAL: return g3_fs_maccormack_scalars;
-    case G3_P_VORT: return g3_fs_vorticity;
-    case G3_P_FORCE: return g3_fs_force;
-    case G3_P_APPLY: return g3_fs_apply;
-    case G3_P_DIV: return g3_fs_divergence;
-    case G3_P_RELAX: return g3_fs_relax;
-    case G3_P_RESID: return g3_fs_residual;
-    case G3_P_RESTRICT: return g3_fs_restrict;
-    case G3_P_PROLONG: return g3_fs_prolong;
-    case G3_P_GRAD: return g3_fs_gradient;
-    default: return g3_fs_splat;
+    case G3_P_ADVECT_VEL: return dgi_shader_f3_advect_velocity_glsl;
+    case G3_P_MC_VEL: return dgi_shader_f3_maccormack_velocity_glsl;
+    case G3_P_ADVECT_SCAL: return dgi_shader_f3_advect_scalars_glsl;
+    case G3_P_MC_SCAL: return dgi_shader_f3_maccormack_scalars_glsl;
+    case G3_P_VORT: return dgi_shader_f3_vorticity_glsl;
+    case G3_P_FORCE: return dgi_shader_f3_force_glsl;
+    case G3_P_APPLY: return dgi_shader_f3_apply_glsl;
+    case G3_P_DIV: return dgi_shader_f3_divergence_glsl;
+    case G3_P_RELAX: return dgi_shader_f3_relax_glsl;
+    case G3_P_RESID: return dgi_shader_f3_residual_glsl;
+    case G3_P_RESTRICT: return dgi_shader_f3_restrict_glsl;
+    case G3_P_PROLONG: return dgi_shader_f3_prolong_glsl;
+    case G3_P_GRAD: return dgi_shader_f3_gradient_glsl;
+    default: return dgi_shader_f3_splat_glsl;
     }
 }
 
@@ -58,16 +58,11 @@ dgi_program *dgi_f3_gpu_program(g3 *g, int p) {
                                   "  g_dz = %d.0;\n  f3_layer_main();\n  f3_out%d = dg_frag_color;\n", i, i);
         snprintf(mrt_tail + k, sizeof mrt_tail - k, "  dg_frag_color = first;\n}\n");
     }
-    size_t n = strlen(mrt_head) + strlen(g3_common) + strlen(g3_react) + strlen(pass_source(p)) + strlen(mrt_tail) + 1;
-    char *fs = (char *)malloc(n);
-    if (!fs) {
-        dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
-        return NULL;
-    }
-    snprintf(fs, n, "%s%s%s%s%s", g3_common, mrt_head, (p == G3_P_ADVECT_SCAL || p == G3_P_MC_SCAL) ? g3_react : "",
-             pass_source(p), mrt_tail);
-    dg_result r = dgi_program_build(g->ctx, g3_pass_names[p], g3_vs, fs, defines, &g->prog[p]);
-    free(fs);
+    const bool react = p == G3_P_ADVECT_SCAL || p == G3_P_MC_SCAL;
+    dg_result r = dgi_program_build_parts(
+        g->ctx, g3_pass_names[p], DGI_GLSL(dgi_shader_f3_fullscreen_vert),
+        DGI_GLSL(dgi_shader_f3_common_glsl, mrt_head, react ? dgi_shader_f3_react_glsl : "", pass_source(p), mrt_tail),
+        defines, &g->prog[p]);
     if (r != DG_OK) return NULL;
     g->prog_ready[p] = true;
     return &g->prog[p];

@@ -5,6 +5,9 @@
 #include "core/internal.h"
 #include "dmgl/fluid3d.h"
 
+/* What an engine does (the library's ops-table pattern, see
+ * docs/architecture.md): picked once at creation, dgi_fluid3d_cpu_ops or
+ * dgi_fluid3d_gpu_ops. */
 typedef struct dgi_fluid3d_ops {
     void (*destroy)(dg_fluid3d *f);
     /* Obstacles changed: solid (interior cells, 1 = solid) and velocity
@@ -52,6 +55,7 @@ struct dg_fluid3d {
 dg_fluid3d_params dgi_fluid3d_resolve_params(const dg_fluid3d_params *in);
 
 /* Engines. */
+extern const dgi_fluid3d_ops dgi_fluid3d_cpu_ops, dgi_fluid3d_gpu_ops;
 dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f);
 dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f);
 /* GPU engine, 3D textures: layers written per draw for simulations created

@@ -115,6 +115,74 @@ static size_t cell_index(const int n[3], int x, int y, int z) {
     return (size_t)x + (size_t)n[0] * ((size_t)y + (size_t)n[1] * (size_t)z);
 }
 
+/* Parity votes along axis ax: between each pair of crossings of a grid
+ * ray with the surface, every cell centre gets a vote (hits sorted here). */
+static void vote_axis(hit_list *hits, int ax, const int n[3], uint8_t *votes) {
+    qsort(hits->items, hits->count, sizeof(hit), cmp_hit);
+    int bx = (ax + 1) % 3, cx = (ax + 2) % 3;
+    size_t h = 0;
+    while (h < hits->count) {
+        size_t e = h;
+        while (e < hits->count && hits->items[e].ray == hits->items[h].ray) e++;
+        long ray = hits->items[h].ray;
+        int jb = (int)(ray % n[bx]), jc = (int)(ray / n[bx]);
+        /* Pairs of crossings bound the inside; an unpaired last one (open mesh) is dropped. */
+        for (size_t q = h; q + 1 < e; q += 2) {
+            float a0 = hits->items[q].a, a1 = hits->items[q + 1].a;
+            int i0 = (int)ceil(a0 - 0.5f), i1 = (int)ceil(a1 - 0.5f) - 1; /* centres in [a0, a1) */
+            if (i0 < 0) i0 = 0;
+            if (i1 > n[ax] - 1) i1 = n[ax] - 1;
+            for (int i = i0; i <= i1; i++) {
+                int c3[3];
+                c3[ax] = i;
+                c3[bx] = jb;
+                c3[cx] = jc;
+                votes[cell_index(n, c3[0], c3[1], c3[2])]++;
+            }
+        }
+        h = e;
+    }
+}
+
+/* The shell: cells hit by samples over triangle (A, B, C) at most half a
+ * cell apart become solid (if not already); returns how many. */
+static long mark_shell(const double *A, const double *B, const double *C, const int n[3], const dg_mat4 *back,
+                       double idt, uint8_t *solid, float *velocity) {
+    double lmax = 0.0;
+    for (int r = 0; r < 3; r++) {
+        lmax = fmax(lmax, fabs(A[r] - B[r]));
+        lmax = fmax(lmax, fabs(B[r] - C[r]));
+        lmax = fmax(lmax, fabs(C[r] - A[r]));
+    }
+    /* Skip triangles entirely outside the grid. */
+    for (int r = 0; r < 3; r++)
+        if (fmax(A[r], fmax(B[r], C[r])) < 0.0 || fmin(A[r], fmin(B[r], C[r])) > (double)n[r]) return 0;
+    double steps = ceil(lmax * 2.0); /* clamp in double: (int) of a huge value is undefined */
+    int s = !(steps >= 1.0) ? 1 : steps > 4096.0 ? 4096 : (int)steps;
+    long marked = 0;
+    for (int a = 0; a <= s; a++)
+        for (int b = 0; a + b <= s; b++) {
+            double la = (double)a / s, lb = (double)b / s, lc = 1.0 - la - lb;
+            int c3[3];
+            bool in = true;
+            for (int r = 0; r < 3; r++) {
+                double p = la * A[r] + lb * B[r] + lc * C[r];
+                double fl = floor(p);
+                c3[r] = (int)fl;
+                /* A sample exactly on a cell boundary belongs to neither
+                 * side: faces lying on grid planes add no layer. */
+                if (c3[r] < 0 || c3[r] >= n[r] || p == fl) in = false;
+            }
+            if (!in) continue;
+            size_t e = cell_index(n, c3[0], c3[1], c3[2]);
+            if (solid[e]) continue;
+            marked++;
+            solid[e] = 1;
+            cell_velocity(back, idt, c3[0], c3[1], c3[2], velocity + 3 * e);
+        }
+    return marked;
+}
+
 long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 model, float dt, int nx, int ny, int nz,
                           uint8_t *solid, float *velocity) {
     static const char *fn = "dg_fluid3d_inject_mesh";
@@ -146,32 +214,9 @@ long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 
             dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
             goto done;
         }
-        if (hits.count == 0) continue;
-        qsort(hits.items, hits.count, sizeof(hit), cmp_hit);
-        int bx = (ax + 1) % 3, cx = (ax + 2) % 3;
-        size_t h = 0;
-        while (h < hits.count) {
-            size_t e = h;
-            while (e < hits.count && hits.items[e].ray == hits.items[h].ray) e++;
-            long ray = hits.items[h].ray;
-            int jb = (int)(ray % n[bx]), jc = (int)(ray / n[bx]);
-            /* Pairs of crossings bound the inside; an unpaired last one (open mesh) is dropped. */
-            for (size_t q = h; q + 1 < e; q += 2) {
-                float a0 = hits.items[q].a, a1 = hits.items[q + 1].a;
-                int i0 = (int)ceil(a0 - 0.5f), i1 = (int)ceil(a1 - 0.5f) - 1; /* centres in [a0, a1) */
-                if (i0 < 0) i0 = 0;
-                if (i1 > n[ax] - 1) i1 = n[ax] - 1;
-                for (int i = i0; i <= i1; i++) {
-                    int c3[3];
-                    c3[ax] = i;
-                    c3[bx] = jb;
-                    c3[cx] = jc;
-                    votes[cell_index(n, c3[0], c3[1], c3[2])]++;
-                }
-            }
-            h = e;
-        }
+        if (hits.count > 0) vote_axis(&hits, ax, n, votes);
     }
+    /* The inside: cells with votes along at least two axes. */
     marked = 0;
     for (int z = 0; z < nz; z++)
         for (int y = 0; y < ny; y++)
@@ -182,43 +227,9 @@ long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 
                 cell_velocity(&back, idt, x, y, z, velocity + 3 * e);
                 marked++;
             }
-    /* The shell: samples over each triangle at most half a cell apart. */
     for (uint32_t t = 0; t + 2 < mesh->index_count; t += 3) {
-        uint32_t id[3] = {mesh->indices[t], mesh->indices[t + 1], mesh->indices[t + 2]};
-        const double *A = pos + 3 * id[0], *B = pos + 3 * id[1], *C = pos + 3 * id[2];
-        double lmax = 0.0;
-        for (int r = 0; r < 3; r++) {
-            lmax = fmax(lmax, fabs(A[r] - B[r]));
-            lmax = fmax(lmax, fabs(B[r] - C[r]));
-            lmax = fmax(lmax, fabs(C[r] - A[r]));
-        }
-        /* Skip triangles entirely outside the grid. */
-        bool outside = false;
-        for (int r = 0; r < 3; r++)
-            if (fmax(A[r], fmax(B[r], C[r])) < 0.0 || fmin(A[r], fmin(B[r], C[r])) > (double)n[r]) outside = true;
-        if (outside) continue;
-        double steps = ceil(lmax * 2.0); /* clamp in double: (int) of a huge value is undefined */
-        int s = !(steps >= 1.0) ? 1 : steps > 4096.0 ? 4096 : (int)steps;
-        for (int a = 0; a <= s; a++)
-            for (int b = 0; a + b <= s; b++) {
-                double la = (double)a / s, lb = (double)b / s, lc = 1.0 - la - lb;
-                int c3[3];
-                bool in = true;
-                for (int r = 0; r < 3; r++) {
-                    double p = la * A[r] + lb * B[r] + lc * C[r];
-                    double fl = floor(p);
-                    c3[r] = (int)fl;
-                    /* A sample exactly on a cell boundary belongs to neither
-                     * side: faces lying on grid planes add no layer. */
-                    if (c3[r] < 0 || c3[r] >= n[r] || p == fl) in = false;
-                }
-                if (!in) continue;
-                size_t e = cell_index(n, c3[0], c3[1], c3[2]);
-                if (solid[e]) continue;
-                marked++;
-                solid[e] = 1;
-                cell_velocity(&back, idt, c3[0], c3[1], c3[2], velocity + 3 * e);
-            }
+        const uint32_t *id = mesh->indices + t;
+        marked += mark_shell(pos + 3 * id[0], pos + 3 * id[1], pos + 3 * id[2], n, &back, idt, solid, velocity);
     }
 done:
     free(pos);
