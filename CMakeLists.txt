@@ -85,6 +85,9 @@ set(DMGL_SOURCES ${DMGL_CORE_SOURCES} ${DMGL_SHADER_SOURCES} ${DMGL_EFFECT_SOURC
     ${DMGL_FLUID_SOURCES} ${DMGL_VOLUME_SOURCES})
 if(DMGL_WITH_FIXED)
   list(APPEND DMGL_SOURCES ${DMGL_FIXED_SOURCES})
+else()
+  # A feature's ES 1.1 half lives in its *_fixed.c, built only with the fixed backend.
+  list(FILTER DMGL_SOURCES EXCLUDE REGEX "_fixed\\.c$")
 endif()
 # Developer aid: leave out sources matching a regex (e.g. a layer in progress).
 set(DMGL_DEV_EXCLUDE "" CACHE STRING "Regex of library sources to leave out (development only)")

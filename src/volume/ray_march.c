@@ -22,6 +22,8 @@
 #include "core/texture_internal.h"
 #include "shader/shader_backend.h"
 
+#include "dgi_shaders.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -43,7 +45,7 @@ typedef struct march_program {
     dgi_program prog;
 } march_program;
 
-struct dgi_ray_march {
+typedef struct dgi_ray_march {
     march_program programs[MAX_PROGRAMS];
     int program_count;
     /* volume textures */
@@ -72,155 +74,19 @@ struct dgi_ray_march {
     int depth_w, depth_h;
     GLenum depth_internal;
     bool blit_warned;
-};
+} dgi_ray_march;
 
-static const char *k_vs =
-    "attribute vec2 a_position;\n"
-    "uniform float u_ndc_z;\n"
-    "void main() { gl_Position = vec4(a_position, u_ndc_z, 1.0); }\n";
-
-/* The fragment shader, in parts (ISO C caps string literals at 4095). */
-static const char *k_fs_decl =
-    "uniform mat4 u_inv;\n"          /* clip -> texture space [0,1]^3 */
-    "uniform vec3 u_box_min;\n"      /* the occupied part of it */
-    "uniform vec3 u_box_max;\n"
-    "uniform vec4 u_viewport;\n"
-    "uniform vec3 u_dims;\n"
-    "uniform vec3 u_extent;\n"       /* object size of the box */
-    "uniform float u_step;\n"        /* voxels */
-    "uniform float u_term;\n"
-    "uniform float u_dscale;\n"      /* texel -> normalised density */
-    "uniform float u_sigma_max;\n"
-    "uniform sampler2D u_tf;\n"
-    "#ifdef DG_EMISSION\n"
-    "uniform float u_emit_max;\n"
-    "uniform vec2 u_tnorm;\n"        /* texel -> normalised temperature: t * x + y */
-    "#endif\n"
-    "#ifdef DG_ATLAS\n"
-    "uniform sampler2D u_vol;\n"
-    "uniform sampler2D u_temp;\n"
-    "uniform vec2 u_tiles;\n"
-    "float field(sampler2D s, vec3 p) {\n"
-    "    float zc = clamp(p.z * u_dims.z - 0.5, 0.0, u_dims.z - 1.0);\n"
-    "    float z0 = floor(zc);\n"
-    "    float z1 = min(z0 + 1.0, u_dims.z - 1.0);\n"
-    "    vec2 xy = clamp(p.xy, 0.5 / u_dims.xy, 1.0 - 0.5 / u_dims.xy);\n"
-    "    float r0 = floor((z0 + 0.5) / u_tiles.x), r1 = floor((z1 + 0.5) / u_tiles.x);\n"
-    "    vec2 a = (vec2(z0 - r0 * u_tiles.x, r0) + xy) / u_tiles;\n"
-    "    vec2 b = (vec2(z1 - r1 * u_tiles.x, r1) + xy) / u_tiles;\n"
-    "    return mix(texture2D(s, a).r, texture2D(s, b).r, zc - z0);\n"
-    "}\n"
-    "float density(vec3 p) { return field(u_vol, p); }\n"
-    "float temperature(vec3 p) { return field(u_temp, p); }\n"
-    "#else\n"
-    "uniform highp sampler3D u_vol;\n"
-    "uniform highp sampler3D u_temp;\n"
-    "float density(vec3 p) { return texture(u_vol, p).r; }\n"
-    "float temperature(vec3 p) { return texture(u_temp, p).r; }\n"
-    "#endif\n"
-    "#ifdef DG_DEPTH_TEX\n"
-    "uniform sampler2D u_depth;\n"
-    "#endif\n"
-    "#ifdef DG_SLAB\n"
-    "uniform vec4 u_eye_row;\n"      /* eye depth of a texture-space point */
-    "uniform vec2 u_slab;\n"
-    "#endif\n"
-    "vec4 tf_density(float d) {\n"
-    "    float x = clamp(d * u_dscale, 0.0, 1.0);\n"
-    "    return texture2D(u_tf, vec2(x * (255.0 / 256.0) + 0.5 / 256.0, 0.25));\n"
-    "}\n"
-    "float opacity(float tau) { return tau < 1e-3 ? tau * (1.0 - 0.5 * tau) : 1.0 - exp(-tau); }\n"
-    "#ifdef DG_LIGHT\n"
-    "uniform vec3 u_light_tex;\n"    /* towards the light, texture space per object unit */
-    "uniform vec3 u_light_color;\n"
-    "uniform vec3 u_ambient;\n"
-    "uniform float u_light_steps;\n"
-    "vec3 shade(vec3 p) {\n"
-    "    vec3 l = u_light_tex;\n"
-    "    vec3 il = 1.0 / (sign(l) * max(abs(l), vec3(1e-8)));\n"
-    "    vec3 tb = max((vec3(0.0) - p) * il, (vec3(1.0) - p) * il);\n"
-    "    float texit = min(min(tb.x, tb.y), tb.z);\n"  /* object units to leave the box */
-    "    float dl = texit / u_light_steps;\n"
-    "    float tau = 0.0;\n"
-    "    for (int k = 0; k < 64; ++k) {\n"
-    "        if (float(k) >= u_light_steps) break;\n"
-    "        tau += tf_density(density(p + l * ((float(k) + 0.5) * dl))).a;\n"
-    "    }\n"
-    "    return u_ambient + u_light_color * exp(-tau * u_sigma_max * dl);\n"
-    "}\n"
-    "#endif\n";
-
-static const char *k_fs_main =
-    "void main() {\n"
-    "    vec2 ndc = (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * 2.0 - 1.0;\n"
-    "    vec4 a = u_inv * vec4(ndc, -1.0, 1.0);\n"
-    "    vec4 b = u_inv * vec4(ndc, 1.0, 1.0);\n"
-    "    vec3 p0 = a.xyz / a.w, p1 = b.xyz / b.w, d = p1 - p0;\n"
-    "    vec3 id = 1.0 / (sign(d) * max(abs(d), vec3(1e-8)));\n"
-    "    vec3 ta = (u_box_min - p0) * id, tb = (u_box_max - p0) * id;\n"
-    "    vec3 tn = min(ta, tb), tx = max(ta, tb);\n"
-    "    float t0 = max(max(max(tn.x, tn.y), tn.z), 0.0);\n"
-    "    float t1 = min(min(min(tx.x, tx.y), tx.z), 1.0);\n"
-    "#ifdef DG_DEPTH_TEX\n"
-    "    float zw = texture2D(u_depth, (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw).r;\n"
-    "    vec4 s = u_inv * vec4(ndc, zw * 2.0 - 1.0, 1.0);\n"
-    "    t1 = min(t1, dot(s.xyz / s.w - p0, d) / dot(d, d));\n"
-    "#endif\n"
-    "#ifdef DG_SLAB\n"
-    "    float e0 = dot(u_eye_row, vec4(p0, 1.0)), e1 = dot(u_eye_row, vec4(p1, 1.0));\n"
-    "    float sa = (u_slab.x - e0) / (e1 - e0), sb = (u_slab.y - e0) / (e1 - e0);\n"
-    "    t0 = max(t0, min(sa, sb));\n"
-    "    t1 = min(t1, max(sa, sb));\n"
-    "#endif\n"
-    "    if (t1 <= t0) discard;\n"
-    "    float n = clamp(ceil(length(d * u_dims) * (t1 - t0) / u_step), 1.0, float(DG_MAX_STEPS));\n"
-    "    float dt = (t1 - t0) / n;\n"
-    "    float h = length(d * u_extent) * dt;\n"
-    "    vec3 c = vec3(0.0);\n"
-    "    float T = 1.0;\n"
-    "    for (int i = 0; i < DG_MAX_STEPS; ++i) {\n"
-    "        if (float(i) >= n) break;\n"
-    "        vec3 p = p0 + d * (t0 + (float(i) + 0.5) * dt);\n"
-    "        vec4 m = tf_density(density(p));\n"
-    "        float sigma = m.a * u_sigma_max;\n"
-    "        float alpha = opacity(sigma * h);\n"
-    "        vec3 col = m.rgb;\n"
-    "#ifdef DG_LIGHT\n"
-    "        if (alpha > 0.0) col *= shade(p);\n"
-    "#endif\n"
-    "        vec3 add = alpha * col;\n"
-    "#ifdef DG_EMISSION\n"
-    "        float tn01 = clamp(temperature(p) * u_tnorm.x + u_tnorm.y, 0.0, 1.0);\n"
-    "        vec3 e = texture2D(u_tf, vec2(tn01 * (255.0 / 256.0) + 0.5 / 256.0, 0.75)).rgb * u_emit_max;\n"
-    "        add += (sigma * h > 1e-6 ? alpha / sigma : h) * e;\n"
-    "#endif\n"
-    "        c += T * add;\n"
-    "        T *= 1.0 - alpha;\n"
-    "        if (T <= 1.0 - u_term) break;\n"
-    "    }\n"
-    "    gl_FragColor = vec4(c, 1.0 - T);\n"
-    "}\n";
-
+/* The GLSL: src/volume/shaders/vol_ray_march*. */
 static const int k_step_buckets[] = {128, 256, 512, 1024, 2048, 4096};
 
-dg_result dgi_ray_march_create(dg_volume_renderer *r, dgi_ray_march **out) {
-    (void)r;
-    dgi_ray_march *m = dgi_calloc(1, sizeof *m);
-    if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_volume_renderer_create: out of memory");
-    *out = m;
-    return DG_OK;
-}
-
-void dgi_ray_march_destroy(dg_context *ctx, dgi_ray_march *m) {
-    if (!m) return;
-    (void)ctx;
+static void march_destroy(dg_volume_renderer *r) {
+    dgi_ray_march *m = r->impl;
     for (int i = 0; i < m->program_count; ++i) dgi_program_destroy(&m->programs[i].prog);
     GLuint tex[4] = {m->vol_tex, m->temp_tex, m->tf_tex, m->depth_tex};
     for (int i = 0; i < 4; ++i)
         if (tex[i]) glDeleteTextures(1, &tex[i]);
     if (m->depth_fbo) glDeleteFramebuffers(1, &m->depth_fbo);
     free(m->staging);
-    free(m);
 }
 
 static dg_result get_program(dg_context *ctx, dgi_ray_march *m, unsigned key, dgi_program **out) {
@@ -240,13 +106,9 @@ static dg_result get_program(dg_context *ctx, dgi_ray_march *m, unsigned key, dg
              key & KEY_LIGHT ? "#define DG_LIGHT 1\n" : "", key & KEY_DEPTH_TEX ? "#define DG_DEPTH_TEX 1\n" : "",
              key & KEY_SLAB ? "#define DG_SLAB 1\n" : "");
     march_program *p = &m->programs[m->program_count];
-    size_t la = strlen(k_fs_decl), lb = strlen(k_fs_main);
-    char *fs = malloc(la + lb + 1);
-    if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "volume ray march: out of memory");
-    memcpy(fs, k_fs_decl, la);
-    memcpy(fs + la, k_fs_main, lb + 1);
-    dg_result r = dgi_program_build(ctx, "volume ray march", k_vs, fs, defs, &p->prog);
-    free(fs);
+    dg_result r = dgi_program_build_parts(ctx, "volume ray march", DGI_GLSL(dgi_shader_vol_ray_march_vert),
+                                          DGI_GLSL(dgi_shader_vol_ray_march_decl_glsl, dgi_shader_vol_ray_march_main_glsl),
+                                          defs, &p->prog);
     if (r != DG_OK) return r;
     p->key = key;
     m->program_count++;
@@ -529,7 +391,9 @@ static void update_box(dgi_ray_march *m, const dg_volume *vol, const dg_transfer
 
 /* ES 3: copy the bound framebuffer's depth (viewport region) into a depth
  * texture of the same format. False (with a warning once) when the copy is
- * impossible; the caller then uses the slab fallback. */
+ * impossible; the caller then uses the slab fallback. (81 lines: the
+ * format query, the texture and framebuffer, the blit and its error check
+ * are one sequence of GL calls.) */
 static bool copy_depth(dg_context *ctx, dgi_ray_march *m, const int vp[4], const char *fn) {
     GLuint src = ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, src);
@@ -618,57 +482,52 @@ static void mat4_to_double(const dg_mat4 *m, double out[16]) {
     for (int i = 0; i < 16; ++i) out[i] = m->m[i];
 }
 
-dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
-                             const dgi_volume_frame *fr) {
-    static const char *fn = "dg_volume_renderer_draw";
-    dg_context *ctx = r->ctx;
-    dgi_ray_march *m = r->march;
-    const bool emit = tf->has_emission && vol->temperature != NULL;
-    dg_result res = upload_volume(ctx, m, vol, emit, fn);
-    if (res != DG_OK) return res;
-    res = upload_tf(ctx, m, tf, fn);
-    if (res != DG_OK) return res;
-    update_box(m, vol, tf, emit);
-
-    /* texture space [0,1]^3 -> clip, and its inverse in double */
+/* Texture space [0,1]^3 -> eye space of this frame. */
+static dg_mat4 tex_to_eye(const dg_volume *vol, const dgi_volume_frame *fr) {
     dg_vec3 ext = dg_volume_extent(vol);
     dg_mat4 tex_to_obj = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f * ext.x, -0.5f * ext.y, -0.5f * ext.z)),
                                      dg_mat4_scale(ext));
-    dg_mat4 model_view = dg_mat4_mul(fr->view, dg_mat4_mul(fr->model, tex_to_obj));
-    dg_mat4 tex_to_clip = dg_mat4_mul(fr->proj, model_view);
-    double md[16], inv[16];
-    mat4_to_double(&tex_to_clip, md);
-    if (!dgi_inverse4d(md, inv))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (the view matrices are singular)", fn);
-    dg_mat4 invf;
-    for (int i = 0; i < 16; ++i) invf.m[i] = (float)inv[i];
+    return dg_mat4_mul(fr->view, dg_mat4_mul(fr->model, tex_to_obj));
+}
 
+/* How the rays end at the scene: a depth texture (given, or the bound
+ * framebuffer's depth copied on ES 3), or depth slabs (ES 2, or when the
+ * copy failed once). */
+static void choose_depth(dg_context *ctx, dgi_ray_march *m, const dgi_volume_frame *fr, const char *fn,
+                         bool *depth_tex, bool *slabs, GLuint *depth_name) {
     const dg_volume_draw_desc *dd = &fr->draw;
-    bool depth_tex = false, slabs = false;
-    GLuint depth_name = 0;
+    *depth_tex = *slabs = false;
+    *depth_name = 0;
     if (dd->depth == DG_VOLUME_DEPTH_TEXTURE) {
-        depth_tex = true;
-        depth_name = dd->depth_texture;
+        *depth_tex = true;
+        *depth_name = dd->depth_texture;
     } else if (dd->depth == DG_VOLUME_DEPTH_FRAMEBUFFER) {
         if (ctx->caps.es3 && copy_depth(ctx, m, fr->viewport, fn)) {
-            depth_tex = true;
-            depth_name = m->depth_tex;
+            *depth_tex = true;
+            *depth_name = m->depth_tex;
         } else if (!ctx->caps.es3 || m->blit_warned) {
-            slabs = true;
+            *slabs = true;
         }
     }
-    const bool light = dg_vec3_length(dd->light_dir) > 0.0f;
+}
+
+/* The program variant: layout, emission, light, depth mode and the step
+ * bucket that covers the volume's diagonal. */
+static unsigned program_key(const dg_volume_renderer *r, const dgi_ray_march *m, const dg_volume *vol, bool emit,
+                            bool light, bool depth_tex, bool slabs) {
     double diag = sqrt((double)vol->n[0] * vol->n[0] + (double)vol->n[1] * vol->n[1] + (double)vol->n[2] * vol->n[2]);
     int need = (int)ceil(diag / r->desc.step) + 2, bucket = 0;
     while (bucket < 5 && k_step_buckets[bucket] < need) ++bucket;
-    unsigned key = (m->atlas ? KEY_ATLAS : 0u) | (emit ? KEY_EMISSION : 0u) | (light ? KEY_LIGHT : 0u) |
-                   (depth_tex ? KEY_DEPTH_TEX : 0u) | (slabs ? KEY_SLAB : 0u) | ((unsigned)bucket << KEY_STEPS_SHIFT);
-    dgi_program *p = NULL;
-    res = get_program(ctx, m, key, &p);
-    if (res != DG_OK) return res;
+    return (m->atlas ? KEY_ATLAS : 0u) | (emit ? KEY_EMISSION : 0u) | (light ? KEY_LIGHT : 0u) |
+           (depth_tex ? KEY_DEPTH_TEX : 0u) | (slabs ? KEY_SLAB : 0u) | ((unsigned)bucket << KEY_STEPS_SHIFT);
+}
 
-    dgi_program_use(p);
-    dgi_set_mat4(p, "u_inv", &invf);
+/* Uniforms and textures of the march; returns the texture units bound. */
+static int bind_march(dg_volume_renderer *r, dgi_ray_march *m, dgi_program *p, const dg_volume *vol,
+                      const dg_transfer_function *tf, const dgi_volume_frame *fr, const dg_mat4 *inv, bool emit,
+                      GLuint depth_name) {
+    dg_vec3 ext = dg_volume_extent(vol);
+    dgi_set_mat4(p, "u_inv", inv);
     dgi_set_vec3(p, "u_box_min", dg_v3(m->box[0], m->box[1], m->box[2]));
     dgi_set_vec3(p, "u_box_max", dg_v3(m->box[3], m->box[4], m->box[5]));
     dgi_set_vec4(p, "u_viewport",
@@ -700,66 +559,67 @@ dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const 
         GLint l = dgi_uniform(p, "u_tiles");
         if (l >= 0) glUniform2f(l, (float)m->tiles[0], (float)m->tiles[1]);
     }
-    if (depth_tex) {
+    if (depth_name) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
         glBindTexture(GL_TEXTURE_2D, depth_name);
         dgi_set_int(p, "u_depth", unit++);
     }
-    if (light) {
-        /* towards the light, world -> object -> texture space, per object unit */
-        dg_vec3 to_light = dg_vec3_normalize(dg_vec3_scale(dd->light_dir, -1.0f));
-        dg_mat4 inv_model;
-        if (!dg_mat4_inverse(fr->model, &inv_model)) inv_model = dg_mat4_identity();
-        dg_vec3 lo = dg_vec3_normalize(dg_mat4_transform_dir(inv_model, to_light));
-        dgi_set_vec3(p, "u_light_tex", dg_v3(lo.x / ext.x, lo.y / ext.y, lo.z / ext.z));
-        dgi_set_vec3(p, "u_light_color", dd->light_color);
-        dgi_set_vec3(p, "u_ambient", dd->ambient);
-        dgi_set_float(p, "u_light_steps", (float)dd->light_steps);
-    }
     glActiveTexture(GL_TEXTURE0);
+    return unit;
+}
 
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDisable(GL_CULL_FACE);
-    glDepthMask(GL_FALSE);
-    if (!slabs) {
-        glDisable(GL_DEPTH_TEST);
-        dgi_set_float(p, "u_ndc_z", 0.0f);
-        dgi_draw_fullscreen(ctx);
-    } else {
-        /* eye-depth range of the box, split into slabs drawn back to front */
-        double zmin = INFINITY, zmax = -INFINITY;
-        for (int c = 0; c < 8; ++c) {
-            dg_vec3 q = dg_mat4_transform_point(model_view, dg_v3((float)(c & 1), (float)((c >> 1) & 1), (float)(c >> 2)));
-            zmin = fmin(zmin, -q.z);
-            zmax = fmax(zmax, -q.z);
-        }
-        dg_mat4 inv_proj;
-        double znear = 0.0;
-        if (dg_mat4_inverse(fr->proj, &inv_proj)) {
-            dg_vec4 nq = dg_mat4_mul_vec4(inv_proj, dg_v4(0, 0, -1, 1));
-            if (nq.w != 0.0f) znear = -nq.z / nq.w;
-        }
-        zmin = fmax(zmin, znear + 1e-6 * fabs(znear));
-        const dg_mat4 *mv = &model_view;
-        dgi_set_vec4(p, "u_eye_row", dg_v4(-mv->m[2], -mv->m[6], -mv->m[10], -mv->m[14]));
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LEQUAL);
-        const int K = dd->depth_slabs;
-        for (int k = K - 1; k >= 0 && zmax > zmin; --k) {
-            double a = zmin + (zmax - zmin) * k / K, b = zmin + (zmax - zmin) * (k + 1) / K;
-            dg_vec4 cq = dg_mat4_mul_vec4(fr->proj, dg_v4(0, 0, (float)-a, 1));
-            float ndc_z = cq.w != 0.0f ? cq.z / cq.w : 0.0f;
-            ndc_z = ndc_z < -1.0f ? -1.0f : (ndc_z > 1.0f ? 1.0f : ndc_z);
-            dgi_set_float(p, "u_ndc_z", ndc_z);
-            GLint l = dgi_uniform(p, "u_slab");
-            if (l >= 0) glUniform2f(l, (float)a, (float)b);
-            dgi_draw_fullscreen(ctx);
-        }
-        glDepthFunc(GL_LESS);
+/* The light march: towards the light, world -> object -> texture space,
+ * per object unit. */
+static void bind_light(dgi_program *p, const dg_volume *vol, const dgi_volume_frame *fr) {
+    const dg_volume_draw_desc *dd = &fr->draw;
+    dg_vec3 ext = dg_volume_extent(vol);
+    dg_vec3 to_light = dg_vec3_normalize(dg_vec3_scale(dd->light_dir, -1.0f));
+    dg_mat4 inv_model;
+    if (!dg_mat4_inverse(fr->model, &inv_model)) inv_model = dg_mat4_identity();
+    dg_vec3 lo = dg_vec3_normalize(dg_mat4_transform_dir(inv_model, to_light));
+    dgi_set_vec3(p, "u_light_tex", dg_v3(lo.x / ext.x, lo.y / ext.y, lo.z / ext.z));
+    dgi_set_vec3(p, "u_light_color", dd->light_color);
+    dgi_set_vec3(p, "u_ambient", dd->ambient);
+    dgi_set_float(p, "u_light_steps", (float)dd->light_steps);
+}
+
+/* ES 2 scene depth: the box's eye-depth range split into slabs drawn back
+ * to front, each at its front depth with the depth test on. */
+static void draw_slabs(dg_context *ctx, dgi_program *p, const dg_mat4 *model_view, const dgi_volume_frame *fr) {
+    double zmin = INFINITY, zmax = -INFINITY;
+    for (int c = 0; c < 8; ++c) {
+        dg_vec3 q = dg_mat4_transform_point(*model_view, dg_v3((float)(c & 1), (float)((c >> 1) & 1), (float)(c >> 2)));
+        zmin = fmin(zmin, -q.z);
+        zmax = fmax(zmax, -q.z);
     }
-    /* leave the state as the rest of DMGL expects it */
-    for (int u = unit - 1; u >= 0; --u) {
+    dg_mat4 inv_proj;
+    double znear = 0.0;
+    if (dg_mat4_inverse(fr->proj, &inv_proj)) {
+        dg_vec4 nq = dg_mat4_mul_vec4(inv_proj, dg_v4(0, 0, -1, 1));
+        if (nq.w != 0.0f) znear = -nq.z / nq.w;
+    }
+    zmin = fmax(zmin, znear + 1e-6 * fabs(znear));
+    const dg_mat4 *mv = model_view;
+    dgi_set_vec4(p, "u_eye_row", dg_v4(-mv->m[2], -mv->m[6], -mv->m[10], -mv->m[14]));
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    const int K = fr->draw.depth_slabs;
+    for (int k = K - 1; k >= 0 && zmax > zmin; --k) {
+        double a = zmin + (zmax - zmin) * k / K, b = zmin + (zmax - zmin) * (k + 1) / K;
+        dg_vec4 cq = dg_mat4_mul_vec4(fr->proj, dg_v4(0, 0, (float)-a, 1));
+        float ndc_z = cq.w != 0.0f ? cq.z / cq.w : 0.0f;
+        ndc_z = ndc_z < -1.0f ? -1.0f : (ndc_z > 1.0f ? 1.0f : ndc_z);
+        dgi_set_float(p, "u_ndc_z", ndc_z);
+        GLint l = dgi_uniform(p, "u_slab");
+        if (l >= 0) glUniform2f(l, (float)a, (float)b);
+        dgi_draw_fullscreen(ctx);
+    }
+    glDepthFunc(GL_LESS);
+}
+
+/* Leave the state as the rest of DMGL expects it. */
+static void unbind_march(dg_context *ctx, int units) {
+    for (int u = units - 1; u >= 0; --u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
         glBindTexture(GL_TEXTURE_2D, 0);
         if (ctx->caps.es3) glBindTexture(GL_TEXTURE_3D, 0);
@@ -769,5 +629,55 @@ dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const 
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
     glEnable(GL_DEPTH_TEST);
+}
+
+static dg_result march_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+                            const dgi_volume_frame *fr) {
+    static const char *fn = "dg_volume_renderer_draw";
+    dg_context *ctx = r->ctx;
+    dgi_ray_march *m = r->impl;
+    const bool emit = tf->has_emission && vol->temperature != NULL;
+    dg_result res = upload_volume(ctx, m, vol, emit, fn);
+    if (res != DG_OK) return res;
+    res = upload_tf(ctx, m, tf, fn);
+    if (res != DG_OK) return res;
+    update_box(m, vol, tf, emit);
+
+    /* texture space [0,1]^3 -> clip, and its inverse in double */
+    dg_mat4 model_view = tex_to_eye(vol, fr);
+    dg_mat4 tex_to_clip = dg_mat4_mul(fr->proj, model_view);
+    double md[16], inv[16];
+    mat4_to_double(&tex_to_clip, md);
+    if (!dgi_inverse4d(md, inv))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (the view matrices are singular)", fn);
+    dg_mat4 invf;
+    for (int i = 0; i < 16; ++i) invf.m[i] = (float)inv[i];
+
+    bool depth_tex, slabs;
+    GLuint depth_name;
+    choose_depth(ctx, m, fr, fn, &depth_tex, &slabs, &depth_name);
+    const bool light = dg_vec3_length(fr->draw.light_dir) > 0.0f;
+    dgi_program *p = NULL;
+    res = get_program(ctx, m, program_key(r, m, vol, emit, light, depth_tex, slabs), &p);
+    if (res != DG_OK) return res;
+
+    dgi_program_use(p);
+    int units = bind_march(r, m, p, vol, tf, fr, &invf, emit, depth_tex ? depth_name : 0);
+    if (light) bind_light(p, vol, fr);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_FALSE);
+    if (!slabs) {
+        glDisable(GL_DEPTH_TEST);
+        dgi_set_float(p, "u_ndc_z", 0.0f);
+        dgi_draw_fullscreen(ctx);
+    } else {
+        draw_slabs(ctx, p, &model_view, fr);
+    }
+    unbind_march(ctx, units);
     return dgi_gl_check(ctx, fn);
 }
+
+const dgi_volume_renderer_ops dgi_volume_renderer_shader_ops = {
+    DG_VOLUME_RAY_MARCH, true, sizeof(dgi_ray_march), NULL, march_destroy, march_draw, NULL};

@@ -167,149 +167,6 @@ static void *reserve(void *buf, size_t *cap, size_t count, size_t size, bool *ok
 #define RESERVE(ptr, cap, count, ok) ((ptr) = reserve((ptr), &(cap), (count), sizeof *(ptr), &(ok)))
 
 /* ------------------------------------------------------------------------ */
-/* 1. Encode                                                                  */
-
-/* One contiguous scanline: out = clamp((in - offset) * scale, 0, top);
- * returns false on NaN/Inf; *first / *last get the first and last entry
- * above thr (untouched when none). */
-static bool encode_row(const float *in, float *out, int n, float offset, float scale, float top, float thr,
-                       int *first, int *last) {
-    int i = 0, lo = -1, hi = -1;
-    bool finite = true;
-#ifdef DGI_SSE
-    const __m128 off4 = _mm_set1_ps(offset), sc4 = _mm_set1_ps(scale), top4 = _mm_set1_ps(top);
-    const __m128 zero = _mm_setzero_ps(), thr4 = _mm_set1_ps(thr);
-    __m128 ord = _mm_cmpeq_ps(zero, zero); /* all ones */
-    for (; i + 4 <= n; i += 4) {
-        __m128 v = _mm_loadu_ps(in + i);
-        __m128 z = _mm_sub_ps(v, v); /* 0, or NaN for NaN and Inf */
-        ord = _mm_and_ps(ord, _mm_cmpord_ps(z, z));
-        __m128 x = _mm_min_ps(_mm_max_ps(_mm_mul_ps(_mm_sub_ps(v, off4), sc4), zero), top4);
-        _mm_storeu_ps(out + i, x);
-        int m = _mm_movemask_ps(_mm_cmpgt_ps(x, thr4));
-        if (m) {
-            int b0 = (m & 1) ? 0 : (m & 2) ? 1 : (m & 4) ? 2 : 3;
-            int b1 = (m & 8) ? 3 : (m & 4) ? 2 : (m & 2) ? 1 : 0;
-            if (lo < 0) lo = i + b0;
-            hi = i + b1;
-        }
-    }
-    finite = _mm_movemask_ps(ord) == 0xf;
-#endif
-    int bad = 0;
-    for (; i < n; ++i) {
-        float v = in[i];
-        bad |= !(v - v == 0.0f);
-        float x = (v - offset) * scale;
-        x = x > 0.0f ? x : 0.0f;
-        x = x < top ? x : top;
-        out[i] = x;
-        if (x > thr) {
-            if (lo < 0) lo = i;
-            hi = i;
-        }
-    }
-    if (lo >= 0) {
-        if (lo < *first) *first = lo;
-        if (hi > *last) *last = hi;
-    }
-    return finite && !bad;
-}
-
-/* Copy one field into slice order, pre-scaled to table positions, and merge
- * the range of entries above thr of each scanline into lo/hi (which the
- * caller initialises to empty). False when the field holds NaN/Inf. */
-static bool encode_field(const dg_volume *vol, const dgi_shear_factor *f, const float *src, float *dst, float offset,
-                         float scale, float thr, int32_t *row_lo, int32_t *row_hi) {
-    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
-    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
-    const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
-    const size_t si = st[f->i], sj = st[f->j], sk = st[f->k];
-    const float top = (float)(DGI_TF_N - 1);
-    bool finite = true;
-    if (si == 1) {
-        /* Principal axis y or z: source scanlines are contiguous. */
-        for (int s = 0; s < n_k; ++s)
-            for (int j = 0; j < n_j; ++j) {
-                size_t r = (size_t)s * (size_t)n_j + (size_t)j;
-                int lo = row_lo[r], hi = row_hi[r];
-                finite &= encode_row(src + (size_t)s * sk + (size_t)j * sj, dst + (size_t)s * ss + (size_t)j * rw,
-                                     n_i, offset, scale, top, thr, &lo, &hi);
-                row_lo[r] = lo;
-                row_hi[r] = hi;
-            }
-    } else {
-        /* Principal axis x: read source rows along x, scatter into slices
-         * (the writes of one row hit n_k slices; consecutive rows fill the
-         * neighbouring entries of the same cache lines). i rises, so the
-         * last entry above thr is the current one. */
-        int bad = 0;
-        for (int j = 0; j < n_j; ++j)
-            for (int i = 0; i < n_i; ++i) {
-                const float *in = src + (size_t)j * sj + (size_t)i * si;
-                float *o = dst + (size_t)j * rw + (size_t)i;
-                for (int s = 0; s < n_k; ++s) {
-                    float v = in[(size_t)s * sk];
-                    bad |= !(v - v == 0.0f);
-                    float x = (v - offset) * scale;
-                    x = x > 0.0f ? x : 0.0f;
-                    x = x < top ? x : top;
-                    o[(size_t)s * ss] = x;
-                    if (x > thr) {
-                        size_t r = (size_t)s * (size_t)n_j + (size_t)j;
-                        if (i < row_lo[r]) row_lo[r] = i;
-                        if (i > row_hi[r]) row_hi[r] = i;
-                    }
-                }
-            }
-        finite = !bad;
-    }
-    /* Padding: the extra column and row repeat the last ones, so bilinear
-     * reads of index + 1 stay inside and clamp to the edge. */
-    for (int s = 0; s < n_k; ++s) {
-        float *sl = dst + (size_t)s * ss;
-        for (int j = 0; j < n_j; ++j) sl[(size_t)j * rw + (size_t)n_i] = sl[(size_t)j * rw + (size_t)n_i - 1];
-        memcpy(sl + (size_t)n_j * rw, sl + (size_t)(n_j - 1) * rw, rw * sizeof(float));
-    }
-    return finite;
-}
-
-/* The voxels' gradient-light shade in slice order (same padded layout). */
-static void encode_shade(const dg_volume *vol, const dgi_shear_factor *f, const dgi_grad_light *g, float *dst) {
-    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
-    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
-    int pos[3];
-    for (int s = 0; s < n_k; ++s) {
-        float *sl = dst + (size_t)s * ss;
-        pos[f->k] = s;
-        for (int j = 0; j < n_j; ++j) {
-            pos[f->j] = j;
-            for (int i = 0; i < n_i; ++i) {
-                pos[f->i] = i;
-                sl[(size_t)j * rw + (size_t)i] = dgi_voxel_shade(vol, g, pos[0], pos[1], pos[2]);
-            }
-            sl[(size_t)j * rw + (size_t)n_i] = sl[(size_t)j * rw + (size_t)n_i - 1];
-        }
-        memcpy(sl + (size_t)n_j * rw, sl + (size_t)(n_j - 1) * rw, rw * sizeof(float));
-    }
-}
-
-/* ------------------------------------------------------------------------ */
-/* Classification tables                                                      */
-
-static void build_level(const dg_transfer_function *tf, double step, float *tab, float *wtab) {
-    for (int e = 0; e <= DGI_TF_N; ++e) {
-        double sigma = tf->sigma[e];
-        double a = -expm1(-sigma * step);
-        tab[e * 4 + 0] = (float)(a * tf->color[e][0]);
-        tab[e * 4 + 1] = (float)(a * tf->color[e][1]);
-        tab[e * 4 + 2] = (float)(a * tf->color[e][2]);
-        tab[e * 4 + 3] = (float)a;
-        if (wtab) wtab[e] = (float)(sigma > 0.0 ? a / sigma : step);
-    }
-}
-
-/* ------------------------------------------------------------------------ */
 /* 2. Composite                                                               */
 
 static inline int32_t find_open(int32_t *next, int32_t p) {
@@ -338,6 +195,23 @@ typedef struct row_job {
     float thr_d, thr_t, term;
 } row_job;
 
+/* Sample position of pixel p along the slice's x, clamped to the voxels:
+ * the voxel index (returned) and the fraction towards the next one. */
+static inline int sample_x(double x0, float dx, int32_t p, float xmax, float *fx) {
+    float x = (float)(x0 + (double)p * dx);
+    x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
+    int xi = (int)x;
+    *fx = x - (float)xi;
+    return xi;
+}
+
+/* Bilinear sample between scanlines r0 and r1 at (xi + fx, fy). */
+static inline float row_sample(const float *r0, const float *r1, int xi, float fx, float fy) {
+    float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
+    float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
+    return a + fy * (b - a);
+}
+
 /* The row loops copy everything into locals: the stores into the image are
  * floats and could otherwise alias the job's fields. */
 static long composite_row_absorb(const row_job *J) {
@@ -357,13 +231,9 @@ static long composite_row_absorb(const row_job *J) {
             p = find_open(next, p);
             if (p > p_hi) break;
         }
-        float x = (float)(x0 + (double)p * dx);
-        x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
-        int xi = (int)x;
-        float fx = x - (float)xi;
-        float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
-        float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
-        float d = a + fy * (b - a);
+        float fx;
+        int xi = sample_x(x0, dx, p, xmax, &fx);
+        float d = row_sample(r0, r1, xi, fx, fy);
         ++samples;
         if (d <= thr) continue;
         int ti = (int)d;
@@ -394,19 +264,11 @@ static long composite_row_general(const row_job *J) {
             p = find_open(next, p);
             if (p > p_hi) break;
         }
-        float x = (float)(x0 + (double)p * dx);
-        x = x > 0.0f ? (x < xmax ? x : xmax) : 0.0f;
-        int xi = (int)x;
-        float fx = x - (float)xi;
-        float a = r0[xi] + fx * (r0[xi + 1] - r0[xi]);
-        float b = r1[xi] + fx * (r1[xi + 1] - r1[xi]);
-        float d = a + fy * (b - a);
+        float fx;
+        int xi = sample_x(x0, dx, p, xmax, &fx);
+        float d = row_sample(r0, r1, xi, fx, fy);
         float tt = -1.0f;
-        if (t0) {
-            float c = t0[xi] + fx * (t0[xi + 1] - t0[xi]);
-            float e = t1[xi] + fx * (t1[xi + 1] - t1[xi]);
-            tt = c + fy * (e - c);
-        }
+        if (t0) tt = row_sample(t0, t1, xi, fx, fy);
         ++samples;
         if (d <= thr_d && tt <= thr_t) continue;
         int ti = (int)d;
@@ -415,9 +277,7 @@ static long composite_row_general(const row_job *J) {
         float v[4];
         lerp4(T, T + 4, tf, v);
         if (s0) {
-            float c = s0[xi] + fx * (s0[xi + 1] - s0[xi]);
-            float e = s1[xi] + fx * (s1[xi + 1] - s1[xi]);
-            float sh = c + fy * (e - c);
+            float sh = row_sample(s0, s1, xi, fx, fy);
             for (int k = 0; k < 3; ++k) v[k] *= sh;
         }
         if (t0) {
@@ -542,6 +402,221 @@ static void warp_image(const float *I, int W, int H, const double gi[9], dg_volu
     }
 }
 
+/* What the steps of one render share. */
+typedef struct sw_frame {
+    const dg_volume *vol;
+    const dg_transfer_function *tf;
+    const char *fn;
+    bool emit;                /* emission from the temperature */
+    dgi_grad_light light;
+    float thr_d, thr_t;       /* table positions at or below which a sample is empty */
+} sw_frame;
+
+/* 1. Encode the volume in slice order as table positions, with each
+ * scanline's non-empty range. */
+static dg_result encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_shear_factor *f = &sw->f;
+    const dg_volume *vol = fr->vol;
+    const char *fn = fr->fn;
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    const size_t enc_count = ss * (size_t)n_k, rows = (size_t)n_j * (size_t)n_k;
+    bool ok = true;
+    RESERVE(sw->enc_d, sw->enc_cap, enc_count, ok);
+    if (fr->emit) RESERVE(sw->enc_t, sw->enc_t_cap, enc_count, ok);
+    if (fr->light.on) RESERVE(sw->enc_s, sw->enc_s_cap, enc_count, ok);
+    RESERVE(sw->row_lo, sw->lo_cap, rows, ok);
+    RESERVE(sw->row_hi, sw->hi_cap, rows, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    const dg_transfer_function_desc *td = &fr->tf->desc;
+    const float top = (float)(DGI_TF_N - 1);
+    for (size_t q = 0; q < rows; ++q) {
+        sw->row_lo[q] = n_i;
+        sw->row_hi[q] = -1;
+    }
+    if (!dgi_sw_encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max, fr->thr_d, sw->row_lo,
+                      sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
+    if (fr->emit && !dgi_sw_encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
+                                  top / (td->temperature_max - td->temperature_min), fr->thr_t, sw->row_lo,
+                                  sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
+    if (fr->light.on) dgi_sw_encode_shade(vol, f, &fr->light, sw->enc_s);
+    return DG_OK;
+}
+
+/* The intermediate image (cleared) and its skip links (all open). */
+static dg_result clear_intermediate(dg_shear_warp *sw, const char *fn) {
+    const int W = sw->f.width, H = sw->f.height;
+    const size_t icount = ((size_t)W + 2) * ((size_t)H + 2) * 4;
+    const size_t ncount = ((size_t)W + 1) * (size_t)H;
+    bool ok = true;
+    RESERVE(sw->inter, sw->inter_cap, icount, ok);
+    RESERVE(sw->next, sw->next_cap, ncount, ok);
+    RESERVE(sw->level, sw->level_cap, (size_t)W * (size_t)H, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for a %dx%d intermediate image", fn, W, H);
+    memset(sw->inter, 0, icount * sizeof(float));
+    for (int q = 0; q < H; ++q) {
+        int32_t *nx = sw->next + (size_t)q * ((size_t)W + 1);
+        for (int p = 0; p <= W; ++p) nx[p] = p;
+    }
+    memset(sw->level, 0, (size_t)W * (size_t)H);
+    return DG_OK;
+}
+
+/* Perspective: the step of a ray is the same through every slice; it
+ * changes slowly across the image, so a few tables serve all rays. Finds
+ * the step range and each pixel's level; returns the level count. */
+static int perspective_levels(dg_shear_warp *sw, double *step_lo, double *step_hi) {
+    const dgi_shear_factor *f = &sw->f;
+    const int W = f->width, H = f->height;
+    *step_lo = INFINITY;
+    *step_hi = 0.0;
+    for (int q = 0; q < H; q += (H > 1 ? H - 1 : 1))
+        for (int p = 0; p < W; p += (W > 1 ? W - 1 : 1)) {
+            double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+            *step_lo = fmin(*step_lo, s);
+            *step_hi = fmax(*step_hi, s);
+        }
+    /* the nearest point of the base plane may lie inside the image */
+    double foot[2] = {(f->eye[f->i] - f->u_min) * f->scale, (f->eye[f->j] - f->v_min) * f->scale};
+    if (foot[0] >= 0 && foot[0] <= W && foot[1] >= 0 && foot[1] <= H)
+        *step_lo = fmin(*step_lo, dgi_shear_step(f, foot[0], foot[1]));
+    double ratio = *step_hi / *step_lo;
+    int levels = (int)ceil(log(ratio) / log(1.0 + LEVEL_RATIO)) + 1;
+    if (levels > MAX_LEVELS) levels = MAX_LEVELS;
+    if (levels > 1) {
+        double lr = log(ratio) / (levels - 1);
+        for (int q = 0; q < H; ++q)
+            for (int p = 0; p < W; ++p) {
+                double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+                int l = (int)floor(log(s / *step_lo) / lr + 0.5);
+                sw->level[(size_t)q * W + p] = (uint8_t)(l < 0 ? 0 : (l >= levels ? levels - 1 : l));
+            }
+    }
+    return levels;
+}
+
+/* The classification tables of every step level (and the emission table). */
+static dg_result build_tables(dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_shear_factor *f = &sw->f;
+    double step_lo = f->step_parallel, step_hi = f->step_parallel;
+    int levels = f->perspective ? perspective_levels(sw, &step_lo, &step_hi) : 1;
+    const size_t lev_entries = (size_t)(DGI_TF_N + 1);
+    bool ok = true;
+    RESERVE(sw->tab, sw->tab_cap, lev_entries * 4 * (size_t)levels, ok);
+    if (fr->emit) RESERVE(sw->wtab, sw->wtab_cap, lev_entries * (size_t)levels, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fr->fn);
+    for (int l = 0; l < levels; ++l) {
+        double s = levels > 1 ? step_lo * pow(step_hi / step_lo, (double)l / (levels - 1)) : step_lo;
+        if (f->perspective && levels == 1) s = 0.5 * (step_lo + step_hi);
+        dgi_sw_build_level(fr->tf, s, sw->tab + (size_t)l * lev_entries * 4, fr->emit ? sw->wtab + (size_t)l * lev_entries : NULL);
+    }
+    sw->levels = levels;
+    if (fr->emit)
+        for (int e = 0; e <= DGI_TF_N; ++e) {
+            for (int c = 0; c < 3; ++c) sw->etab[e * 4 + c] = fr->tf->emission[e][c];
+            sw->etab[e * 4 + 3] = 0.0f;
+        }
+    return DG_OK;
+}
+
+/* Composite slice s into the intermediate image, scanline by scanline over
+ * the rows that hold non-empty voxels; adds to the sample counts. */
+static void composite_slice(dg_shear_warp *sw, const sw_frame *fr, row_job *J, int s, double *samples,
+                            double *possible) {
+    const dgi_shear_factor *f = &sw->f;
+    const int n_i = f->n_i, n_j = f->n_j, W = f->width, H = f->height;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1), istride = (size_t)W + 2;
+    double x0, dx, y0, dy;
+    dgi_shear_slice(f, s, &x0, &dx, &y0, &dy);
+    /* Pixels whose sample lies inside the box: x in [-0.5, n - 0.5]. */
+    int p_box_lo = (int)ceil((-0.5 - x0) / dx), p_box_hi = (int)floor((n_i - 0.5 - x0) / dx);
+    int q_box_lo = (int)ceil((-0.5 - y0) / dy), q_box_hi = (int)floor((n_j - 0.5 - y0) / dy);
+    if (p_box_lo < 0) p_box_lo = 0;
+    if (q_box_lo < 0) q_box_lo = 0;
+    if (p_box_hi > W - 1) p_box_hi = W - 1;
+    if (q_box_hi > H - 1) q_box_hi = H - 1;
+    if (p_box_lo > p_box_hi || q_box_lo > q_box_hi) return;
+    *possible += (double)(p_box_hi - p_box_lo + 1) * (double)(q_box_hi - q_box_lo + 1);
+    const float *slice = sw->enc_d + (size_t)s * ss;
+    const float *tslice = fr->emit ? sw->enc_t + (size_t)s * ss : NULL;
+    const float *sslice = fr->light.on ? sw->enc_s + (size_t)s * ss : NULL;
+    const int32_t *lo = sw->row_lo + (size_t)s * (size_t)n_j, *hi = sw->row_hi + (size_t)s * (size_t)n_j;
+    J->x0 = x0;
+    J->dx = dx;
+    const float ymax = (float)(n_j - 1);
+    for (int q = q_box_lo; q <= q_box_hi; ++q) {
+        float y = (float)(y0 + (double)q * dy);
+        y = y > 0.0f ? (y < ymax ? y : ymax) : 0.0f;
+        int yi = (int)y;
+        int yi1 = yi + 1 < n_j ? yi + 1 : yi;
+        int rlo = lo[yi] < lo[yi1] ? lo[yi] : lo[yi1];
+        int rhi = hi[yi] > hi[yi1] ? hi[yi] : hi[yi1];
+        if (rlo > rhi) continue;
+        /* x must reach into (rlo - 1, rhi + 1) for a non-empty sample. */
+        int p_lo = (int)ceil((rlo - 1 - x0) / dx), p_hi = (int)floor((rhi + 1 - x0) / dx);
+        if (p_lo < p_box_lo) p_lo = p_box_lo;
+        if (p_hi > p_box_hi) p_hi = p_box_hi;
+        if (p_lo > p_hi) continue;
+        J->fy = y - (float)yi;
+        J->r0 = slice + (size_t)yi * rw;
+        J->r1 = J->r0 + rw;
+        if (fr->emit) {
+            J->t0 = tslice + (size_t)yi * rw;
+            J->t1 = J->t0 + rw;
+        }
+        if (sslice) {
+            J->s0 = sslice + (size_t)yi * rw;
+            J->s1 = J->s0 + rw;
+        }
+        J->p_lo = p_lo;
+        J->p_hi = p_hi;
+        J->pix = sw->inter + (((size_t)q + 1) * istride + 1) * 4;
+        J->next = sw->next + (size_t)q * ((size_t)W + 1);
+        J->level = sw->level + (size_t)q * (size_t)W;
+        *samples += (double)(fr->emit || sslice ? composite_row_general(J) : composite_row_absorb(J));
+    }
+}
+
+/* 2. Composite the slices front to back. */
+static void composite(dg_shear_warp *sw, const sw_frame *fr, double *samples, double *possible) {
+    const dgi_shear_factor *f = &sw->f;
+    row_job J;
+    memset(&J, 0, sizeof J);
+    J.tab = sw->tab;
+    J.wtab = sw->wtab;
+    J.etab = sw->etab;
+    J.thr_d = fr->thr_d;
+    J.thr_t = fr->thr_t;
+    J.term = sw->desc.termination;
+    J.xmax = (float)(f->n_i - 1);
+    *samples = *possible = 0.0;
+    for (int c = 0, s = f->first_slice; c < f->n_k; ++c, s += f->slice_step)
+        composite_slice(sw, fr, &J, s, samples, possible);
+}
+
+/* 3. Warp: output pixel -> intermediate pixel through the inverse of
+ * viewport * warp. g receives viewport * warp. */
+static dg_result warp_to_output(dg_shear_warp *sw, dg_volume_image *out, const char *fn, double g[9]) {
+    const dgi_shear_factor *f = &sw->f;
+    const int OW = out->width, OH = out->height;
+    double vp[9] = {OW * 0.5, 0, 0, 0, OH * 0.5, 0, OW * 0.5, OH * 0.5, 1}; /* column-major */
+    for (int c = 0; c < 3; ++c)
+        for (int rr = 0; rr < 3; ++rr) {
+            double s = 0.0;
+            for (int k = 0; k < 3; ++k) s += vp[k * 3 + rr] * f->warp[c * 3 + k];
+            g[c * 3 + rr] = s;
+        }
+    double gi[9];
+    if (!invert3(g, gi)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (warp is singular)", fn);
+    warp_image(sw->inter, f->width, f->height, gi, out);
+    return DG_OK;
+}
+
 dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, const dg_transfer_function *tf,
                                    const dg_volume_view *view, dg_volume_image *out) {
     static const char *fn = "dg_shear_warp_render_cpu";
@@ -558,193 +633,41 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     dgi_shear_factor *f = &sw->f;
     r = dgi_shear_factor_compute(vol, &mvp, sw->desc.intermediate_scale, MAX_INTERMEDIATE, fn, f);
     if (r != DG_OK) return r;
-    const bool emit = tf->has_emission && vol->temperature != NULL;
+    sw_frame fr;
+    memset(&fr, 0, sizeof fr);
+    fr.vol = vol;
+    fr.tf = tf;
+    fr.fn = fn;
+    fr.emit = tf->has_emission && vol->temperature != NULL;
     const bool skip = !sw->desc.no_empty_skip;
-    dgi_grad_light glight;
-    r = dgi_grad_light_resolve(&sw->desc.light, &view->model, vol, tf, fn, &glight);
+    r = dgi_grad_light_resolve(&sw->desc.light, &view->model, vol, tf, fn, &fr.light);
     if (r != DG_OK) return r;
+    /* A sample is empty when every table entry it interpolates is zero. */
+    fr.thr_d = skip ? (float)tf->zero_density_entries - 1.0f : -1.0f;
+    fr.thr_t = fr.emit && skip ? (float)tf->zero_emission_entries - 1.0f : -1.0f;
     dg_shear_warp_info *info = &sw->info;
     memset(info, 0, sizeof *info);
     double t_start = dg_time_seconds();
-
-    /* 1. Encode. */
-    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
-    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
-    const size_t enc_count = ss * (size_t)n_k, rows = (size_t)n_j * (size_t)n_k;
-    bool ok = true;
-    RESERVE(sw->enc_d, sw->enc_cap, enc_count, ok);
-    if (emit) RESERVE(sw->enc_t, sw->enc_t_cap, enc_count, ok);
-    if (glight.on) RESERVE(sw->enc_s, sw->enc_s_cap, enc_count, ok);
-    RESERVE(sw->row_lo, sw->lo_cap, rows, ok);
-    RESERVE(sw->row_hi, sw->hi_cap, rows, ok);
-    if (!ok)
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
-    const dg_transfer_function_desc *td = &tf->desc;
-    const float top = (float)(DGI_TF_N - 1);
-    /* A sample is empty when every table entry it interpolates is zero. */
-    float thr_d = skip ? (float)tf->zero_density_entries - 1.0f : -1.0f;
-    float thr_t = emit && skip ? (float)tf->zero_emission_entries - 1.0f : -1.0f;
-    for (size_t q = 0; q < rows; ++q) {
-        sw->row_lo[q] = n_i;
-        sw->row_hi[q] = -1;
-    }
-    if (!encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max, thr_d, sw->row_lo, sw->row_hi))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
-    if (emit && !encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
-                              top / (td->temperature_max - td->temperature_min), thr_t, sw->row_lo, sw->row_hi))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
-    if (glight.on) encode_shade(vol, f, &glight, sw->enc_s);
+    r = encode_volume(sw, &fr);
+    if (r != DG_OK) return r;
     double t_encoded = dg_time_seconds();
-
-    /* Intermediate image, skip links, step levels. */
-    const int W = f->width, H = f->height;
-    const size_t istride = (size_t)W + 2;
-    const size_t icount = istride * ((size_t)H + 2) * 4;
-    const size_t ncount = ((size_t)W + 1) * (size_t)H;
-    RESERVE(sw->inter, sw->inter_cap, icount, ok);
-    RESERVE(sw->next, sw->next_cap, ncount, ok);
-    RESERVE(sw->level, sw->level_cap, (size_t)W * (size_t)H, ok);
-    if (!ok)
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for a %dx%d intermediate image", fn, W, H);
-    memset(sw->inter, 0, icount * sizeof(float));
-    for (int q = 0; q < H; ++q) {
-        int32_t *nx = sw->next + (size_t)q * ((size_t)W + 1);
-        for (int p = 0; p <= W; ++p) nx[p] = p;
-    }
-    double step_lo = f->step_parallel, step_hi = f->step_parallel;
-    int levels = 1;
-    memset(sw->level, 0, (size_t)W * (size_t)H);
-    if (f->perspective) {
-        /* The step of a ray is the same through every slice; it changes
-         * slowly across the image, so a few tables serve all rays. */
-        step_lo = INFINITY;
-        step_hi = 0.0;
-        for (int q = 0; q < H; q += (H > 1 ? H - 1 : 1))
-            for (int p = 0; p < W; p += (W > 1 ? W - 1 : 1)) {
-                double s = dgi_shear_step(f, p + 0.5, q + 0.5);
-                step_lo = fmin(step_lo, s);
-                step_hi = fmax(step_hi, s);
-            }
-        /* the nearest point of the base plane may lie inside the image */
-        double foot[2] = {(f->eye[f->i] - f->u_min) * f->scale, (f->eye[f->j] - f->v_min) * f->scale};
-        if (foot[0] >= 0 && foot[0] <= W && foot[1] >= 0 && foot[1] <= H)
-            step_lo = fmin(step_lo, dgi_shear_step(f, foot[0], foot[1]));
-        double ratio = step_hi / step_lo;
-        levels = (int)ceil(log(ratio) / log(1.0 + LEVEL_RATIO)) + 1;
-        if (levels > MAX_LEVELS) levels = MAX_LEVELS;
-        if (levels > 1) {
-            double lr = log(ratio) / (levels - 1);
-            for (int q = 0; q < H; ++q)
-                for (int p = 0; p < W; ++p) {
-                    double s = dgi_shear_step(f, p + 0.5, q + 0.5);
-                    int l = (int)floor(log(s / step_lo) / lr + 0.5);
-                    sw->level[(size_t)q * W + p] = (uint8_t)(l < 0 ? 0 : (l >= levels ? levels - 1 : l));
-                }
-        }
-    }
-    const size_t lev_entries = (size_t)(DGI_TF_N + 1);
-    RESERVE(sw->tab, sw->tab_cap, lev_entries * 4 * (size_t)levels, ok);
-    if (emit) RESERVE(sw->wtab, sw->wtab_cap, lev_entries * (size_t)levels, ok);
-    if (!ok)
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
-    for (int l = 0; l < levels; ++l) {
-        double s = levels > 1 ? step_lo * pow(step_hi / step_lo, (double)l / (levels - 1)) : step_lo;
-        if (f->perspective && levels == 1) s = 0.5 * (step_lo + step_hi);
-        build_level(tf, s, sw->tab + (size_t)l * lev_entries * 4, emit ? sw->wtab + (size_t)l * lev_entries : NULL);
-    }
-    sw->levels = levels;
-
-    /* 2. Composite front to back. */
-    row_job J;
-    memset(&J, 0, sizeof J);
-    J.tab = sw->tab;
-    J.wtab = sw->wtab;
-    if (emit)
-        for (int e = 0; e <= DGI_TF_N; ++e) {
-            for (int c = 0; c < 3; ++c) sw->etab[e * 4 + c] = tf->emission[e][c];
-            sw->etab[e * 4 + 3] = 0.0f;
-        }
-    J.etab = sw->etab;
-    J.thr_d = thr_d;
-    J.thr_t = thr_t;
-    J.term = sw->desc.termination;
-    J.xmax = (float)(n_i - 1);
-    double samples = 0.0, possible = 0.0;
-    for (int c = 0, s = f->first_slice; c < n_k; ++c, s += f->slice_step) {
-        double x0, dx, y0, dy;
-        dgi_shear_slice(f, s, &x0, &dx, &y0, &dy);
-        /* Pixels whose sample lies inside the box: x in [-0.5, n - 0.5]. */
-        int p_box_lo = (int)ceil((-0.5 - x0) / dx), p_box_hi = (int)floor((n_i - 0.5 - x0) / dx);
-        int q_box_lo = (int)ceil((-0.5 - y0) / dy), q_box_hi = (int)floor((n_j - 0.5 - y0) / dy);
-        if (p_box_lo < 0) p_box_lo = 0;
-        if (q_box_lo < 0) q_box_lo = 0;
-        if (p_box_hi > W - 1) p_box_hi = W - 1;
-        if (q_box_hi > H - 1) q_box_hi = H - 1;
-        if (p_box_lo > p_box_hi || q_box_lo > q_box_hi) continue;
-        possible += (double)(p_box_hi - p_box_lo + 1) * (double)(q_box_hi - q_box_lo + 1);
-        const float *slice = sw->enc_d + (size_t)s * ss;
-        const float *tslice = emit ? sw->enc_t + (size_t)s * ss : NULL;
-        const float *sslice = glight.on ? sw->enc_s + (size_t)s * ss : NULL;
-        const int32_t *lo = sw->row_lo + (size_t)s * (size_t)n_j, *hi = sw->row_hi + (size_t)s * (size_t)n_j;
-        J.x0 = x0;
-        J.dx = dx;
-        const float ymax = (float)(n_j - 1);
-        for (int q = q_box_lo; q <= q_box_hi; ++q) {
-            float y = (float)(y0 + (double)q * dy);
-            y = y > 0.0f ? (y < ymax ? y : ymax) : 0.0f;
-            int yi = (int)y;
-            int yi1 = yi + 1 < n_j ? yi + 1 : yi;
-            int rlo = lo[yi] < lo[yi1] ? lo[yi] : lo[yi1];
-            int rhi = hi[yi] > hi[yi1] ? hi[yi] : hi[yi1];
-            if (rlo > rhi) continue;
-            /* x must reach into (rlo - 1, rhi + 1) for a non-empty sample. */
-            int p_lo = (int)ceil((rlo - 1 - x0) / dx), p_hi = (int)floor((rhi + 1 - x0) / dx);
-            if (p_lo < p_box_lo) p_lo = p_box_lo;
-            if (p_hi > p_box_hi) p_hi = p_box_hi;
-            if (p_lo > p_hi) continue;
-            J.fy = y - (float)yi;
-            J.r0 = slice + (size_t)yi * rw;
-            J.r1 = J.r0 + rw;
-            if (emit) {
-                J.t0 = tslice + (size_t)yi * rw;
-                J.t1 = J.t0 + rw;
-            }
-            if (sslice) {
-                J.s0 = sslice + (size_t)yi * rw;
-                J.s1 = J.s0 + rw;
-            }
-            J.p_lo = p_lo;
-            J.p_hi = p_hi;
-            J.pix = sw->inter + (((size_t)q + 1) * istride + 1) * 4;
-            J.next = sw->next + (size_t)q * ((size_t)W + 1);
-            J.level = sw->level + (size_t)q * (size_t)W;
-            samples += (double)(emit || sslice ? composite_row_general(&J) : composite_row_absorb(&J));
-        }
-    }
+    r = clear_intermediate(sw, fn);
+    if (r == DG_OK) r = build_tables(sw, &fr);
+    if (r != DG_OK) return r;
+    double samples, possible;
+    composite(sw, &fr, &samples, &possible);
     double t_composited = dg_time_seconds();
-
-    /* 3. Warp: output pixel -> intermediate pixel through the inverse of
-     * viewport * warp. */
-    const int OW = out->width, OH = out->height;
-    double vp[9] = {OW * 0.5, 0, 0, 0, OH * 0.5, 0, OW * 0.5, OH * 0.5, 1}; /* column-major */
     double g[9];
-    for (int c = 0; c < 3; ++c)
-        for (int rr = 0; rr < 3; ++rr) {
-            double s = 0.0;
-            for (int k = 0; k < 3; ++k) s += vp[k * 3 + rr] * f->warp[c * 3 + k];
-            g[c * 3 + rr] = s;
-        }
-    double gi[9];
-    if (!invert3(g, gi)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (warp is singular)", fn);
-    warp_image(sw->inter, W, H, gi, out);
+    r = warp_to_output(sw, out, fn, g);
+    if (r != DG_OK) return r;
     double t_end = dg_time_seconds();
 
     info->principal_axis = f->k;
     info->slice_step = f->slice_step;
     info->perspective = f->perspective;
-    info->slice_count = n_k;
-    info->intermediate_width = W;
-    info->intermediate_height = H;
+    info->slice_count = f->n_k;
+    info->intermediate_width = f->width;
+    info->intermediate_height = f->height;
     for (int c = 0; c < 9; ++c) info->warp[c] = (float)g[c];
     info->samples = samples;
     info->samples_possible = possible;

@@ -23,14 +23,12 @@
  */
 #include "volume/volume_gl_internal.h"
 
-#if defined(DMGL_HAVE_FIXED)
-
 #include "core/texture_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-struct dgi_fixed_sw {
+typedef struct dgi_fixed_sw {
     GLuint *slice_tex;
     bool *slice_used;
     int slice_cap;
@@ -48,7 +46,7 @@ struct dgi_fixed_sw {
     int inter_w, inter_h; /* allocated */
     int used_w, used_h;   /* last intermediate image */
     bool valid;
-};
+} dgi_fixed_sw;
 
 static int next_pot(int v) {
     int p = 1;
@@ -56,22 +54,13 @@ static int next_pot(int v) {
     return p;
 }
 
-dg_result dgi_fixed_sw_create(dg_volume_renderer *r, dgi_fixed_sw **out) {
-    (void)r;
-    dgi_fixed_sw *f = dgi_calloc(1, sizeof *f);
-    if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_volume_renderer_create: out of memory");
-    *out = f;
-    return DG_OK;
-}
-
 static void free_slices(dgi_fixed_sw *f) {
     if (f->tex_count) glDeleteTextures(f->tex_count, f->slice_tex);
     f->tex_count = 0;
 }
 
-void dgi_fixed_sw_destroy(dg_context *ctx, dgi_fixed_sw *f) {
-    (void)ctx;
-    if (!f) return;
+static void fixed_destroy(dg_volume_renderer *r) {
+    dgi_fixed_sw *f = r->impl;
     free_slices(f);
     free(f->slice_tex);
     free(f->slice_used);
@@ -79,7 +68,6 @@ void dgi_fixed_sw_destroy(dg_context *ctx, dgi_fixed_sw *f) {
     free(f->rbytes);
     if (f->rmap) glDeleteTextures(1, &f->rmap);
     dg_render_target_destroy(f->inter);
-    free(f);
 }
 
 /* Slice textures: one per slice of the principal axis, reused while the
@@ -356,11 +344,89 @@ static void end_textured(void) {
     glLoadIdentity();
 }
 
-dg_result dgi_fixed_sw_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+/* Classify every slice and upload the ones that are not empty. */
+static void upload_slices(dgi_fixed_sw *f, const dg_volume *vol, const dg_transfer_function *tf,
+                          const dgi_shear_factor *fa, bool emit, const dgi_grad_light *gl) {
+    for (int s = 0; s < fa->n_k; ++s) {
+        f->slice_used[s] = classify_slice(f, vol, tf, fa, s, emit, gl);
+        if (!f->slice_used[s]) continue;
+        glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f->tex_w, f->tex_h, GL_RGBA, GL_UNSIGNED_BYTE, f->rgba);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+/* Composite the sheared slices front to back into the intermediate target
+ * (the caller's framebuffer restored after). */
+static dg_result composite_slices(dg_context *ctx, dgi_fixed_sw *f, const dgi_shear_factor *fa) {
+    dgi_fb_state saved;
+    dgi_fb_save(ctx, &saved);
+    dg_result res = dg_render_target_bind(f->inter);
+    if (res != DG_OK) return res;
+    const int W = fa->width, H = fa->height;
+    glViewport(0, 0, W, H);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    begin_textured();
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrthof(0.0f, (float)W, 0.0f, (float)H, -1.0f, 1.0f);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    if (fa->perspective) begin_rmap(f);
+    const float us = (float)fa->n_i / (float)f->tex_w, vs = (float)fa->n_j / (float)f->tex_h;
+    const float uv_slice[8] = {0, 0, us, 0, 0, vs, us, vs};
+    for (int c = 0, s = fa->first_slice; c < fa->n_k; ++c, s += fa->slice_step) {
+        if (!f->slice_used[s]) continue;
+        double x0, dx, y0, dy;
+        dgi_shear_slice(fa, s, &x0, &dx, &y0, &dy);
+        /* the slice's box [-0.5, n - 0.5] (voxel index space) in pixels */
+        float xa = (float)((-0.5 - x0) / dx + 0.5), xb = (float)((fa->n_i - 0.5 - x0) / dx + 0.5);
+        float ya = (float)((-0.5 - y0) / dy + 0.5), yb = (float)((fa->n_j - 0.5 - y0) / dy + 0.5);
+        const float xy[8] = {xa, ya, xb, ya, xa, yb, xb, yb};
+        if (fa->perspective) {
+            /* unit 1: the spacing ratio at the same intermediate pixels */
+            float rw = (float)f->rmap_w, rh = (float)f->rmap_h;
+            const float ruv[8] = {xa / rw, ya / rh, xb / rw, ya / rh, xa / rw, yb / rh, xb / rw, yb / rh};
+            memcpy(f->ruv, ruv, sizeof ruv);
+            glClientActiveTexture(GL_TEXTURE1);
+            glTexCoordPointer(2, GL_FLOAT, 0, f->ruv);
+            glClientActiveTexture(GL_TEXTURE0);
+        }
+        glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
+        draw_quad(xy, uv_slice);
+    }
+    if (fa->perspective) end_rmap();
+    dgi_fb_restore(ctx, &saved);
+    return DG_OK;
+}
+
+/* Warp: the intermediate quad through the 2D projective warp into the
+ * caller's framebuffer; ends the textured state composite_slices began. */
+static void warp_intermediate(dgi_fixed_sw *f, const dgi_shear_factor *fa) {
+    const int W = fa->width, H = fa->height;
+    const double *w = fa->warp;
+    const float proj[16] = {(float)w[0], (float)w[1], 0.0f, (float)w[2], (float)w[3], (float)w[4], 0.0f, (float)w[5],
+                            0.0f,        0.0f,        0.0f, 0.0f,        (float)w[6], (float)w[7], 0.0f, (float)w[8]};
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(proj);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    const float xy[8] = {0, 0, (float)W, 0, 0, (float)H, (float)W, (float)H};
+    const float su = (float)W / (float)f->inter_w, sv = (float)H / (float)f->inter_h;
+    const float uv[8] = {0, 0, su, 0, 0, sv, su, sv};
+    glBindTexture(GL_TEXTURE_2D, dg_texture_gl_name(dg_render_target_texture(f->inter)));
+    draw_quad(xy, uv);
+    end_textured();
+}
+
+static dg_result fixed_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
                             const dgi_volume_frame *fr) {
     static const char *fn = "dg_volume_renderer_draw";
     dg_context *ctx = r->ctx;
-    dgi_fixed_sw *f = r->fixed;
+    dgi_fixed_sw *f = r->impl;
     f->valid = false;
     const size_t count = (size_t)vol->n[0] * vol->n[1] * vol->n[2];
     const bool emit = tf->has_emission && vol->temperature != NULL;
@@ -388,82 +454,19 @@ dg_result dgi_fixed_sw_draw(dg_volume_renderer *r, const dg_volume *vol, const d
         if (res != DG_OK) return res;
     }
     build_table(f, tf, step);
-
-    /* classify and upload the slices */
-    for (int s = 0; s < fa.n_k; ++s) {
-        f->slice_used[s] = classify_slice(f, vol, tf, &fa, s, emit, &gl);
-        if (!f->slice_used[s]) continue;
-        glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f->tex_w, f->tex_h, GL_RGBA, GL_UNSIGNED_BYTE, f->rgba);
-    }
-    glBindTexture(GL_TEXTURE_2D, 0);
-
-    /* composite front to back into the intermediate target */
-    dgi_fb_state saved;
-    dgi_fb_save(ctx, &saved);
-    res = dg_render_target_bind(f->inter);
+    upload_slices(f, vol, tf, &fa, emit, &gl);
+    res = composite_slices(ctx, f, &fa);
     if (res != DG_OK) return res;
-    const int W = fa.width, H = fa.height;
-    glViewport(0, 0, W, H);
-    glClearColor(0, 0, 0, 0);
-    glClear(GL_COLOR_BUFFER_BIT);
-    begin_textured();
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glOrthof(0.0f, (float)W, 0.0f, (float)H, -1.0f, 1.0f);
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
-    if (fa.perspective) begin_rmap(f);
-    const float us = (float)fa.n_i / (float)f->tex_w, vs = (float)fa.n_j / (float)f->tex_h;
-    const float uv_slice[8] = {0, 0, us, 0, 0, vs, us, vs};
-    for (int c = 0, s = fa.first_slice; c < fa.n_k; ++c, s += fa.slice_step) {
-        if (!f->slice_used[s]) continue;
-        double x0, dx, y0, dy;
-        dgi_shear_slice(&fa, s, &x0, &dx, &y0, &dy);
-        /* the slice's box [-0.5, n - 0.5] (voxel index space) in pixels */
-        float xa = (float)((-0.5 - x0) / dx + 0.5), xb = (float)((fa.n_i - 0.5 - x0) / dx + 0.5);
-        float ya = (float)((-0.5 - y0) / dy + 0.5), yb = (float)((fa.n_j - 0.5 - y0) / dy + 0.5);
-        const float xy[8] = {xa, ya, xb, ya, xa, yb, xb, yb};
-        if (fa.perspective) {
-            /* unit 1: the spacing ratio at the same intermediate pixels */
-            float rw = (float)f->rmap_w, rh = (float)f->rmap_h;
-            const float ruv[8] = {xa / rw, ya / rh, xb / rw, ya / rh, xa / rw, yb / rh, xb / rw, yb / rh};
-            memcpy(f->ruv, ruv, sizeof ruv);
-            glClientActiveTexture(GL_TEXTURE1);
-            glTexCoordPointer(2, GL_FLOAT, 0, f->ruv);
-            glClientActiveTexture(GL_TEXTURE0);
-        }
-        glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
-        draw_quad(xy, uv_slice);
-    }
-    if (fa.perspective) end_rmap();
-    dgi_fb_restore(ctx, &saved);
-
-    /* warp: the intermediate quad through the 2D projective warp */
-    const double *w = fa.warp;
-    const float proj[16] = {(float)w[0], (float)w[1], 0.0f, (float)w[2], (float)w[3], (float)w[4], 0.0f, (float)w[5],
-                            0.0f,        0.0f,        0.0f, 0.0f,        (float)w[6], (float)w[7], 0.0f, (float)w[8]};
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixf(proj);
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    const float xy[8] = {0, 0, (float)W, 0, 0, (float)H, (float)W, (float)H};
-    const float su = (float)W / (float)f->inter_w, sv = (float)H / (float)f->inter_h;
-    const float uv[8] = {0, 0, su, 0, 0, sv, su, sv};
-    glBindTexture(GL_TEXTURE_2D, dg_texture_gl_name(dg_render_target_texture(f->inter)));
-    draw_quad(xy, uv);
-    end_textured();
-    f->used_w = W;
-    f->used_h = H;
+    warp_intermediate(f, &fa);
+    f->used_w = fa.width;
+    f->used_h = fa.height;
     f->valid = true;
     return dgi_gl_check(ctx, fn);
 }
 
-dg_result dgi_fixed_sw_draw_intermediate(dg_volume_renderer *r, const float rect[4]) {
+static dg_result fixed_draw_intermediate(dg_volume_renderer *r, const float rect[4]) {
     static const char *fn = "dg_volume_renderer_draw_intermediate";
-    dgi_fixed_sw *f = r->fixed;
+    dgi_fixed_sw *f = r->impl;
     if (!f->valid) return dgi_fail(DG_ERR_STATE, "%s: nothing drawn yet", fn);
     begin_textured();
     glMatrixMode(GL_PROJECTION);
@@ -480,7 +483,5 @@ dg_result dgi_fixed_sw_draw_intermediate(dg_volume_renderer *r, const float rect
     return dgi_gl_check(r->ctx, fn);
 }
 
-#else
-/* built without the fixed backend: nothing here (ISO C wants a declaration) */
-typedef int dgi_shear_warp_fixed_absent;
-#endif
+const dgi_volume_renderer_ops dgi_volume_renderer_fixed_ops = {
+    DG_VOLUME_SHEAR_WARP_FIXED, false, sizeof(dgi_fixed_sw), NULL, fixed_destroy, fixed_draw, fixed_draw_intermediate};

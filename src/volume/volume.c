@@ -315,6 +315,9 @@ bool dgi_inverse4d(const double m[16], double inv[16]) {
     return true;
 }
 
+/* ~110 lines in one piece: the factorisation follows Lacroute's thesis
+ * step by step (principal axis, slice order, base plane, image bounds,
+ * warp), each step reading the previous ones' locals. */
 dg_result dgi_shear_factor_compute(const dg_volume *vol, const dg_mat4 *voxel_to_clip, float scale,
                                    int max_intermediate, const char *fn, dgi_shear_factor *f) {
     memset(f, 0, sizeof *f);

@@ -1,8 +1,9 @@
-/* dg_volume_renderer: the GL volume renderers behind one call, and the CPU
- * shear-warp drawn as a textured quad. */
+/* dg_volume_renderer: the API and validation of the GL volume renderers;
+ * each method is one ops table (volume_gl_internal.h) picked at creation:
+ * shear_warp_cpu_draw.c, shear_warp_fixed.c, ray_march.c. */
 #include "volume/volume_gl_internal.h"
 
-#include "core/texture_internal.h"
+#include "core/util.h"
 
 #include <math.h>
 #include <string.h>
@@ -18,6 +19,21 @@ const char *dg_volume_method_name(dg_volume_method m) {
 }
 
 dg_volume_method dg_volume_renderer_method(const dg_volume_renderer *r) { return r ? r->method : DG_VOLUME_AUTO; }
+
+/* The ops table of a method, NULL where this build has none. */
+static const dgi_volume_renderer_ops *method_ops(dg_volume_method m) {
+    switch (m) {
+    case DG_VOLUME_SHEAR_WARP_CPU: return &dgi_volume_renderer_cpu_ops;
+    case DG_VOLUME_RAY_MARCH: return &dgi_volume_renderer_shader_ops;
+    case DG_VOLUME_SHEAR_WARP_FIXED:
+#if defined(DMGL_HAVE_FIXED) /* the one place that knows which backends were built */
+        return &dgi_volume_renderer_fixed_ops;
+#else
+        return NULL;
+#endif
+    default: return NULL;
+    }
+}
 
 dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_desc *desc, dg_volume_renderer **out) {
     static const char *fn = "dg_volume_renderer_create";
@@ -45,22 +61,21 @@ dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_de
                         "%s: the fixed-pipeline shear-warp runs on the fixed backend (ES 1.1); use ray marching or "
                         "the CPU shear-warp here",
                         fn);
-#if !defined(DMGL_HAVE_FIXED)
-    if (m == DG_VOLUME_SHEAR_WARP_FIXED)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: DMGL was built without the fixed backend", fn);
-#endif
+    const dgi_volume_renderer_ops *ops = method_ops(m);
+    if (!ops) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: DMGL was built without the fixed backend", fn);
     dg_volume_renderer *r = dgi_calloc(1, sizeof *r);
     if (!r) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     r->ctx = ctx;
     r->desc = d;
     r->method = m;
-    dg_result res = DG_OK;
+    r->ops = ops;
+    r->impl = dgi_calloc(1, ops->impl_size);
+    if (!r->impl) {
+        free(r);
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    }
     dgi_ensure_current(ctx);
-    if (m == DG_VOLUME_SHEAR_WARP_CPU) res = dg_shear_warp_create(&d.shear_warp, &r->sw);
-#if defined(DMGL_HAVE_FIXED)
-    if (res == DG_OK && m == DG_VOLUME_SHEAR_WARP_FIXED) res = dgi_fixed_sw_create(r, &r->fixed);
-#endif
-    if (res == DG_OK && m == DG_VOLUME_RAY_MARCH) res = dgi_ray_march_create(r, &r->march);
+    dg_result res = ops->create ? ops->create(r) : DG_OK;
     if (res != DG_OK) {
         dg_volume_renderer_destroy(r);
         return res;
@@ -73,19 +88,11 @@ dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_de
 void dg_volume_renderer_destroy(dg_volume_renderer *r) {
     if (!r) return;
     dgi_ensure_current(r->ctx);
-#if defined(DMGL_HAVE_FIXED)
-    dgi_fixed_sw_destroy(r->ctx, r->fixed);
-#endif
-    dgi_ray_march_destroy(r->ctx, r->march);
-    dg_shear_warp_destroy(r->sw);
-    dg_texture_destroy(r->image_tex);
-    dg_volume_image_free(&r->image);
-    free(r->image_bytes);
+    r->ops->destroy(r);
+    free(r->impl);
     dgi_context_detach(r->ctx, r);
     free(r);
 }
-
-static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
 
 static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, const dg_volume_view *view,
                                const dg_volume_draw_desc *draw, const char *fn, dgi_volume_frame *fr) {
@@ -108,7 +115,7 @@ static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, cons
     dg_volume_draw_desc d;
     memset(&d, 0, sizeof d);
     if (draw) d = *draw;
-    if (!vec3_finite(d.light_dir) || !vec3_finite(d.light_color) || !vec3_finite(d.ambient))
+    if (!dgi_finite3(d.light_dir) || !dgi_finite3(d.light_color) || !dgi_finite3(d.ambient))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction or colours are not finite", fn);
     if (d.light_color.x == 0.0f && d.light_color.y == 0.0f && d.light_color.z == 0.0f) d.light_color = dg_v3(1, 1, 1);
     if (d.ambient.x == 0.0f && d.ambient.y == 0.0f && d.ambient.z == 0.0f) d.ambient = dg_v3(0.25f, 0.25f, 0.25f);
@@ -122,63 +129,13 @@ static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, cons
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown depth mode %d", fn, (int)d.depth);
     if (d.depth == DG_VOLUME_DEPTH_TEXTURE && (d.depth_texture == 0 || !glIsTexture(d.depth_texture)))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: depth_texture %u is not a texture", fn, d.depth_texture);
-    if (r->method != DG_VOLUME_RAY_MARCH && (d.depth != DG_VOLUME_DEPTH_NONE || dg_vec3_length(d.light_dir) > 0.0f))
+    if (!r->ops->scene_depth_and_light && (d.depth != DG_VOLUME_DEPTH_NONE || dg_vec3_length(d.light_dir) > 0.0f))
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "%s: scene depth compositing and self-shadowing need ray marching (shader backend); %s "
                         "draws over the scene and lights by gradient (desc.shear_warp.light)",
                         fn, dg_volume_method_name(r->method));
     fr->draw = d;
     return DG_OK;
-}
-
-/* CPU shear-warp into an image of the viewport's size, drawn as one quad. */
-static dg_result draw_cpu(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
-                          const dgi_volume_frame *fr, const char *fn) {
-    dg_context *ctx = r->ctx;
-    const int w = fr->viewport[2], h = fr->viewport[3];
-    if (r->image.width != w || r->image.height != h) {
-        dg_volume_image_free(&r->image);
-        dg_texture_destroy(r->image_tex);
-        r->image_tex = NULL;
-        free(r->image_bytes);
-        r->image_bytes = NULL;
-        dg_result res = dg_volume_image_alloc(w, h, &r->image);
-        if (res != DG_OK) return res;
-    }
-    dg_volume_view v = {fr->model, fr->view, fr->proj};
-    dg_result res = dg_shear_warp_render_cpu(r->sw, vol, tf, &v, &r->image);
-    if (res != DG_OK) return res;
-    if (!r->image_tex) {
-        dg_texture_desc td;
-        memset(&td, 0, sizeof td);
-        td.width = w;
-        td.height = h;
-        td.wrap = DG_WRAP_CLAMP;
-        td.filter = DG_FILTER_NEAREST;
-        /* float opacity where the context has float textures */
-        r->image_float = ctx->caps.float_texture;
-        td.format = r->image_float ? DG_FORMAT_RGBA32F : DG_FORMAT_RGBA8;
-        if (!r->image_float) {
-            r->image_bytes = dgi_calloc((size_t)w * (size_t)h, 4);
-            if (!r->image_bytes) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
-        }
-        res = dg_texture_create(ctx, &td, &r->image_tex);
-        if (res != DG_OK) return res;
-    }
-    const void *data = r->image.rgba;
-    if (!r->image_float) {
-        size_t n = (size_t)w * (size_t)h * 4;
-        for (size_t i = 0; i < n; ++i) {
-            float c = r->image.rgba[i];
-            c = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
-            r->image_bytes[i] = (uint8_t)(c * 255.0f + 0.5f);
-        }
-        data = r->image_bytes;
-    }
-    res = dg_texture_update(r->image_tex, 0, data);
-    if (res != DG_OK) return res;
-    static const float white[4] = {1, 1, 1, 1};
-    return dg_draw_texture_rect(ctx, r->image_tex, -1, -1, 1, 1, white, DG_BLEND_PREMULTIPLIED);
 }
 
 dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
@@ -193,15 +150,7 @@ dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume *vol, c
     dgi_volume_frame fr;
     res = resolve_frame(r, vol, view, draw, fn, &fr);
     if (res != DG_OK) return res;
-    switch (r->method) {
-    case DG_VOLUME_SHEAR_WARP_CPU: return draw_cpu(r, vol, tf, &fr, fn);
-#if defined(DMGL_HAVE_FIXED)
-    case DG_VOLUME_SHEAR_WARP_FIXED: return dgi_fixed_sw_draw(r, vol, tf, &fr);
-#endif
-    case DG_VOLUME_RAY_MARCH: return dgi_ray_march_draw(r, vol, tf, &fr);
-    default: break;
-    }
-    return dgi_fail(DG_ERR_STATE, "%s: method %s unavailable", fn, dg_volume_method_name(r->method));
+    return r->ops->draw(r, vol, tf, &fr);
 }
 
 dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, float y0, float x1, float y1) {
@@ -212,10 +161,7 @@ dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, 
                   "rectangle is not finite");
     dgi_ensure_current(r->ctx);
     const float rect[4] = {x0, y0, x1, y1};
-#if defined(DMGL_HAVE_FIXED)
-    if (r->method == DG_VOLUME_SHEAR_WARP_FIXED) return dgi_fixed_sw_draw_intermediate(r, rect);
-#endif
-    (void)rect;
+    if (r->ops->draw_intermediate) return r->ops->draw_intermediate(r, rect);
     return dgi_fail(DG_ERR_UNSUPPORTED, "%s: only the fixed shear-warp keeps its intermediate image on the GPU "
                     "(the CPU one: dg_shear_warp_copy_intermediate)", fn);
 }

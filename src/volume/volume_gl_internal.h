@@ -6,24 +6,6 @@
 #include "core/context_internal.h"
 #include "volume/volume_internal.h"
 
-typedef struct dgi_fixed_sw dgi_fixed_sw;
-typedef struct dgi_ray_march dgi_ray_march;
-
-struct dg_volume_renderer {
-    dg_context *ctx;
-    dg_volume_method method;
-    dg_volume_renderer_desc desc;
-    /* DG_VOLUME_SHEAR_WARP_CPU */
-    dg_shear_warp *sw;
-    dg_volume_image image;
-    dg_texture *image_tex;
-    bool image_float;
-    uint8_t *image_bytes;
-    /* the others */
-    dgi_fixed_sw *fixed;
-    dgi_ray_march *march;
-};
-
 /* Everything a GL draw needs, resolved once per draw. */
 typedef struct dgi_volume_frame {
     dg_mat4 model, view, proj;  /* context camera filled in where the view is zero */
@@ -33,17 +15,43 @@ typedef struct dgi_volume_frame {
 } dgi_volume_frame;
 
 
-#if defined(DMGL_HAVE_FIXED)
-dg_result dgi_fixed_sw_create(dg_volume_renderer *r, dgi_fixed_sw **out);
-void dgi_fixed_sw_destroy(dg_context *ctx, dgi_fixed_sw *f);
-dg_result dgi_fixed_sw_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
-                            const dgi_volume_frame *fr);
-dg_result dgi_fixed_sw_draw_intermediate(dg_volume_renderer *r, const float rect[4]);
-#endif
+/* What one renderer does (the library's ops-table pattern, see
+ * docs/architecture.md). dg_volume_renderer_create picks the table of the
+ * method once; after that the renderer only calls r->ops. Each table lives
+ * in its renderer's file. */
+typedef struct dgi_volume_renderer_ops {
+    dg_volume_method method;
+    /* Scene depth compositing and self-shadowing (the draw desc's depth and
+     * light_dir); the others refuse them. */
+    bool scene_depth_and_light;
+    /* Bytes of r->impl, the renderer's state: allocated zeroed before
+     * create and freed after destroy by volume_gl.c. */
+    size_t impl_size;
+    /* Set up r->impl from r->desc (resolved); NULL: nothing to do. */
+    dg_result (*create)(dg_volume_renderer *r);
+    /* Free what r->impl holds (also after a failed create). */
+    void (*destroy)(dg_volume_renderer *r);
+    dg_result (*draw)(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
+                      const dgi_volume_frame *fr);
+    /* Draw the last intermediate image into rect (NDC x0, y0, x1, y1); NULL
+     * where the renderer keeps none on the GPU. */
+    dg_result (*draw_intermediate)(dg_volume_renderer *r, const float rect[4]);
+} dgi_volume_renderer_ops;
 
-dg_result dgi_ray_march_create(dg_volume_renderer *r, dgi_ray_march **out);
-void dgi_ray_march_destroy(dg_context *ctx, dgi_ray_march *m);
-dg_result dgi_ray_march_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
-                             const dgi_volume_frame *fr);
+/* CPU shear-warp drawn as one textured quad, any backend (shear_warp_cpu_draw.c). */
+extern const dgi_volume_renderer_ops dgi_volume_renderer_cpu_ops;
+/* Ray marching on the shader backend (ray_march.c). */
+extern const dgi_volume_renderer_ops dgi_volume_renderer_shader_ops;
+/* Shear-warp on the ES 1.1 fixed pipeline (shear_warp_fixed.c, compiled
+ * only with the fixed backend). */
+extern const dgi_volume_renderer_ops dgi_volume_renderer_fixed_ops;
+
+struct dg_volume_renderer {
+    dg_context *ctx;
+    dg_volume_method method;
+    dg_volume_renderer_desc desc;
+    const dgi_volume_renderer_ops *ops;
+    void *impl; /* the renderer's own state */
+};
 
 #endif

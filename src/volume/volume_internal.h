@@ -3,6 +3,7 @@
 #define DMGL_VOLUME_INTERNAL_H
 
 #include "core/internal.h"
+#include "core/util.h"
 #include "dmgl/volume.h"
 
 #include <math.h>
@@ -72,11 +73,6 @@ dg_result dgi_volume_mvp(const dg_volume *vol, const dg_volume_view *view, const
 dg_mat4 dgi_volume_voxel_to_object(const dg_volume *vol);
 /* Inverse of a column-major 4x4 in double; false when singular. */
 bool dgi_inverse4d(const double m[16], double inv[16]);
-static inline bool dgi_mat4_is_zero(const dg_mat4 *m) {
-    for (int i = 0; i < 16; ++i)
-        if (m->m[i] != 0.0f) return false;
-    return true;
-}
 
 /* The shear-warp factorisation of a view (Lacroute & Levoy 1994, with the
  * perspective case of Lacroute's thesis). Slice s (0..n_k-1) along the
@@ -115,5 +111,18 @@ void dgi_shear_slice(const dgi_shear_factor *f, int s, double *x0, double *dx, d
 double dgi_shear_step(const dgi_shear_factor *f, double pc, double qc);
 /* Voxel-space point of intermediate continuous coordinate (pc, qc). */
 void dgi_shear_intermediate_point(const dgi_shear_factor *f, double pc, double qc, double out[3]);
+
+/* CPU shear-warp encoding (shear_warp_cpu_encode.c). Slice s of an encoded
+ * field is a padded (n_i + 1) x (n_j + 1) grid of table positions. */
+/* Copy src into slice order, (value - offset) * scale clamped to the table,
+ * merging each scanline's range of entries above thr into row_lo/row_hi;
+ * false when src holds NaN/Inf. */
+bool dgi_sw_encode_field(const dg_volume *vol, const dgi_shear_factor *f, const float *src, float *dst, float offset,
+                         float scale, float thr, int32_t *row_lo, int32_t *row_hi);
+/* The voxels' gradient-light shade in the same layout. */
+void dgi_sw_encode_shade(const dg_volume *vol, const dgi_shear_factor *f, const dgi_grad_light *g, float *dst);
+/* Opacity and premultiplied colour per table entry for a sample spacing
+ * step (tab: 4 per entry), and the emission weight (wtab, may be NULL). */
+void dgi_sw_build_level(const dg_transfer_function *tf, double step, float *tab, float *wtab);
 
 #endif
