@@ -98,7 +98,11 @@ typedef struct dg_envmap_desc {
     /** CUBE: rendered by dg_envmap_update through draw_scene. */
     bool dynamic;
     /** CUBE: face size of a dynamic map (default 128) or of a converted
-     *  lat-long image (default: the power of two >= image width / 4). */
+     *  lat-long image (default: the power of two >= image width / 4, halved
+     *  until it fits). A size given is never clamped: beyond the context's
+     *  max_cube_map_size, or when the six faces exceed the image pixel
+     *  budget (dg_set_image_pixel_budget, 64 Mpixel: faces up to 3344), it
+     *  is refused with DG_ERR_INVALID_ARGUMENT. */
     int size;
     dg_envmap_scene_fn draw_scene; /**< dynamic: required                       */
     void *user;                    /**< dynamic: handed to draw_scene            */
@@ -150,7 +154,8 @@ DG_API dg_result dg_envmap_face_camera(dg_cube_face face, dg_vec3 centre, float 
 
 /** Convert a lat-long image (convention above) into six cube faces of
  *  size x size (bilinear, wrapped in u), each allocated in faces[0..5]
- *  with the image's channel count; free them with dg_image_free. GL-free. */
+ *  with the image's channel count; free them with dg_image_free. GL-free.
+ *  6 * size^2 must be within the image pixel budget (dg_image_pixel_budget). */
 DG_API dg_result dg_envmap_cube_from_latlong(const dg_image *latlong, int size, dg_image faces[6]);
 
 /** The documented mappings, for building and checking maps (GL-free).

@@ -176,7 +176,12 @@ dg_result dg_envmap_cube_from_latlong(const dg_image *src, int size, dg_image fa
     DGI_CHECK_ARG(faces, "dg_envmap_cube_from_latlong", "faces is NULL");
     for (int f = 0; f < 6; ++f) memset(&faces[f], 0, sizeof faces[f]);
     DGI_CHECK_ARG(image_ok(src), "dg_envmap_cube_from_latlong", "lat-long image is NULL or empty");
-    DGI_CHECK_ARG(size > 0 && size <= 16384, "dg_envmap_cube_from_latlong", "size must be in 1..16384");
+    /* the six faces within the image pixel budget: an absurd size is
+     * refused here, not converted for seconds into gigabytes */
+    if (size <= 0 || 6 * (uint64_t)size * (uint64_t)size > dg_image_pixel_budget())
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                        "dg_envmap_cube_from_latlong: face size %d: six faces of it exceed the image pixel budget of %llu",
+                        size, (unsigned long long)dg_image_pixel_budget());
     /* Supersample where one face texel spans several source texels (a face
      * covers 90 degrees, a quarter of the image width). */
     int k = (int)ceilf((float)src->width / 4.0f / (float)size);
@@ -281,10 +286,13 @@ static dg_result create_cube(dg_context *ctx, const dg_envmap_desc *d, dg_envmap
         if (!image_ok(d->image))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: lat-long image is NULL, empty or has a bad channel count");
         int size = d->size;
-        if (size == 0) size = next_pot(d->image->width / 4 > 1 ? d->image->width / 4 : 1);
-        if (size > max) size = max;
+        if (size == 0) { /* the default fits the context and the budget; a size asked for is never clamped */
+            size = next_pot(d->image->width / 4 > 1 ? d->image->width / 4 : 1);
+            while (size > 1 && (size > max || 6 * (uint64_t)size * (uint64_t)size > dg_image_pixel_budget())) size /= 2;
+        }
         if (size < 0 || size > max)
-            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: cube size %d out of range 1..%d", d->size, max);
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: cube size %d out of range 1..%d (the context's largest cube map)",
+                            d->size, max);
         dg_image faces[6];
         dg_result r = dg_envmap_cube_from_latlong(d->image, size, faces);
         if (r != DG_OK) return r;
@@ -300,6 +308,9 @@ static dg_result create_cube(dg_context *ctx, const dg_envmap_desc *d, dg_envmap
     int rb_max = caps->max_renderbuffer_size > 0 && caps->max_renderbuffer_size < max ? caps->max_renderbuffer_size : max;
     if (size <= 0 || size > rb_max)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: dynamic cube size %d out of range 1..%d", size, rb_max);
+    if (6 * (uint64_t)size * (uint64_t)size > dg_image_pixel_budget())
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: dynamic cube size %d: six faces exceed the image pixel budget of %llu",
+                        size, (unsigned long long)dg_image_pixel_budget());
     if (!caps->npot && !is_pot(size))
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_create: dynamic cube size %d is not a power of two (no NPOT here)",
                         size);

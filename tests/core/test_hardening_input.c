@@ -4,6 +4,7 @@
  * error (the message is checked), nothing crashes (this test runs under
  * ASan+UBSan in the sanitizer build), and the library keeps working. */
 #include "dgtest.h"
+#include "dmgl/dmgl.h"
 
 #include <limits.h>
 #include <stb_image_write.h>
@@ -197,6 +198,40 @@ static void test_read_pixels(dg_context *ctx) {
     dg_image_free(&img);
 }
 
+/* ---- envmap sizes: refused, never clamped ---------------------------------- */
+
+static void test_envmap_size(dg_context *ctx) {
+    dg_image ll;
+    DGT_CHECK_OK(dg_image_noise(64, 32, 2, 3, &ll));
+    dg_image faces[6];
+    /* 100000^2 faces: refused at once (it was converted for seconds into gigabytes) */
+    DGT_CHECK_ERR(dg_envmap_cube_from_latlong(&ll, 100000, faces), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK(msg_has("pixel budget"));
+    DGT_CHECK(faces[0].pixels == NULL);
+    DGT_CHECK_ERR(dg_envmap_cube_from_latlong(&ll, 3345, faces), DG_ERR_INVALID_ARGUMENT); /* 6 x 3345^2 > 64 Mi */
+    DGT_CHECK_OK(dg_envmap_cube_from_latlong(&ll, 8, faces));
+    for (int f = 0; f < 6; ++f) dg_image_free(&faces[f]);
+    const dg_caps *caps = dg_context_caps(ctx);
+    if (caps->cube_map) {
+        dg_envmap_desc ed;
+        memset(&ed, 0, sizeof ed);
+        ed.kind = DG_ENVMAP_CUBE;
+        ed.image = &ll;
+        dg_envmap *env = NULL;
+        ed.size = 1 << 30;
+        DGT_CHECK_ERR(dg_envmap_create(ctx, &ed, &env), DG_ERR_INVALID_ARGUMENT);
+        DGT_CHECK(env == NULL && msg_has("out of range"));
+        ed.size = caps->max_cube_map_size + 1;
+        DGT_CHECK_ERR(dg_envmap_create(ctx, &ed, &env), DG_ERR_INVALID_ARGUMENT);
+        ed.size = 4096; /* within llvmpipe's 16384, over the budget */
+        if (caps->max_cube_map_size >= 4096) DGT_CHECK_ERR(dg_envmap_create(ctx, &ed, &env), DG_ERR_INVALID_ARGUMENT);
+        ed.size = 0; /* the default fits */
+        DGT_CHECK_OK(dg_envmap_create(ctx, &ed, &env));
+        dg_envmap_destroy(env);
+    }
+    dg_image_free(&ll);
+}
+
 /* ---- a log callback that calls DMGL --------------------------------------- */
 
 static int g_calls, g_depth, g_max_depth;
@@ -244,6 +279,7 @@ int main(int argc, char **argv) {
     dg_context *ctx = dgt_context(32, 32);
     if (ctx) {
         test_read_pixels(ctx);
+        test_envmap_size(ctx);
         dg_context_destroy(ctx);
     }
     return dgt_end();
