@@ -21,6 +21,9 @@ option(DMGL_BUILD_EXAMPLES "Build the examples" ON)
 option(DMGL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DMGL_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
 option(DMGL_GL_CHECKS "Check glGetError after each GL operation (default in Debug)" OFF)
+# Wrappers around every GL call; counting itself stays off until
+# dg_gl_count_enable(true), so the cost when off is one branch per call.
+option(DMGL_GL_COUNT "GL call counting by kind (dg_context_gl_stats)" ON)
 
 if(EMSCRIPTEN)
   # The web: WebGL has no fixed-function pipeline; no assimp, GLFW windows,
@@ -114,7 +117,8 @@ function(dmgl_configure_target tgt)
     $<$<BOOL:${DMGL_WITH_FIXED}>:DMGL_HAVE_FIXED=1>
     $<$<BOOL:${DMGL_WITH_MODELS}>:DMGL_HAVE_MODELS=1>
     $<$<BOOL:${DMGL_WITH_GLFW}>:DMGL_HAVE_GLFW=1>
-    $<$<OR:$<CONFIG:Debug>,$<BOOL:${DMGL_GL_CHECKS}>>:DMGL_GL_CHECKS=1>)
+    $<$<OR:$<CONFIG:Debug>,$<BOOL:${DMGL_GL_CHECKS}>>:DMGL_GL_CHECKS=1>
+    $<$<AND:$<BOOL:${DMGL_GL_COUNT}>,$<NOT:$<BOOL:${EMSCRIPTEN}>>>:DMGL_GL_COUNT=1>)
   # Where dg_asset_dir() looks (after $DMGL_ASSET_DIR): the source tree's
   # assets/, then the install tree's; the web page preloads them at /assets.
   if(EMSCRIPTEN)

@@ -135,6 +135,43 @@ DG_API double dg_context_finish_frame(dg_context *ctx);
 /** Monotonic time in seconds. */
 DG_API double dg_time_seconds(void);
 
+/** GL calls by kind. */
+typedef enum dg_gl_call_kind {
+    DG_GL_CALL_STATE,   /**< binds, enables, blend/depth/stencil, viewport, programs, fixed-function state */
+    DG_GL_CALL_VERTEX,  /**< vertex attribute and client array set-up, vertex arrays */
+    DG_GL_CALL_UNIFORM, /**< glUniform* */
+    DG_GL_CALL_DRAW,    /**< glDraw*, glClear, glBlitFramebuffer */
+    DG_GL_CALL_QUERY,   /**< glGet*, glGetError, glIs*, framebuffer status, glReadPixels */
+    DG_GL_CALL_UPLOAD,  /**< texture and buffer data, mipmap generation */
+    DG_GL_CALL_OTHER,   /**< object creation and deletion, shaders, flush/finish */
+    DG_GL_CALL_KIND_COUNT
+} dg_gl_call_kind;
+/** GL calls DMGL made in a context's last finished frame: between the last
+ *  two dg_context_finish_frame calls, including the first one's glFinish.
+ *  Redundant calls set state that was already set (or a uniform at location
+ *  -1): what a state cache would save. */
+typedef struct dg_gl_stats {
+    int frames; /**< frames counted so far (0: none finished since counting began) */
+    int calls;
+    int by_kind[DG_GL_CALL_KIND_COUNT];
+    int redundant;
+    int redundant_by_kind[DG_GL_CALL_KIND_COUNT];
+    /** State set back to its value before the last change (a set-and-restore
+     *  pair: a state cache that stops restoring saves these too). */
+    int reverted;
+    int reverted_by_kind[DG_GL_CALL_KIND_COUNT];
+} dg_gl_stats;
+/** Switch GL call counting on or off for the process (off by default; a
+ *  build without DMGL_GL_COUNT returns false and counts nothing). Counts are
+ *  kept per thread, so contexts used in turn on one thread each get theirs
+ *  as long as each frame ends with dg_context_finish_frame on its context. */
+DG_API bool dg_gl_count_enable(bool on);
+/** The last finished frame's GL calls (all zero before one). DG_ERR_UNSUPPORTED
+ *  when DMGL was built without DMGL_GL_COUNT. */
+DG_API dg_result dg_context_gl_stats(const dg_context *ctx, dg_gl_stats *out);
+/** "state", "vertex", "uniform", "draw", "query", "upload", "other". */
+DG_API const char *dg_gl_call_kind_name(dg_gl_call_kind kind);
+
 /** Clear colour, depth and stencil of whatever framebuffer is bound. */
 DG_API void dg_clear(dg_context *ctx, float r, float g, float b, float a);
 

@@ -1,6 +1,7 @@
 /* Context creation (EGL surfaceless / device / pbuffer, GLFW window, or
  * adoption of the application's context), capabilities and backend choice. */
 #include "core/context_internal.h"
+#include "core/gl_count.h"
 #include "core/window.h"
 
 #include <math.h>
@@ -796,6 +797,7 @@ double dg_context_finish_frame(dg_context *ctx) {
     if (!ctx) return 0.0;
     dgi_ensure_current(ctx);
     glFinish();
+    dgi_glc_frame_end(ctx);
     double now = dg_time_seconds();
     double dt = now - ctx->last_finish;
     ctx->last_finish = now;

@@ -26,4 +26,8 @@
 #define GL_STENCIL_INDEX8_OES 0x8D48
 #endif
 
+/* With DMGL_GL_COUNT every GL name below this line is a counting wrapper
+ * (core/gl_count.h): every GL call the library makes is counted. */
+#include "core/gl_count_gen.h"
+
 #endif

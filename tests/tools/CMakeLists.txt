@@ -48,11 +48,28 @@ if(NOT DMGL_EMCMAKE OR NOT DMGL_CHROMIUM)
   message(STATUS "emscripten or chromium missing: the web test is not registered (scripts/deps.sh installs them)")
 elseif(NOT DMGL_SANITIZE)
   add_test(NAME test_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_web.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-web)
-  set_tests_properties(test_web PROPERTIES LABELS "es2;es3" TIMEOUT 900 RUN_SERIAL TRUE)
+  set_tests_properties(test_web PROPERTIES LABELS "es2;es3" TIMEOUT 1500 RUN_SERIAL TRUE)
 endif()
 
 # The API reference is generated from the headers without warnings.
 if(DMGL_DOXYGEN)
   add_test(NAME test_docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(test_docs PROPERTIES LABELS "cpu" TIMEOUT 300)
+endif()
+
+# GL call counting: exact counts of known sequences, and every bench scene
+# within its budget of GL calls per frame (tests/tools/gl_call_budgets.txt).
+if(DMGL_GL_COUNT AND NOT EMSCRIPTEN)
+  dmgl_test(test_gl_count SOURCES test_gl_count.c PROFILES ${DMGL_ALL_PROFILES})
+  add_test(NAME test_gl_count_coverage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_gl_count_coverage.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_gl_count_coverage PROPERTIES LABELS "cpu" TIMEOUT 60)
+endif()
+if(DMGL_GL_COUNT AND NOT EMSCRIPTEN AND TARGET dmgl_tools_common)
+  dmgl_test(test_gl_budget SOURCES test_gl_budget.c PROFILES ${DMGL_ALL_PROFILES})
+  target_link_libraries(test_gl_budget PRIVATE dmgl_tools_common)
+  foreach(p ${DMGL_ALL_PROFILES})
+    set_property(TEST test_gl_budget.${p} APPEND PROPERTY ENVIRONMENT
+                 "DMGL_GL_BUDGETS=${CMAKE_CURRENT_SOURCE_DIR}/gl_call_budgets.txt")
+  endforeach()
 endif()

@@ -1,6 +1,7 @@
 /* dmgl-bench: times scenes and solvers, prints markdown tables, writes
  * long-format CSV (suite,case,backend,metric,value,unit) and plot PNGs. */
 #include "bench.h"
+#include "core/gl_count.h"
 #include "scene.h"
 
 #include <errno.h>
@@ -48,6 +49,10 @@ struct dgb_bench {
     int nrows, cap;
     ctx_entry ctxs[24];
     int nctx;
+    /* GL calls of the last scene timed (dgb_last_gl_stats) */
+    bool gl_ok;
+    dg_gl_stats gl;
+    uint32_t *gl_fn_calls, *gl_fn_redundant, *gl_fn_reverted;
 };
 
 bool dgb_quick(const dgb_bench *b) { return b->quick; }
@@ -186,6 +191,55 @@ static double timed_frames(dg_context *ctx, timed_scene *ts, int n) {
     return ts->ok ? dgb_median(ts->t, n) : -1.0;
 }
 
+/* Two more frames with GL call counting on: the first starts the count, the
+ * second is the one kept (a steady frame, like the timed ones). */
+static void count_gl(dgb_bench *b, dg_context *ctx, timed_scene *ts) {
+    b->gl_ok = false;
+    if (!ts->ok || !dg_gl_count_enable(true)) {
+        dg_gl_count_enable(false);
+        return;
+    }
+    timed_frames(ctx, ts, 2);
+    dg_gl_count_enable(false);
+    if (!ts->ok || dg_context_gl_stats(ctx, &b->gl) != DG_OK || b->gl.frames < 1) return;
+    int nf = dgi_glc_function_count();
+    if (!b->gl_fn_calls) b->gl_fn_calls = calloc((size_t)nf, sizeof *b->gl_fn_calls);
+    if (!b->gl_fn_redundant) b->gl_fn_redundant = calloc((size_t)nf, sizeof *b->gl_fn_redundant);
+    if (!b->gl_fn_reverted) b->gl_fn_reverted = calloc((size_t)nf, sizeof *b->gl_fn_reverted);
+    if (!b->gl_fn_calls || !b->gl_fn_redundant || !b->gl_fn_reverted) return;
+    for (int i = 0; i < nf; ++i)
+        dgi_glc_last_frame_function(ctx, i, &b->gl_fn_calls[i], &b->gl_fn_redundant[i], &b->gl_fn_reverted[i]);
+    b->gl_ok = true;
+}
+
+bool dgb_last_gl_stats(const dgb_bench *b, dg_gl_stats *out) {
+    if (b->gl_ok) *out = b->gl;
+    return b->gl_ok;
+}
+
+bool dgb_last_gl_function(const dgb_bench *b, int fn, uint32_t *calls, uint32_t *redundant, uint32_t *reverted) {
+    if (!b->gl_ok || fn < 0 || fn >= dgi_glc_function_count()) return false;
+    if (calls) *calls = b->gl_fn_calls[fn];
+    if (redundant) *redundant = b->gl_fn_redundant[fn];
+    if (reverted) *reverted = b->gl_fn_reverted[fn];
+    return true;
+}
+
+void dgb_gl_rows(dgb_bench *b, const char *suite, const char *case_name, const char *backend, const dg_gl_stats *s) {
+    char metric[48];
+    dgb_row(b, suite, case_name, backend, "gl_calls", s->calls, "calls/frame");
+    for (int k = 0; k < DG_GL_CALL_KIND_COUNT; ++k) {
+        snprintf(metric, sizeof metric, "gl_calls_%s", dg_gl_call_kind_name((dg_gl_call_kind)k));
+        dgb_row(b, suite, case_name, backend, metric, s->by_kind[k], "calls/frame");
+    }
+    dgb_row(b, suite, case_name, backend, "gl_redundant", s->redundant, "calls/frame");
+    for (int k = 0; k < DG_GL_CALL_KIND_COUNT; ++k) {
+        snprintf(metric, sizeof metric, "gl_redundant_%s", dg_gl_call_kind_name((dg_gl_call_kind)k));
+        dgb_row(b, suite, case_name, backend, metric, s->redundant_by_kind[k], "calls/frame");
+    }
+    dgb_row(b, suite, case_name, backend, "gl_reverted", s->reverted, "calls/frame");
+}
+
 static void timed_destroy(dg_context *ctx, timed_scene *ts) {
     if (ts->s && ts->s->destroy && ts->s->init) ts->s->destroy(ctx, ts->state);
     free(ts->state);
@@ -198,7 +252,8 @@ double dgb_time_scene(dgb_bench *b, dg_context *ctx, const dgs_scene *s, int w, 
     if (timed_init(b, ctx, &ts, s, w, h, arg, b->warmup + b->frames)) {
         timed_frames(ctx, &ts, b->warmup);
         med = timed_frames(ctx, &ts, b->frames);
-    }
+        count_gl(b, ctx, &ts);
+    } else b->gl_ok = false;
     timed_destroy(ctx, &ts);
     return med;
 }
@@ -223,7 +278,8 @@ void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, cons
         }
         if (!A.ok) *ta = -1.0;
         if (!C.ok) *tc = -1.0;
-    }
+        count_gl(b, ctx, &A);
+    } else b->gl_ok = false;
     timed_destroy(ctx, &A);
     timed_destroy(ctx, &C);
 }
@@ -336,5 +392,8 @@ int main(int argc, char **argv) {
     printf("\nwrote %s (%d rows)\n", csv, b.nrows);
     for (int i = 0; i < b.nctx; ++i) dg_context_destroy(b.ctxs[i].ctx);
     free(b.rows);
+    free(b.gl_fn_calls);
+    free(b.gl_fn_redundant);
+    free(b.gl_fn_reverted);
     return 0;
 }

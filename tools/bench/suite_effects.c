@@ -6,12 +6,36 @@
  * round's median each). Scenes without a baseline are compared with the
  * plain lit Suzanne ("lit_suzanne"). */
 #include "bench.h"
+#include "core/gl_count.h"
 #include "scene.h"
 
 #include <stdio.h>
 #include <string.h>
 
 #define MAX_CASES 64
+
+/* One line of the GL calls table: the counts by kind, then by function the
+ * redundant (state already set) + reverted (set back) calls out of all its
+ * calls, most first. */
+static void gl_table_line(FILE *f, const dgb_bench *b, const char *scene, const char *profile, const dg_gl_stats *s) {
+    fprintf(f, "| %s | %s | %d |", scene, profile, s->calls);
+    for (int k = 0; k < DG_GL_CALL_KIND_COUNT; ++k) fprintf(f, " %d |", s->by_kind[k]);
+    fprintf(f, " %d | %d |", s->redundant, s->reverted);
+    int nf = dgi_glc_function_count(), shown = 0;
+    bool used[1024] = {false};
+    while (shown < 6) {
+        int best = -1;
+        uint32_t best_r = 0, calls = 0, r = 0, v = 0;
+        for (int i = 0; i < nf && i < 1024; ++i)
+            if (!used[i] && dgb_last_gl_function(b, i, &calls, &r, &v) && r + v > best_r) best = i, best_r = r + v;
+        if (best < 0) break;
+        used[best] = true;
+        dgb_last_gl_function(b, best, &calls, &r, &v);
+        fprintf(f, "%s %s %u+%u/%u", shown ? "," : "", dgi_glc_function_name(best), r, v, calls);
+        shown++;
+    }
+    fprintf(f, " |\n");
+}
 
 void dgb_suite_effects(dgb_bench *b) {
     static const int sizes[2][2] = {{320, 240}, {1280, 720}};
@@ -26,9 +50,13 @@ void dgb_suite_effects(dgb_bench *b) {
         if (s->bench && s->group && !strcmp(s->group, "effects") && (exact ? s == exact : dgb_wants(b, s->name)))
             cases[n++] = s;
     }
+    /* the GL calls table is printed for the first size run (counts do not depend on it) */
+    static char table[MAX_CASES * 3][1024];
+    int table_lines = 0, table_size = -1;
     for (int si = 0; si < 2; ++si) {
         int w = sizes[si][0], h = sizes[si][1];
         if (!dgb_wants_size(b, w, h)) continue;
+        if (table_size < 0) table_size = si;
         double fps[3][MAX_CASES];
         const char *labels[MAX_CASES];
         for (int c = 0; c < n; ++c) labels[c] = cases[c]->name;
@@ -58,6 +86,19 @@ void dgb_suite_effects(dgb_bench *b) {
                     dgb_row(b, "effects", cname, dg_profile_name(prof), "ratio_to_lit", t / ref_t, "x");
                     dgb_row(b, "effects", cname, dg_profile_name(prof), "lit_fps", 1.0 / ref_t, "frames/s");
                 }
+                dg_gl_stats gl;
+                if (dgb_last_gl_stats(b, &gl)) {
+                    dgb_gl_rows(b, "effects", cname, dg_profile_name(prof), &gl);
+                    if (si == table_size && table_lines < MAX_CASES * 3) {
+                        /* printed after the suite's progress, before its rows */
+                        FILE *mem = fmemopen(table[table_lines], sizeof table[0] - 1, "w");
+                        if (mem) {
+                            gl_table_line(mem, b, s->name, dg_profile_name(prof), &gl);
+                            fclose(mem);
+                            table_lines++;
+                        }
+                    }
+                }
             }
         }
         if (n > 0) {
@@ -77,5 +118,14 @@ void dgb_suite_effects(dgb_bench *b) {
             d.height = 560;
             dgb_plot_png(path, &d, series, 3);
         }
+    }
+    if (table_lines > 0) {
+        printf("\n### GL calls per frame (%dx%d; redundant: state already set, or a uniform at location -1;"
+               " reverted: state set back to its value before the last change)\n\n"
+               "| scene | profile | calls | state | vertex | uniform | draw | query | upload | other | redundant |"
+               " reverted | redundant+reverted/calls by function |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+               sizes[table_size][0], sizes[table_size][1]);
+        for (int i = 0; i < table_lines; ++i) fputs(table[i], stdout);
     }
 }

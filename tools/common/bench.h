@@ -42,6 +42,18 @@ double dgb_time_scene(dgb_bench *b, dg_context *ctx, const struct dgs_scene *sce
 void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const struct dgs_scene *a, const char *arg_a,
                          const struct dgs_scene *c, const char *arg_c, int width, int height, double *ta, double *tc);
 
+/* GL calls per frame of the scene timed last by dgb_time_scene (or of the
+ * first scene of dgb_time_scene_pair), counted over extra frames after the
+ * timed ones so that counting never slows a timed frame. False when DMGL
+ * was built without DMGL_GL_COUNT or the scene failed. */
+bool dgb_last_gl_stats(const dgb_bench *b, dg_gl_stats *out);
+/* The same per GL function: calls, redundant and reverted calls of the
+ * counted frame (fn from 0 to dgi_glc_function_count() - 1, core/gl_count.h). */
+bool dgb_last_gl_function(const dgb_bench *b, int fn, uint32_t *calls, uint32_t *redundant, uint32_t *reverted);
+/* Rows gl_calls, gl_calls_<kind>, gl_redundant, gl_redundant_<kind>,
+ * gl_reverted (calls/frame). */
+void dgb_gl_rows(dgb_bench *b, const char *suite, const char *case_name, const char *backend, const dg_gl_stats *s);
+
 /* Median of n samples (sorts in place). */
 double dgb_median(double *samples, int n);
 
