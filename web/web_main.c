@@ -3,7 +3,10 @@
  * so the shader backend always serves. The page adopts the WebGL context
  * that Emscripten creates (dg_context_create_from_current), as an app on
  * Android or iOS would adopt its own. ?test=1 runs every scene and reports
- * pixel checks into the page for the headless browser test. */
+ * pixel checks into the page for the headless browser test (?test=layout:
+ * the showcase's pixels and the page layout only, for several window sizes).
+ * The page opens on a menu of the scenes, the showcase first; input comes
+ * through pointer events (mouse, pen and touch alike) from shell.html. */
 #include "scene.h"
 
 #include <emscripten.h>
@@ -22,15 +25,43 @@ EM_JS(void, dgw_set_text, (const char *id, const char *text), {
     if (e) e.textContent = UTF8ToString(text);
 });
 EM_JS(void, dgw_set_title, (const char *text), { document.title = UTF8ToString(text); });
-EM_JS(void, dgw_add_scene_option, (const char *name, const char *title, int selected), {
-    var sel = document.getElementById('scene');
-    if (!sel) return;
-    var o = document.createElement('option');
-    o.value = UTF8ToString(name);
-    o.textContent = UTF8ToString(title);
-    o.selected = selected != 0;
-    sel.appendChild(o);
+/* One button of the scene menu: opens the scene. */
+EM_JS(void, dgw_add_scene_card, (const char *name, const char *title, const char *group), {
+    var menu = document.getElementById('menu');
+    if (!menu) return;
+    var b = document.createElement('button');
+    b.type = 'button';
+    var n = UTF8ToString(name), t = UTF8ToString(title);
+    var head = document.createElement('b');
+    head.textContent = n;
+    var sub = document.createElement('small');
+    sub.textContent = UTF8ToString(group) + ': ' + t;
+    b.appendChild(head);
+    b.appendChild(sub);
+    b.onclick = function() {
+        showMenu(false);
+        document.getElementById('title').textContent = t;
+        Module.ccall('dgw_select_scene', null, ['string'], [n]);
+    };
+    menu.appendChild(b);
 });
+EM_JS(void, dgw_show_menu, (int on), { showMenu(on != 0); });
+/* A link to the page on the other WebGL version. */
+EM_JS(void, dgw_add_backend_switch, (int other), {
+    var p = document.getElementById('backend');
+    if (!p) return;
+    var a = document.createElement('a');
+    a.href = '?webgl=' + other;
+    a.textContent = 'Switch to WebGL ' + other;
+    p.appendChild(a);
+});
+EM_JS(void, dgw_canvas_size, (int *w, int *h), {
+    var s = canvasSize();
+    HEAP32[w >> 2] = s[0];
+    HEAP32[h >> 2] = s[1];
+});
+/* The layout report (shell.html's layoutReport) into buf. */
+EM_JS(void, dgw_layout_report, (char *buf, int size), { stringToUTF8(layoutReport(), buf, size); });
 
 typedef struct app {
     dg_context *ctx;
@@ -44,7 +75,6 @@ typedef struct app {
     bool push_mode;          /* pointer drags push smoke instead of orbiting */
     bool pointer_down;
     double px, py;           /* last pointer position in pixels */
-    double pinch;            /* last two-finger distance */
     double last_time, frame_ms;
 } app;
 
@@ -81,15 +111,15 @@ EMSCRIPTEN_KEEPALIVE void dgw_select_scene(const char *name) {
 EMSCRIPTEN_KEEPALIVE void dgw_set_push_mode(int on) { g.push_mode = on != 0; }
 EMSCRIPTEN_KEEPALIVE void dgw_set_fire(int on) { g.controls.add_fire = on != 0; }
 
-static void pointer(double x, double y, bool down, bool moved) {
+static void pointer(double x, double y, bool down, bool moved, bool push) {
     double dx = x - g.px, dy = y - g.py;
     g.px = x;
     g.py = y;
     g.controls.pointer_x = (float)(x / g.width);
     g.controls.pointer_y = 1.0f - (float)(y / g.height);
-    g.controls.pointer_down = down && g.push_mode;
+    g.controls.pointer_down = down && push;
     if (moved && down) {
-        if (g.push_mode) {
+        if (push) {
             g.controls.pointer_dx += (float)(dx / g.width);
             g.controls.pointer_dy += (float)(-dy / g.height);
         } else {
@@ -100,43 +130,28 @@ static void pointer(double x, double y, bool down, bool moved) {
     g.pointer_down = down;
 }
 
-static EM_BOOL on_mouse(int type, const EmscriptenMouseEvent *e, void *u) {
-    (void)u;
-    bool down = type == EMSCRIPTEN_EVENT_MOUSEDOWN ? true : type == EMSCRIPTEN_EVENT_MOUSEUP ? false : g.pointer_down;
-    pointer(e->targetX, e->targetY, down, type == EMSCRIPTEN_EVENT_MOUSEMOVE);
-    return EM_TRUE;
+/* From shell.html's pointer events, in drawing-buffer pixels: phase 1 down,
+ * 2 move, 0 up (or a second pointer: the pinch takes over); push: the right
+ * button, else the page's push mode. */
+EMSCRIPTEN_KEEPALIVE void dgw_pointer(int phase, double x, double y, int push) {
+    if (phase == 0) {
+        g.pointer_down = false;
+        g.controls.pointer_down = false;
+        return;
+    }
+    if (phase == 1) {
+        g.px = x;
+        g.py = y;
+    }
+    pointer(x, y, true, phase == 2, push || g.push_mode);
 }
 
-static EM_BOOL on_wheel(int type, const EmscriptenWheelEvent *e, void *u) {
-    (void)type;
-    (void)u;
+/* Pinch or wheel: the orbit distance times factor (< 1 closer). */
+EMSCRIPTEN_KEEPALIVE void dgw_zoom(double factor) {
+    if (!(factor > 0.01 && factor < 100)) return;
     float z = g.controls.zoom > 0 ? g.controls.zoom : 1;
-    g.controls.zoom = z * (float)pow(1.001, e->deltaY);
-    return EM_TRUE;
-}
-
-/* Touch: one finger orbits (or pushes smoke in push mode), two fingers pinch-zoom. */
-static EM_BOOL on_touch(int type, const EmscriptenTouchEvent *e, void *u) {
-    (void)u;
-    if (e->numTouches >= 2) {
-        double dx = e->touches[0].targetX - e->touches[1].targetX, dy = e->touches[0].targetY - e->touches[1].targetY;
-        double d = sqrt(dx * dx + dy * dy);
-        if (type == EMSCRIPTEN_EVENT_TOUCHMOVE && g.pinch > 0 && d > 0) {
-            float z = g.controls.zoom > 0 ? g.controls.zoom : 1;
-            g.controls.zoom = z * (float)(g.pinch / d);
-        }
-        g.pinch = d;
-        return EM_TRUE;
-    }
-    g.pinch = 0;
-    if (e->numTouches < 1) return EM_TRUE;
-    bool down = type != EMSCRIPTEN_EVENT_TOUCHEND && type != EMSCRIPTEN_EVENT_TOUCHCANCEL;
-    if (type == EMSCRIPTEN_EVENT_TOUCHSTART) {
-        g.px = e->touches[0].targetX;
-        g.py = e->touches[0].targetY;
-    }
-    pointer(e->touches[0].targetX, e->touches[0].targetY, down, type == EMSCRIPTEN_EVENT_TOUCHMOVE);
-    return EM_TRUE;
+    z *= (float)factor;
+    g.controls.zoom = z < 0.05f ? 0.05f : z > 20.0f ? 20.0f : z;
 }
 
 static void frame(void) {
@@ -148,7 +163,7 @@ static void frame(void) {
             snprintf(msg, sizeof msg, "%s: %s", g.scene->name, dg_last_error());
             dgw_set_text("status", msg);
         }
-    } else {
+    } else if (g.scene) {
         dg_clear(g.ctx, 0.3f, 0.05f, 0.05f, 1);
     }
     double now = emscripten_get_now();
@@ -165,44 +180,143 @@ static void frame(void) {
     }
 }
 
-/* Synthetic touches on the canvas, dispatched through the browser's own
- * event path: one finger drags 60 px right, then two fingers pinch apart. */
+/* Synthetic touch pointers on the canvas, dispatched through the browser's
+ * own event path to shell.html's handlers: one finger drags 60 buffer
+ * pixels right, then two fingers spread from 40 to 120 pixels apart. */
 EM_JS(void, dgw_synthesize_touches, (void), {
     var c = document.getElementById('canvas');
-    var r = c.getBoundingClientRect();
-    function touch(id, x, y) {
-        return new Touch({identifier: id, target: c, clientX: r.left + x, clientY: r.top + y, pageX: r.left + x, pageY: r.top + y});
+    var r = c.getBoundingClientRect(), sx = r.width / c.width, sy = r.height / c.height;
+    function fire(type, id, x, y) {
+        c.dispatchEvent(new PointerEvent(type, {pointerId: id, pointerType: 'touch', isPrimary: id == 1, button: 0,
+                                                buttons: type == 'pointerup' ? 0 : 1, clientX: r.left + x * sx,
+                                                clientY: r.top + y * sy, bubbles: true, cancelable: true}));
     }
-    function fire(type, list) {
-        c.dispatchEvent(new TouchEvent(type, {touches: list, targetTouches: list, changedTouches: list, bubbles: true, cancelable: true}));
-    }
-    fire('touchstart', [touch(1, 200, 200)]);
-    fire('touchmove', [touch(1, 230, 200)]);
-    fire('touchmove', [touch(1, 260, 200)]);
-    fire('touchend', [touch(1, 260, 200)]);
-    fire('touchstart', [touch(1, 300, 240), touch(2, 340, 240)]);
-    fire('touchmove', [touch(1, 280, 240), touch(2, 360, 240)]);
-    fire('touchmove', [touch(1, 260, 240), touch(2, 380, 240)]);
-    fire('touchend', []);
+    fire('pointerdown', 1, 200, 200);
+    fire('pointermove', 1, 230, 200);
+    fire('pointermove', 1, 260, 200);
+    fire('pointerup', 1, 260, 200);
+    fire('pointerdown', 1, 300, 240);
+    fire('pointerdown', 2, 340, 240);
+    fire('pointermove', 1, 280, 240);
+    fire('pointermove', 2, 360, 240);
+    fire('pointermove', 1, 260, 240);
+    fire('pointermove', 2, 380, 240);
+    fire('pointerup', 1, 260, 240);
+    fire('pointerup', 2, 380, 240);
 });
 
-static void install_input(void) {
-    emscripten_set_mousedown_callback("#canvas", NULL, EM_TRUE, on_mouse);
-    emscripten_set_mouseup_callback(EMSCRIPTEN_EVENT_TARGET_WINDOW, NULL, EM_TRUE, on_mouse);
-    emscripten_set_mousemove_callback("#canvas", NULL, EM_TRUE, on_mouse);
-    emscripten_set_wheel_callback("#canvas", NULL, EM_TRUE, on_wheel);
-    emscripten_set_touchstart_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchmove_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchend_callback("#canvas", NULL, EM_TRUE, on_touch);
-    emscripten_set_touchcancel_callback("#canvas", NULL, EM_TRUE, on_touch);
+/* ---- test mode: every scene renders; the lit scene's pixels are right ---- */
+
+/* The scene named showcase (else the first showcase*): the page's first entry. */
+static const dgs_scene *showcase_scene(void) {
+    const dgs_scene *exact = dgs_find("showcase");
+    if (exact && (exact->profiles & dgs_profile_bit(dg_context_profile(g.ctx)))) return exact;
+    for (int i = 0; i < dgs_count(); ++i)
+        if (!strncmp(dgs_get(i)->name, "showcase", 8) && (dgs_get(i)->profiles & dgs_profile_bit(dg_context_profile(g.ctx))))
+            return dgs_get(i);
+    return NULL;
 }
 
-/* ---- test mode: every scene renders; the lit scene's pixels are right ---- */
+/* The showcase after 20 frames: not blank (under 3/4 of the frame keeps the
+ * exact colour of its top-left pixel, as the clear colour would where
+ * nothing is drawn, and it shows at least 32 colours of 4 bits a channel), lit (mean
+ * luminance 25..230 of 255) and lit everywhere that matters (at least 7 of
+ * the 3x3 regions average 15/255 or more, and the centre region shows
+ * detail: its luminance varies by a standard deviation of 8/255 or more). */
+static int check_showcase(char *report, size_t size, size_t *n, int *failures) {
+    const dgs_scene *s = showcase_scene();
+    if (!s) {
+        *n += (size_t)snprintf(report + *n, size - *n, "FAIL showcase: no scene named showcase*\n");
+        ++*failures;
+        return 0;
+    }
+    bool ok = start_scene(s);
+    for (int f = 0; f < 20 && ok; ++f) {
+        dg_context_bind_default(g.ctx);
+        ok = s->frame(g.ctx, g.state, &g.params) == DG_OK;
+        g.params.frame++;
+        g.params.time += 1.0f / 30.0f;
+    }
+    dg_image img;
+    memset(&img, 0, sizeof img);
+    dg_context_bind_default(g.ctx);
+    if (ok) ok = dg_read_pixels(g.ctx, 0, 0, g.width, g.height, &img) == DG_OK;
+    double mean = 0, cell[9] = {0}, centre_sq = 0;
+    long cells[9] = {0};
+    double top_share = 1;
+    int colours = 0;
+    if (ok) {
+        static int hist[4096];
+        memset(hist, 0, sizeof hist);
+        int w = img.width, h = img.height, same = 0;
+        const uint8_t *corner = dg_image_at(&img, 0, 0);
+        uint8_t c0[3] = {corner[0], corner[1], corner[2]};
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const uint8_t *px = dg_image_at(&img, x, y);
+                double l = 0.299 * px[0] + 0.587 * px[1] + 0.114 * px[2];
+                int k = (y * 3 / h) * 3 + x * 3 / w;
+                mean += l;
+                cell[k] += l;
+                cells[k]++;
+                if (k == 4) centre_sq += l * l;
+                int b = (px[0] >> 4) << 8 | (px[1] >> 4) << 4 | (px[2] >> 4);
+                colours += hist[b]++ == 0;
+                same += px[0] == c0[0] && px[1] == c0[1] && px[2] == c0[2];
+            }
+        mean /= (double)w * h;
+        top_share = (double)same / ((double)w * h);
+    }
+    int lit_cells = 0;
+    for (int k = 0; k < 9; ++k) {
+        cell[k] /= cells[k] > 0 ? (double)cells[k] : 1.0;
+        lit_cells += cell[k] >= 15.0;
+    }
+    double centre_sd = cells[4] > 0 ? sqrt(fmax(centre_sq / cells[4] - cell[4] * cell[4], 0)) : 0;
+    bool not_blank = ok && top_share < 0.75 && colours >= 32, lit = ok && mean >= 25 && mean <= 230,
+         regions = ok && lit_cells >= 7 && centre_sd >= 8;
+    *n += (size_t)snprintf(report + *n, size - *n,
+                           "%s showcase %s not blank (the corner's colour on %.1f%% of the frame, < 75%%; %d colours, >= 32)\n"
+                           "%s showcase lit (mean luminance %.1f, 25..230)\n"
+                           "%s showcase regions lit (%d of 9 regions >= 15, centre sd %.1f >= 8)\n",
+                           not_blank ? "PASS" : "FAIL", s->name, 100 * top_share, colours, lit ? "PASS" : "FAIL", mean,
+                           regions ? "PASS" : "FAIL", lit_cells, centre_sd);
+    *failures += !not_blank + !lit + !regions;
+    dg_image_free(&img);
+    stop_scene();
+    return not_blank + lit + regions;
+}
+
+/* The page fits the window: the report of shell.html's layoutReport(). */
+static int check_layout(char *report, size_t size, size_t *n, int *failures) {
+    char buf[512];
+    dgw_layout_report(buf, sizeof buf);
+    *n += (size_t)snprintf(report + *n, size - *n, "%s", buf);
+    int passed = 0;
+    for (const char *p = buf; (p = strstr(p, "PASS")) != NULL; p += 4) passed++;
+    for (const char *p = buf; (p = strstr(p, "FAIL")) != NULL; p += 4) ++*failures;
+    return passed;
+}
+
+/* ?test=2: the showcase's pixels and the layout at this window size. */
+static void run_layout_tests(void) {
+    char report[4096];
+    size_t n = 0;
+    int failures = 0, passed = 0;
+    dgw_show_menu(0);
+    n += (size_t)snprintf(report + n, sizeof report - n, "WebGL %d, canvas %dx%d\n", g.webgl, g.width, g.height);
+    passed += check_showcase(report, sizeof report, &n, &failures);
+    passed += check_layout(report, sizeof report, &n, &failures);
+    n += (size_t)snprintf(report + n, sizeof report - n, "webgl%d: %d passed, %d failed\n", g.webgl, passed, failures);
+    dgw_set_text("result", report);
+    dgw_set_title(failures == 0 && passed > 0 ? "DMGL TESTS PASS" : "DMGL TESTS FAIL");
+}
 
 static void run_tests(void) {
     char report[16384];
     size_t n = 0;
     int failures = 0, passed = 0;
+    dgw_show_menu(0); /* the canvas on the page: the touches below land on it */
     const dg_caps *caps = dg_context_caps(g.ctx);
     n += (size_t)snprintf(report + n, sizeof report - n, "WebGL %d: %s / %s / profile %s\n", g.webgl, caps->version,
                           caps->renderer, dg_profile_name(dg_context_profile(g.ctx)));
@@ -268,8 +382,12 @@ static void run_tests(void) {
 
 int main(void) {
     g.webgl = dgw_query_int("webgl", 2) == 1 ? 1 : 2;
-    g.width = 640;
-    g.height = 480;
+    int test = dgw_query_int("test", 0);
+    dgw_canvas_size(&g.width, &g.height); /* the page's width, in device pixels */
+    if (test == 1) { /* every scene: at the size the test always used (SwiftShader's time) */
+        g.width = 640;
+        g.height = 480;
+    }
     emscripten_set_canvas_element_size("#canvas", g.width, g.height);
     EmscriptenWebGLContextAttributes attr;
     emscripten_webgl_init_context_attributes(&attr);
@@ -297,18 +415,30 @@ int main(void) {
     g.params.frame_count = 1 << 30;
     g.params.controls = &g.controls;
     dgs_register_all();
-    install_input();
-    if (dgw_query_int("test", 0)) {
+    {
+        char text[256];
+        snprintf(text, sizeof text, "%s: DMGL's OpenGL ES %s path (shader backend; WebGL has no fixed function). ",
+                 g.webgl == 2 ? "WebGL 2" : "WebGL 1", g.webgl == 2 ? "3" : "2.0");
+        dgw_set_text("backend", text);
+        dgw_add_backend_switch(g.webgl == 2 ? 1 : 2);
+    }
+    if (test == 2) {
+        run_layout_tests();
+        return 0;
+    }
+    if (test) {
         run_tests();
         return 0;
     }
-    const char *want = "lit_suzanne";
+    /* the menu: the showcase first, then every scene this profile runs */
+    const dgs_scene *first = showcase_scene();
+    if (first) dgw_add_scene_card(first->name, first->title ? first->title : first->name, first->group ? first->group : "");
     for (int i = 0; i < dgs_count(); ++i) {
         const dgs_scene *s = dgs_get(i);
-        if (s->profiles & dgs_profile_bit(dg_context_profile(g.ctx)))
-            dgw_add_scene_option(s->name, s->title ? s->title : s->name, !strcmp(s->name, want));
+        if (s != first && (s->profiles & dgs_profile_bit(dg_context_profile(g.ctx))))
+            dgw_add_scene_card(s->name, s->title ? s->title : s->name, s->group ? s->group : "");
     }
-    start_scene(dgs_find(want));
+    dgw_show_menu(1);
     emscripten_set_main_loop(frame, 0, 0);
     return 0;
 }

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Build the web page with Emscripten, serve it on 127.0.0.1 and let headless
 # Chromium (SwiftShader WebGL) run every scene on WebGL 1 (the ES 2.0 path)
-# and WebGL 2 (ES 3); the page checks pixels and reports into its DOM.
+# and WebGL 2 (ES 3); the page checks pixels and reports into its DOM. Then
+# the showcase and the layout (?test=2) at phone (390x844), tablet (900 px)
+# and desktop (1280x800) window sizes: nothing overflows sideways and the
+# canvas fills the width.
 set -euo pipefail
 src="$1"; work="$2"
 export NODE_PATH=/usr/share/nodejs
@@ -16,19 +19,31 @@ server=$!
 trap 'kill $server 2>/dev/null || true' EXIT
 for i in $(seq 50); do curl -s "http://127.0.0.1:$port/dmgl.html" >/dev/null 2>&1 && break; sleep 0.1; done
 status=0
-for gl in 1 2; do
+# run_page NAME URL WEBGL SECONDS: the page (or the frame around it) in a
+# 1280x800 window; it reports into its DOM
+run_page() {
+  local name="$1" url="$2" gl="$3" seconds="$4" profile_dir
   profile_dir=$(mktemp -d)
-  timeout 120 chromium --headless=new --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader \
+  timeout "$seconds" chromium --headless=new --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader \
     --disable-background-networking --disable-component-update --disable-sync --no-first-run --disable-quic \
-    --user-data-dir="$profile_dir" --virtual-time-budget=30000 --dump-dom \
-    "http://127.0.0.1:$port/dmgl.html?test=1&webgl=$gl" 2>"$work/chromium$gl.log" >"$work/dom$gl.html" || true
+    --user-data-dir="$profile_dir" --window-size=1280,800 --virtual-time-budget=30000 --dump-dom \
+    "http://127.0.0.1:$port/$url" 2>"$work/chromium-$name.log" >"$work/dom-$name.html" || true
   rm -rf "$profile_dir"
-  sed -n '/id="result"/,/<\/pre>/p' "$work/dom$gl.html" | sed 's/<[^>]*>//g' | tee "$work/result$gl.txt"
-  if grep -q "<title>DMGL TESTS PASS</title>" "$work/dom$gl.html" && grep -q "^webgl$gl: [1-9][0-9]* passed, 0 failed" "$work/result$gl.txt"; then
+  sed -n '/id="result"/,/<\/pre>/p' "$work/dom-$name.html" | sed 's/<[^>]*>//g' | tee "$work/result-$name.txt"
+  if grep -q "<title>DMGL TESTS PASS</title>" "$work/dom-$name.html" && grep -q "^webgl$gl: [1-9][0-9]* passed, 0 failed" "$work/result-$name.txt"; then
     :
   else
-    echo "WebGL $gl: FAILED (see $work/dom$gl.html, $work/chromium$gl.log)"
+    echo "$name: FAILED (see $work/dom-$name.html, $work/chromium-$name.log)"
     status=1
   fi
-done
+}
+# every scene (SwiftShader on 2 busy cores: WebGL 2 took over 120 s)
+for gl in 1 2; do run_page "webgl$gl" "dmgl.html?test=1&webgl=$gl" $gl 300; done
+# the showcase and the layout at a phone's, a tablet's and a desktop's width:
+# an iframe of that size (web_frame.html) around the page
+cp "$(dirname "$0")/web_frame.html" "$page_dir/"
+run_page phone-webgl1 "web_frame.html?w=390&h=844&webgl=1" 1 120
+run_page phone-webgl2 "web_frame.html?w=390&h=844&webgl=2" 2 120
+run_page tablet-webgl2 "web_frame.html?w=900&h=1000&webgl=2" 2 120
+run_page desktop-webgl2 "web_frame.html?w=1280&h=760&webgl=2" 2 120
 exit $status
