@@ -39,19 +39,33 @@ done
 WORK=${MUTANTS_DIR:-/tmp/dmgl-mutants-${USER:-$(id -u)}}
 TREE="$WORK/tree"
 BUILD="$WORK/build"
+[ "$HEAD" = 1 ] && TREE="$WORK/tree-head" && BUILD="$WORK/build-head" # HEAD's file times differ
 LOG="$WORK/log"
 JOBS=${MUTANTS_JOBS:-2}
 mkdir -p "$TREE" "$BUILD" "$LOG"
 
-# 1. The scratch copy (build directories, .git and outputs left out).
-if [ "$HEAD" = 1 ]; then
-    rm -rf "$TREE" && mkdir -p "$TREE"
-    git -C "$ROOT" archive HEAD | tar -x -C "$TREE"
+# 1. The scratch copy (build directories, .git and outputs left out). A
+#    --check run only reads: it looks in the tree itself (or a HEAD export
+#    of its own), never in the scratch copy a running check may be using.
+copy_tree() { # destination
+    rm -rf "$1" && mkdir -p "$1"
+    if [ "$HEAD" = 1 ]; then
+        git -C "$ROOT" archive HEAD | tar -x -C "$1"
+    else
+        # keeps the files' times, so the build stays incremental
+        tar -C "$ROOT" --exclude='./build*' --exclude='./.git' --exclude='./out' --exclude='./test-out' -cf - . |
+            tar -C "$1" -xf -
+    fi
+}
+if [ "$CHECK" = 1 ]; then
+    if [ "$HEAD" = 1 ]; then
+        TREE="$WORK/check-tree"
+        copy_tree "$TREE"
+    else
+        TREE="$ROOT"
+    fi
 else
-    # a fresh copy that keeps the files' times, so the build stays incremental
-    rm -rf "$TREE" && mkdir -p "$TREE"
-    tar -C "$ROOT" --exclude='./build*' --exclude='./.git' --exclude='./out' --exclude='./test-out' -cf - . |
-        tar -C "$TREE" -xf -
+    copy_tree "$TREE"
 fi
 
 # The list parser and the content-located edits.
@@ -147,14 +161,17 @@ if [ ! -f "$BUILD/build.ninja" ]; then
     cmake -S "$TREE" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$LOG/configure.txt" 2>&1 ||
         { echo "mutants.sh: configure failed, see $LOG/configure.txt"; exit 1; }
 fi
-cmake --build "$BUILD" -j"$JOBS" > "$LOG/build-base.txt" 2>&1 ||
-    { echo "mutants.sh: the unmutated tree does not build, see $LOG/build-base.txt"; tail -20 "$LOG/build-base.txt"; exit 1; }
 all_tests=""
 for ((i = 0; i < COUNT; i++)); do
     [ -n "${FILES[$i]}" ] || continue
     t=$(python3 "$HELPER" field "$LIST" $i tests)
     all_tests="${all_tests:+$all_tests|}$t"
 done
+# the executables of the named tests only (names without the .esN suffix)
+test_targets() { ctest --test-dir "$BUILD" -N -R "$1" | sed -n 's/^ *Test *#[0-9]*: *\([^ ]*\).*/\1/p' | sed 's/\.es[123]$//' | sort -u; }
+base_targets=$(test_targets "${all_tests:-^$}")
+cmake --build "$BUILD" -j"$JOBS" --target $base_targets > "$LOG/build-base.txt" 2>&1 ||
+    { echo "mutants.sh: the unmutated tree does not build, see $LOG/build-base.txt"; tail -20 "$LOG/build-base.txt"; exit 1; }
 if [ -n "$all_tests" ]; then
     if ! ctest --test-dir "$BUILD" -R "$all_tests" -j"$JOBS" --timeout 300 > "$LOG/baseline.txt" 2>&1; then
         echo "mutants.sh: the named tests fail on the unmutated tree, see $LOG/baseline.txt"
@@ -174,8 +191,7 @@ for ((i = 0; i < COUNT; i++)); do
     tests=$(python3 "$HELPER" field "$LIST" $i tests)
     cp "$TREE/$f" "$WORK/original"
     python3 "$HELPER" apply "$LIST" $i "$TREE/$f"
-    # only the executables of the named tests (names without the .esN suffix)
-    targets=$(ctest --test-dir "$BUILD" -N -R "$tests" | sed -n 's/^ *Test *#[0-9]*: *\([^ ]*\).*/\1/p' | sed 's/\.es[123]$//' | sort -u)
+    targets=$(test_targets "$tests")
     t0=$(date +%s)
     if [ -z "$targets" ]; then
         result="LIST ERROR (no test matches '$tests')"
