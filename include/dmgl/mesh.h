@@ -31,6 +31,12 @@ typedef struct dg_mesh_data {
 
 DG_API void dg_mesh_data_free(dg_mesh_data *data);
 
+/** Largest |coordinate| of a position and largest size of a procedural
+ *  shape: squared lengths stay finite in float. dg_mesh_create refuses a
+ *  vertex with a NaN or infinite value or a position beyond it, and the
+ *  dg_mesh_data_* shapes a size beyond it (DG_ERR_INVALID_ARGUMENT). */
+#define DG_MESH_MAX_COORD 1e18f
+
 /** Square in the XZ plane centred on the origin, normal +Y, uv 0..repeat.
  *  segments >= 1 subdivisions per side (per-vertex effects need them). */
 DG_API dg_result dg_mesh_data_plane(float size, int segments, float uv_repeat, dg_mesh_data *out);

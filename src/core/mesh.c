@@ -40,7 +40,7 @@ static void set_vertex(dg_vertex *v, float px, float py, float pz, float nx, flo
 dg_result dg_mesh_data_plane(float size, int segments, float uv_repeat, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_plane", "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(dgi_finite(size) && size > 0, "dg_mesh_data_plane", "size must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(size) && size > 0 && size <= DG_MESH_MAX_COORD, "dg_mesh_data_plane", "size must be in (0, 1e18]");
     DGI_CHECK_ARG(segments >= 1 && segments <= DGI_MAX_SEGMENTS, "dg_mesh_data_plane", "segments must be 1..4096");
     DGI_CHECK_ARG(dgi_finite(uv_repeat), "dg_mesh_data_plane", "uv_repeat must be finite");
     if (uv_repeat == 0) uv_repeat = 1;
@@ -68,7 +68,7 @@ dg_result dg_mesh_data_plane(float size, int segments, float uv_repeat, dg_mesh_
 dg_result dg_mesh_data_cube(float size, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_cube", "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(dgi_finite(size) && size > 0, "dg_mesh_data_cube", "size must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(size) && size > 0 && size <= DG_MESH_MAX_COORD, "dg_mesh_data_cube", "size must be in (0, 1e18]");
     dg_result r = mesh_alloc(out, 24, 36, "dg_mesh_data_cube");
     if (r != DG_OK) return r;
     /* Each face: normal n, in-face axes u (right) and v (up) with u x v = n. */
@@ -96,7 +96,8 @@ dg_result dg_mesh_data_cube(float size, dg_mesh_data *out) {
 dg_result dg_mesh_data_sphere(float radius, int slices, int stacks, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_sphere", "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(dgi_finite(radius) && radius > 0, "dg_mesh_data_sphere", "radius must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(radius) && radius > 0 && radius <= DG_MESH_MAX_COORD, "dg_mesh_data_sphere",
+                  "radius must be in (0, 1e18]");
     DGI_CHECK_ARG(slices >= 3 && slices <= DGI_MAX_SEGMENTS && stacks >= 2 && stacks <= DGI_MAX_SEGMENTS,
                   "dg_mesh_data_sphere", "slices must be 3..4096 and stacks 2..4096");
     /* The pole rows have one triangle per cell, not two (no degenerate ones). */
@@ -125,8 +126,8 @@ dg_result dg_mesh_data_sphere(float radius, int slices, int stacks, dg_mesh_data
 dg_result dg_mesh_data_torus(float major, float minor, int rings, int sides, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_torus", "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(dgi_finite(major) && dgi_finite(minor) && major > 0 && minor > 0, "dg_mesh_data_torus",
-                  "radii must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(major) && dgi_finite(minor) && major > 0 && minor > 0 && major + minor <= DG_MESH_MAX_COORD,
+                  "dg_mesh_data_torus", "radii must be > 0 and major + minor <= 1e18");
     DGI_CHECK_ARG(rings >= 3 && sides >= 3 && rings <= DGI_MAX_SEGMENTS && sides <= DGI_MAX_SEGMENTS, "dg_mesh_data_torus",
                   "rings and sides must be 3..4096");
     dg_result r = mesh_alloc(out, (size_t)(rings + 1) * (sides + 1), (size_t)rings * sides * 6, "dg_mesh_data_torus");
@@ -154,8 +155,9 @@ dg_result dg_mesh_data_torus(float major, float minor, int rings, int sides, dg_
 dg_result dg_mesh_data_cylinder(float radius, float height, int slices, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_mesh_data_cylinder", "out is NULL");
     memset(out, 0, sizeof *out);
-    DGI_CHECK_ARG(dgi_finite(radius) && dgi_finite(height) && radius > 0 && height > 0, "dg_mesh_data_cylinder",
-                  "radius and height must be finite and > 0");
+    DGI_CHECK_ARG(dgi_finite(radius) && dgi_finite(height) && radius > 0 && height > 0 && radius <= DG_MESH_MAX_COORD &&
+                      height <= DG_MESH_MAX_COORD,
+                  "dg_mesh_data_cylinder", "radius and height must be in (0, 1e18]");
     DGI_CHECK_ARG(slices >= 3 && slices <= DGI_MAX_SEGMENTS, "dg_mesh_data_cylinder", "slices must be 3..4096");
     size_t side_v = (size_t)(slices + 1) * 2, cap_v = (size_t)(slices + 2);
     dg_result r = mesh_alloc(out, side_v + 2 * cap_v, (size_t)slices * 12, "dg_mesh_data_cylinder");
@@ -364,6 +366,18 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     *out = NULL;
     DGI_CHECK_CTX(ctx, "dg_mesh_create");
     DGI_CHECK_ARG(mesh_valid(data), "dg_mesh_create", "mesh data is NULL, empty, not triangles or has out-of-range indices");
+    /* NaN or huge vertices were drawn (and rasterised differently per GPU) */
+    for (uint32_t i = 0; i < data->vertex_count; ++i) {
+        const dg_vertex *v = &data->vertices[i];
+        bool ok = true;
+        for (int k = 0; k < 3; ++k) ok = ok && dgi_finite(v->position[k]) && fabsf(v->position[k]) <= DG_MESH_MAX_COORD;
+        for (int k = 0; k < 3; ++k) ok = ok && dgi_finite(v->normal[k]);
+        for (int k = 0; k < 4; ++k) ok = ok && dgi_finite(v->tangent[k]);
+        ok = ok && dgi_finite(v->uv[0]) && dgi_finite(v->uv[1]);
+        if (!ok)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                            "dg_mesh_create: vertex %u has a NaN or infinite value or a position beyond 1e18", i);
+    }
     dgi_ensure_current(ctx);
     if (data->vertex_count > 65536 && !ctx->caps.uint_index)
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_mesh_create: %u vertices need 32-bit indices (GL_OES_element_index_uint)",
@@ -371,8 +385,10 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     dg_mesh *m = calloc(1, sizeof *m);
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
     m->ctx = ctx;
+    dgi_context_attach(ctx, m);
     dg_result r = dg_mesh_data_copy(data, &m->data);
     if (r != DG_OK) {
+        dgi_context_detach(ctx, m);
         free(m);
         return r;
     }
@@ -415,6 +431,7 @@ void dg_mesh_destroy(dg_mesh *m) {
     if (m->vbo) glDeleteBuffers(1, &m->vbo);
     if (m->ibo) glDeleteBuffers(1, &m->ibo);
     dg_mesh_data_free(&m->data);
+    dgi_context_detach(m->ctx, m);
     free(m);
 }
 

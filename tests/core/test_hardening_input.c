@@ -7,6 +7,7 @@
 #include "dmgl/dmgl.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stb_image_write.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -232,6 +233,37 @@ static void test_envmap_size(dg_context *ctx) {
     dg_image_free(&ll);
 }
 
+/* ---- meshes: NaN vertices and absurd sizes are refused ------------------------ */
+
+static void test_meshes(dg_context *ctx) {
+    dg_mesh_data md;
+    DGT_CHECK_ERR(dg_mesh_data_sphere(3e38f, 8, 6, &md), DG_ERR_INVALID_ARGUMENT); /* was accepted and drawn */
+    DGT_CHECK(md.vertices == NULL);
+    DGT_CHECK_ERR(dg_mesh_data_cube(DG_MESH_MAX_COORD * 2, &md), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_ERR(dg_mesh_data_torus(1e30f, 1, 8, 8, &md), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_ERR(dg_mesh_data_cylinder(1, 1e30f, 8, &md), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_ERR(dg_mesh_data_plane(1e30f, 1, 1, &md), DG_ERR_INVALID_ARGUMENT);
+    DGT_CHECK_OK(dg_mesh_data_sphere(DG_MESH_MAX_COORD, 8, 6, &md));
+    dg_mesh *m = NULL;
+    DGT_CHECK_OK(dg_mesh_create(ctx, &md, &m)); /* the limit itself is taken */
+    dg_mesh_destroy(m);
+    m = NULL;
+    const float bad[] = {NAN, INFINITY, -INFINITY, DG_MESH_MAX_COORD * 4};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        float keep = md.vertices[3].position[1];
+        md.vertices[3].position[1] = bad[k];
+        DGT_CHECK_MSG(dg_mesh_create(ctx, &md, &m) == DG_ERR_INVALID_ARGUMENT && m == NULL, "position %g refused", (double)bad[k]);
+        DGT_CHECK(msg_has("vertex 3"));
+        md.vertices[3].position[1] = keep;
+    }
+    md.vertices[5].normal[0] = NAN;
+    DGT_CHECK_ERR(dg_mesh_create(ctx, &md, &m), DG_ERR_INVALID_ARGUMENT);
+    md.vertices[5].normal[0] = 0;
+    md.vertices[2].uv[1] = INFINITY;
+    DGT_CHECK_ERR(dg_mesh_create(ctx, &md, &m), DG_ERR_INVALID_ARGUMENT);
+    dg_mesh_data_free(&md);
+}
+
 /* ---- a log callback that calls DMGL --------------------------------------- */
 
 static int g_calls, g_depth, g_max_depth;
@@ -280,6 +312,7 @@ int main(int argc, char **argv) {
     if (ctx) {
         test_read_pixels(ctx);
         test_envmap_size(ctx);
+        test_meshes(ctx);
         dg_context_destroy(ctx);
     }
     return dgt_end();
