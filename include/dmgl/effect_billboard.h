@@ -175,6 +175,37 @@ DG_API dg_result dg_billboard_quad_data(dg_mesh_data *out);
  *  dg_texture_from_image (rows top to bottom). */
 DG_API dg_result dg_billboard_atlas_cell(int columns, int rows, int index, dg_vec4 *out_uv_rect);
 
+/** Sprite atlas that does not bleed (src/effects/sprite_atlas.c). Each
+ *  image sits centred in a power-of-two slot whose border repeats the
+ *  image's edge texels (a gutter of at least `gutter` texels a side),
+ *  colours premultiplied by alpha (draw with DG_BLEND_PREMULTIPLIED).
+ *  Mipmaps then never mix two slots, and with the cell rectangles inset by
+ *  half a texel (dg_sprite_atlas_cell) a sprite shows none of its
+ *  neighbours' colours magnified, and minified down to mip level
+ *  dg_sprite_atlas_clean_levels (levels whose texels are no wider than the
+ *  narrowest gutter: 3, that is 1/8 scale, with the default 8 texels);
+ *  test_sprite_atlas checks this on every profile. */
+typedef struct dg_sprite_atlas_desc {
+    const dg_image *cells;  /**< cell_count RGBA images, rows top to bottom                 */
+    int cell_count;         /**< 1..4096                                                    */
+    int columns;            /**< slots per row; 0: the smallest square grid                */
+    int gutter;             /**< texels of repeated edge around each image, rounded up to a
+                                 power of two; 0: 8 (clean down to 1/8 scale); at most 256 */
+    bool premultiplied;     /**< the images are premultiplied already (else they are multiplied) */
+    bool no_mipmaps;
+} dg_sprite_atlas_desc;
+
+typedef struct dg_sprite_atlas dg_sprite_atlas;
+
+DG_API dg_result dg_sprite_atlas_create(dg_context *ctx, const dg_sprite_atlas_desc *desc, dg_sprite_atlas **out);
+DG_API void dg_sprite_atlas_destroy(dg_sprite_atlas *atlas);
+/** The atlas texture (mipmapped unless no_mipmaps, clamped), owned by the atlas. */
+DG_API dg_texture *dg_sprite_atlas_texture(const dg_sprite_atlas *atlas);
+/** Texture rectangle (u0, v0, u1, v1) of image `index`, inset by half a texel. */
+DG_API dg_result dg_sprite_atlas_cell(const dg_sprite_atlas *atlas, int index, dg_vec4 *out_uv_rect);
+/** Mip levels 0..n that read only a sprite's own slot (0 without mipmaps). */
+DG_API int dg_sprite_atlas_clean_levels(const dg_sprite_atlas *atlas);
+
 #ifdef __cplusplus
 }
 #endif
