@@ -116,17 +116,8 @@ static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *ve
     level_flags(&c->lv[0], open);
     for (int l = 1; l < c->levels; l++) {
         f3_level *F = &c->lv[l - 1], *C = &c->lv[l];
-        for (int K = 1; K <= C->nz; K++)
-            for (int J = 1; J <= C->ny; J++)
-                for (int I = 1; I <= C->nx; I++) {
-                    float any = 0.0f;
-                    for (int a = 0; a < 8; a++) {
-                        int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
-                        if (i > F->nx || j > F->ny || k > F->nz) continue;
-                        if (F->fl[i + (long)j * F->sx + (long)k * F->sxy] != 0.0f) any = 1.0f;
-                    }
-                    C->fl[I + (long)J * C->sx + (long)K * C->sxy] = any;
-                }
+        const int fn[3] = {F->nx, F->ny, F->nz}, cn[3] = {C->nx, C->ny, C->nz};
+        dgi_f3_coarse_flags(F->fl, F->sx, F->sxy, fn, C->fl, C->sx, C->sxy, cn);
         level_flags(C, open);
     }
     c->solid_cells = solid_cells;

@@ -305,18 +305,8 @@ static dg_result upload_coarse_flags(g3 *g, unsigned open) {
     for (int l = 1; l < g->levels && r == DG_OK; l++) {
         g3_level *F = &g->lv[l - 1], *C = &g->lv[l];
         host_level_flags(C, C->host_fl, open);
-        long fsx = F->tw, fsxy = (long)F->tw * F->th, csx = C->tw, csxy = (long)C->tw * C->th;
-        for (int K = 1; K <= C->nz; K++)
-            for (int J = 1; J <= C->ny; J++)
-                for (int I = 1; I <= C->nx; I++) {
-                    float any = 0.0f;
-                    for (int a = 0; a < 8; a++) {
-                        int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
-                        if (i > F->nx || j > F->ny || k > F->nz) continue;
-                        if (F->host_fl[i + (long)j * fsx + (long)k * fsxy] != 0.0f) any = 1.0f;
-                    }
-                    C->host_fl[I + (long)J * csx + (long)K * csxy] = any;
-                }
+        const int fn[3] = {F->nx, F->ny, F->nz}, cn[3] = {C->nx, C->ny, C->nz};
+        dgi_f3_coarse_flags(F->host_fl, F->tw, (long)F->tw * F->th, fn, C->host_fl, C->tw, (long)C->tw * C->th, cn);
         r = dgi_f3_gpu_upload_level_flags(g, C, true);
     }
     return r;

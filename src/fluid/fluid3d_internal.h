@@ -56,6 +56,12 @@ dg_fluid3d_params dgi_fluid3d_resolve_params(const dg_fluid3d_params *in);
 
 /* Engines. */
 extern const dgi_fluid3d_ops dgi_fluid3d_cpu_ops, dgi_fluid3d_gpu_ops;
+
+/* Multigrid, both engines: coarse cell flags from the fine level's (padded
+ * arrays, strides sx and sxy, interior n cells per axis): a coarse cell is
+ * fluid (1) when any of its up to eight children is. */
+void dgi_f3_coarse_flags(const float *fine, long fsx, long fsxy, const int fine_n[3], float *coarse, long csx, long csxy,
+                         const int coarse_n[3]);
 dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f);
 dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f);
 /* GPU engine, 3D textures: layers written per draw for simulations created

@@ -237,3 +237,20 @@ done:
     free(hits.items);
     return marked;
 }
+
+/* ---- Obstacles on the multigrid levels (host side, both engines) ---- */
+
+void dgi_f3_coarse_flags(const float *fine, long fsx, long fsxy, const int fine_n[3], float *coarse, long csx, long csxy,
+                         const int coarse_n[3]) {
+    for (int K = 1; K <= coarse_n[2]; K++)
+        for (int J = 1; J <= coarse_n[1]; J++)
+            for (int I = 1; I <= coarse_n[0]; I++) {
+                float any = 0.0f;
+                for (int a = 0; a < 8; a++) {
+                    int i = 2 * I - 1 + (a & 1), j = 2 * J - 1 + ((a >> 1) & 1), k = 2 * K - 1 + ((a >> 2) & 1);
+                    if (i > fine_n[0] || j > fine_n[1] || k > fine_n[2]) continue;
+                    if (fine[i + (long)j * fsx + (long)k * fsxy] != 0.0f) any = 1.0f;
+                }
+                coarse[I + (long)J * csx + (long)K * csxy] = any;
+            }
+}
