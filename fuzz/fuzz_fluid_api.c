@@ -14,7 +14,11 @@
  *     (test_fluid2d_gpu.c); fluid3d 1e-4 for float32, 5e-2 for half
  *     (test_fluid3d_gpu.c). Fixed8 storage saturates by design outside its
  *     documented ranges, so its fields are compared only while the CPU
- *     engine's stay inside them.
+ *     engine's stay inside them, and it stores each value to a quantum of
+ *     range / 65535 (signed fields 2 range / 65535): fields much smaller
+ *     than the range differ by that much whatever their scale, so its
+ *     bound adds 8 quanta (a step reads and writes each field through
+ *     several passes).
  * The simulations are made once per path (shaders compile once) and
  * cleared for each input, so that an input replays the same way alone. */
 #include "fuzz_common.h"
@@ -73,6 +77,7 @@ typedef struct field_check {
     int field, components;
     const char *name;
     float fixed_range; /* fixed8: the documented range of the field; 0: not fixed8 */
+    bool is_signed;    /* fixed8: stored over [-range, range] */
 } field_check;
 
 /* Returns false (and stops comparing this input) when the CPU field left a
@@ -88,13 +93,17 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         scale = fmax(scale, fabs(cpu[i]));
     }
     if (fc->fixed_range > 0 && scale > fc->fixed_range) return false;
+    if (fc->fixed_range > 0 && !fc->is_signed)
+        for (size_t i = 0; i < n; ++i)
+            if (cpu[i] < 0) return false; /* saturates at 0 */
     if (!compare) return true;
     for (size_t i = 0; i < n; ++i) {
         double d = fabs((double)gpu[i] - (double)cpu[i]);
         if (d > maxd) maxd = d, worst = i;
     }
-    FUZZ_CHECK(maxd <= tol * fmax(scale, 1e-3), "%s: %s differs by %g at %zu (CPU %g, GPU %g), over %g x %g", path,
-               fc->name, maxd, worst, (double)cpu[worst], (double)gpu[worst], tol, scale);
+    double quanta = fc->fixed_range > 0 ? 8.0 * fc->fixed_range * (fc->is_signed ? 2.0 : 1.0) / 65535.0 : 0.0;
+    FUZZ_CHECK(maxd <= tol * fmax(scale, 1e-3) + quanta, "%s: %s differs by %g at %zu (CPU %g, GPU %g), over %g x %g + %g",
+               path, fc->name, maxd, worst, (double)cpu[worst], (double)gpu[worst], tol, scale, quanta);
     return true;
 }
 
@@ -166,11 +175,11 @@ static bool f2_get(int path) {
 static bool f2_compare(int path, bool compare) {
     dg_fluid2d_fixed_ranges ranges = {512, 256, 8}; /* the documented defaults */
     bool fixed = k_f2_paths[path].storage == DG_FLUID2D_STORAGE_FIXED8;
-    const field_check checks[] = {{DG_FLUID2D_VELOCITY_FACES, 2, "velocity", fixed ? ranges.velocity : 0},
-                                  {DG_FLUID2D_PRESSURE, 1, "pressure", fixed ? ranges.pressure : 0},
-                                  {DG_FLUID2D_DYE, 3, "dye", fixed ? ranges.scalar : 0},
-                                  {DG_FLUID2D_TEMPERATURE, 1, "temperature", fixed ? ranges.scalar : 0},
-                                  {DG_FLUID2D_FUEL, 1, "fuel", fixed ? ranges.scalar : 0}};
+    const field_check checks[] = {{DG_FLUID2D_VELOCITY_FACES, 2, "velocity", fixed ? ranges.velocity : 0, true},
+                                  {DG_FLUID2D_PRESSURE, 1, "pressure", fixed ? ranges.pressure : 0, true},
+                                  {DG_FLUID2D_DYE, 3, "dye", fixed ? ranges.scalar : 0, false},
+                                  {DG_FLUID2D_TEMPERATURE, 1, "temperature", fixed ? ranges.scalar : 0, false},
+                                  {DG_FLUID2D_FUEL, 1, "fuel", fixed ? ranges.scalar : 0, false}};
     static float a[3 * F2_CELLS], b[3 * F2_CELLS];
     bool inside = true;
     for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
@@ -229,7 +238,7 @@ static void run_fluid2d(reader *r, int path) {
             float dt = rd_float(r);
             dg_result a = dg_fluid2d_step(cpu, dt), b = dg_fluid2d_step(gpu, dt);
             check_same_result(name, "step", a, b);
-            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare), ++steps;
+            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare, ++steps;
             break;
         }
         case 2: {
@@ -277,7 +286,7 @@ static void run_fluid2d(reader *r, int path) {
             for (size_t i = 0; i < n; ++i) data[i] = base + ramp * (float)(i % 7);
             dg_result a = dg_fluid2d_write(cpu, field, data, n), b = dg_fluid2d_write(gpu, field, data, n);
             check_same_result(name, "write", a, b);
-            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare);
+            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare;
             break;
         }
         }
@@ -332,11 +341,11 @@ static bool f3_get(int path) {
 }
 
 static void f3_compare(int path) {
-    const field_check checks[] = {{DG_FLUID3D_VELOCITY_FACES, 3, "velocity", 0},
-                                  {DG_FLUID3D_PRESSURE, 1, "pressure", 0},
-                                  {DG_FLUID3D_DENSITY, 1, "density", 0},
-                                  {DG_FLUID3D_TEMPERATURE, 1, "temperature", 0},
-                                  {DG_FLUID3D_FUEL, 1, "fuel", 0}};
+    const field_check checks[] = {{DG_FLUID3D_VELOCITY_FACES, 3, "velocity", 0, true},
+                                  {DG_FLUID3D_PRESSURE, 1, "pressure", 0, true},
+                                  {DG_FLUID3D_DENSITY, 1, "density", 0, false},
+                                  {DG_FLUID3D_TEMPERATURE, 1, "temperature", 0, false},
+                                  {DG_FLUID3D_FUEL, 1, "fuel", 0, false}};
     static float a[3 * F3_CELLS], b[3 * F3_CELLS];
     for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
         size_t n = (size_t)checks[k].components * F3_CELLS;

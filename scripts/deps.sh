@@ -11,6 +11,7 @@ packages=(
   libglfw3-dev xvfb xauth xdotool                       # window contexts, the viewer and its test
   doxygen                                               # the API reference (cmake --build build --target docs)
   locales                                               # locale sources: the OBJ reader's decimal-comma test
+  clang libclang-rt-14-dev                              # clang builds and the libFuzzer targets (scripts/fuzz.sh)
 )
 if [ "${DMGL_WITH_WEB:-1}" = "1" ]; then
   packages+=(emscripten nodejs chromium curl python3)  # web build and its browser test (DMGL_WITH_WEB=0 skips)

@@ -26,3 +26,6 @@ install(TARGETS dmgl-gallery dmgl-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BIND
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/soak/CMakeLists.txt)
+  add_subdirectory(soak)
+endif()
