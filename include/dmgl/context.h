@@ -50,6 +50,17 @@ typedef struct dg_context_desc {
     const char *title;    /**< window title (DG_PLATFORM_WINDOW), default "DMGL"    */
     bool visible;         /**< show the window (DG_PLATFORM_WINDOW)                 */
     bool debug_gl;        /**< check glGetError after each operation (always in Debug builds) */
+    /** Anti-aliasing samples per pixel of the default framebuffer: 0 = the
+     *  default, 4 where the context can; 1 = off; 2..16 (clamped to what the
+     *  driver offers; dg_caps.samples says what was granted). Headless ES 3
+     *  contexts, and the ES 2.0 profile on a 3.x driver, draw into
+     *  multisampled renderbuffers resolved by a blit when read
+     *  (dg_read_pixels, dg_save_framebuffer_png); windows get a multisampled
+     *  window config; headless ES 1.1 a multisampled pbuffer config where
+     *  one really anti-aliases (checked at creation: Mesa's surfaceless
+     *  pbuffers do not). Otherwise the context is made without anti-aliasing
+     *  and says so in the log (dg_caps.samples 1). */
+    int samples;
 } dg_context_desc;
 
 /** What the context can do. Filled once at creation; ES 2.0 profile
@@ -92,6 +103,8 @@ typedef struct dg_caps {
     int max_renderbuffer_size;
     int stencil_bits;                /**< of the default framebuffer                 */
     int depth_bits;
+    int samples;                     /**< samples per pixel of the default framebuffer (1: no AA) */
+    int max_samples;                 /**< most samples a render target may have (1: none)   */
     bool software_rasterizer;        /**< the renderer rasterises on the CPU (Mesa
                                           llvmpipe or softpipe, SwiftShader)         */
 } dg_caps;

@@ -86,6 +86,12 @@ typedef struct dg_render_target_desc {
     dg_filter filter;
     dg_wrap wrap;           /**< default CLAMP for render targets */
     dg_texture *cube;       /**< render into a face of this cube texture instead (see dg_render_target_set_face) */
+    /** Anti-aliasing samples (0 or 1: none). Multisampled renderbuffers
+     *  resolved into the colour texture by a blit when another framebuffer
+     *  is bound or the target is read: ES 3 only, clamped to
+     *  dg_caps.max_samples (1 elsewhere: the target is made without AA);
+     *  not with cube or depth_texture. */
+    int samples;
 } dg_render_target_desc;
 
 typedef struct dg_render_target dg_render_target;
@@ -102,6 +108,8 @@ DG_API dg_texture *dg_render_target_texture(dg_render_target *rt);
  *  written by drawing only: dg_texture_update refuses it. */
 DG_API const dg_texture *dg_render_target_depth_texture(const dg_render_target *rt);
 DG_API void dg_render_target_size(const dg_render_target *rt, int *width, int *height);
+/** Samples per pixel the target draws with (1: no anti-aliasing). */
+DG_API int dg_render_target_samples(const dg_render_target *rt);
 
 /** Read the bound framebuffer's pixels (RGBA8, rows top to bottom). */
 DG_API dg_result dg_read_pixels(dg_context *ctx, int x, int y, int width, int height, dg_image *out);

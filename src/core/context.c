@@ -127,7 +127,7 @@ static EGLDisplay device_display(void) {
 }
 
 /* Create an EGL context of the requested ES major version on dpy. */
-static dg_result egl_create(dg_context *ctx, EGLDisplay dpy, bool pbuffer, int es_major) {
+static dg_result egl_create(dg_context *ctx, EGLDisplay dpy, bool pbuffer, int es_major, int samples) {
     if (!display_acquire(dpy))
         return dgi_fail(DG_ERR_NO_CONTEXT, "eglInitialize failed (%s)", egl_error_name(eglGetError()));
     ctx->display = dpy;
@@ -136,11 +136,13 @@ static dg_result egl_create(dg_context *ctx, EGLDisplay dpy, bool pbuffer, int e
                         EGL_SURFACE_TYPE, pbuffer ? EGL_PBUFFER_BIT : EGL_DONT_CARE,
                         EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
                         EGL_DEPTH_SIZE, pbuffer ? 24 : 0, EGL_STENCIL_SIZE, pbuffer ? 8 : 0,
+                        EGL_SAMPLE_BUFFERS, samples > 1 ? 1 : 0, EGL_SAMPLES, samples > 1 ? samples : 0,
                         EGL_NONE};
     EGLConfig config;
     EGLint n = 0;
     if (!eglChooseConfig(dpy, attribs, &config, 1, &n) || n < 1)
-        return dgi_fail(DG_ERR_NO_CONTEXT, "no EGL config for OpenGL ES %d", es_major);
+        return dgi_fail(DG_ERR_NO_CONTEXT, "no EGL config for OpenGL ES %d%s", es_major,
+                        samples > 1 ? " with multisampling" : "");
     if (!eglBindAPI(EGL_OPENGL_ES_API)) return dgi_fail(DG_ERR_NO_CONTEXT, "eglBindAPI(EGL_OPENGL_ES_API) failed");
     EGLint cattribs[] = {EGL_CONTEXT_CLIENT_VERSION, es_major, EGL_NONE};
     ctx->egl_context = eglCreateContext(dpy, config, EGL_NO_CONTEXT, cattribs);
@@ -342,6 +344,9 @@ static dg_result read_caps(dg_context *ctx) {
 #endif
         glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &c->max_texture_units);
     if (c->fbo) glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &c->max_renderbuffer_size);
+    c->max_samples = 1;
+    if (es3) glGetIntegerv(GL_MAX_SAMPLES, &c->max_samples);
+    if (c->max_samples < 1) c->max_samples = 1;
     if (!es1) {
         GLint range[2] = {0, 0}, precision = 0;
         glGetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &precision);
@@ -374,6 +379,39 @@ static dg_result read_caps(dg_context *ctx) {
 
 /* ---- the headless default framebuffer --------------------------------- */
 
+/* ES 3: the default FBO (bound, its renderbuffers named) gets multisampled
+ * colour and depth-stencil; reads resolve it into a single-sample FBO. */
+static dg_result create_default_fbo_multisampled(dg_context *ctx) {
+    GLint max_samples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples); /* the driver's, also under the ES 2.0 profile */
+    int samples = ctx->samples_wanted < max_samples ? ctx->samples_wanted : max_samples;
+    glBindRenderbuffer(GL_RENDERBUFFER, ctx->default_color_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, ctx->width, ctx->height);
+    GLint granted = 0;
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &granted);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ctx->default_color_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, ctx->default_depth_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, ctx->width, ctx->height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, ctx->default_depth_rb);
+    GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "multisampled default framebuffer incomplete (status 0x%04x)", status);
+    glGenFramebuffers(1, &ctx->default_resolve_fbo);
+    glGenRenderbuffers(1, &ctx->default_resolve_rb);
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx->default_resolve_fbo);
+    glBindRenderbuffer(GL_RENDERBUFFER, ctx->default_resolve_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, ctx->width, ctx->height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ctx->default_resolve_rb);
+    status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx->default_fbo);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "resolve framebuffer incomplete (status 0x%04x)", status);
+    ctx->caps.samples = granted > 1 ? granted : samples;
+    ctx->caps.stencil_bits = 8;
+    ctx->caps.depth_bits = 24;
+    return dgi_gl_check_always(ctx, "create multisampled default framebuffer");
+}
+
 static dg_result create_default_fbo(dg_context *ctx) {
     dgi_fbo_api *f = &ctx->fbo;
     if (!ctx->caps.fbo)
@@ -384,6 +422,16 @@ static dg_result create_default_fbo(dg_context *ctx) {
     ctx->default_color_rb = rb[0];
     ctx->default_depth_rb = rb[1];
     f->bind_framebuffer(GL_FRAMEBUFFER, ctx->default_fbo);
+    ctx->caps.samples = 1;
+    /* The ES 2.0 profile on a 3.x driver multisamples its default FBO with
+     * the driver's ES 3 renderbuffers as well: the default framebuffer
+     * stands in for the multisampled window or pbuffer an ES 2 device would
+     * have, and nothing of ES 3 is offered to the profile's draws. */
+    if (ctx->samples_wanted > 1 && ctx->backend == DG_BACKEND_SHADER && ctx->caps.driver_major >= 3)
+        return create_default_fbo_multisampled(ctx);
+    if (ctx->samples_wanted > 1)
+        dgi_log(DG_LOG_INFO, "headless %s context: no multisampled framebuffer here; no anti-aliasing",
+                dg_profile_name(ctx->profile));
     f->bind_renderbuffer(GL_RENDERBUFFER, rb[0]);
     f->renderbuffer_storage(GL_RENDERBUFFER, ctx->backend == DG_BACKEND_FIXED ? GL_RGBA8_OES : GL_RGBA8, ctx->width, ctx->height);
     f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
@@ -420,6 +468,9 @@ static dg_result finish_setup(dg_context *ctx) {
         ctx->caps.stencil_bits = bits;
         glGetIntegerv(GL_DEPTH_BITS, &bits);
         ctx->caps.depth_bits = bits;
+        bits = 0;
+        glGetIntegerv(GL_SAMPLES, &bits);
+        ctx->caps.samples = bits > 1 ? bits : 1;
         while (glGetError() != GL_NO_ERROR) {
         }
     }
@@ -432,6 +483,33 @@ static dg_result finish_setup(dg_context *ctx) {
     dgi_log(DG_LOG_INFO, "context: %s on %s via %s (%s backend)", ctx->caps.version, ctx->caps.renderer,
             ctx->platform_name, dg_backend_name(ctx->backend));
     return DG_OK;
+}
+
+/* Does the current ES 1.1 context's multisampled surface anti-alias? Mesa
+ * 22's surfaceless pbuffers grant a 4-sample config (GL_SAMPLES 4) whose
+ * pixels read back with no partial coverage: draw a triangle over an 8x8
+ * corner and look for partially covered pixels. */
+static bool fixed_multisample_works(void) {
+#if defined(DMGL_HAVE_FIXED)
+    static const GLfloat tri[] = {-1, -1, 1, -0.8f, -1, 1};
+    GLubyte px[8 * 8 * 4];
+    glViewport(0, 0, 8, 8);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(2, GL_FLOAT, 0, tri);
+    glColor4f(1, 1, 1, 1);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, 8, 8, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    glClear(GL_COLOR_BUFFER_BIT);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    for (int i = 0; i < 8 * 8; ++i)
+        if (px[4 * i] != 0 && px[4 * i] != 255) return true;
+#endif
+    return false;
 }
 
 static dg_result try_platform(dg_context *ctx, dg_platform platform, int es_major) {
@@ -459,7 +537,20 @@ static dg_result try_platform(dg_context *ctx, dg_platform platform, int es_majo
     }
     if (dpy == EGL_NO_DISPLAY) return dgi_fail(DG_ERR_NO_CONTEXT, "no EGL display for platform %s", ctx->platform_name);
     ctx->platform = platform;
-    dg_result r = egl_create(ctx, dpy, pbuffer, es_major);
+    dg_result r = DG_ERR_NO_CONTEXT;
+    /* ES 1.1 cannot multisample an FBO: it anti-aliases through a
+     * multisampled pbuffer config where one really multisamples. (ES 2+
+     * headless contexts multisample their default FBO, create_default_fbo.) */
+    if (ctx->samples_wanted > 1 && es_major == 1) {
+        r = egl_create(ctx, dpy, true, es_major, ctx->samples_wanted);
+        if (r == DG_OK && !fixed_multisample_works()) {
+            r = DG_ERR_UNSUPPORTED;
+            dgi_log(DG_LOG_INFO, "OpenGL ES 1.1 on %s: the multisampled pbuffer does not anti-alias; no anti-aliasing",
+                    ctx->platform_name);
+        }
+        if (r != DG_OK) egl_destroy(ctx);
+    }
+    if (r != DG_OK) r = egl_create(ctx, dpy, pbuffer, es_major, 1);
     if (r != DG_OK) egl_destroy(ctx);
     return r;
 }
@@ -479,6 +570,10 @@ static void context_free(dg_context *ctx) {
             GLuint rb[2] = {ctx->default_color_rb, ctx->default_depth_rb};
             ctx->fbo.delete_framebuffers(1, &ctx->default_fbo);
             ctx->fbo.delete_renderbuffers(2, rb);
+        }
+        if (ctx->default_resolve_fbo) {
+            glDeleteFramebuffers(1, &ctx->default_resolve_fbo);
+            glDeleteRenderbuffers(1, &ctx->default_resolve_rb);
         }
     }
     for (int i = 0; i < DGI_SLOT_COUNT; ++i) {
@@ -541,6 +636,10 @@ dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
                         desc.width, desc.height);
     if ((unsigned)desc.profile > DG_PROFILE_ES3 || (unsigned)desc.platform > DG_PLATFORM_WINDOW)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create: unknown profile or platform");
+    if (desc.samples < 0 || desc.samples > 16)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create: samples %d out of range 0..16 (0 = default 4, 1 = off)",
+                        desc.samples);
+    if (desc.samples == 0) desc.samples = 4;
 
     dg_context *ctx = calloc(1, sizeof *ctx);
     if (ctx) ctx->refs = 1; /* the application's */
@@ -548,6 +647,7 @@ dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
     ctx->profile = desc.profile;
     ctx->width = desc.width;
     ctx->height = desc.height;
+    ctx->samples_wanted = desc.samples;
     ctx->display = EGL_NO_DISPLAY;
     ctx->egl_context = EGL_NO_CONTEXT;
     ctx->surface = EGL_NO_SURFACE;
@@ -720,7 +820,42 @@ void dg_context_size(const dg_context *ctx, int *w, int *h) {
     if (h) *h = ctx ? ctx->height : 0;
 }
 
+void dgi_resolve_bound(dg_context *ctx) {
+    if (!ctx->bound_fbo || !ctx->bound_resolve_fbo) return;
+    bool scissor = glIsEnabled(GL_SCISSOR_TEST); /* blits are scissored */
+    if (scissor) glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ctx->bound_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, ctx->bound_resolve_fbo);
+    int w = ctx->bound_resolve_size[0], h = ctx->bound_resolve_size[1];
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx->bound_fbo);
+    if (scissor) glEnable(GL_SCISSOR_TEST);
+}
+
+bool dgi_read_begin(dg_context *ctx) {
+    GLuint src = ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo;
+    GLuint dst = ctx->bound_fbo ? ctx->bound_resolve_fbo : ctx->default_resolve_fbo;
+    if (!src || !dst) return false;
+    int w = ctx->bound_fbo ? ctx->bound_resolve_size[0] : ctx->width;
+    int h = ctx->bound_fbo ? ctx->bound_resolve_size[1] : ctx->height;
+    bool scissor = glIsEnabled(GL_SCISSOR_TEST);
+    if (scissor) glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, src);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, dst);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, dst);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, src);
+    if (scissor) glEnable(GL_SCISSOR_TEST);
+    return true;
+}
+
+void dgi_read_end(dg_context *ctx) {
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo);
+}
+
 void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
+    if (fbo != ctx->bound_fbo) dgi_resolve_bound(ctx);
+    ctx->bound_resolve_fbo = 0;
     GLuint target = fbo ? fbo : ctx->default_fbo;
     if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
     ctx->bound_fbo = fbo;
@@ -765,9 +900,14 @@ void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s) {
     s->fbo = ctx->bound_fbo;
     memcpy(s->viewport, ctx->viewport, sizeof s->viewport);
     s->format = ctx->bound_format;
+    s->resolve_fbo = ctx->bound_resolve_fbo;
+    memcpy(s->resolve_size, ctx->bound_resolve_size, sizeof s->resolve_size);
 }
 
 void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s) {
+    if (ctx->bound_fbo != s->fbo) dgi_resolve_bound(ctx);
+    ctx->bound_resolve_fbo = s->resolve_fbo;
+    memcpy(ctx->bound_resolve_size, s->resolve_size, sizeof s->resolve_size);
     GLuint target = s->fbo ? s->fbo : ctx->default_fbo;
     if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
     ctx->bound_fbo = s->fbo;

@@ -72,7 +72,17 @@ struct dg_context {
     int width, height;
     /* Headless contexts draw into this FBO as their default framebuffer. */
     GLuint default_fbo, default_color_rb, default_depth_rb;
+    /* Anti-aliasing: samples asked for (dg_context_desc.samples, 0 made 4);
+     * a multisampled headless default framebuffer (ES 3) is resolved into
+     * this single-sample one before it is read. */
+    int samples_wanted;
+    GLuint default_resolve_fbo, default_resolve_rb;
     GLuint bound_fbo;
+    /* The bound multisampled render target's resolve framebuffer and size
+     * (0 when the bound target is single-sampled): blitted into when
+     * another framebuffer is bound and before reads. */
+    GLuint bound_resolve_fbo;
+    int bound_resolve_size[2];
     int bound_format; /* dg_format of the bound target's colour (RGBA8 for the default) */
     int viewport[4];
 
@@ -145,9 +155,19 @@ typedef struct dgi_fb_state {
     GLuint fbo;
     int viewport[4];
     int format;
+    GLuint resolve_fbo;
+    int resolve_size[2];
 } dgi_fb_state;
 void dgi_fb_save(const dg_context *ctx, dgi_fb_state *s);
 void dgi_fb_restore(dg_context *ctx, const dgi_fb_state *s);
+/* Multisampled framebuffers (ES 3): blit the bound render target into its
+ * resolve framebuffer now (no-op when it is single-sampled). */
+void dgi_resolve_bound(dg_context *ctx);
+/* Before reading the bound framebuffer: resolve it if it is multisampled
+ * and bind the resolved one for reading; returns true when it did (the
+ * caller then calls dgi_read_end to rebind the drawn framebuffer). */
+bool dgi_read_begin(dg_context *ctx);
+void dgi_read_end(dg_context *ctx);
 /* Is the extension in the context's extension string? */
 bool dgi_has_extension(const char *extensions, const char *name);
 static inline bool dgi_is_fixed(const dg_context *ctx) { return ctx->backend == DG_BACKEND_FIXED; }

@@ -406,6 +406,40 @@ static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc
     return DG_OK;
 }
 
+/* ES 3 anti-aliased target: the complete single-sample FBO (colour texture)
+ * becomes the resolve FBO; draws go to multisampled colour and depth
+ * renderbuffers (the depth renderbuffer moves there). */
+static dg_result make_multisampled(dg_context *ctx, dg_render_target *rt, int samples) {
+    static const GLenum sized[] = {GL_RGBA8, GL_RGB8, GL_R8, GL_RGBA16F, GL_RGBA32F};
+    rt->resolve_fbo = rt->fbo;
+    rt->fbo = 0;
+    glBindFramebuffer(GL_FRAMEBUFFER, rt->resolve_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, 0);
+    glGenRenderbuffers(1, &rt->msaa_color_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rt->msaa_color_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, sized[rt->color->format], rt->width, rt->height);
+    GLint granted = 0;
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &granted);
+    glGenFramebuffers(1, &rt->fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, rt->fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rt->msaa_color_rb);
+    if (rt->depth_rb) {
+        glBindRenderbuffer(GL_RENDERBUFFER, rt->depth_rb);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, rt->has_stencil ? GL_DEPTH24_STENCIL8 : GL_DEPTH_COMPONENT24,
+                                         rt->width, rt->height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rt->depth_rb);
+        if (rt->has_stencil) glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rt->depth_rb);
+    }
+    GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    dg_result r = dgi_gl_check_always(ctx, "dg_render_target_create (multisampled)");
+    if (r == DG_OK && status != GL_FRAMEBUFFER_COMPLETE)
+        r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: %d-sample framebuffer incomplete (status 0x%04x) for format %d",
+                     samples, status, (int)rt->color->format);
+    rt->samples = granted > 1 ? granted : samples;
+    return r;
+}
+
 dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
     DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
     *out = NULL;
@@ -448,6 +482,12 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     if (d.stencil && !caps->fbo_packed_depth_stencil && !caps->fbo_separate_depth_stencil)
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "dg_render_target_create: stencil needs packed depth-stencil (GL_OES_packed_depth_stencil) on this context");
+    if (d.samples < 0 || d.samples > 64)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples %d out of range 0..64", d.samples);
+    if (d.samples > 1 && (d.cube || d.depth_texture))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples > 1 with a cube or depth_texture target");
+    /* Multisampled renderbuffers are ES 3 (max_samples is 1 elsewhere). */
+    int samples = d.samples > caps->max_samples ? caps->max_samples : d.samples;
 
     dg_render_target *rt = calloc(1, sizeof *rt);
     if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
@@ -519,6 +559,8 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     if (r == DG_OK && status != GL_FRAMEBUFFER_COMPLETE)
         r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: framebuffer incomplete (status 0x%04x) for %dx%d format %d",
                      status, d.width, d.height, (int)d.color_format);
+    rt->samples = 1;
+    if (r == DG_OK && samples > 1) r = make_multisampled(ctx, rt, samples);
     dgi_fb_restore(ctx, &saved); /* the caller's binding and viewport, origin included */
     if (r != DG_OK) {
         dg_render_target_destroy(rt);
@@ -533,7 +575,10 @@ void dg_render_target_destroy(dg_render_target *rt) {
     dg_context *ctx = rt->ctx;
     dgi_ensure_current(ctx);
     if (ctx->bound_fbo == rt->fbo && rt->fbo) dgi_bind_framebuffer(ctx, 0, ctx->width, ctx->height);
+    if (ctx->bound_fbo == rt->fbo && rt->fbo) ctx->bound_resolve_fbo = 0; /* nothing left to resolve into */
     if (rt->fbo) ctx->fbo.delete_framebuffers(1, &rt->fbo);
+    if (rt->resolve_fbo) ctx->fbo.delete_framebuffers(1, &rt->resolve_fbo);
+    if (rt->msaa_color_rb) ctx->fbo.delete_renderbuffers(1, &rt->msaa_color_rb);
     if (rt->depth_rb) ctx->fbo.delete_renderbuffers(1, &rt->depth_rb);
     if (rt->stencil_rb) ctx->fbo.delete_renderbuffers(1, &rt->stencil_rb);
     dg_texture_destroy(rt->color);
@@ -548,6 +593,9 @@ dg_result dg_render_target_bind(dg_render_target *rt) {
     dgi_ensure_current(rt->ctx);
     dgi_bind_framebuffer(rt->ctx, rt->fbo, rt->width, rt->height);
     rt->ctx->bound_format = rt->color ? (int)rt->color->format : (int)rt->cube->format;
+    rt->ctx->bound_resolve_fbo = rt->resolve_fbo;
+    rt->ctx->bound_resolve_size[0] = rt->width;
+    rt->ctx->bound_resolve_size[1] = rt->height;
     return dgi_gl_check(rt->ctx, "dg_render_target_bind");
 }
 
@@ -564,7 +612,11 @@ dg_result dg_render_target_set_face(dg_render_target *rt, dg_cube_face face) {
     return dgi_gl_check(rt->ctx, "dg_render_target_set_face");
 }
 
-dg_texture *dg_render_target_texture(dg_render_target *rt) { return rt ? rt->color : NULL; }
+dg_texture *dg_render_target_texture(dg_render_target *rt) {
+    if (rt && rt->resolve_fbo && rt->ctx->bound_fbo == rt->fbo) dgi_resolve_bound(rt->ctx); /* the texture as drawn so far */
+    return rt ? rt->color : NULL;
+}
+int dg_render_target_samples(const dg_render_target *rt) { return rt ? rt->samples : 0; }
 const dg_texture *dg_render_target_depth_texture(const dg_render_target *rt) { return rt ? rt->depth_tex : NULL; }
 
 void dg_render_target_size(const dg_render_target *rt, int *w, int *h) {
@@ -596,7 +648,9 @@ dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels: out of memory");
     }
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    bool resolved = dgi_read_begin(ctx); /* multisampled: read the resolved image */
     glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
+    if (resolved) dgi_read_end(ctx);
     for (int row = 0; row < h; ++row) memcpy(out->pixels + (size_t)row * w * 4, tmp + (size_t)(h - 1 - row) * w * 4, (size_t)w * 4);
     free(tmp);
     r = dgi_gl_check_always(ctx, "dg_read_pixels");
@@ -604,14 +658,25 @@ dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *
     return r;
 }
 
+static dg_result read_pixels_float(dg_context *ctx, int x, int y, int w, int h, float *out);
+
 dg_result dg_read_pixels_float(dg_context *ctx, int x, int y, int w, int h, float *out) {
     DGI_CHECK_CTX(ctx, "dg_read_pixels_float");
     DGI_CHECK_ARG(out, "dg_read_pixels_float", "out is NULL");
     dgi_ensure_current(ctx);
     dg_result r = check_rect(ctx, "dg_read_pixels_float", x, y, w, h);
     if (r != DG_OK) return r;
-    size_t n = (size_t)w * h * 4;
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (dgi_read_begin(ctx)) {
+        dg_result rr = read_pixels_float(ctx, x, y, w, h, out);
+        dgi_read_end(ctx);
+        return rr;
+    }
+    return read_pixels_float(ctx, x, y, w, h, out);
+}
+
+static dg_result read_pixels_float(dg_context *ctx, int x, int y, int w, int h, float *out) {
+    size_t n = (size_t)w * h * 4;
     bool is_float = ctx->bound_fbo && (ctx->bound_format == DG_FORMAT_RGBA32F || ctx->bound_format == DG_FORMAT_RGBA16F);
     if (is_float) {
         if (ctx->caps.es3) {

@@ -27,6 +27,10 @@ struct dg_render_target {
     dg_texture *depth_tex; /* owned, with desc.depth_texture */
     int width, height;
     bool has_stencil;
+    /* Multisampled (samples > 1, ES 3): fbo draws into these renderbuffers
+     * and is resolved into resolve_fbo, which holds the colour texture. */
+    int samples;
+    GLuint msaa_color_rb, resolve_fbo;
 };
 
 /* GL upload formats of a dg_format on ctx (see texture.c). */

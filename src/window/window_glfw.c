@@ -17,8 +17,13 @@ dg_result dgi_window_create(dg_context *ctx, const dg_context_desc *desc, int es
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, es_major == 1 ? 1 : 0);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
     glfwWindowHint(GLFW_STENCIL_BITS, 8);
+    glfwWindowHint(GLFW_SAMPLES, ctx->samples_wanted > 1 ? ctx->samples_wanted : 0); /* multisampled window config */
     glfwWindowHint(GLFW_VISIBLE, desc->visible ? GLFW_TRUE : GLFW_FALSE);
     GLFWwindow *w = glfwCreateWindow(desc->width, desc->height, desc->title ? desc->title : "DMGL", NULL, NULL);
+    if (!w && ctx->samples_wanted > 1) { /* no multisampled config: without anti-aliasing */
+        glfwWindowHint(GLFW_SAMPLES, 0);
+        w = glfwCreateWindow(desc->width, desc->height, desc->title ? desc->title : "DMGL", NULL, NULL);
+    }
     if (!w) {
         if (--g_glfw_users == 0) glfwTerminate();
         return dgi_fail(DG_ERR_NO_CONTEXT, "glfwCreateWindow failed for OpenGL ES %d", es_major);

@@ -74,13 +74,16 @@ dg_profile dgt_profile(void) {
     return p;
 }
 
-dg_context *dgt_context(int w, int h) {
+dg_context *dgt_context(int w, int h) { return dgt_context_samples(w, h, 1); }
+
+dg_context *dgt_context_samples(int w, int h, int samples) {
     dg_context_desc d;
     memset(&d, 0, sizeof d);
     d.profile = dgt_profile();
     d.width = w;
     d.height = h;
     d.debug_gl = true;
+    d.samples = samples;
     dg_context *ctx = NULL;
     dg_result r = dg_context_create(&d, &ctx);
     DGT_CHECK_MSG(r == DG_OK, "no %s context: %s", dg_profile_name(d.profile), dg_last_error());

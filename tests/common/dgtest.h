@@ -71,6 +71,10 @@ const char *dgt_reference_path(const char *relative);
 /* A headless context of the profile named by --profile (default es3) with a
  * w x h default framebuffer. Fails the test (and returns NULL) if none. */
 dg_context *dgt_context(int width, int height);
+/* The same with `samples` anti-aliasing samples (dg_context_desc.samples).
+ * dgt_context asks for 1: tests compare exact pixels, so the library's
+ * default of 4 is never used by a test unless it asks for it here. */
+dg_context *dgt_context_samples(int width, int height, int samples);
 dg_profile dgt_profile(void);
 /* Read the whole bound framebuffer. */
 dg_image dgt_read(dg_context *ctx);

@@ -19,6 +19,7 @@ static dg_image render(dg_profile profile) {
     cd.profile = profile;
     cd.width = W;
     cd.height = H;
+    cd.samples = 1; /* exact pixels across backends: no anti-aliasing */
     dg_context *ctx = NULL;
     DGT_CHECK_OK(dg_context_create(&cd, &ctx));
     if (!ctx) return img;
