@@ -352,6 +352,8 @@ const dgi_glc_info dgi_glc_functions[DGI_GLC_F_COUNT] = {
     {"glGenerateMipmapOES", DG_GL_CALL_UPLOAD},
     {"glRenderbufferStorageOES", DG_GL_CALL_OTHER},
     {"glTexGeniOES", DG_GL_CALL_STATE},
+    {"glGetGraphicsResetStatusEXT", DG_GL_CALL_QUERY},
+    {"glGetGraphicsResetStatusKHR", DG_GL_CALL_QUERY},
 };
 
 void dgi_glc_glActiveTexture(GLenum texture) {
@@ -2145,6 +2147,18 @@ void dgi_glc_glTexGeniOES(GLenum coord, GLenum pname, GLint param) {
     real_glTexGeniOES(coord, pname, param);
 }
 #endif
+#if defined(DMGL_HAVE_FIXED)
+static GLenum(GL_APIENTRY *real_glGetGraphicsResetStatusEXT)(void);
+GLenum dgi_glc_glGetGraphicsResetStatusEXT(void) {
+    if (dgi_glc_on) dgi_glc_tick(DGI_GLC_F_glGetGraphicsResetStatusEXT, DGI_GLC_NEEDED);
+    return real_glGetGraphicsResetStatusEXT();
+}
+#endif
+static GLenum(GL_APIENTRY *real_glGetGraphicsResetStatusKHR)(void);
+GLenum dgi_glc_glGetGraphicsResetStatusKHR(void) {
+    if (dgi_glc_on) dgi_glc_tick(DGI_GLC_F_glGetGraphicsResetStatusKHR, DGI_GLC_NEEDED);
+    return real_glGetGraphicsResetStatusKHR();
+}
 
 dgi_glc_proc dgi_glc_ext_wrapper(const char *name, dgi_glc_proc real) {
     (void)name;
@@ -2233,6 +2247,18 @@ dgi_glc_proc dgi_glc_ext_wrapper(const char *name, dgi_glc_proc real) {
         return (dgi_glc_proc)dgi_glc_glTexGeniOES;
     }
 #endif
+#if defined(DMGL_HAVE_FIXED)
+    if (!strcmp(name, "glGetGraphicsResetStatusEXT")) {
+        if (!real) return NULL;
+        real_glGetGraphicsResetStatusEXT = (GLenum(GL_APIENTRY *)(void))real;
+        return (dgi_glc_proc)dgi_glc_glGetGraphicsResetStatusEXT;
+    }
+#endif
+    if (!strcmp(name, "glGetGraphicsResetStatusKHR")) {
+        if (!real) return NULL;
+        real_glGetGraphicsResetStatusKHR = (GLenum(GL_APIENTRY *)(void))real;
+        return (dgi_glc_proc)dgi_glc_glGetGraphicsResetStatusKHR;
+    }
     return NULL;
 }
 

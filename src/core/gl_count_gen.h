@@ -348,6 +348,8 @@ enum dgi_glc_function {
     DGI_GLC_F_glGenerateMipmapOES,
     DGI_GLC_F_glRenderbufferStorageOES,
     DGI_GLC_F_glTexGeniOES,
+    DGI_GLC_F_glGetGraphicsResetStatusEXT,
+    DGI_GLC_F_glGetGraphicsResetStatusKHR,
     DGI_GLC_F_COUNT
 };
 

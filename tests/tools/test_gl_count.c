@@ -65,28 +65,39 @@ int main(int argc, char **argv) {
                   "empty frame: %d calls (expected 1: glFinish)", s.calls);
 
     /* dg_clear: glClearColor, glClearDepthf, glClearStencil, glDepthMask,
-     * glColorMask, glStencilMask (6 state) + glClear (draw); twice with the
-     * same values, the second's 6 state calls are redundant. */
+     * glColorMask, glStencilMask (6 state) + glClear (draw), and where the
+     * context has GL_EXT/KHR_robustness one glGetGraphicsResetStatus (query)
+     * per clear. A first clear in black outside the counted frame (it also
+     * looks the extension up, glGetString, once) leaves all but the colour
+     * set: the first counted clear has 5 redundant state calls, the second,
+     * the same again, 6. */
+    dg_clear(ctx, 0.0f, 0.0f, 0.0f, 1.0f);
+    dg_context_finish_frame(ctx);
     dg_clear(ctx, 0.1f, 0.2f, 0.3f, 1.0f);
     dg_clear(ctx, 0.1f, 0.2f, 0.3f, 1.0f);
     dg_context_finish_frame(ctx);
     s = frame_stats(ctx);
-    DGT_CHECK_MSG(s.calls == 15, "two dg_clear + glFinish: %d calls (expected 15)", s.calls);
-    DGT_CHECK_MSG(s.by_kind[DG_GL_CALL_STATE] == 12 && s.by_kind[DG_GL_CALL_DRAW] == 2, "state %d draw %d (12, 2)",
-                  s.by_kind[DG_GL_CALL_STATE], s.by_kind[DG_GL_CALL_DRAW]);
+    int resets = (int)(fn_calls(ctx, "glGetGraphicsResetStatusEXT", NULL) + fn_calls(ctx, "glGetGraphicsResetStatusKHR", NULL));
+    printf("robustness reset checks per dg_clear: %d\n", resets / 2);
+    DGT_CHECK_MSG(resets == 0 || resets == 2, "%d reset-status queries for two clears (0 or 2)", resets);
+    DGT_CHECK_MSG(s.calls == 15 + resets, "two dg_clear + glFinish: %d calls (expected 15 + %d)", s.calls, resets);
+    DGT_CHECK_MSG(s.by_kind[DG_GL_CALL_STATE] == 12 && s.by_kind[DG_GL_CALL_DRAW] == 2 &&
+                      s.by_kind[DG_GL_CALL_QUERY] == resets,
+                  "state %d draw %d query %d (12, 2, %d)", s.by_kind[DG_GL_CALL_STATE], s.by_kind[DG_GL_CALL_DRAW],
+                  s.by_kind[DG_GL_CALL_QUERY], resets);
     unsigned red = 0;
     DGT_CHECK(fn_calls(ctx, "glClearColor", &red) == 2);
-    DGT_CHECK_MSG(s.redundant == 6 && s.redundant_by_kind[DG_GL_CALL_STATE] == 6 && red == 1,
-                  "redundant %d (expected 6: the second clear's state)", s.redundant);
+    DGT_CHECK_MSG(s.redundant == 11 && s.redundant_by_kind[DG_GL_CALL_STATE] == 11 && red == 1,
+                  "redundant %d (expected 11: 5 + 6)", s.redundant);
     /* a different colour is not redundant: the second clear's glClearColor counts as needed */
     dg_clear(ctx, 0.1f, 0.2f, 0.3f, 1.0f);
     dg_clear(ctx, 0.9f, 0.2f, 0.3f, 1.0f);
     dg_context_finish_frame(ctx);
     s = frame_stats(ctx);
     fn_calls(ctx, "glClearColor", &red);
-    DGT_CHECK_MSG(s.calls == 15 && s.redundant == 11 && red == 1,
-                  "clear, new colour: %d calls %d redundant (15, 11: only the colour changed once)", s.calls,
-                  s.redundant);
+    DGT_CHECK_MSG(s.calls == 15 + resets && s.redundant == 11 && red == 1,
+                  "clear, new colour: %d calls %d redundant (15 + %d, 11: only the colour changed once)", s.calls,
+                  s.redundant, resets);
 
     /* one dg_draw of a quad (default material, no light, no effects) */
     dg_mesh_data quad;
