@@ -127,11 +127,35 @@ static dg_context *context_for(int es2) {
     return g_ctx[es2];
 }
 
+enum { F2_W = 12, F2_H = 10, F2_CELLS = F2_W * F2_H }; /* the fluid2d grid */
+
 static dg_mesh_data g_cube; /* the injected obstacle */
+
+/* Classes of input issue 13 lists as open (the API is to validate them or
+ * the engines to agree on them), kept out of the default run so that it
+ * looks for what is not known yet; FUZZ_FLUID_OPEN=1 lets them in:
+ *   - fluid2d inject_mesh with a vertex at or behind the eye plane (w <= 0:
+ *     the CPU rasteriser drops the triangle, GL clips it), beyond a guard
+ *     band of 64 NDC units or moving faster than 1e6 cells/s (CPU and GPU
+ *     rasterise such triangles differently). */
+static bool g_open_classes;
+
+static bool f2_mesh_in_known_domain(const dg_mat4 *prev, const dg_mat4 *cur, float dt) {
+    if (g_open_classes) return true;
+    for (uint32_t i = 0; i < g_cube.vertex_count; ++i) {
+        const float *p = g_cube.vertices[i].position;
+        dg_vec4 a = dg_mat4_mul_vec4(*prev, dg_v4(p[0], p[1], p[2], 1)), b = dg_mat4_mul_vec4(*cur, dg_v4(p[0], p[1], p[2], 1));
+        if (!(a.w > 1e-3f && b.w > 1e-3f)) return false;
+        float ax = a.x / a.w, ay = a.y / a.w, bx = b.x / b.w, by = b.y / b.w;
+        if (!(fabsf(ax) <= 64 && fabsf(ay) <= 64 && fabsf(bx) <= 64 && fabsf(by) <= 64)) return false;
+        float speed = fmaxf(fabsf(bx - ax) * F2_W, fabsf(by - ay) * F2_H) / dt;
+        if (!(speed <= 1e6f)) return false;
+    }
+    return true;
+}
 
 /* ---- fluid2d ------------------------------------------------------------ */
 
-enum { F2_W = 12, F2_H = 10, F2_CELLS = F2_W * F2_H };
 
 static const struct {
     int es2;
@@ -257,6 +281,7 @@ static void run_fluid2d(reader *r, int path) {
             dg_mat4 cur = dg_mat4_mul(dg_mat4_translate(t1), dg_mat4_scale(dg_v3(s, s, 0.5f)));
             cur.m[11] = rd_float(r) * 0.01f; /* w gains z: perspective */
             float dt = rd_float(r);
+            if (!f2_mesh_in_known_domain(&prev, &cur, dt)) break;
             check_same_result(name, "inject_mesh", dg_fluid2d_inject_mesh(cpu, &g_cube, prev, cur, dt),
                               dg_fluid2d_inject_mesh(gpu, &g_cube, prev, cur, dt));
             break;
@@ -444,6 +469,8 @@ static void run_fluid3d(reader *r, int path) {
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
     (void)argc, (void)argv;
     fuzz_quiet_log(); /* refusals are expected */
+    const char *open = getenv("FUZZ_FLUID_OPEN");
+    g_open_classes = open && open[0] == '1';
     FUZZ_CHECK(dg_mesh_data_cube(1.0f, &g_cube) == DG_OK, "cube: %s", dg_last_error());
     return 0;
 }

@@ -37,7 +37,7 @@ for t in $targets; do
   case "$t" in
     # Mesa keeps allocations past each input (shader caches, llvmpipe's
     # JIT), which libFuzzer's per-input leak check would report
-    fluid_api) args+=(-max_len=256 -detect_leaks=0) ;;
+    fluid_api) args+=(-max_len=256 -detect_leaks=0 -timeout=600) ;;  # llvmpipe compiles a new shader variant in seconds, minutes on a loaded machine
     image|assimp) args+=(-max_len=16384) ;;
     *) args+=(-max_len=4096) ;;
   esac
