@@ -73,6 +73,14 @@ static void project_divergent(int n, dg_fluid2d_pressure solver, int iterations,
     test_divergence(f, rms0, &m0);
     DGT_CHECK_OK(dg_fluid2d_step(f, 1e-5f)); /* advection leaves the field, the projection acts */
     test_divergence(f, rms, max_abs);
+    /* closed walls: zero normal velocity on the right and top wall faces
+     * (the stored faces there), exactly */
+    float *uv = f2_read(f, DG_FLUID2D_VELOCITY_FACES);
+    double wall = 0;
+    for (int k = 0; k < n; ++k)
+        wall = fmax(wall, fmax(fabs(uv[2 * ((size_t)k * n + n - 1)]), fabs(uv[2 * ((size_t)(n - 1) * n + k) + 1])));
+    free(uv);
+    DGT_CHECK_MSG(wall == 0.0, "%s: closed walls carry normal velocity %g", g_e.name, wall);
     dg_fluid2d_divergence lib;
     DGT_CHECK_OK(dg_fluid2d_measure_divergence(f, &lib));
     /* the library's own measure agrees with this one (float: measured
