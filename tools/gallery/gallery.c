@@ -160,14 +160,25 @@ static shot_stats diff_stats(const dg_image *a, const dg_image *b) {
 
 static bool have_ffmpeg(void) { return system("ffmpeg -version >/dev/null 2>&1") == 0; }
 
-/* MP4 (H.264, yuv420p needs even sizes) from the numbered frame PNGs. */
-static bool encode_video(const char *frames_pattern, const char *mp4) {
-    char cmd[12000];
+/* MP4 (H.264; yuv420p needs even sizes) from the frames, handed to ffmpeg
+ * as raw RGBA through a pipe (encoding each frame as a PNG first doubled
+ * the time of an animated scene). */
+static bool encode_video(const dg_image *frames, int count, const char *mp4) {
+    if (count < 1) return false;
+    char cmd[8192];
     snprintf(cmd, sizeof cmd,
-             "ffmpeg -y -loglevel error -framerate 30 -i '%s' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' "
-             "-c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart '%s' </dev/null",
-             frames_pattern, mp4);
-    return system(cmd) == 0;
+             "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgba -s %dx%d -framerate 30 -i - "
+             "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p "
+             "-movflags +faststart '%s'",
+             frames[0].width, frames[0].height, mp4);
+    FILE *pipe = popen(cmd, "w");
+    if (!pipe) return false;
+    bool ok = true;
+    for (int i = 0; i < count && ok; ++i) {
+        size_t n = (size_t)frames[i].width * (size_t)frames[i].height * 4;
+        ok = frames[i].channels == 4 && fwrite(frames[i].pixels, 1, n, pipe) == n;
+    }
+    return pclose(pipe) == 0 && ok;
 }
 
 /* One frame of the scene with its effect off (DGS_ARG_BASELINE), at the
@@ -248,9 +259,6 @@ static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, co
     int nsaved = 0;
     dg_image still_img; /* kept for the comparison with the frame without the effect */
     memset(&still_img, 0, sizeof still_img);
-    char frames_dir[4096];
-    snprintf(frames_dir, sizeof frames_dir, "%s/frames/%s.%s", o->out, s->name, pname);
-    if (!still && o->video && dgs_mkdirs(frames_dir) != 0) frames_dir[0] = 0;
     for (int f = 0; f < p.frame_count && r == DG_OK; ++f) {
         p.frame = f;
         p.time = still ? 0.0f : f * p.dt;
@@ -264,10 +272,6 @@ static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, co
         dg_context_bind_default(ctx);
         if (!want || dg_read_pixels(ctx, 0, 0, w, h, &img) != DG_OK) continue;
         char path[4096];
-        if (!still && o->video && frames_dir[0]) {
-            snprintf(path, sizeof path, "%s/f%03d.png", frames_dir, f);
-            dg_image_save_png(&img, path);
-        }
         if (f == still_frame) {
             snprintf(path, sizeof path, "%s/%s.%s.png", o->out, s->name, pname);
             if (dg_image_save_png(&img, path) == DG_OK) snprintf(res->still, sizeof res->still, "%s.%s.png", s->name, pname);
@@ -289,11 +293,10 @@ static void run_scene(dg_context *ctx, const dgs_scene *s, const char *pname, co
         snprintf(path, sizeof path, "%s/%s.%s.apng", o->out, s->name, pname);
         if (dgs_write_apng(path, saved, nsaved, (int)(p.dt * 1000 + 0.5f)) == DG_OK)
             snprintf(res->anim, sizeof res->anim, "%s.%s.apng", s->name, pname);
-        if (o->video && frames_dir[0]) {
-            char pattern[4200], mp4[4096];
-            snprintf(pattern, sizeof pattern, "%s/f%%03d.png", frames_dir);
+        if (o->video) {
+            char mp4[4096];
             snprintf(mp4, sizeof mp4, "%s/%s.%s.mp4", o->out, s->name, pname);
-            if (encode_video(pattern, mp4)) snprintf(res->video, sizeof res->video, "%s.%s.mp4", s->name, pname);
+            if (encode_video(saved, nsaved, mp4)) snprintf(res->video, sizeof res->video, "%s.%s.mp4", s->name, pname);
             else fprintf(stderr, "          ffmpeg could not encode %s\n", mp4);
         }
     }
@@ -621,11 +624,6 @@ int main(int argc, char **argv) {
             }
         }
         dg_context_destroy(ctx);
-    }
-    if (o.video) { /* the MP4s are made: the frame PNGs were only their input */
-        char cmd[4200];
-        snprintf(cmd, sizeof cmd, "rm -rf '%s/frames'", o.out);
-        if (system(cmd) != 0) fprintf(stderr, "dmgl-gallery: could not remove %s/frames\n", o.out);
     }
     write_index(o.out, res, nres, plist, np, renderer, version, scenes, nscenes, o.width, o.height);
     write_stats(o.out, res, nres, plist, o.width, o.height);
