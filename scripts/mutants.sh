@@ -130,8 +130,14 @@ elif cmd == "apply":
     open(path, "w", encoding="utf-8").write(s.replace(m["find"], m["replace"]))
 PY
 
+# a copy of the list: editing it while a run goes on changes nothing
+SOURCE_LIST="$LIST"
+if [ "$CHECK" = 0 ]; then
+    cp "$LIST" "$WORK/list.txt" || exit 1
+    LIST="$WORK/list.txt"
+fi
 COUNT=$(python3 "$HELPER" count "$LIST") || exit 1
-echo "mutants.sh: $COUNT mutants in $LIST, tree $TREE ($([ $HEAD = 1 ] && echo HEAD || echo working tree))"
+echo "mutants.sh: $COUNT mutants in $SOURCE_LIST, tree $TREE ($([ $HEAD = 1 ] && echo HEAD || echo working tree))"
 
 # 2. Locate every mutant first: a stale list fails before any build.
 list_errors=0
@@ -203,7 +209,7 @@ for ((i = 0; i < COUNT; i++)); do
         result="SURVIVED"
         survived=$((survived + 1))
     else
-        failed=$(grep -E "^\s*[0-9]+ - " "$LOG/test-$((i + 1)).txt" | sed 's/^ *[0-9]* - //; s/ (.*//' | tr '\n' ' ')
+        failed=$(grep -E "^\s*[0-9]+ - " "$LOG/test-$((i + 1)).txt" | sed 's/^[[:space:]]*[0-9]* - //; s/ (.*//' | tr '\n' ' ')
         result="caught by $failed"
         caught=$((caught + 1))
     fi
