@@ -243,8 +243,10 @@ dg_result dg_mesh_data_compute_tangents(dg_mesh_data *d) {
     }
     for (size_t i = 0; i < n; ++i) {
         dg_vertex *v = &d->vertices[i];
-        dg_vec3 nn = dg_v3(v->normal[0], v->normal[1], v->normal[2]);
-        /* directions only: brought to unit scale before they meet floats */
+        /* directions only: brought to unit scale before they meet floats
+         * (a file's normal of 1e30 made Gram-Schmidt inf - inf = NaN) */
+        double nd[3] = {v->normal[0], v->normal[1], v->normal[2]};
+        dg_vec3 nn = unit_dir(nd);
         dg_vec3 t = unit_dir(tan + i * 6), b = unit_dir(tan + i * 6 + 3);
         /* Gram-Schmidt against the normal */
         t = dg_vec3_sub(t, dg_vec3_scale(nn, dg_vec3_dot(nn, t)));
