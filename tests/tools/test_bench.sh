@@ -1,21 +1,27 @@
 #!/usr/bin/env bash
 # dmgl-bench runs every suite (quick, one effects scene) and writes what it
-# promises: the CSV rows suite,case,backend,metric,value,unit with finite
-# values, the classic fluid2d table, the per-pass table and the plots.
+# promises: the CSV rows suite,case,backend,metric,value,unit,threads,
+# storage,grid with finite values, the classic fluid2d table, the per-pass
+# table, the plots and the GL calls per frame of the effects scene; then a
+# second run with --case keeps only that case's rows in every suite, and
+# --compare prints each metric's ratio to the first run.
 # A smoke run: it checks that the numbers exist, never what they are.
 set -euo pipefail
 bench="$1"; out="$2"
 rm -rf "$out"; mkdir -p "$out"
-"$bench" --quick --suite effects --case fog_suzanne --suite fluid2d --suite volume \
-  --out "$out" --csv "$out/results.csv" > "$out/stdout.md" 2> "$out/stderr.log" ||
-  { echo "dmgl-bench failed:"; tail -20 "$out/stderr.log"; exit 1; }
+"$bench" --quick --suite effects --case fog_suzanne --out "$out" --csv "$out/effects.csv" > "$out/stdout.md" \
+  2> "$out/stderr.log" || { echo "dmgl-bench effects failed:"; tail -20 "$out/stderr.log"; exit 1; }
+"$bench" --quick --suite fluid2d --suite volume --out "$out" --csv "$out/results.csv" >> "$out/stdout.md" \
+  2>> "$out/stderr.log" || { echo "dmgl-bench failed:"; tail -20 "$out/stderr.log"; exit 1; }
 fail=0 total=0
 check() {
   total=$((total+1))
   if eval "$2"; then echo "  ok   $1"; else echo "  FAIL $1"; fail=$((fail+1)); fi
 }
-csv="$out/results.csv"
-check "CSV header" '[ "$(head -1 "$csv")" = "suite,case,backend,metric,value,unit" ]'
+csv="$out/all.csv"
+cat "$out/results.csv" > "$csv"
+tail -n +2 "$out/effects.csv" >> "$csv"
+check "CSV header" '[ "$(head -1 "$csv")" = "suite,case,backend,metric,value,unit,threads,storage,grid" ]'
 for s in effects fluid2d volume; do
   check "rows of suite $s" 'grep -q "^$s," "$csv"'
 done
@@ -27,5 +33,26 @@ for p in effects_fps_320x240 effects_fps_1280x720 fluid2d_steps_vs_grid fluid2d_
          volume_render_256x256 volume_solver_steps; do
   check "plot $p.png" '[ -s "$out/$p.png" ]'
 done
+check "every fluid2d and volume row states threads, storage and grid" \
+  '! grep -E "^(fluid2d|volume)," "$csv" | awk -F, "{n=NF; if (\$(n-2) < 1 || \$(n-1) == \"\" || \$n == \"\") print}" | grep -q .'
+check "effects rows state the frame size as grid" 'grep "^effects," "$csv" | grep -q ",1,rgba8,320x240$"'
+if grep -q "^effects,.*,gl_calls," "$csv"; then
+  for k in "" _state _vertex _uniform _draw _query _upload _other; do
+    check "effects gl_calls$k rows" 'grep -q "^effects,\"fog_suzanne[a-z_]* [0-9x]*\",es[123],gl_calls$k," "$csv"'
+  done
+  check "GL calls table" 'grep -q "GL calls per frame" "$out/stdout.md"'
+else
+  echo "  (GL call counting not built in: no gl_calls rows)"
+fi
+# --case filters every suite; --compare gives the ratio to the first run
+"$bench" --quick --suite fluid2d --suite volume --case "smoke 32^3 256x256" --out "$out/again" \
+  --csv "$out/again.csv" --compare "$out/results.csv" > "$out/again.md" 2> "$out/again.log" ||
+  { echo "dmgl-bench --case --compare failed:"; tail -20 "$out/again.log"; exit 1; }
+check "--case keeps only its rows" '[ "$(tail -n +2 "$out/again.csv" | grep -vc "smoke 32^3 256x256")" = 0 ] && grep -q "smoke 32^3 256x256" "$out/again.csv"'
+check "--case skips the other fluid2d and volume cases" '! grep -q "^fluid2d," "$out/again.csv" && ! grep -q "fluid3d" "$out/again.csv"'
+rows=$(($(wc -l < "$out/again.csv") - 1))
+check "--compare matches every row of the filtered run" 'grep -q "^$rows of $rows rows matched" "$out/again.md"'
+check "--compare writes the ratios" '[ "$(head -1 "$out/again/compare.csv")" = "suite,case,backend,metric,old,new,ratio" ] && [ "$(($(wc -l < "$out/again/compare.csv") - 1))" = "$rows" ]'
+check "--compare with a missing file fails" '! "$bench" --quick --suite volume --case "no such case" --out "$out/none" --csv "$out/none.csv" --compare "$out/missing.csv" > /dev/null 2>&1'
 echo "bench: $((total - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

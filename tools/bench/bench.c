@@ -30,6 +30,8 @@ static const struct {
 typedef struct row {
     char suite[32], case_name[96], backend[8], metric[48], unit[24];
     double value;
+    int threads;
+    char storage[24], grid[24];
 } row;
 
 typedef struct ctx_entry {
@@ -45,6 +47,7 @@ struct dgb_bench {
     const char *assets, *out, *only; /* assets: NULL = dg_asset_dir() */
     int profile_mask; /* --profile: 1 << (profile - DG_PROFILE_ES1); 0 = all */
     int only_w, only_h; /* --size; 0 = the suite's sizes */
+    int samples; /* --samples: anti-aliasing of every context (0: the library's default, 4) */
     row *rows;
     int nrows, cap;
     ctx_entry ctxs[24];
@@ -53,11 +56,22 @@ struct dgb_bench {
     bool gl_ok;
     dg_gl_stats gl;
     uint32_t *gl_fn_calls, *gl_fn_redundant, *gl_fn_reverted;
+    /* dgb_case_attrs */
+    int threads;
+    char storage[24], grid[24];
 };
 
 bool dgb_quick(const dgb_bench *b) { return b->quick; }
 int dgb_frames(const dgb_bench *b) { return b->frames; }
 bool dgb_wants(const dgb_bench *b, const char *name) { return !b->only || (name && strstr(name, b->only)); }
+bool dgb_wants_family(const dgb_bench *b, const char *prefix) {
+    return !b->only || strstr(prefix, b->only) || !strncmp(b->only, prefix, strlen(prefix));
+}
+void dgb_case_attrs(dgb_bench *b, int threads, const char *storage, const char *grid) {
+    b->threads = threads;
+    snprintf(b->storage, sizeof b->storage, "%s", storage ? storage : "");
+    snprintf(b->grid, sizeof b->grid, "%s", grid ? grid : "");
+}
 const char *dgb_case_filter(const dgb_bench *b) { return b->only; }
 bool dgb_wants_profile(const dgb_bench *b, dg_profile p) {
     return !b->profile_mask || (b->profile_mask & (1 << (p - DG_PROFILE_ES1)));
@@ -69,6 +83,7 @@ const char *dgb_out_dir(const dgb_bench *b) { return b->out; }
 
 void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char *backend, const char *metric,
              double value, const char *unit) {
+    if (!dgb_wants(b, case_name)) return; /* --case filters every suite's rows */
     if (b->nrows == b->cap) {
         int cap = b->cap ? b->cap * 2 : 256;
         row *r = realloc(b->rows, sizeof *r * (size_t)cap);
@@ -83,6 +98,94 @@ void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char 
     snprintf(r->metric, sizeof r->metric, "%s", metric);
     snprintf(r->unit, sizeof r->unit, "%s", unit);
     r->value = value;
+    r->threads = b->threads;
+    snprintf(r->storage, sizeof r->storage, "%s", b->storage);
+    snprintf(r->grid, sizeof r->grid, "%s", b->grid);
+}
+
+/* ---- --compare OLD.csv: the ratio of each metric to an earlier run ---- */
+
+typedef struct old_row {
+    char key[640];
+    double value;
+} old_row;
+
+/* One CSV field (quoted or not) into out; returns the rest after the comma, or NULL at the end. */
+static const char *csv_field(const char *s, char *out, size_t cap) {
+    size_t n = 0;
+    if (*s == '"') {
+        for (++s; *s && !(*s == '"' && s[1] != '"'); ++s) {
+            if (*s == '"') ++s; /* "" inside quotes */
+            if (n + 1 < cap) out[n++] = *s;
+        }
+        if (*s == '"') ++s;
+    } else
+        for (; *s && *s != ',' && *s != '\n' && *s != '\r'; ++s)
+            if (n + 1 < cap) out[n++] = *s;
+    out[n] = '\0';
+    return *s == ',' ? s + 1 : NULL;
+}
+
+static void row_key(char *key, size_t cap, const char *suite, const char *c, const char *backend, const char *metric) {
+    snprintf(key, cap, "%s|%s|%s|%s", suite, c, backend, metric);
+}
+
+/* Prints the ratio table; false when OLD cannot be read. */
+static bool compare_with(const dgb_bench *b, const char *path, const char *out_csv) {
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "dmgl-bench: cannot read %s\n", path);
+        return false;
+    }
+    old_row *old = NULL;
+    int nold = 0, cap = 0;
+    char line[1024];
+    bool header = true;
+    while (fgets(line, sizeof line, f)) {
+        if (header) { /* suite,case,backend,metric,value,unit[,threads,storage,grid] */
+            header = false;
+            if (!strncmp(line, "suite,", 6)) continue;
+        }
+        char fld[5][128];
+        const char *s = line;
+        int k = 0;
+        for (; k < 5 && s; ++k) s = csv_field(s, fld[k], sizeof fld[k]);
+        if (k < 5) continue;
+        if (nold == cap) {
+            cap = cap ? cap * 2 : 512;
+            old_row *o = realloc(old, sizeof *o * (size_t)cap);
+            if (!o) break;
+            old = o;
+        }
+        row_key(old[nold].key, sizeof old[nold].key, fld[0], fld[1], fld[2], fld[3]);
+        old[nold++].value = strtod(fld[4], NULL);
+    }
+    fclose(f);
+    FILE *oc = out_csv ? fopen(out_csv, "w") : NULL;
+    if (oc) fprintf(oc, "suite,case,backend,metric,old,new,ratio\n");
+    printf("\n## compared with %s (new / old; for times lower is better, for rates higher)\n\n"
+           "| suite | case | backend | metric | old | new | new/old |\n|---|---|---|---|---:|---:|---:|\n", path);
+    int matched = 0;
+    for (int r = 0; r < b->nrows; ++r) {
+        const row *x = &b->rows[r];
+        char key[640];
+        row_key(key, sizeof key, x->suite, x->case_name, x->backend, x->metric);
+        for (int i = 0; i < nold; ++i)
+            if (!strcmp(old[i].key, key)) {
+                double ratio = old[i].value != 0 ? x->value / old[i].value : 0;
+                printf("| %s | %s | %s | %s | %.4g | %.4g | %.3f |\n", x->suite, x->case_name, x->backend, x->metric,
+                       old[i].value, x->value, ratio);
+                if (oc)
+                    fprintf(oc, "%s,\"%s\",%s,%s,%.6g,%.6g,%.6g\n", x->suite, x->case_name, x->backend, x->metric,
+                            old[i].value, x->value, ratio);
+                matched++;
+                break;
+            }
+    }
+    printf("\n%d of %d rows matched a row of %s\n", matched, b->nrows, path);
+    if (oc) fclose(oc);
+    free(old);
+    return true;
 }
 
 void dgb_progress(dgb_bench *b, const char *fmt, ...) {
@@ -116,6 +219,7 @@ dg_context *dgb_context_sized(dgb_bench *b, dg_profile profile, int w, int h) {
     d.profile = profile;
     d.width = w;
     d.height = h;
+    d.samples = b->samples;
     if (dg_context_create(&d, &e->ctx) != DG_OK) {
         e->failed = true;
         fprintf(stderr, "  %s unavailable: %s\n", dg_profile_name(profile), dg_last_error());
@@ -293,10 +397,13 @@ static void usage(FILE *f) {
                "after warm-up, each synchronised with glFinish.\n"
                "  --quick     few frames and sizes (a smoke run)\n"
                "  --frames N  timed frames per case (default 30, quick 5)\n"
-               "  --case TEXT effects suite: only the scenes whose name contains TEXT (or the\n"
-               "              one scene named TEXT exactly)\n"
+               "  --case TEXT only the cases whose name contains TEXT, in every suite (effects:\n"
+               "              or the one scene named TEXT exactly)\n"
+               "  --compare OLD.csv  print each metric's ratio to OLD's row of the same\n"
+               "              suite, case, backend and metric (and write DIR/compare.csv)\n"
                "  --profile P effects suite: only profile P (es1, es2, es3; may repeat)\n"
                "  --size WxH  effects suite: only that frame size (320x240 or 1280x720)\n"
+               "  --samples N anti-aliasing samples of every context (1 off; default 0: the library's 4)\n"
                "  --assets D  folder with models/ (default: DMGL's own, dg_asset_dir())\n");
 }
 
@@ -305,7 +412,7 @@ int main(int argc, char **argv) {
     memset(&b, 0, sizeof b);
     b.out = "out/bench";
     b.assets = NULL;
-    const char *csv = NULL, *suites[16];
+    const char *csv = NULL, *compare = NULL, *suites[16];
     int nsuites = 0, frames = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -317,7 +424,9 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--out") && i + 1 < argc) b.out = argv[++i];
         else if (!strcmp(a, "--assets") && i + 1 < argc) b.assets = argv[++i];
         else if (!strcmp(a, "--quick")) b.quick = true;
+        else if (!strcmp(a, "--samples") && i + 1 < argc) b.samples = atoi(argv[++i]); /* 0..16: dg_context_create checks */
         else if (!strcmp(a, "--case") && i + 1 < argc) b.only = argv[++i];
+        else if (!strcmp(a, "--compare") && i + 1 < argc) compare = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) frames = atoi(argv[++i]);
         else if (!strcmp(a, "--profile") && i + 1 < argc) {
             const char *name = argv[++i];
@@ -365,13 +474,17 @@ int main(int argc, char **argv) {
         for (int i = 0; i < nsuites; ++i) run |= !strcmp(suites[i], k_suites[k].name);
         if (!run) continue;
         fprintf(stderr, "suite %s\n", k_suites[k].name);
+        dgb_case_attrs(&b, 1, NULL, NULL);
         int first = b.nrows;
         k_suites[k].fn(&b);
         if (b.nrows > first) {
-            printf("\n## %s\n\n| case | backend | metric | value | unit |\n|---|---|---|---:|---|\n", k_suites[k].name);
+            printf("\n## %s\n\n| case | backend | threads | storage | grid | metric | value | unit |\n"
+                   "|---|---|---:|---|---|---|---:|---|\n",
+                   k_suites[k].name);
             for (int r = first; r < b.nrows; ++r)
-                printf("| %s | %s | %s | %.4g | %s |\n", b.rows[r].case_name, b.rows[r].backend, b.rows[r].metric,
-                       b.rows[r].value, b.rows[r].unit);
+                printf("| %s | %s | %d | %s | %s | %s | %.4g | %s |\n", b.rows[r].case_name, b.rows[r].backend,
+                       b.rows[r].threads, b.rows[r].storage, b.rows[r].grid, b.rows[r].metric, b.rows[r].value,
+                       b.rows[r].unit);
         }
     }
     char path[4096];
@@ -384,16 +497,23 @@ int main(int argc, char **argv) {
         fprintf(stderr, "dmgl-bench: cannot write %s\n", csv);
         return 1;
     }
-    fprintf(f, "suite,case,backend,metric,value,unit\n");
+    fprintf(f, "suite,case,backend,metric,value,unit,threads,storage,grid\n");
     for (int r = 0; r < b.nrows; ++r)
-        fprintf(f, "%s,\"%s\",%s,%s,%.6g,%s\n", b.rows[r].suite, b.rows[r].case_name, b.rows[r].backend, b.rows[r].metric,
-                b.rows[r].value, b.rows[r].unit);
+        fprintf(f, "%s,\"%s\",%s,%s,%.6g,%s,%d,%s,%s\n", b.rows[r].suite, b.rows[r].case_name, b.rows[r].backend,
+                b.rows[r].metric, b.rows[r].value, b.rows[r].unit, b.rows[r].threads, b.rows[r].storage,
+                b.rows[r].grid);
     fclose(f);
     printf("\nwrote %s (%d rows)\n", csv, b.nrows);
+    int status = 0;
+    if (compare) {
+        char cpath[4096];
+        snprintf(cpath, sizeof cpath, "%s/compare.csv", b.out);
+        if (!compare_with(&b, compare, cpath)) status = 1;
+    }
     for (int i = 0; i < b.nctx; ++i) dg_context_destroy(b.ctxs[i].ctx);
     free(b.rows);
     free(b.gl_fn_calls);
     free(b.gl_fn_redundant);
     free(b.gl_fn_reverted);
-    return 0;
+    return status;
 }

@@ -47,7 +47,8 @@ void dgb_suite_effects(dgb_bench *b) {
     const dgs_scene *exact = only ? dgs_find(only) : NULL;
     for (int i = 0; i < dgs_count() && n < MAX_CASES; ++i) {
         const dgs_scene *s = dgs_get(i);
-        if (s->bench && s->group && !strcmp(s->group, "effects") && (exact ? s == exact : dgb_wants(b, s->name)))
+        bool effects = s->group && (!strcmp(s->group, "effects") || !strcmp(s->name, "showcase")); /* all six at once */
+        if (s->bench && effects && (exact ? s == exact : dgb_wants(b, s->name)))
             cases[n++] = s;
     }
     /* the GL calls table is printed for the first size run (counts do not depend on it) */
@@ -57,6 +58,9 @@ void dgb_suite_effects(dgb_bench *b) {
         int w = sizes[si][0], h = sizes[si][1];
         if (!dgb_wants_size(b, w, h)) continue;
         if (table_size < 0) table_size = si;
+        char grid[24];
+        snprintf(grid, sizeof grid, "%dx%d", w, h);
+        dgb_case_attrs(b, 1, "rgba8", grid); /* the default framebuffer */
         double fps[3][MAX_CASES];
         const char *labels[MAX_CASES];
         for (int c = 0; c < n; ++c) labels[c] = cases[c]->name;

@@ -47,6 +47,8 @@ static void stir(dg_fluid2d *f, int step) {
     dg_fluid2d_splat(f, &s);
 }
 
+static dgb_bench *g_bench; /* for make() to set the rows' attributes */
+
 static dg_fluid2d *make(dg_context *ctx, dg_fluid2d_engine engine, dg_fluid2d_storage storage, int n, int iters,
                         dg_fluid2d_pressure solver, int threads) {
     dg_fluid2d_desc d = dg_fluid2d_desc_default();
@@ -62,6 +64,13 @@ static dg_fluid2d *make(dg_context *ctx, dg_fluid2d_engine engine, dg_fluid2d_st
     if (dg_fluid2d_create(ctx, &d, &f) != DG_OK) {
         fprintf(stderr, "  fluid2d: %s\n", dg_last_error());
         return NULL;
+    }
+    /* the rows that follow state what this simulation runs with */
+    dg_fluid2d_info info;
+    if (g_bench && dg_fluid2d_get_info(f, &info) == DG_OK) {
+        char grid[24];
+        snprintf(grid, sizeof grid, "%dx%d", n, n);
+        dgb_case_attrs(g_bench, info.threads, dg_fluid2d_storage_name(info.storage), grid);
     }
     return f;
 }
@@ -252,6 +261,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         classic_row *row = &rows[c];
         row->grid = n;
         row->iters = it;
+        if (!dgb_wants(b, cname)) continue;
         dgb_progress(b, "fluid2d classic %s", cname);
         dg_context *gctx[2] = {es3, es2};
         for (int g = 0; g < 2; ++g) {
@@ -320,6 +330,9 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
                     gpu_step[g][c] * 1000.0 / gpu_passes[g][c] / bare, "x");
         }
     }
+    /* --case: the 64x64 pass costs run only when one of their cases may pass */
+    const bool passes = dgb_wants_family(b, "fluid 64x64") || dgb_wants_family(b, "bare full-screen pass") ||
+                        dgb_wants_family(b, "plain C Jacobi sweep");
     /* Pass costs against the bare pass: 64x64 simulations with 2 and with
      * 202 Jacobi sweeps per step (1 and 101 passes of two fused sweeps),
      * rounds alternating with the bare pass, best of rounds: a Jacobi pass
@@ -330,7 +343,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
      * the engine's layout. */
     for (int g = 0; g < 2; ++g) {
         dg_context *ctx = g == 0 ? es3 : es2;
-        if (!ctx) continue;
+        if (!ctx || !passes) continue;
         const char *be = g == 0 ? "es3" : "es2";
         dg_fluid2d_storage st = g == 0 ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF;
         dg_fluid2d *f2 = make(ctx, DG_FLUID2D_ENGINE_GPU, st, 64, 2, DG_FLUID2D_PRESSURE_JACOBI, 1);
@@ -394,7 +407,7 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         for (int k = 0; k < DGI_F2_PROFILE_KINDS; ++k) pass_ms[g][k] = -1;
     for (int g = 0; g < 2; ++g) {
         dg_context *ctx = g == 0 ? es3 : es2;
-        if (!ctx) continue;
+        if (!ctx || !passes) continue;
         const char *be = g == 0 ? "es3" : "es2";
         dg_fluid2d *f = make(ctx, DG_FLUID2D_ENGINE_GPU, g == 0 ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_HALF,
                              64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
@@ -433,7 +446,9 @@ static void classic(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *
         /* The engine's own sweep (walls as ghosts, pointer swap, thread
          * barrier) on a running 64x64 simulation, against the plain loop,
          * alternating, best of rounds. */
-        dg_fluid2d *f = make(NULL, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, 64, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        dg_fluid2d *f = passes ? make(NULL, DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO, 64, 20,
+                                      DG_FLUID2D_PRESSURE_JACOBI, 1)
+                               : NULL;
         if (f) {
             time_steps(NULL, f, 20, 1);
             const int n = quick ? 500 : 4000;
@@ -498,6 +513,7 @@ static void grids(dgb_bench *b, dg_context *es3) {
             int it = k == 0 ? 20 : 40;
             char cname[64];
             case_name(cname, sizeof cname, n, it);
+            if (!dgb_wants(b, cname)) continue;
             dgb_progress(b, "fluid2d grid %s", cname);
             /* fewer steps on large grids: keep each case around a second */
             int steps = n >= 1024 ? 2 : n >= 512 ? 4 : quick ? 4 : 12;
@@ -712,12 +728,16 @@ static void memory(dgb_bench *b, dg_context *es2, dg_context *es3) {
 }
 
 void dgb_suite_fluid2d(dgb_bench *b) {
+    g_bench = b;
     dg_context *es1 = dgb_context(b, DG_PROFILE_ES1);
     dg_context *es2 = dgb_context(b, DG_PROFILE_ES2);
     dg_context *es3 = dgb_context(b, DG_PROFILE_ES3);
-    classic(b, es1, es2, es3);
-    grids(b, es3);
-    divergence_plot(b, es3);
-    memory(b, es2, es3);
+    /* --case: each part runs when a case of its families may pass */
+    if (dgb_wants_family(b, "fluid ") || dgb_wants_family(b, "bare full-screen pass") ||
+        dgb_wants_family(b, "plain C Jacobi sweep"))
+        classic(b, es1, es2, es3);
+    if (dgb_wants_family(b, "fluid ")) grids(b, es3);
+    if (dgb_wants_family(b, "divergence ")) divergence_plot(b, es3);
+    if (dgb_wants_family(b, "fluid 64x64 iters=20")) memory(b, es2, es3);
     if (es3) dg_context_make_current(es3);
 }

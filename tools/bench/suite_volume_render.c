@@ -212,8 +212,14 @@ void dgb_suite_volume_render(dgb_bench *b) {
             free_frames(&src);
             continue;
         }
+        char grid[24];
+        snprintf(grid, sizeof grid, "%d^3", n);
+        dgb_case_attrs(b, 1, "float32", grid); /* one thread; the density as floats */
         for (int o = 0; o < NOUT; ++o) {
             int w = k_out[o];
+            char family[64];
+            snprintf(family, sizeof family, "smoke %d^3 %dx%d", n, w, w);
+            if (!dgb_wants_family(b, family)) continue;
             dgb_progress(b, "volume render %d^3 %dx%d cpu shear-warp", n, w, w);
             ms[o][0][s] = bench_cpu(b, &src, vol, tf, w);
             if (w == 256 && ms[o][0][s] > 0) {

@@ -112,6 +112,8 @@ static double time_steps_cpu(dgb_bench *b, dg_fluid3d *f, dg_context *ctx, int n
     return med;
 }
 
+static dgb_bench *g_bench; /* for create() to set the rows' attributes */
+
 static dg_fluid3d *create(dg_context *ctx, int n, const engine_case *e, const dg_fluid3d_params *p) {
     dg_fluid3d_desc d;
     memset(&d, 0, sizeof d);
@@ -124,6 +126,13 @@ static dg_fluid3d *create(dg_context *ctx, int n, const engine_case *e, const dg
     if (dg_fluid3d_create(ctx, &d, &f) != DG_OK) {
         fprintf(stderr, "  fluid3d %d^3 %s unavailable: %s\n", n, e->label, dg_last_error());
         return NULL;
+    }
+    /* the rows that follow state what this simulation runs with */
+    dg_fluid3d_info info;
+    if (g_bench && dg_fluid3d_get_info(f, &info) == DG_OK) {
+        char grid[24];
+        snprintf(grid, sizeof grid, "%d^3", n);
+        dgb_case_attrs(g_bench, info.threads, dg_fluid3d_storage_name(info.storage), grid);
     }
     return f;
 }
@@ -141,6 +150,9 @@ static void steps_table(dgb_bench *b, double steps[NENGINES][NSIZES]) {
             if (gpu && n == 128 && dgb_quick(b)) continue;
             if (ei == 4 && n != 32) continue;
             if (ei == 1 && n == 128 && dgb_quick(b)) continue;
+            char family[96];
+            snprintf(family, sizeof family, "fluid3d %d^3 iters=20 smoke%s", n, e->variant);
+            if (!dgb_wants_family(b, family)) continue;
             dg_context *ctx = gpu ? dgb_context(b, e->profile) : NULL;
             if (gpu && !ctx) continue;
             dgb_progress(b, "volume solver %d^3 %s", n, e->label);
@@ -205,6 +217,9 @@ static void variants(dgb_bench *b) {
                 p.vorticity = 0.0f;
                 name = "no vorticity";
             }
+            char family[96];
+            snprintf(family, sizeof family, "fluid3d %d^3 smoke %s", n, name);
+            if (!dgb_wants_family(b, family)) continue;
             dgb_progress(b, "volume solver %d^3 cpu %s", n, name);
             dg_fluid3d *f = create(NULL, n, &one, &p);
             if (!f) continue;
@@ -308,6 +323,7 @@ static void residual_per_ms(dgb_bench *b) {
 }
 
 void dgb_suite_volume_solver(dgb_bench *b) {
+    g_bench = b;
     double steps[NENGINES][NSIZES];
     steps_table(b, steps);
     double xs[NENGINES][NSIZES], ys[NENGINES][NSIZES];
@@ -339,5 +355,5 @@ void dgb_suite_volume_solver(dgb_bench *b) {
         dgb_plot_png(path, &pd, series, ns);
     }
     variants(b);
-    residual_per_ms(b);
+    if (dgb_wants_family(b, "fluid3d 64^3 projection")) residual_per_ms(b);
 }

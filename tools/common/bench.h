@@ -11,6 +11,11 @@ typedef struct dgb_bench dgb_bench;
 /* Options of this run. */
 bool dgb_quick(const dgb_bench *b);        /* --quick: fewer frames/sizes */
 bool dgb_wants(const dgb_bench *b, const char *name); /* --case filter (true without one) */
+/* True when a case of the family named by prefix (e.g. "smoke 64^3 256x256")
+ * may pass the --case filter: the prefix contains the text or the text
+ * starts with the prefix. Suites skip the work of families it excludes; rows
+ * of cases it excludes are dropped whatever the suite does. */
+bool dgb_wants_family(const dgb_bench *b, const char *prefix);
 const char *dgb_case_filter(const dgb_bench *b);      /* the --case text, or NULL */
 bool dgb_wants_profile(const dgb_bench *b, dg_profile p); /* --profile filter */
 bool dgb_wants_size(const dgb_bench *b, int w, int h);    /* --size filter */
@@ -18,6 +23,13 @@ int dgb_frames(const dgb_bench *b);         /* timed frames per case (after warm
 int dgb_warmup(const dgb_bench *b);
 const char *dgb_asset_dir(const dgb_bench *b);
 const char *dgb_out_dir(const dgb_bench *b);   /* where plots go (default out/bench) */
+
+/* What the rows added from now on ran with (CSV columns threads, storage,
+ * grid): CPU threads (1 for a GL case: the driver's own threads are not
+ * ours), the storage format of the fields or frame ("rgba16f", "float32",
+ * "rgba8"...), the grid or frame size ("64x64", "64^3", "320x240"). Each
+ * suite starts with threads 1 and the others empty. */
+void dgb_case_attrs(dgb_bench *b, int threads, const char *storage, const char *grid);
 
 /* Add one result row. backend: "es1", "es2", "es3" or "cpu". */
 void dgb_row(dgb_bench *b, const char *suite, const char *case_name, const char *backend,
