@@ -4,6 +4,12 @@ if(TARGET dmgl_tools_common)
   target_link_libraries(test_plot PRIVATE dmgl_tools_common)
 endif()
 
+# The showcase renders on every profile and each of its parts shows where it should.
+if(TARGET dmgl_tools_common)
+  dmgl_test(test_showcase SOURCES test_showcase.c PROFILES ${DMGL_ALL_PROFILES})
+  target_link_libraries(test_showcase PRIVATE dmgl_tools_common)
+endif()
+
 # The gallery's contact sheet and stills: index.html well formed with every
 # link and image present, stills lit and framed, with/without pairs differ.
 find_program(DMGL_PYTHON3 python3)

@@ -12,11 +12,13 @@ void dgs_register_fluid2d(void);
 void dgs_register_fluid3d(void);
 void dgs_register_volume(void);
 void dgs_register_showcase(void);
+void dgs_register_showcase_room(void);
 
 void dgs_register_all(void) {
     static int done;
     if (done) return;
     done = 1;
+    dgs_register_showcase_room(); /* first: the gallery, the viewer and the web page open on it */
     dgs_register_core();
     dgs_register_showcase();
     dgs_register_effect_projector();
