@@ -5,8 +5,9 @@
  * dropped by the CPU engine and applied by the GPU one, forces of 1e9 gave
  * NaN on the GPU and 1e27 on the CPU, 2D refused dt = 1e7 where 3D took
  * it). At the limits: one step gives finite fields and the GPU engine
- * agrees with the CPU engine (the reference) within the float32 tolerance
- * of test_fluid2d_gpu. */
+ * agrees with the CPU engine (the reference) within the tolerances of
+ * test_fluid2d_gpu, on float32, half and FIXED8 storage (the latter two on
+ * the cases that fit their range). */
 #include "f2_util.h"
 
 #include <stdio.h>
@@ -160,12 +161,29 @@ static void compare(const char *name, dg_fluid2d *gpu, dg_fluid2d *cpu, dg_fluid
     free(b);
 }
 
+/* Storages and the scenarios they run (bit k: sc[k]) with their tolerance.
+ * Float32: every scenario, rounding only (1e-4 as test_fluid2d_gpu).
+ * Half floats and 16-bit fixed point: the scenarios whose fields stay
+ * within their range (half: 65504; FIXED8: the default fixed_ranges,
+ * velocity 512, pressure 256, scalars 8) at test_fluid2d_gpu's 3e-2; the
+ * 1e8 amounts and the forces' pressures beyond are documented to
+ * overflow (half) or saturate (FIXED8). Measured and left out: half with
+ * the maximum forces differs by 9.5e-2 of the velocity (vorticity 1e4
+ * amplifies the half rounding), FIXED8 at dt = 1000 by 0.0135 absolute on
+ * a velocity of 0.0126 (under two steps of its 512 / 32767 quantum). */
 static void test_agreement(dg_context *ctx) {
     const dg_caps *caps = dg_context_caps(ctx);
-    if (!caps->float_render) {
-        printf("no float32 render targets here: the agreement check needs them\n");
-        return;
-    }
+    const struct {
+        dg_fluid2d_storage storage;
+        bool available;
+        unsigned scenarios;
+        double tol;
+        const char *name;
+    } storages[] = {
+        {DG_FLUID2D_STORAGE_FLOAT32, caps->float_render, 31, 1e-4, "float32"},
+        {DG_FLUID2D_STORAGE_HALF, caps->half_float_render && caps->half_float_texture, 1 | 2 | 16, 3e-2, "half"},
+        {DG_FLUID2D_STORAGE_FIXED8, true, 1 | 2, 3e-2, "fixed8"},
+    };
     scenario sc[5];
     memset(sc, 0, sizeof sc);
     sc[0].name = "min radius";
@@ -201,13 +219,20 @@ static void test_agreement(dg_context *ctx) {
     sc[4].dt = DG_FLUID2D_MAX_DT;
     sc[4].steps = 1;
 
+    for (size_t st = 0; st < sizeof storages / sizeof storages[0]; ++st) {
+    if (!storages[st].available) {
+        printf("no %s storage here\n", storages[st].name);
+        continue;
+    }
+    printf("%s storage:\n", storages[st].name);
     dg_fluid2d_desc dg = f2_desc(24, 24), dc = f2_desc(24, 24);
     dg.engine = DG_FLUID2D_ENGINE_GPU;
-    dg.storage = DG_FLUID2D_STORAGE_FLOAT32;
+    dg.storage = storages[st].storage;
     dg_fluid2d *gpu = NULL, *cpu = NULL;
     DGT_CHECK_OK(dg_fluid2d_create(ctx, &dg, &gpu));
     DGT_CHECK_OK(dg_fluid2d_create(NULL, &dc, &cpu));
     for (int k = 0; gpu && cpu && k < 5; ++k) {
+        if (!(storages[st].scenarios & (1u << k))) continue;
         dg_fluid2d *pair[2] = {gpu, cpu};
         for (int e = 0; e < 2; ++e) {
             DGT_CHECK_OK(dg_fluid2d_clear(pair[e]));
@@ -217,15 +242,15 @@ static void test_agreement(dg_context *ctx) {
                 DGT_CHECK_OK(dg_fluid2d_step(pair[e], sc[k].dt));
             }
         }
-        /* float32 storage differs from the CPU by float rounding only: the
-         * bound of test_fluid2d_gpu (1e-4 of the field's largest value) */
-        compare(sc[k].name, gpu, cpu, DG_FLUID2D_VELOCITY_FACES, 1e-4);
-        compare(sc[k].name, gpu, cpu, DG_FLUID2D_PRESSURE, 1e-4);
-        compare(sc[k].name, gpu, cpu, DG_FLUID2D_DYE, 1e-4);
-        compare(sc[k].name, gpu, cpu, DG_FLUID2D_TEMPERATURE, 1e-4);
+        const double tol = storages[st].tol;
+        compare(sc[k].name, gpu, cpu, DG_FLUID2D_VELOCITY_FACES, tol);
+        compare(sc[k].name, gpu, cpu, DG_FLUID2D_PRESSURE, tol);
+        compare(sc[k].name, gpu, cpu, DG_FLUID2D_DYE, tol);
+        compare(sc[k].name, gpu, cpu, DG_FLUID2D_TEMPERATURE, tol);
     }
     dg_fluid2d_destroy(gpu);
     dg_fluid2d_destroy(cpu);
+    }
 }
 
 int main(int argc, char **argv) {
