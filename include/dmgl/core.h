@@ -70,9 +70,9 @@ DG_API const char *dg_version(void);
 
 /** Folder of DMGL's own assets (models/suzanne.obj, ...), found whatever the
  *  working directory: $DMGL_ASSET_DIR when set, else share/dmgl beside the
- *  installed library (<prefix>/lib/../share/dmgl, wherever the prefix is),
+ *  installed library (PREFIX/lib/../share/dmgl, wherever the prefix is),
  *  else the source tree's assets/ (a build-tree library), else the
- *  configured <prefix>/share/dmgl. Never NULL. */
+ *  configured PREFIX/share/dmgl. Never NULL. */
 DG_API const char *dg_asset_dir(void);
 /** Full path of the asset `relative` (e.g. "models/suzanne.obj") in out.
  *  DG_ERR_IO when the file is not there (the message names the folders
