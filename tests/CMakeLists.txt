@@ -49,7 +49,7 @@ if(DMGL_WITH_FIXED)
 endif()
 
 # One folder per layer; each owns its CMakeLists.txt.
-set(DMGL_TEST_AREAS core effects fluid fluid3d volume tools examples CACHE STRING "Test folders to build")
+set(DMGL_TEST_AREAS core effects fluid fluid3d volume tools examples shader CACHE STRING "Test folders to build")
 foreach(area ${DMGL_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

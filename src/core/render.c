@@ -1,5 +1,6 @@
 /* Camera, light, material defaults and the backend-neutral part of dg_draw. */
 #include "core/draw_internal.h"
+#include "core/util.h"
 
 #include <math.h>
 #include <string.h>
@@ -43,8 +44,6 @@ void dg_get_camera(const dg_context *ctx, dg_mat4 *view, dg_mat4 *proj) {
     if (proj) *proj = ctx ? ctx->render.proj : dg_mat4_identity();
 }
 
-static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
-
 dg_result dg_set_light(dg_context *ctx, const dg_light *light) {
     DGI_CHECK_CTX(ctx, "dg_set_light");
     if (!light) {
@@ -53,7 +52,7 @@ dg_result dg_set_light(dg_context *ctx, const dg_light *light) {
     }
     dg_light l = *light;
     DGI_CHECK_ARG((unsigned)l.type <= DG_LIGHT_POINT, "dg_set_light", "unknown light type");
-    DGI_CHECK_ARG(vec3_finite(l.direction) && vec3_finite(l.position) && vec3_finite(l.color) && vec3_finite(l.ambient),
+    DGI_CHECK_ARG(dgi_finite3(l.direction) && dgi_finite3(l.position) && dgi_finite3(l.color) && dgi_finite3(l.ambient),
                   "dg_set_light", "light has NaN or Inf");
     if (l.direction.x == 0 && l.direction.y == 0 && l.direction.z == 0) l.direction = dg_v3(0, -1, 0);
     if (l.color.x == 0 && l.color.y == 0 && l.color.z == 0) l.color = dg_v3(1, 1, 1);
@@ -72,12 +71,6 @@ bool dg_get_light(const dg_context *ctx, dg_light *out) {
     return true;
 }
 
-static bool mat_is_zero(const dg_mat4 *m) {
-    for (int i = 0; i < 16; ++i)
-        if (m->m[i] != 0.0f) return false;
-    return true;
-}
-
 dg_result dgi_draw_state_init(dg_context *ctx, const dg_draw_desc *d, dgi_draw_state *st) {
     memset(st, 0, sizeof *st);
     DGI_CHECK_ARG(d, "dg_draw", "desc is NULL");
@@ -86,7 +79,7 @@ dg_result dgi_draw_state_init(dg_context *ctx, const dg_draw_desc *d, dgi_draw_s
     DGI_CHECK_ARG((unsigned)d->blend <= DG_BLEND_MULTIPLY, "dg_draw", "unknown blend mode");
     st->desc = d;
     st->mesh = d->mesh;
-    st->model = mat_is_zero(&d->model) ? dg_mat4_identity() : d->model;
+    st->model = dgi_mat4_is_zero(&d->model) ? dg_mat4_identity() : d->model;
     DGI_CHECK_ARG(dg_mat4_is_finite(&st->model), "dg_draw", "model matrix has NaN or Inf");
     st->view = ctx->render.view;
     st->proj = ctx->render.proj;
@@ -97,7 +90,7 @@ dg_result dgi_draw_state_init(dg_context *ctx, const dg_draw_desc *d, dgi_draw_s
     st->material = d->material ? *d->material : dg_material_default();
     dg_material *m = &st->material;
     DGI_CHECK_ARG(dgi_finite(m->diffuse.x) && dgi_finite(m->diffuse.y) && dgi_finite(m->diffuse.z) &&
-                      dgi_finite(m->diffuse.w) && vec3_finite(m->specular) && vec3_finite(m->emission) &&
+                      dgi_finite(m->diffuse.w) && dgi_finite3(m->specular) && dgi_finite3(m->emission) &&
                       dgi_finite(m->shininess),
                   "dg_draw", "material has NaN or Inf");
     if (m->shininess <= 0) m->shininess = 32.0f;

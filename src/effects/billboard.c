@@ -12,6 +12,7 @@
  * The shader and the CPU compute the same corners (bb_basis mirrors the
  * vertex shader); see include/dmgl/effect_billboard.h for the formulas. */
 #include "shader/shader_backend.h"
+#include "core/util.h"
 #include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
@@ -121,13 +122,8 @@ struct dg_billboard_batch {
 
 /* ---- small helpers -------------------------------------------------------- */
 
-static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
-
-static inline dg_vec3 v3_madd(dg_vec3 a, dg_vec3 b, float s) { return dg_v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
-
 static uint8_t unorm8(float x) {
-    x = x < 0 ? 0 : x > 1 ? 1 : x;
-    return (uint8_t)(x * 255.0f + 0.5f);
+    return (uint8_t)(dgi_clamp01(x) * 255.0f + 0.5f);
 }
 
 static dg_result resolve_style(const dg_billboard_style *in, dg_billboard_style *out, const char *fn) {
@@ -135,7 +131,7 @@ static dg_result resolve_style(const dg_billboard_style *in, dg_billboard_style 
     memset(&s, 0, sizeof s);
     if (in) s = *in;
     if ((unsigned)s.mode > DG_BILLBOARD_AXIAL) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown billboard mode", fn);
-    if (!vec3_finite(s.axis)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: style.axis has NaN or Inf", fn);
+    if (!dgi_finite3(s.axis)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: style.axis has NaN or Inf", fn);
     if (!dgi_finite(s.pivot.x) || !dgi_finite(s.pivot.y) || fabsf(s.pivot.x) > 1e6f || fabsf(s.pivot.y) > 1e6f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: style.pivot must be finite", fn);
     if (s.size_in_pixels && s.mode != DG_BILLBOARD_SCREEN)
@@ -159,7 +155,7 @@ static dg_result camera_init(const dg_context *ctx, const dg_billboard_style *st
     c->up = dg_v3(inv.m[4], inv.m[5], inv.m[6]);
     c->right_unit = dg_vec3_normalize(c->right);
     dg_vec3 a = style->axis;
-    dg_vec3 f = v3_madd(c->right_unit, a, -dg_vec3_dot(c->right_unit, a));
+    dg_vec3 f = dgi_v3_madd(c->right_unit, a, -dg_vec3_dot(c->right_unit, a));
     if (dg_vec3_length(f) < 1e-4f) f = dg_vec3_cross(a, dg_vec3_normalize(dg_v3(inv.m[8], inv.m[9], inv.m[10])));
     c->axial_fallback = dg_vec3_normalize(f);
     dg_mat4 pv = dg_mat4_mul(c->proj, c->view);
@@ -177,15 +173,6 @@ static dg_result camera_init(const dg_context *ctx, const dg_billboard_style *st
     return DG_OK;
 }
 
-/* Local vector helpers (inlined in the per-billboard loops). */
-static inline dg_vec3 v3(float x, float y, float z) { dg_vec3 v = {x, y, z}; return v; }
-static inline dg_vec3 v3_sub(dg_vec3 a, dg_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
-static inline dg_vec3 v3_scale(dg_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
-static inline float v3_dot(dg_vec3 a, dg_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static inline dg_vec3 v3_cross(dg_vec3 a, dg_vec3 b) {
-    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
-
 /* The billboard's right and up axes at p (before its rotation), scaled so
  * that corner = p + R * lx + U * ly for quad-local offsets (lx, ly), and
  * its unit normal. Mirrors the vertex shader, fallbacks included. */
@@ -195,41 +182,41 @@ static inline void bb_basis(const bb_camera *c, const dg_billboard_style *s, dg_
     case DG_BILLBOARD_SCREEN:
         if (s->size_in_pixels) {
             float w = c->w_row[0] * p.x + c->w_row[1] * p.y + c->w_row[2] * p.z + c->w_row[3];
-            *R = v3_scale(c->right, w * c->kx);
-            *U = v3_scale(c->up, w * c->ky);
+            *R = dgi_v3_scale(c->right, w * c->kx);
+            *U = dgi_v3_scale(c->up, w * c->ky);
         } else {
             *R = c->right;
             *U = c->up;
         }
-        if (N) *N = dg_vec3_normalize(v3_cross(c->right, c->up));
+        if (N) *N = dg_vec3_normalize(dgi_v3_cross(c->right, c->up));
         return;
     case DG_BILLBOARD_WORLD: {
-        dg_vec3 t = v3_sub(c->eye, p);
-        float tt = v3_dot(t, t);
-        dg_vec3 n = v3_scale(t, 1.0f / sqrtf(tt > 1e-30f ? tt : 1e-30f));
-        dg_vec3 r = v3_cross(s->axis, n);
-        float rr = v3_dot(r, r);
+        dg_vec3 t = dgi_v3_sub(c->eye, p);
+        float tt = dgi_v3_dot(t, t);
+        dg_vec3 n = dgi_v3_scale(t, 1.0f / sqrtf(tt > 1e-30f ? tt : 1e-30f));
+        dg_vec3 r = dgi_v3_cross(s->axis, n);
+        float rr = dgi_v3_dot(r, r);
         if (rr > 1e-8f) {
-            r = v3_scale(r, 1.0f / sqrtf(rr));
+            r = dgi_v3_scale(r, 1.0f / sqrtf(rr));
         } else {
-            dg_vec3 alt = v3_madd(c->right_unit, n, -v3_dot(c->right_unit, n));
-            float aa = v3_dot(alt, alt);
-            r = v3_scale(alt, 1.0f / sqrtf(aa > 1e-30f ? aa : 1e-30f));
+            dg_vec3 alt = dgi_v3_madd(c->right_unit, n, -dgi_v3_dot(c->right_unit, n));
+            float aa = dgi_v3_dot(alt, alt);
+            r = dgi_v3_scale(alt, 1.0f / sqrtf(aa > 1e-30f ? aa : 1e-30f));
         }
         *R = r;
-        *U = v3_cross(n, r);
+        *U = dgi_v3_cross(n, r);
         if (N) *N = n;
         return;
     }
     default: {
-        dg_vec3 t = v3_sub(c->eye, p);
-        dg_vec3 r = v3_cross(s->axis, t);
-        float rr = v3_dot(r, r);
-        if (rr > 1e-8f * v3_dot(t, t) && rr > 0) r = v3_scale(r, 1.0f / sqrtf(rr));
+        dg_vec3 t = dgi_v3_sub(c->eye, p);
+        dg_vec3 r = dgi_v3_cross(s->axis, t);
+        float rr = dgi_v3_dot(r, r);
+        if (rr > 1e-8f * dgi_v3_dot(t, t) && rr > 0) r = dgi_v3_scale(r, 1.0f / sqrtf(rr));
         else r = c->axial_fallback;
         *R = r;
         *U = s->axis;
-        if (N) *N = v3_cross(r, s->axis);
+        if (N) *N = dgi_v3_cross(r, s->axis);
         return;
     }
     }
@@ -243,7 +230,7 @@ dg_result dg_billboard_matrix(const dg_context *ctx, const dg_billboard_style *s
     DGI_CHECK_CTX(ctx, fn);
     DGI_CHECK_ARG(out, fn, "out is NULL");
     *out = dg_mat4_identity();
-    DGI_CHECK_ARG(vec3_finite(position), fn, "position has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite3(position), fn, "position has NaN or Inf");
     DGI_CHECK_ARG(dgi_finite(size.x) && dgi_finite(size.y) && size.x > 0 && size.y > 0, fn,
                   "size must be finite and > 0");
     DGI_CHECK_ARG(dgi_finite(rotation), fn, "rotation has NaN or Inf");
@@ -259,7 +246,7 @@ dg_result dg_billboard_matrix(const dg_context *ctx, const dg_billboard_style *s
     float sn = s.mode == DG_BILLBOARD_AXIAL ? 0.0f : sinf(rotation);
     dg_vec3 A = dg_vec3_scale(dg_vec3_add(dg_vec3_scale(R, c), dg_vec3_scale(U, sn)), size.x);
     dg_vec3 B = dg_vec3_scale(dg_vec3_add(dg_vec3_scale(R, -sn), dg_vec3_scale(U, c)), size.y);
-    dg_vec3 T = v3_madd(v3_madd(position, A, -s.pivot.x), B, -s.pivot.y);
+    dg_vec3 T = dgi_v3_madd(dgi_v3_madd(position, A, -s.pivot.x), B, -s.pivot.y);
     dg_mat4 m = dg_mat4_identity();
     m.m[0] = A.x; m.m[1] = A.y; m.m[2] = A.z;
     m.m[4] = B.x; m.m[5] = B.y; m.m[6] = B.z;
@@ -459,7 +446,7 @@ static dg_result check_data(const dg_billboard_batch *b, int count, const dg_bil
     if (!d->uv_rects && !(dgi_finite(u.x) && dgi_finite(u.y) && dgi_finite(u.z) && dgi_finite(u.w)))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: data.uv_rect has NaN or Inf", fn);
     for (int i = 0; i < count; ++i) {
-        if (!vec3_finite(d->positions[i]))
+        if (!dgi_finite3(d->positions[i]))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: position %d has NaN or Inf", fn, i);
         if (!uniform_size) {
             dg_vec2 s = d->sizes[i];
@@ -1078,7 +1065,7 @@ static void fixed_write(const dg_billboard_batch *b, const bb_camera *c, const u
     dg_vec3 R = c->right, U = c->up;
     for (int i = first; i < first + count; ++i) {
         const bb_rec *r = &b->recs[order ? order[i] : (uint32_t)i];
-        dg_vec3 p = v3(r->pos[0], r->pos[1], r->pos[2]);
+        dg_vec3 p = dg_v3(r->pos[0], r->pos[1], r->pos[2]);
         if (!constant_basis) bb_basis(c, s, p, &R, &U, NULL);
         const float w = r->shape[0], h = r->shape[1], cs = r->shape[2], sn = r->shape[3];
         /* rotated, scaled axes: corner = base + A * cx + B * cy */

@@ -6,6 +6,7 @@
  *    stages computes DOT3(normal map, colour) and the rest of the diffuse
  *    lighting (classic dgCombineImage). */
 #include "shader/shader_backend.h"
+#include "core/util.h"
 #include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
@@ -139,6 +140,7 @@ static void bump_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st,
  * exactly as it was, and takes it through the interpolated frame. */
 const dgi_shader_feature dgi_shader_feature_bump = {
     .name = "bump",
+    .variant_count = 2u,
     .vs_decl = DGI_GLSL(dgi_shader_bump_vs_decl_glsl),
     .vs_main = DGI_GLSL(dgi_shader_bump_vs_main_glsl),
     .fs_decl = DGI_GLSL(dgi_shader_bump_fs_decl_glsl),
@@ -180,8 +182,6 @@ typedef struct bump_plan {
     const dg_texture *base;
 } bump_plan;
 
-static float clamp01(float x) { return x < 0.0f ? 0.0f : x > 1.0f ? 1.0f : x; }
-
 static float attenuation(const dg_light *l, float d) {
     float a = l->constant_attenuation + d * (l->linear_attenuation + d * l->quadratic_attenuation);
     return a <= 1.0f ? 1.0f : 1.0f / a; /* combiner values stop at 1 */
@@ -190,10 +190,10 @@ static float attenuation(const dg_light *l, float d) {
 static void add_stage(bump_plan *p, bump_op op, float r, float g, float b, float a) {
     bump_stage *s = &p->stage[p->count++];
     s->op = op;
-    s->c[0] = clamp01(r);
-    s->c[1] = clamp01(g);
-    s->c[2] = clamp01(b);
-    s->c[3] = clamp01(a);
+    s->c[0] = dgi_clamp01(r);
+    s->c[1] = dgi_clamp01(g);
+    s->c[2] = dgi_clamp01(b);
+    s->c[3] = dgi_clamp01(a);
     s->scale = 1;
 }
 
@@ -206,8 +206,8 @@ static void plan_chain(const dgi_draw_state *st, bool fold_attenuation, bump_pla
     const dg_bumpmap *bump = st->desc->bump;
     memset(p, 0, sizeof *p);
     p->base = bump->no_base_texture ? NULL : m->texture;
-    float d[3] = {clamp01(l->color.x * m->diffuse.x), clamp01(l->color.y * m->diffuse.y),
-                  clamp01(l->color.z * m->diffuse.z)};
+    float d[3] = {dgi_clamp01(l->color.x * m->diffuse.x), dgi_clamp01(l->color.y * m->diffuse.y),
+                  dgi_clamp01(l->color.z * m->diffuse.z)};
     float a[3] = {l->ambient.x * m->diffuse.x, l->ambient.y * m->diffuse.y, l->ambient.z * m->diffuse.z};
     float e[3] = {m->emission.x, m->emission.y, m->emission.z};
     bool point = l->type == DG_LIGHT_POINT;
@@ -231,7 +231,7 @@ static void plan_chain(const dgi_draw_state *st, bool fold_attenuation, bump_pla
             dg_vec3 c = dg_vec3_scale(dg_vec3_add(st->mesh->bounds_min, st->mesh->bounds_max), 0.5f);
             att = attenuation(l, dg_vec3_length(dg_vec3_sub(l->position, dg_mat4_transform_point(st->model, c))));
         }
-        for (int c = 0; c < 3; ++c) amb[c] = clamp01(e[c] + att * a[c]);
+        for (int c = 0; c < 3; ++c) amb[c] = dgi_clamp01(e[c] + att * a[c]);
     }
     bool has_amb = amb[0] > 0 || amb[1] > 0 || amb[2] > 0;
     add_stage(p, BUMP_DOT3, 0, 0, 0, m->diffuse.w);

@@ -2,6 +2,7 @@
  * from the scene every frame), reflection on both backends and a sky
  * background from the same map. Conventions in include/dmgl/effect_envmap.h. */
 #include "shader/shader_backend.h"
+#include "core/util.h"
 #include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
@@ -48,15 +49,13 @@ struct dg_envmap {
 
 /* ---- mappings (GL-free) ------------------------------------------------- */
 
-static float clampf(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
-
 void dg_envmap_latlong_coords(dg_vec3 d, float *u, float *v) {
     float len = dg_vec3_length(d);
     float uu = 0, vv = 0.5f;
     if (len > 0 && dgi_finite(len)) {
         d = dg_vec3_scale(d, 1.0f / len);
         float phi = atan2f(d.z, d.x); /* Blinn-Newell in the map frame (X, Z, Y) */
-        float rho = acosf(clampf(d.y, -1.0f, 1.0f));
+        float rho = acosf(dgi_clampf(d.y, -1.0f, 1.0f));
         uu = phi / ENV_TWO_PI;
         if (uu < 0) uu += 1.0f;
         if (uu >= 1.0f) uu -= 1.0f;
@@ -206,7 +205,7 @@ dg_result dg_envmap_cube_from_latlong(const dg_image *src, int size, dg_image fa
                 /* Face images are stored as seen in dg_texture_cube_from_images:
                  * row j is t = (j + 0.5) / size (t grows downwards). */
                 uint8_t *dst = dg_image_at(&faces[f], i, j);
-                for (int q = 0; q < c; ++q) dst[q] = (uint8_t)clampf(acc[q] / (float)(k * k) + 0.5f, 0, 255);
+                for (int q = 0; q < c; ++q) dst[q] = (uint8_t)dgi_clampf(acc[q] / (float)(k * k) + 0.5f, 0, 255);
             }
     }
     return DG_OK;
@@ -221,7 +220,7 @@ static dg_result latlong_resize(const dg_image *src, int w, int h, dg_image *out
         for (int x = 0; x < w; ++x) {
             latlong_sample(src, ((float)x + 0.5f) / (float)w, ((float)y + 0.5f) / (float)h, px);
             uint8_t *d = dg_image_at(out, x, y);
-            for (int q = 0; q < src->channels; ++q) d[q] = (uint8_t)clampf(px[q] + 0.5f, 0, 255);
+            for (int q = 0; q < src->channels; ++q) d[q] = (uint8_t)dgi_clampf(px[q] + 0.5f, 0, 255);
         }
     return DG_OK;
 }
@@ -555,6 +554,7 @@ static void env_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, 
 
 const dgi_shader_feature dgi_shader_feature_envmap = {
     .name = "envmap",
+    .variant_count = 3u,
     /* the lookups are shared with the sky program */
     .fs_decl = DGI_GLSL(dgi_shader_envmap_fs_decl_glsl, dgi_shader_envmap_lookup_glsl),
     .fs_color = DGI_GLSL(dgi_shader_envmap_fs_color_glsl),
@@ -654,14 +654,7 @@ static dg_result sky_fixed(dg_context *ctx, const dg_envmap *env, const dg_mat4 
     glBindTexture(GL_TEXTURE_CUBE_MAP_OES, env->tex->name);
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
     glColor4f(1, 1, 1, 1);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-    glVertexPointer(3, GL_FLOAT, 0, pos);
-    glTexCoordPointer(3, GL_FLOAT, 0, dirs);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    glDisableClientState(GL_VERTEX_ARRAY);
-    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    dgi_fixed_draw_strip4(3, pos, 3, dirs);
     glDisable(GL_TEXTURE_CUBE_MAP_OES);
     glBindTexture(GL_TEXTURE_CUBE_MAP_OES, 0);
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
@@ -751,8 +744,8 @@ static dg_result fallback_sphere_update(const dg_envmap *env, const dg_mat3 *rot
                                rot->m[6] * re.x + rot->m[7] * re.y + rot->m[8] * re.z);
             latlong_sample_dir(img, rw, px);
             uint8_t *d = sc->sphere_rgba + ((size_t)j * (size_t)n + (size_t)i) * 4; /* GL rows: t = 0 first */
-            for (int q = 0; q < 3; ++q) d[q] = (uint8_t)clampf(px[img->channels == 1 ? 0 : q] + 0.5f, 0, 255);
-            d[3] = img->channels == 4 ? (uint8_t)clampf(px[3] + 0.5f, 0, 255) : 255;
+            for (int q = 0; q < 3; ++q) d[q] = (uint8_t)dgi_clampf(px[img->channels == 1 ? 0 : q] + 0.5f, 0, 255);
+            d[3] = img->channels == 4 ? (uint8_t)dgi_clampf(px[3] + 0.5f, 0, 255) : 255;
         }
     dg_result r = dg_texture_update(env->tex, 0, sc->sphere_rgba);
     if (r != DG_OK) return r;

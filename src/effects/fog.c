@@ -72,6 +72,7 @@ static void fog_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, 
  * a large distance: that keeps the factor right under mediump (fp16). */
 const dgi_shader_feature dgi_shader_feature_fog = {
     .name = "fog",
+    .variant_count = 6u /* mode + 3 * radial */,
     .fs_decl = DGI_GLSL(dgi_shader_fog_fs_decl_glsl),
     .fs_final = DGI_GLSL(dgi_shader_fog_fs_final_glsl),
     .enabled = fog_enabled,
@@ -83,16 +84,7 @@ const dgi_shader_feature dgi_shader_feature_fog = {
 static dg_result fog_begin(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd) {
     (void)ctx;
     (void)fd;
-    const dg_fog *f = &st->render->fog;
-    const float col[4] = {f->color.x, f->color.y, f->color.z, 1.0f};
-    static const GLint modes[3] = {GL_LINEAR, GL_EXP, GL_EXP2};
-    glFogf(GL_FOG_MODE, (GLfloat)modes[f->mode]);
-    glFogfv(GL_FOG_COLOR, col);
-    glFogf(GL_FOG_START, f->start);
-    glFogf(GL_FOG_END, f->end);
-    glFogf(GL_FOG_DENSITY, f->density);
-    glHint(GL_FOG_HINT, GL_NICEST); /* per-pixel where the implementation can */
-    glEnable(GL_FOG);
+    dgi_fixed_fog_apply(&st->render->fog);
     return DG_OK;
 }
 

@@ -2,6 +2,7 @@
  * feature (per-pixel q test, frustum test and slide lookup). The ES 1.1
  * implementation is in projector_fixed.c. */
 #include "effects/projector_internal.h"
+#include "core/util.h"
 #include "shader/shader_backend.h"
 #include "dgi_shaders.h"
 
@@ -10,7 +11,6 @@
 
 bool dgi_projector_force_planar = false;
 
-static bool vec3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
 static bool vec3_is_zero(dg_vec3 v) { return v.x == 0 && v.y == 0 && v.z == 0; }
 
 float dgi_projector_scale_for(dg_vec3 t) {
@@ -31,13 +31,13 @@ static dg_result resolve(dg_context *ctx, const dg_projector_desc *in, const dg_
                          dg_projector *out) {
     DGI_CHECK_ARG(in, fn, "desc is NULL");
     dg_projector_desc d = *in;
-    DGI_CHECK_ARG(vec3_finite(d.position) && vec3_finite(d.target) && vec3_finite(d.up), fn,
+    DGI_CHECK_ARG(dgi_finite3(d.position) && dgi_finite3(d.target) && dgi_finite3(d.up), fn,
                   "position, target or up has NaN or Inf");
     DGI_CHECK_ARG(dgi_finite(d.fovy_deg) && d.fovy_deg > 0 && d.fovy_deg < 180, fn,
                   "fovy_deg must be in (0, 180) degrees");
     DGI_CHECK_ARG(dgi_finite(d.aspect) && d.aspect > 0, fn, "aspect must be > 0");
     DGI_CHECK_ARG((unsigned)d.mode <= DG_PROJECTOR_ADD, fn, "unknown mode");
-    DGI_CHECK_ARG(vec3_finite(d.color) && dgi_finite(d.intensity), fn, "color or intensity has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite3(d.color) && dgi_finite(d.intensity), fn, "color or intensity has NaN or Inf");
     DGI_CHECK_ARG(dgi_finite(d.constant_attenuation) && dgi_finite(d.linear_attenuation) &&
                       dgi_finite(d.quadratic_attenuation),
                   fn, "attenuation factor has NaN or Inf");
@@ -301,6 +301,7 @@ static void proj_bind(dg_context *ctx, dgi_program *prog, const dgi_draw_state *
  * max(q, 1e-4) keeps the coordinates finite behind the projector. */
 const dgi_shader_feature dgi_shader_feature_projector = {
     .name = "projector",
+    .variant_count = 4u /* add + 2 * attenuation */,
     .vs_decl = DGI_GLSL(dgi_shader_projector_vs_decl_glsl),
     .vs_main = DGI_GLSL(dgi_shader_projector_vs_main_glsl),
     .fs_decl = DGI_GLSL(dgi_shader_projector_fs_decl_glsl),

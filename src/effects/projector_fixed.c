@@ -80,16 +80,9 @@ static void draw_slide_quad(const dg_texture *slide, dg_vec3 k, float scale) {
     glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, scale);
     glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, env);
     glColor4f(1, 1, 1, 1);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
     glDisableClientState(GL_NORMAL_ARRAY);
     glDisableClientState(GL_COLOR_ARRAY);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-    glVertexPointer(2, GL_FLOAT, 0, pos);
-    glTexCoordPointer(2, GL_FLOAT, 0, uv);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    glDisableClientState(GL_VERTEX_ARRAY);
-    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    dgi_fixed_draw_strip4(2, pos, 2, uv);
     const float zero[4] = {0, 0, 0, 0};
     glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, zero);
     glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);

@@ -3,6 +3,7 @@
  * how a mesh is sent with a matrix and a flat colour differs (a tiny GLSL
  * program on ES 2/3, matrices + glColor on ES 1.1). */
 #include "shader/shader_backend.h"
+#include "core/util.h"
 #include "dgi_shaders.h"
 #if defined(DMGL_HAVE_FIXED)
 #include "fixed/fixed_backend.h"
@@ -12,15 +13,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-static bool v3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
-static bool v4_finite(dg_vec4 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z) && dgi_finite(v.w); }
-
-static bool mat_is_zero(const dg_mat4 *m) {
-    for (int i = 0; i < 16; ++i)
-        if (m->m[i] != 0.0f) return false;
-    return true;
-}
 
 dg_vec4 dg_plane_from_point_normal(dg_vec3 point, dg_vec3 normal) {
     dg_vec3 n = dg_vec3_normalize(normal);
@@ -39,11 +31,11 @@ static bool plane_normalize(dg_vec4 p, dg_vec4 *out) {
 static dg_result light_homogeneous(const dg_light *l, const char *fn, double out[4]) {
     if ((unsigned)l->type > DG_LIGHT_POINT) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown light type", fn);
     if (l->type == DG_LIGHT_POINT) {
-        if (!v3_finite(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
+        if (!dgi_finite3(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
         out[0] = l->position.x, out[1] = l->position.y, out[2] = l->position.z, out[3] = 1.0;
         return DG_OK;
     }
-    if (!v3_finite(l->direction)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction has NaN or Inf", fn);
+    if (!dgi_finite3(l->direction)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction has NaN or Inf", fn);
     double len = sqrt((double)l->direction.x * l->direction.x + (double)l->direction.y * l->direction.y +
                       (double)l->direction.z * l->direction.z);
     if (!(len > 1e-20)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: directional light has a zero direction", fn);
@@ -82,7 +74,7 @@ dg_result dg_shadow_matrix_make(dg_vec4 plane, const dg_light *light, dg_mat4 *o
     DGI_CHECK_ARG(out, "dg_shadow_matrix", "out is NULL");
     memset(out, 0, sizeof *out);
     DGI_CHECK_ARG(light, "dg_shadow_matrix", "light is NULL");
-    DGI_CHECK_ARG(v4_finite(plane), "dg_shadow_matrix", "plane has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite4(plane), "dg_shadow_matrix", "plane has NaN or Inf");
     dg_vec4 pn;
     if (!plane_normalize(plane, &pn))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_shadow_matrix: degenerate plane (zero normal)");
@@ -199,17 +191,7 @@ static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {
 /* glFog uses the eye-space z of each vertex without dividing by its w,
  * so it is only right where the shadow matrix keeps w constant: for
  * directional lights, whose matrix shadow_matrix_from scales to w = 1. */
-static void fixed_fog_on(const dg_fog *f) {
-    const float col[4] = {f->color.x, f->color.y, f->color.z, 1.0f};
-    static const GLint modes[3] = {GL_LINEAR, GL_EXP, GL_EXP2};
-    glFogf(GL_FOG_MODE, (GLfloat)modes[f->mode]);
-    glFogfv(GL_FOG_COLOR, col);
-    glFogf(GL_FOG_START, f->start);
-    glFogf(GL_FOG_END, f->end);
-    glFogf(GL_FOG_DENSITY, f->density);
-    glHint(GL_FOG_HINT, GL_NICEST);
-    glEnable(GL_FOG);
-}
+static void fixed_fog_on(const dg_fog *f) { dgi_fixed_fog_apply(f); }
 #endif
 
 typedef struct receiver_plan {
@@ -298,7 +280,7 @@ static void cull_receivers(dg_context *ctx, const dg_planar_shadow_desc *d, rece
         float shadow_rect[4] = {1e30f, 1e30f, -1e30f, -1e30f};
         for (int c = 0; c < d->caster_count && !unbounded; ++c) {
             const dg_shadow_caster *cs = &d->casters[c];
-            dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+            dg_mat4 model = dgi_mat4_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
             dg_vec3 corners[8], flat[8];
             box_corners(cs->mesh->bounds_min, cs->mesh->bounds_max, model, corners);
             int pos = 0;
@@ -355,7 +337,7 @@ static dg_result validate(dg_context *ctx, const dg_planar_shadow_desc *d, const
     DGI_CHECK_ARG(d->casters && d->caster_count >= 1, fn, "needs casters and caster_count >= 1");
     DGI_CHECK_ARG(d->receivers && d->receiver_count >= 1, fn, "needs receivers and receiver_count >= 1");
     DGI_CHECK_ARG(d->caster_count <= 1 << 20 && d->receiver_count <= 1 << 16, fn, "caster or receiver count is huge");
-    DGI_CHECK_ARG(v3_finite(d->color), fn, "color has NaN or Inf");
+    DGI_CHECK_ARG(dgi_finite3(d->color), fn, "color has NaN or Inf");
     DGI_CHECK_ARG(dgi_finite(d->opacity) && d->opacity >= 0.0f && d->opacity <= 1.0f, fn, "opacity must be in 0..1");
     DGI_CHECK_ARG(dgi_finite(d->offset_factor) && dgi_finite(d->offset_units), fn, "polygon offset has NaN or Inf");
     for (int i = 0; i < d->caster_count; ++i) {
@@ -381,7 +363,7 @@ static dg_result plan_receiver(dg_context *ctx, const dg_shadow_receiver *rc, in
     const char *fn = "dg_draw_planar_shadows";
     char what[64];
     snprintf(what, sizeof what, "receivers[%d].plane", i);
-    if (!v4_finite(rc->plane)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s has NaN or Inf", fn, what);
+    if (!dgi_finite4(rc->plane)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s has NaN or Inf", fn, what);
     dg_vec4 pn;
     if (!plane_normalize(rc->plane, &pn))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s is degenerate (zero normal)", fn, what);
@@ -390,7 +372,7 @@ static dg_result plan_receiver(dg_context *ctx, const dg_shadow_receiver *rc, in
     if (r != DG_OK) return r;
     plan->skip = dot < 0; /* the light is behind the receiving side */
     shadow_matrix_from(pn, L, dot, &plan->shadow);
-    plan->model = mat_is_zero(&rc->model) ? dg_mat4_identity() : rc->model;
+    plan->model = dgi_mat4_is_zero(&rc->model) ? dg_mat4_identity() : rc->model;
     bool has_rect = dg_vec3_length(rc->edge_u) > 0 || dg_vec3_length(rc->edge_v) > 0;
     if (rc->mesh) {
         if (has_rect)
@@ -400,7 +382,7 @@ static dg_result plan_receiver(dg_context *ctx, const dg_shadow_receiver *rc, in
         if (!dg_mat4_is_finite(&plan->model))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d].model has NaN or Inf", fn, i);
     } else if (has_rect || dg_vec3_length(rc->origin) > 0) {
-        if (!v3_finite(rc->origin) || !v3_finite(rc->edge_u) || !v3_finite(rc->edge_v))
+        if (!dgi_finite3(rc->origin) || !dgi_finite3(rc->edge_u) || !dgi_finite3(rc->edge_v))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: receivers[%d] rectangle has NaN or Inf", fn, i);
         float area = dg_vec3_length(dg_vec3_cross(rc->edge_u, rc->edge_v));
         float size = dg_vec3_length(rc->edge_u) + dg_vec3_length(rc->edge_v);
@@ -571,7 +553,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
 #endif
         for (int c = 0; c < desc->caster_count; ++c) {
             const dg_shadow_caster *cs = &desc->casters[c];
-            dg_mat4 model = mat_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+            dg_mat4 model = dgi_mat4_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
             /* Flattened from the light, a closed mesh's light-facing and
              * light-averted triangles each cover the whole shadow, with
              * opposite windings: keeping one winding (whichever it is from

@@ -21,6 +21,7 @@
  * k*texel*tan(theta) nearer, and the box reaches (width+1)/2 texels each
  * way (sqrt(2) times that diagonally). */
 #include "shader/shader_backend.h"
+#include "core/util.h"
 #include "dgi_shaders.h"
 #include "dmgl/effect_shadow.h"
 
@@ -118,6 +119,7 @@ static void sm_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, i
 
 const dgi_shader_feature dgi_shader_feature_shadowmap = {
     .name = "shadowmap",
+    .variant_count = 32u /* pcf width 0..7 + 8 if packed + 16 if perspective */,
     .fs_decl = DGI_GLSL(dgi_shader_shadowmap_fs_decl_glsl),
     .fs_shadow = DGI_GLSL(dgi_shader_shadowmap_fs_shadow_glsl),
     .enabled = sm_enabled,
@@ -243,14 +245,6 @@ void dg_shadow_map_destroy(dg_shadow_map *m) {
     free(m);
 }
 
-static bool v3_finite(dg_vec3 v) { return dgi_finite(v.x) && dgi_finite(v.y) && dgi_finite(v.z); }
-
-static bool mat_is_zero(const dg_mat4 *m) {
-    for (int i = 0; i < 16; ++i)
-        if (m->m[i] != 0.0f) return false;
-    return true;
-}
-
 /* Light camera fitted to the view sphere. */
 static dg_result light_camera(dg_shadow_map *m, const dg_light *l, dg_vec3 c, float r) {
     const char *fn = "dg_shadow_map_render";
@@ -258,12 +252,12 @@ static dg_result light_camera(dg_shadow_map *m, const dg_light *l, dg_vec3 c, fl
     dg_vec3 axis;
     dg_vec3 eye;
     if (l->type == DG_LIGHT_DIRECTIONAL) {
-        if (!v3_finite(l->direction) || !(dg_vec3_length(l->direction) > 0))
+        if (!dgi_finite3(l->direction) || !(dg_vec3_length(l->direction) > 0))
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction is zero, NaN or Inf", fn);
         axis = dg_vec3_normalize(l->direction);
         eye = dg_vec3_sub(c, dg_vec3_scale(axis, 2.0f * r));
     } else {
-        if (!v3_finite(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
+        if (!dgi_finite3(l->position)) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light position has NaN or Inf", fn);
         dg_vec3 to = dg_vec3_sub(c, l->position);
         float dist = dg_vec3_length(to);
         if (!(dist > r * 1.001f))
@@ -309,7 +303,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     DGI_CHECK_ALIVE(m->ctx, fn);
     DGI_CHECK_ARG(view, fn, "view is NULL");
     DGI_CHECK_ARG(casters && count >= 1 && count <= 1 << 20, fn, "needs casters and 1 <= count <= 2^20");
-    DGI_CHECK_ARG(v3_finite(view->center) && dgi_finite(view->radius) && view->radius > 0, fn,
+    DGI_CHECK_ARG(dgi_finite3(view->center) && dgi_finite(view->radius) && view->radius > 0, fn,
                   "view needs a finite center and radius > 0");
     dg_context *ctx = m->ctx;
     for (int i = 0; i < count; ++i) {
@@ -354,7 +348,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
     glEnableVertexAttribArray(DGI_ATTR_POSITION);
     for (int i = 0; i < count; ++i) {
         const dg_mesh *mesh = casters[i].mesh;
-        dg_mat4 model = mat_is_zero(&casters[i].model) ? dg_mat4_identity() : casters[i].model;
+        dg_mat4 model = dgi_mat4_is_zero(&casters[i].model) ? dg_mat4_identity() : casters[i].model;
         dg_mat4 mvp = dg_mat4_mul(vp, model);
         dgi_set_mat4(dp, "u_mvp", &mvp);
         glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);

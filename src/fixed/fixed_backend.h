@@ -42,6 +42,13 @@ struct dgi_fixed_backend {
 
 /* Texture unit helpers. */
 void dgi_fixed_unit_disable(int unit);
+/* One 4-vertex triangle strip from client arrays, no buffer bound: `pos`
+ * with pos_size floats a vertex, `uv` with uv_size on the client texture
+ * unit that is active (the one ES 1.1 client-array quad). */
+void dgi_fixed_draw_strip4(int pos_size, const float *pos, int uv_size, const float *uv);
+/* glFog from f (mode, colour, start/end, density), nicest hint, GL_FOG on
+ * (the one glFog setup: meshes and planar shadows). */
+void dgi_fixed_fog_apply(const dg_fog *f);
 /* Load a matrix into GL_TEXTURE of `unit`. */
 void dgi_fixed_texture_matrix(int unit, const dg_mat4 *m);
 

@@ -197,14 +197,7 @@ dg_result dgi_fixed_draw_texture_rect(dg_context *ctx, const dg_texture *tex, co
     glBindTexture(GL_TEXTURE_2D, tex->name);
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     glColor4f(rgba[0], rgba[1], rgba[2], rgba[3]);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-    glVertexPointer(2, GL_FLOAT, 0, v);
-    glTexCoordPointer(2, GL_FLOAT, 0, uv);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    glDisableClientState(GL_VERTEX_ARRAY);
-    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    dgi_fixed_draw_strip4(2, v, 2, uv);
     glDisable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, 0);
     glColor4f(1, 1, 1, 1);
@@ -212,4 +205,27 @@ dg_result dgi_fixed_draw_texture_rect(dg_context *ctx, const dg_texture *tex, co
     glDepthMask(GL_TRUE);
     glEnable(GL_DEPTH_TEST);
     return dgi_gl_check(ctx, "dg_draw_texture_rect");
+}
+
+void dgi_fixed_draw_strip4(int pos_size, const float *pos, int uv_size, const float *uv) {
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glVertexPointer(pos_size, GL_FLOAT, 0, pos);
+    glTexCoordPointer(uv_size, GL_FLOAT, 0, uv);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+}
+
+void dgi_fixed_fog_apply(const dg_fog *f) {
+    const float col[4] = {f->color.x, f->color.y, f->color.z, 1.0f};
+    static const GLint modes[3] = {GL_LINEAR, GL_EXP, GL_EXP2};
+    glFogf(GL_FOG_MODE, (GLfloat)modes[f->mode]);
+    glFogfv(GL_FOG_COLOR, col);
+    glFogf(GL_FOG_START, f->start);
+    glFogf(GL_FOG_END, f->end);
+    glFogf(GL_FOG_DENSITY, f->density);
+    glHint(GL_FOG_HINT, GL_NICEST); /* per-pixel where the implementation can */
+    glEnable(GL_FOG);
 }

@@ -9,6 +9,7 @@
 #include "fluid/fluid2d_gpu.h"
 
 #include "core/context_internal.h"
+#include "core/gl_state.h"
 #include "shader/shader_backend.h"
 
 /* Pass kinds; each is a DG_PASS_* define of the one fragment source. */
@@ -102,8 +103,7 @@ typedef struct gpu_f2 {
     const dgi_program *cur_prog;
     int cur_vw, cur_vh;
     /* GL state saved around a step. */
-    GLint saved_fbo, saved_viewport[4];
-    GLboolean saved_blend, saved_depth, saved_cull, saved_scissor;
+    dgi_gl_state saved; /* the application's GL state, between begin_gl and end_gl */
 } gpu_f2;
 
 #define GPU(f) ((gpu_f2 *)(f)->impl)

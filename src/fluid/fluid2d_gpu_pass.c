@@ -303,16 +303,7 @@ void dgi_f2_gpu_begin_gl(gpu_f2 *g) {
     g->stamp++;
     g->cur_prog = NULL;
     g->cur_vw = g->cur_vh = 0;
-    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &g->saved_fbo);
-    glGetIntegerv(GL_VIEWPORT, g->saved_viewport);
-    g->saved_blend = glIsEnabled(GL_BLEND);
-    g->saved_depth = glIsEnabled(GL_DEPTH_TEST);
-    g->saved_cull = glIsEnabled(GL_CULL_FACE);
-    g->saved_scissor = glIsEnabled(GL_SCISSOR_TEST);
-    glDisable(GL_BLEND);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_SCISSOR_TEST);
+    dgi_gl_state_save(&g->saved, 0);
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
     glVertexAttribPointer(DGI_ATTR_POSITION, 2, GL_FLOAT, GL_FALSE, 0, 0);
     glEnableVertexAttribArray(DGI_ATTR_POSITION);
@@ -326,10 +317,5 @@ void dgi_f2_gpu_end_gl(gpu_f2 *g) {
         glBindTexture(GL_TEXTURE_2D, 0);
     }
     glUseProgram(0);
-    glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)g->saved_fbo);
-    glViewport(g->saved_viewport[0], g->saved_viewport[1], g->saved_viewport[2], g->saved_viewport[3]);
-    if (g->saved_blend) glEnable(GL_BLEND);
-    if (g->saved_depth) glEnable(GL_DEPTH_TEST);
-    if (g->saved_cull) glEnable(GL_CULL_FACE);
-    if (g->saved_scissor) glEnable(GL_SCISSOR_TEST);
+    dgi_gl_state_restore(&g->saved);
 }

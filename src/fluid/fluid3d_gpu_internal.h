@@ -8,6 +8,7 @@
 
 #include "fluid/fluid3d_internal.h"
 #include "core/context_internal.h"
+#include "core/gl_state.h"
 #include "shader/shader_util.h"
 
 #define G3_MAX_LEVELS 12
@@ -78,8 +79,7 @@ typedef struct g3 {
     uint16_t *host_half;    /* scratch for ES 2 half-float transfers        */
     size_t texture_bytes;
     /* saved state of the caller */
-    GLint saved_fbo, saved_viewport[4], saved_program;
-    GLboolean saved_blend, saved_depth, saved_cull, saved_scissor, saved_stencil;
+    dgi_gl_state saved; /* the application's GL state during a step */
 } g3;
 
 #define G3(f) ((g3 *)(f)->impl)

@@ -13,37 +13,11 @@
 
 void dgi_f3_gpu_save_state(g3 *g) {
     dgi_ensure_current(g->ctx);
-    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &g->saved_fbo);
-    glGetIntegerv(GL_VIEWPORT, g->saved_viewport);
-    glGetIntegerv(GL_CURRENT_PROGRAM, &g->saved_program);
-    g->saved_blend = glIsEnabled(GL_BLEND);
-    g->saved_depth = glIsEnabled(GL_DEPTH_TEST);
-    g->saved_cull = glIsEnabled(GL_CULL_FACE);
-    g->saved_scissor = glIsEnabled(GL_SCISSOR_TEST);
-    g->saved_stencil = glIsEnabled(GL_STENCIL_TEST);
-    glDisable(GL_BLEND);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_STENCIL_TEST);
-}
-
-static void enable(GLenum cap, GLboolean on) {
-    if (on)
-        glEnable(cap);
-    else
-        glDisable(cap);
+    dgi_gl_state_save(&g->saved, DGI_GL_STATE_PROGRAM | DGI_GL_STATE_STENCIL);
 }
 
 void dgi_f3_gpu_restore_state(g3 *g) {
-    glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)g->saved_fbo);
-    glViewport(g->saved_viewport[0], g->saved_viewport[1], g->saved_viewport[2], g->saved_viewport[3]);
-    glUseProgram((GLuint)g->saved_program);
-    enable(GL_BLEND, g->saved_blend);
-    enable(GL_DEPTH_TEST, g->saved_depth);
-    enable(GL_CULL_FACE, g->saved_cull);
-    enable(GL_SCISSOR_TEST, g->saved_scissor);
-    enable(GL_STENCIL_TEST, g->saved_stencil);
+    dgi_gl_state_restore(&g->saved);
     for (int u = 0; u < 6; u++) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
         glBindTexture(GL_TEXTURE_2D, 0);

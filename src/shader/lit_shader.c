@@ -48,7 +48,8 @@ static void upper_name(char *dst, size_t n, const char *name) {
     dst[i] = '\0';
 }
 
-static dg_result build_lit(dg_context *ctx, uint64_t key, bool base_texture, bool lit, dgi_program *out) {
+dg_result dgi_lit_program_build(dg_context *ctx, uint64_t key, dgi_program *out) {
+    const bool base_texture = key & (1ull << 8), lit = key & (1ull << 9);
     char defines[2048];
     size_t dl = 0;
     defines[0] = '\0';
@@ -150,7 +151,7 @@ dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
             b->lit_count--;
         }
         dgi_lit_program *slot = &b->lit[b->lit_count];
-        dg_result r = build_lit(ctx, key, base_texture, st->lit, &slot->prog);
+        dg_result r = dgi_lit_program_build(ctx, key, &slot->prog);
         if (r != DG_OK) return r;
         slot->key = key;
         prog = &slot->prog;

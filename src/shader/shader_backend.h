@@ -24,6 +24,7 @@ typedef struct dgi_shader_feature {
     /* each a DGI_GLSL(...) list of pieces (src/effects/<effect>/shaders/), or NULL */
     const char *const *vs_decl, *const *vs_main, *const *fs_decl, *const *fs_normal, *const *fs_shadow,
         *const *fs_color, *const *fs_final;
+    unsigned variant_count; /* variant() returns 0..variant_count-1 (0: no variants); test_glsl_validate builds them all */
     bool (*enabled)(dg_context *ctx, const dgi_draw_state *st);
     unsigned (*variant)(dg_context *ctx, const dgi_draw_state *st);              /* optional */
     dg_result (*check)(dg_context *ctx, const dgi_draw_state *st);               /* optional */
@@ -31,6 +32,10 @@ typedef struct dgi_shader_feature {
     void (*bind)(dg_context *ctx, dgi_program *prog, const dgi_draw_state *st, int *next_unit);
 } dgi_shader_feature;
 
+/* Build the lit program of `key` (bit i: feature i enabled, its variant in
+ * bits 16 + 6i..; bit 8 base texture, bit 9 lit), as dgi_shader_draw does.
+ * Exposed for test_glsl_validate, which builds every variant. */
+dg_result dgi_lit_program_build(dg_context *ctx, uint64_t key, dgi_program *out);
 /* The registered features in hook order (src/shader/lit_shader.c). */
 extern const dgi_shader_feature *const dgi_shader_features[];
 extern const int dgi_shader_feature_count;

@@ -77,10 +77,13 @@ static uint64_t fnv1a(const char *const *parts, int n) {
     return h;
 }
 
-/* Write the stage to DIR/<program>.<language>.<hash>.<vert|frag> unless a
- * file of that text is there already. */
-static void dump_stage(const char *dir, const char *name, const char *lang, bool vertex, const char *prelude,
-                       const char *defines, const char *const *pieces) {
+/* Write the stage to DIR/<program>.<language>.<built on>.<hash>.<vert|frag>
+ * unless a file of that text is there already. `built_on` (es2, es3) names
+ * the context that built it: a program whose defines select ES 3-only code
+ * is built only on ES 3, so its ES 1.00 text is never compiled anywhere and
+ * the validator skips it. */
+static void dump_stage(const char *dir, const char *name, const char *built_on, const char *lang, bool vertex,
+                       const char *prelude, const char *defines, const char *const *pieces) {
     stage_source src;
     int n = compose(&src, prelude, defines, pieces);
     if (!n) return;
@@ -92,8 +95,8 @@ static void dump_stage(const char *dir, const char *name, const char *lang, bool
     }
     clean[i] = '\0';
     char path[1024];
-    snprintf(path, sizeof path, "%s/%s.%s.%016llx.%s", dir, clean, lang, (unsigned long long)fnv1a(src.parts, n),
-             vertex ? "vert" : "frag");
+    snprintf(path, sizeof path, "%s/%s.%s.%s.%016llx.%s", dir, clean, lang, built_on,
+             (unsigned long long)fnv1a(src.parts, n), vertex ? "vert" : "frag");
     FILE *f = fopen(path, "rb");
     if (f) { /* once per distinct source */
         fclose(f);
@@ -109,18 +112,20 @@ static void dump_stage(const char *dir, const char *name, const char *lang, bool
 }
 
 /* Every language the program can be built in, whatever this context is. */
-static void dump_program(const char *name, const char *const *vs, const char *const *fs, const char *defines) {
+static void dump_program(const dg_context *ctx, const char *name, const char *const *vs, const char *const *fs,
+                         const char *defines) {
     const char *dir = getenv("DMGL_SHADER_DUMP");
     if (!dir || !*dir) return;
-    dump_stage(dir, name, "es100", true, k_vs_prelude_100, defines, vs);
+    const char *on = ctx->caps.es3 ? "on_es3" : "on_es2";
+    dump_stage(dir, name, on, "es100", true, k_vs_prelude_100, defines, vs);
     for (int v = 0; v < 4; ++v) {
         static const char *const langs[4] = {"es100_mediump", "es100_highp", "es100_mediump_deriv", "es100_highp_deriv"};
         char prelude[256];
         fs_prelude_100(prelude, sizeof prelude, v >= 2, v & 1);
-        dump_stage(dir, name, langs[v], false, prelude, defines, fs);
+        dump_stage(dir, name, on, langs[v], false, prelude, defines, fs);
     }
-    dump_stage(dir, name, "es300", true, k_vs_prelude_300, defines, vs);
-    dump_stage(dir, name, "es300", false, k_fs_prelude_300, defines, fs);
+    dump_stage(dir, name, on, "es300", true, k_vs_prelude_300, defines, vs);
+    dump_stage(dir, name, on, "es300", false, k_fs_prelude_300, defines, fs);
 }
 
 dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char *const *vs, const char *const *fs,
@@ -128,7 +133,7 @@ dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char 
     memset(out, 0, sizeof *out);
     if (!dgi_is_shader(ctx)) return dgi_fail(DG_ERR_UNSUPPORTED, "%s: shaders need the shader backend (ES 2.0+)", name);
     dgi_ensure_current(ctx);
-    dump_program(name, vs, fs, defines);
+    dump_program(ctx, name, vs, fs, defines);
     char fs_prelude_buf[256];
     const char *vs_prelude = k_vs_prelude_300, *fs_prelude = k_fs_prelude_300;
     if (!ctx->caps.es3) {

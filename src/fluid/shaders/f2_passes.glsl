@@ -111,20 +111,14 @@ vec4 VPb(vec2 p) { return texture2D(u_vp0, (clamp(p, vec2(0.0), u_size - 1.0) + 
 vec4 Sb(vec2 p) { return texture2D(u_s0, (clamp(p, vec2(0.0), u_size - 1.0) + 0.5) * u_inv); }
 vec4 Hb(vec2 p) { return texture2D(u_h0, (clamp(p, vec2(0.0), u_size - 1.0) + 0.5) * u_inv); }
 #else
-#define DG_BILINEAR(NAME, FETCH) vec4 NAME(vec2 p) {\
-  p = clamp(p, vec2(0.0), u_size - 1.0);\
-  vec2 i0 = min(floor(p), u_size - 2.0); vec2 f = p - i0;\
-  vec4 a = FETCH(i0), b = FETCH(i0 + vec2(1.0, 0.0)), c = FETCH(i0 + vec2(0.0, 1.0)), d = FETCH(i0 + vec2(1.0));\
-  return mix(mix(a, b, f.x), mix(c, d, f.x), f.y); }
+// (one line each: GLSL ES 1.00 has no line continuation)
+#define DG_BILINEAR(NAME, FETCH) vec4 NAME(vec2 p) { p = clamp(p, vec2(0.0), u_size - 1.0); vec2 i0 = min(floor(p), u_size - 2.0); vec2 f = p - i0; vec4 a = FETCH(i0), b = FETCH(i0 + vec2(1.0, 0.0)), c = FETCH(i0 + vec2(0.0, 1.0)), d = FETCH(i0 + vec2(1.0)); return mix(mix(a, b, f.x), mix(c, d, f.x), f.y); }
 DG_BILINEAR(VPb, VPt)
 DG_BILINEAR(Sb, St)
 DG_BILINEAR(Hb, Ht)
 #endif
 // The four samples around p and the bilinear weights (MacCormack clamp).
-#define DG_CORNERS(NAME, FETCH) void NAME(vec2 p, out vec4 a, out vec4 b, out vec4 c, out vec4 d, out vec2 f) {\
-  p = clamp(p, vec2(0.0), u_size - 1.0);\
-  vec2 i0 = min(floor(p), u_size - 2.0); f = p - i0;\
-  a = FETCH(i0); b = FETCH(i0 + vec2(1.0, 0.0)); c = FETCH(i0 + vec2(0.0, 1.0)); d = FETCH(i0 + vec2(1.0)); }
+#define DG_CORNERS(NAME, FETCH) void NAME(vec2 p, out vec4 a, out vec4 b, out vec4 c, out vec4 d, out vec2 f) { p = clamp(p, vec2(0.0), u_size - 1.0); vec2 i0 = min(floor(p), u_size - 2.0); f = p - i0; a = FETCH(i0); b = FETCH(i0 + vec2(1.0, 0.0)); c = FETCH(i0 + vec2(0.0, 1.0)); d = FETCH(i0 + vec2(1.0)); }
 DG_CORNERS(VPc, VPt)
 DG_CORNERS(Sc, St)
 // Cell kinds: 0 fluid, 1 solid (or outside: wall), 2 open-edge cell.
