@@ -71,7 +71,12 @@ dg_result dgs_write_apng(const char *path, const dg_image *frames, int count, in
     uint32_t seq = 0;
     for (int i = 0; i < count; ++i) {
         buf png = {0};
+        /* zlib level 2 instead of stb's 8: 60-frame animations were most of
+         * the gallery's time, for files barely smaller */
+        int level = stbi_write_png_compression_level;
+        stbi_write_png_compression_level = 2;
         stbi_write_png_to_func(on_write, &png, frames[i].width, frames[i].height, 4, frames[i].pixels, frames[i].width * 4);
+        stbi_write_png_compression_level = level;
         size_t pos = 8;
         int frame_started = 0;
         while (png.data && pos + 12 <= png.len) {

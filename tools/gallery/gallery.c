@@ -449,6 +449,12 @@ static void write_index(const char *out, const result *res, int nres, const dg_p
         for (int k = 0; k < ngroups; ++k) seen |= !strcmp(groups[k], g);
         if (!seen && ngroups < 64) groups[ngroups++] = g;
     }
+    for (int k = 1; k < ngroups; ++k) /* the showcase, everything together, first */
+        if (!strcmp(groups[k], "showcase")) {
+            const char *g = groups[k];
+            memmove(&groups[1], &groups[0], sizeof groups[0] * (size_t)k);
+            groups[0] = g;
+        }
     fprintf(f, "<nav><p>");
     for (int k = 0; k < ngroups; ++k) fprintf(f, "%s<a href=\"#group-%s\">%s</a>", k ? " &middot; " : "", groups[k], groups[k]);
     fprintf(f, "</p></nav>\n");
@@ -647,8 +653,10 @@ int main(int argc, char **argv) {
         printf("\n");
     }
     for (int pi = 0; pi < np; ++pi) printf("%s: %s\n", dg_profile_name(plist[pi]), renderer[pi]);
-    printf("wrote %s/index.html (%d images, %d failures) in %.1f s\n", o.out, nres, failures,
-           dg_time_seconds() - started);
+    /* CPU time beside the wall time: on a shared machine the wall time says
+     * more about the neighbours */
+    printf("wrote %s/index.html (%d images, %d failures) in %.1f s (%.1f s of CPU)\n", o.out, nres, failures,
+           dg_time_seconds() - started, (double)clock() / CLOCKS_PER_SEC);
     free(res);
     return failures ? 1 : 0;
 }
