@@ -2,7 +2,8 @@
  * here from the read-back face velocities, projection of a known
  * solenoidal + gradient field at three resolutions, uniform-flow blob
  * advection, dissipation against the documented law 1 / (1 + rate dt),
- * Taylor-Green convergence and the buoyancy coefficient.
+ * Taylor-Green convergence, the buoyancy coefficient and hydrostatic
+ * balance in a closed box.
  *
  * The same code runs on the CPU engine (no --profile, label cpu) and on the
  * GPU engine (--profile es2|es3) in float and half storage; each check's
@@ -446,6 +447,31 @@ static void check_buoyancy(void) {
     dg_fluid2d_destroy(f);
 }
 
+/* ---- 7. hydrostatic balance --------------------------------------------- */
+
+/* A uniform acceleration in a closed box is all gradient: the pressure
+ * balances it and the fluid stays at rest, wall faces included (closed
+ * walls carry no normal velocity). */
+static void check_hydrostatic(void) {
+    const int n = 32;
+    dg_fluid2d_params p;
+    memset(&p, 0, sizeof p);
+    p.gravity = (dg_vec2){3.0f, -5.0f};
+    p.pressure = DG_FLUID2D_PRESSURE_MULTIGRID;
+    p.iterations = 10;
+    dg_fluid2d *f = make(n, n, &p);
+    if (!f) return;
+    for (int s = 0; s < 3; ++s) DGT_CHECK_OK(dg_fluid2d_step(f, 0.1f));
+    float m = f2_max_abs(f, DG_FLUID2D_VELOCITY_FACES);
+    printf("%s: hydrostatic: max |face velocity| %.3g after 3 steps of gravity (3, -5) cells/s^2\n", g_e.name, m);
+    /* measured 2.3e-6 (cpu, gpu float), 8.8e-3 (half: the hydrostatic
+     * pressure, up to 16, rounds by 2^-11 of it); a leaking wall gives 0.3
+     * per step */
+    DGT_CHECK_MSG(m <= (is_half() ? 0.015 : 1e-5), "%s: fluid at rest moves under uniform gravity: %g cells/s", g_e.name,
+                  m);
+    dg_fluid2d_destroy(f);
+}
+
 static double now_s(void) {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
@@ -454,7 +480,7 @@ static double now_s(void) {
 
 static void run_all(void) {
     void (*checks[])(void) = {check_projection_divergence, check_known_projection, check_blob_advection,
-                              check_dissipation, check_taylor_green, check_buoyancy};
+                              check_dissipation, check_taylor_green, check_buoyancy, check_hydrostatic};
     for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
         double t0 = now_s();
         checks[k]();
