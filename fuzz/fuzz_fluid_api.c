@@ -18,7 +18,9 @@
  *     range / 65535 (signed fields 2 range / 65535): fields much smaller
  *     than the range differ by that much whatever their scale, so its
  *     bound adds 8 quanta (a step reads and writes each field through
- *     several passes).
+ *     several passes). Half floats hold at most 65504: fields are compared
+ *     only while the CPU engine's stay within it (beyond, they must still
+ *     be finite).
  * The simulations are made once per path (shaders compile once) and
  * cleared for each input, so that an input replays the same way alone. */
 #include "fuzz_common.h"
@@ -76,8 +78,9 @@ static float rd_coord(reader *r, int size) {
 typedef struct field_check {
     int field, components;
     const char *name;
-    float fixed_range; /* fixed8: the documented range of the field; 0: not fixed8 */
-    bool is_signed;    /* fixed8: stored over [-range, range] */
+    float fixed_range; /* fixed8: the documented range of the field; half: 65504; 0: neither */
+    bool is_signed;    /* stored over [-range, range] */
+    bool quantised;    /* fixed8: a quantum of range / 65535 */
 } field_check;
 
 /* Returns false (and stops comparing this input) when the CPU field left a
@@ -101,7 +104,7 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         double d = fabs((double)gpu[i] - (double)cpu[i]);
         if (d > maxd) maxd = d, worst = i;
     }
-    double quanta = fc->fixed_range > 0 ? 8.0 * fc->fixed_range * (fc->is_signed ? 2.0 : 1.0) / 65535.0 : 0.0;
+    double quanta = fc->quantised ? 8.0 * fc->fixed_range * (fc->is_signed ? 2.0 : 1.0) / 65535.0 : 0.0;
     FUZZ_CHECK(maxd <= tol * fmax(scale, 1e-3) + quanta, "%s: %s differs by %g at %zu (CPU %g, GPU %g), over %g x %g + %g",
                path, fc->name, maxd, worst, (double)cpu[worst], (double)gpu[worst], tol, scale, quanta);
     return true;
@@ -137,7 +140,10 @@ static dg_mesh_data g_cube; /* the injected obstacle */
  *   - fluid2d inject_mesh with a vertex at or behind the eye plane (w <= 0:
  *     the CPU rasteriser drops the triangle, GL clips it), beyond a guard
  *     band of 64 NDC units or moving faster than 1e6 cells/s (CPU and GPU
- *     rasterise such triangles differently). */
+ *     rasterise such triangles differently);
+ *   - fluid2d set_obstacles between an inject_mesh and the step it is for
+ *     (the GPU engine keeps a solid velocity next to the new static
+ *     obstacles that the CPU engine does not: fuzz/known/fluid_api). */
 static bool g_open_classes;
 
 static bool f2_mesh_in_known_domain(const dg_mat4 *prev, const dg_mat4 *cur, float dt) {
@@ -199,11 +205,13 @@ static bool f2_get(int path) {
 static bool f2_compare(int path, bool compare) {
     dg_fluid2d_fixed_ranges ranges = {512, 256, 8}; /* the documented defaults */
     bool fixed = k_f2_paths[path].storage == DG_FLUID2D_STORAGE_FIXED8;
-    const field_check checks[] = {{DG_FLUID2D_VELOCITY_FACES, 2, "velocity", fixed ? ranges.velocity : 0, true},
-                                  {DG_FLUID2D_PRESSURE, 1, "pressure", fixed ? ranges.pressure : 0, true},
-                                  {DG_FLUID2D_DYE, 3, "dye", fixed ? ranges.scalar : 0, false},
-                                  {DG_FLUID2D_TEMPERATURE, 1, "temperature", fixed ? ranges.scalar : 0, false},
-                                  {DG_FLUID2D_FUEL, 1, "fuel", fixed ? ranges.scalar : 0, false}};
+    bool half = k_f2_paths[path].storage == DG_FLUID2D_STORAGE_HALF;
+    float hr = half ? 65504.0f : 0.0f; /* the largest half float */
+    const field_check checks[] = {{DG_FLUID2D_VELOCITY_FACES, 2, "velocity", fixed ? ranges.velocity : hr, true, fixed},
+                                  {DG_FLUID2D_PRESSURE, 1, "pressure", fixed ? ranges.pressure : hr, true, fixed},
+                                  {DG_FLUID2D_DYE, 3, "dye", fixed ? ranges.scalar : hr, half, fixed},
+                                  {DG_FLUID2D_TEMPERATURE, 1, "temperature", fixed ? ranges.scalar : hr, half, fixed},
+                                  {DG_FLUID2D_FUEL, 1, "fuel", fixed ? ranges.scalar : hr, half, fixed}};
     static float a[3 * F2_CELLS], b[3 * F2_CELLS];
     bool inside = true;
     for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
@@ -245,7 +253,7 @@ static void run_fluid2d(reader *r, int path) {
                "default params: %s", dg_last_error());
     FUZZ_CHECK(dg_fluid2d_set_obstacles(cpu, NULL, NULL) == DG_OK && dg_fluid2d_set_obstacles(gpu, NULL, NULL) == DG_OK,
                "no obstacles: %s", dg_last_error());
-    bool compare = true;
+    bool compare = true, mesh_pending = false;
     int steps = 0;
     for (int op = 0; op < 32 && rd_more(r) && steps < 6; ++op) {
         switch (rd_u8(r) % 6) {
@@ -262,7 +270,7 @@ static void run_fluid2d(reader *r, int path) {
             float dt = rd_float(r);
             dg_result a = dg_fluid2d_step(cpu, dt), b = dg_fluid2d_step(gpu, dt);
             check_same_result(name, "step", a, b);
-            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare, ++steps;
+            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare, ++steps, mesh_pending = false;
             break;
         }
         case 2: {
@@ -282,8 +290,9 @@ static void run_fluid2d(reader *r, int path) {
             cur.m[11] = rd_float(r) * 0.01f; /* w gains z: perspective */
             float dt = rd_float(r);
             if (!f2_mesh_in_known_domain(&prev, &cur, dt)) break;
-            check_same_result(name, "inject_mesh", dg_fluid2d_inject_mesh(cpu, &g_cube, prev, cur, dt),
-                              dg_fluid2d_inject_mesh(gpu, &g_cube, prev, cur, dt));
+            dg_result a = dg_fluid2d_inject_mesh(cpu, &g_cube, prev, cur, dt), b = dg_fluid2d_inject_mesh(gpu, &g_cube, prev, cur, dt);
+            check_same_result(name, "inject_mesh", a, b);
+            mesh_pending |= a == DG_OK;
             break;
         }
         case 4: {
@@ -297,6 +306,7 @@ static void run_fluid2d(reader *r, int path) {
                     vel[2 * (i + F2_W * j)] = vx, vel[2 * (i + F2_W * j) + 1] = vy;
                 }
             bool moving = rd_u8(r) & 1;
+            if (mesh_pending && !g_open_classes) break;
             check_same_result(name, "set_obstacles", dg_fluid2d_set_obstacles(cpu, solid, moving ? vel : NULL),
                               dg_fluid2d_set_obstacles(gpu, solid, moving ? vel : NULL));
             break;
@@ -316,6 +326,10 @@ static void run_fluid2d(reader *r, int path) {
         }
         }
     }
+    /* splats and meshes still queued would go into the next input's first
+     * step: a short step takes them now, the next input clears the fields */
+    dg_fluid2d_step(cpu, 1e-3f);
+    dg_fluid2d_step(gpu, 1e-3f);
 }
 
 /* ---- fluid3d ------------------------------------------------------------ */
@@ -365,19 +379,22 @@ static bool f3_get(int path) {
     return true;
 }
 
-static void f3_compare(int path) {
-    const field_check checks[] = {{DG_FLUID3D_VELOCITY_FACES, 3, "velocity", 0, true},
-                                  {DG_FLUID3D_PRESSURE, 1, "pressure", 0, true},
-                                  {DG_FLUID3D_DENSITY, 1, "density", 0, false},
-                                  {DG_FLUID3D_TEMPERATURE, 1, "temperature", 0, false},
-                                  {DG_FLUID3D_FUEL, 1, "fuel", 0, false}};
+static bool f3_compare(int path, bool compare) {
+    float hr = k_f3_paths[path].format == DG_FLUID3D_FORMAT_HALF ? 65504.0f : 0.0f; /* the largest half float */
+    const field_check checks[] = {{DG_FLUID3D_VELOCITY_FACES, 3, "velocity", hr, true, false},
+                                  {DG_FLUID3D_PRESSURE, 1, "pressure", hr, true, false},
+                                  {DG_FLUID3D_DENSITY, 1, "density", hr, true, false},
+                                  {DG_FLUID3D_TEMPERATURE, 1, "temperature", hr, true, false},
+                                  {DG_FLUID3D_FUEL, 1, "fuel", hr, true, false}};
     static float a[3 * F3_CELLS], b[3 * F3_CELLS];
+    bool inside = true;
     for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
         size_t n = (size_t)checks[k].components * F3_CELLS;
         FUZZ_CHECK(dg_fluid3d_read(g_f3[path].cpu, checks[k].field, a, n) == DG_OK, "read: %s", dg_last_error());
         FUZZ_CHECK(dg_fluid3d_read(g_f3[path].gpu, checks[k].field, b, n) == DG_OK, "read: %s", dg_last_error());
-        compare_fields(g_f3[path].name, &checks[k], a, b, n, k_f3_paths[path].tol, true);
+        inside &= compare_fields(g_f3[path].name, &checks[k], a, b, n, k_f3_paths[path].tol, compare && inside);
     }
+    return inside;
 }
 
 static void f3_params(reader *r, dg_fluid3d_params *p) {
@@ -409,6 +426,7 @@ static void run_fluid3d(reader *r, int path) {
     FUZZ_CHECK(dg_fluid3d_set_obstacles(cpu, NULL, NULL) == DG_OK && dg_fluid3d_set_obstacles(gpu, NULL, NULL) == DG_OK,
                "no obstacles: %s", dg_last_error());
     int steps = 0;
+    bool compare = true;
     for (int op = 0; op < 24 && rd_more(r) && steps < 4; ++op) {
         switch (rd_u8(r) % 5) {
         case 0: {
@@ -425,7 +443,7 @@ static void run_fluid3d(reader *r, int path) {
             float dt = rd_float(r);
             dg_result a = dg_fluid3d_step(cpu, dt), b = dg_fluid3d_step(gpu, dt);
             check_same_result(name, "step", a, b);
-            if (a == DG_OK && b == DG_OK) f3_compare(path), ++steps;
+            if (a == DG_OK && b == DG_OK) compare = f3_compare(path, compare) && compare, ++steps;
             break;
         }
         case 2: {
@@ -457,11 +475,13 @@ static void run_fluid3d(reader *r, int path) {
             for (size_t i = 0; i < n; ++i) data[i] = base + ramp * (float)(i % 7);
             dg_result a = dg_fluid3d_write(cpu, field, data, n), b = dg_fluid3d_write(gpu, field, data, n);
             check_same_result(name, "write", a, b);
-            if (a == DG_OK && b == DG_OK) f3_compare(path);
+            if (a == DG_OK && b == DG_OK) compare = f3_compare(path, compare) && compare;
             break;
         }
         }
     }
+    dg_fluid3d_step(cpu, 1e-3f); /* what is still queued, as in fluid2d */
+    dg_fluid3d_step(gpu, 1e-3f);
 }
 
 /* ---- Entry -------------------------------------------------------------- */

@@ -38,7 +38,10 @@ for t in $targets; do
     # Mesa keeps allocations past each input (shader caches, llvmpipe's
     # JIT), which libFuzzer's per-input leak check would report
     fluid_api) args+=(-max_len=256 -detect_leaks=0 -timeout=600) ;;  # llvmpipe compiles a new shader variant in seconds, minutes on a loaded machine
-    image|assimp) args+=(-max_len=16384) ;;
+    # assimp leaks inside its own C++ code on some malformed files, with
+    # stacks the fast unwinder cannot attribute (fuzz/lsan.supp)
+    assimp) args+=(-max_len=16384 -detect_leaks=0) ;;
+    image) args+=(-max_len=16384) ;;
     *) args+=(-max_len=4096) ;;
   esac
   echo "== fuzz_$t for ${seconds} s"

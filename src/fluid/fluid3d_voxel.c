@@ -59,6 +59,8 @@ static bool top_left(const double *a, const double *b) {
 
 static bool inside_edge(double w, const double *a, const double *b) { return w > 0.0 || (w == 0.0 && top_left(a, b)); }
 
+static double clamp_to_grid(double v, int size) { return fmin(fmax(v, -1.0), (double)size + 1.0); }
+
 /* Collect the crossings of rays along axis `ax` with every triangle. */
 static bool collect_axis(const double *pos, const dg_mesh_data *mesh, int ax, const int n[3], hit_list *hits) {
     int bx = (ax + 1) % 3, cx = (ax + 2) % 3;
@@ -78,8 +80,10 @@ static bool collect_axis(const double *pos, const dg_mesh_data *mesh, int ax, co
             area = -area;
         }
         const double *a = q[o[0]], *b = q[o[1]], *c = q[o[2]];
-        double lo0 = fmin(a[0], fmin(b[0], c[0])), hi0 = fmax(a[0], fmax(b[0], c[0]));
-        double lo1 = fmin(a[1], fmin(b[1], c[1])), hi1 = fmax(a[1], fmax(b[1], c[1]));
+        /* the bounds kept within a cell of the grid before they become
+         * ints: a mesh far outside (5e19 cells) overflowed the conversion */
+        double lo0 = clamp_to_grid(fmin(a[0], fmin(b[0], c[0])), n[bx]), hi0 = clamp_to_grid(fmax(a[0], fmax(b[0], c[0])), n[bx]);
+        double lo1 = clamp_to_grid(fmin(a[1], fmin(b[1], c[1])), n[cx]), hi1 = clamp_to_grid(fmax(a[1], fmax(b[1], c[1])), n[cx]);
         int j0 = (int)ceil(lo0 - 0.5), j1 = (int)floor(hi0 - 0.5);
         int k0 = (int)ceil(lo1 - 0.5), k1 = (int)floor(hi1 - 0.5);
         if (j0 < 0) j0 = 0;
@@ -128,7 +132,7 @@ static void vote_axis(hit_list *hits, int ax, const int n[3], uint8_t *votes) {
         int jb = (int)(ray % n[bx]), jc = (int)(ray / n[bx]);
         /* Pairs of crossings bound the inside; an unpaired last one (open mesh) is dropped. */
         for (size_t q = h; q + 1 < e; q += 2) {
-            float a0 = hits->items[q].a, a1 = hits->items[q + 1].a;
+            float a0 = (float)clamp_to_grid(hits->items[q].a, n[ax]), a1 = (float)clamp_to_grid(hits->items[q + 1].a, n[ax]);
             int i0 = (int)ceil(a0 - 0.5f), i1 = (int)ceil(a1 - 0.5f) - 1; /* centres in [a0, a1) */
             if (i0 < 0) i0 = 0;
             if (i1 > n[ax] - 1) i1 = n[ax] - 1;
@@ -168,10 +172,15 @@ static long mark_shell(const double *A, const double *B, const double *C, const 
             for (int r = 0; r < 3; r++) {
                 double p = la * A[r] + lb * B[r] + lc * C[r];
                 double fl = floor(p);
-                c3[r] = (int)fl;
                 /* A sample exactly on a cell boundary belongs to neither
-                 * side: faces lying on grid planes add no layer. */
-                if (c3[r] < 0 || c3[r] >= n[r] || p == fl) in = false;
+                 * side: faces lying on grid planes add no layer. The range
+                 * is checked before the conversion (a far vertex puts p
+                 * beyond int). */
+                if (!(fl >= 0.0 && fl < (double)n[r]) || p == fl) {
+                    in = false;
+                    break;
+                }
+                c3[r] = (int)fl;
             }
             if (!in) continue;
             size_t e = cell_index(n, c3[0], c3[1], c3[2]);
