@@ -47,6 +47,7 @@ struct dgb_bench {
     const char *assets, *out, *only; /* assets: NULL = dg_asset_dir() */
     int profile_mask; /* --profile: 1 << (profile - DG_PROFILE_ES1); 0 = all */
     int only_w, only_h; /* --size; 0 = the suite's sizes */
+    dg_platform platform; /* --platform; DG_PLATFORM_AUTO by default */
     int samples; /* --samples: anti-aliasing of every context (0: the library's default, 4) */
     row *rows;
     int nrows, cap;
@@ -220,6 +221,7 @@ dg_context *dgb_context_sized(dgb_bench *b, dg_profile profile, int w, int h) {
     d.width = w;
     d.height = h;
     d.samples = b->samples;
+    d.platform = b->platform;
     if (dg_context_create(&d, &e->ctx) != DG_OK) {
         e->failed = true;
         fprintf(stderr, "  %s unavailable: %s\n", dg_profile_name(profile), dg_last_error());
@@ -390,9 +392,10 @@ void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, cons
 
 static void usage(FILE *f) {
     fprintf(f, "usage: dmgl-bench [--suite NAME]... [--case TEXT] [--profile P]... [--size WxH] [--csv FILE]\n"
-               "                  [--out DIR] [--quick] [--frames N]\n"
+               "                  [--out DIR] [--quick] [--frames N] [--compare OLD.csv] [--platform P]\n"
                "Suites: effects, fluid2d, volume (default: all). Prints markdown tables, writes\n"
-               "CSV rows suite,case,backend,metric,value,unit (default out/bench/results.csv)\n"
+               "CSV rows suite,case,backend,metric,value,unit,threads,storage,grid (default\n"
+               "out/bench/results.csv)\n"
                "and plot PNGs into DIR (default out/bench). Frame times are medians of N frames\n"
                "after warm-up, each synchronised with glFinish.\n"
                "  --quick     few frames and sizes (a smoke run)\n"
@@ -404,7 +407,9 @@ static void usage(FILE *f) {
                "  --profile P effects suite: only profile P (es1, es2, es3; may repeat)\n"
                "  --size WxH  effects suite: only that frame size (320x240 or 1280x720)\n"
                "  --samples N anti-aliasing samples of every context (1 off; default 0: the library's 4)\n"
-               "  --assets D  folder with models/ (default: DMGL's own, dg_asset_dir())\n");
+               "  --assets D  folder with models/ (default: DMGL's own, dg_asset_dir())\n"
+               "  --platform P  EGL platform: auto (default), surfaceless, device (headless\n"
+               "              NVIDIA and other GPUs without a display) or pbuffer\n");
 }
 
 int main(int argc, char **argv) {
@@ -436,6 +441,16 @@ int main(int argc, char **argv) {
                 return 2;
             }
             b.profile_mask |= bit;
+        } else if (!strcmp(a, "--platform") && i + 1 < argc) {
+            const char *name = argv[++i];
+            if (!strcmp(name, "auto")) b.platform = DG_PLATFORM_AUTO;
+            else if (!strcmp(name, "surfaceless")) b.platform = DG_PLATFORM_SURFACELESS;
+            else if (!strcmp(name, "device")) b.platform = DG_PLATFORM_DEVICE;
+            else if (!strcmp(name, "pbuffer")) b.platform = DG_PLATFORM_PBUFFER;
+            else {
+                fprintf(stderr, "dmgl-bench: unknown platform %s (auto, surfaceless, device, pbuffer)\n", name);
+                return 2;
+            }
         } else if (!strcmp(a, "--size") && i + 1 < argc) {
             const char *size = argv[++i];
             if (sscanf(size, "%dx%d", &b.only_w, &b.only_h) != 2 || b.only_w <= 0 || b.only_h <= 0) {
@@ -467,7 +482,9 @@ int main(int argc, char **argv) {
     printf("# DMGL bench\n\nCPU: %s\n", dgb_cpu_name());
     for (int p = DG_PROFILE_ES1; p <= DG_PROFILE_ES3; ++p) {
         dg_context *ctx = dgb_context(&b, (dg_profile)p);
-        if (ctx) printf("%s: %s (%s)\n", dg_profile_name((dg_profile)p), dg_context_caps(ctx)->renderer, dg_context_caps(ctx)->version);
+        if (ctx)
+            printf("%s: %s (%s), EGL platform %s\n", dg_profile_name((dg_profile)p), dg_context_caps(ctx)->renderer,
+                   dg_context_caps(ctx)->version, dg_context_platform_name(ctx));
     }
     for (int k = 0; k < NSUITES; ++k) {
         bool run = nsuites == 0;

@@ -192,6 +192,195 @@ static double bench_gl(dgb_bench *b, dg_profile prof, const src_frames *src, dg_
     return med;
 }
 
+#if defined(DGB_HAVE_VOLPACK)
+/* ---- VolPack (Lacroute's shear-warp library) as a peer ------------------------------
+ * The same volume (quantised to bytes: VolPack classifies 8-bit scalars
+ * through tables), the same transfer function (per-voxel opacity
+ * 1 - exp(-sigma(d) * voxel size) and colour from dg_transfer_function_eval,
+ * VolPack correcting the opacity for the view as DMGL does), the same
+ * parallel views and the same early-termination threshold (0.995, both
+ * libraries' default), one thread, 256x256: VolPack classifying every frame
+ * (vpClassifyVolume + vpRenderClassifiedVolume, the volume changing), VolPack
+ * preclassified (vpClassifyVolume once, vpRenderClassifiedVolume per view),
+ * and DMGL's CPU shear-warp on the same frames, in alternating rounds
+ * (each frame: the three in turn, medians); RMSE of each to the converged ray
+ * cast of the same frame. */
+#include <volpack.h>
+
+typedef struct vp_peer {
+    vpContext *vpc;
+    unsigned char *voxels, *image;
+    float opacity[256], color[256 * 3];
+    int n, w;
+} vp_peer;
+
+/* A voxel: the colour table index (VolPack's lookup shader indexes with a
+ * 2-byte field) and the scalar the opacity table classifies, both the
+ * density in 8 bits. */
+typedef struct vp_voxel {
+    unsigned short color;
+    unsigned char scalar, pad;
+} vp_voxel;
+
+static void vp_quantise(vp_peer *p, const float *density) {
+    size_t count = (size_t)p->n * p->n * p->n;
+    vp_voxel *v = (vp_voxel *)p->voxels;
+    for (size_t i = 0; i < count; ++i) {
+        float d = density[i] < 0 ? 0 : density[i] > 1 ? 1 : density[i];
+        v[i].scalar = (unsigned char)(d * 255.0f + 0.5f);
+        v[i].color = v[i].scalar;
+        v[i].pad = 0;
+    }
+}
+
+static void vp_set_view(vp_peer *p, const dg_volume_view *v, dg_vec3 extent) {
+    vpMatrix4 m;
+    const dg_mat4 *src[3] = {NULL, &v->view, &v->projection};
+    int which[3] = {VP_MODEL, VP_VIEW, VP_PROJECT};
+    for (int k = 0; k < 3; ++k) {
+        vpCurrentMatrix(p->vpc, which[k]);
+        if (k == 0) { /* VolPack's volume spans [-0.5, 0.5] along its longest side; DMGL's its extent */
+            memset(m, 0, sizeof m);
+            m[0][0] = extent.x, m[1][1] = extent.y, m[2][2] = extent.z, m[3][3] = 1;
+        } else
+            for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) m[r][c] = src[k]->m[c * 4 + r];
+        vpSetMatrix(p->vpc, m);
+    }
+}
+
+static bool vp_create(vp_peer *p, const dg_transfer_function *tf, const dg_volume *vol) {
+    int n = 0, ny, nz;
+    dg_volume_dims(vol, &n, &ny, &nz);
+    memset(p, 0, sizeof *p);
+    p->n = n;
+    p->w = 256;
+    p->voxels = malloc((size_t)n * n * n * sizeof(vp_voxel));
+    p->image = malloc((size_t)p->w * p->w * 4);
+    p->vpc = vpCreateContext();
+    if (!p->voxels || !p->image || !p->vpc) return false;
+    float voxel = dg_volume_spacing(vol).x;
+    for (int i = 0; i < 256; ++i) {
+        float d = (float)i / 255.0f;
+        p->opacity[i] = dg_transfer_function_alpha(tf, d, voxel);
+        dg_tf_sample s = dg_transfer_function_eval(tf, d, 0.0f);
+        p->color[3 * i] = 255.0f * s.r, p->color[3 * i + 1] = 255.0f * s.g, p->color[3 * i + 2] = 255.0f * s.b;
+    }
+    vpContext *c = p->vpc;
+    const int vs = (int)sizeof(vp_voxel);
+    int ok = vpSetVolumeSize(c, n, n, n) == VP_OK && vpSetVoxelSize(c, vs, 2, 1, 1) == VP_OK &&
+             vpSetVoxelField(c, 0, 2, 0, 255) == VP_OK && vpSetVoxelField(c, 1, 1, 2, 255) == VP_OK &&
+             vpSetRawVoxels(c, p->voxels, n * n * n * vs, vs, n * vs, n * n * vs) == VP_OK &&
+             vpSetClassifierTable(c, 0, 1, p->opacity, sizeof p->opacity) == VP_OK &&
+             vpSetLookupShader(c, 3, 1, 0, p->color, sizeof p->color, 0, NULL, 0) == VP_OK &&
+             vpSetd(c, VP_MIN_VOXEL_OPACITY, 1.0 / 1024.0) == VP_OK && vpSetd(c, VP_MAX_RAY_OPACITY, 0.995) == VP_OK &&
+             vpSetImage(c, p->image, p->w, p->w, p->w * 4, VP_RGBA) == VP_OK;
+    return ok;
+}
+
+static void vp_destroy(vp_peer *p) {
+    if (p->vpc) vpDestroyContext(p->vpc);
+    free(p->voxels);
+    free(p->image);
+}
+
+/* VolPack's 8-bit premultiplied RGBA as a float image; flip: rows the other way up. */
+static void vp_to_image(const vp_peer *p, bool flip, dg_volume_image *img) {
+    for (int y = 0; y < p->w; ++y)
+        for (int x = 0; x < p->w; ++x) {
+            const unsigned char *s = &p->image[4 * ((size_t)(flip ? p->w - 1 - y : y) * p->w + x)];
+            float *d = &img->rgba[4 * ((size_t)y * p->w + x)];
+            for (int k = 0; k < 4; ++k) d[k] = s[k] / 255.0f;
+        }
+}
+
+static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, const dg_transfer_function *tf) {
+    vp_peer p;
+    dg_shear_warp *sw = NULL;
+    dg_volume_image img = {0, 0, NULL}, ref = {0, 0, NULL};
+    const int w = 256, n = src->n;
+    if (!vp_create(&p, tf, vol) || dg_shear_warp_create(NULL, &sw) != DG_OK || dg_volume_image_alloc(w, w, &img) != DG_OK ||
+        dg_volume_image_alloc(w, w, &ref) != DG_OK) {
+        fprintf(stderr, "  volpack %d^3: set-up failed\n", n);
+        goto done;
+    }
+    dg_vec3 extent = dg_volume_extent(vol);
+    int total = dgb_warmup(b) + dgb_frames(b), timed = 0;
+    double t_every[256], t_pre[256], t_dmgl[256], t_dmgl_static[256], classify_once = -1;
+    /* preclassified: the volume of frame 1, classified once */
+    vp_quantise(&p, src->frames[1]);
+    double c0 = thread_seconds();
+    bool ok = vpClassifyVolume(p.vpc) == VP_OK;
+    classify_once = (thread_seconds() - c0) * 1e3;
+    for (int f = 0; ok && f < total && timed < 256; ++f) {
+        dg_volume_view view = frame_view(f, false);
+        vp_set_view(&p, &view, extent);
+        /* VolPack, volume unchanged: render the classified volume from this view */
+        double t0 = thread_seconds();
+        ok = vpRenderClassifiedVolume(p.vpc) == VP_OK;
+        double pre = thread_seconds() - t0;
+        /* DMGL, volume unchanged (frame 1), this view */
+        dg_volume_set_density(vol, src->frames[1]);
+        t0 = thread_seconds();
+        ok = ok && dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK;
+        double dm_static = thread_seconds() - t0;
+        /* both with the volume changing: a new frame's density, classified and rendered */
+        const float *dens = src->frames[f % NFRAMES_SRC];
+        vp_quantise(&p, dens); /* not timed, as DMGL's dg_volume_set_density */
+        t0 = thread_seconds();
+        ok = ok && vpClassifyVolume(p.vpc) == VP_OK && vpRenderClassifiedVolume(p.vpc) == VP_OK;
+        double every = thread_seconds() - t0;
+        dg_volume_set_density(vol, dens);
+        t0 = thread_seconds();
+        ok = ok && dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK;
+        double dm = thread_seconds() - t0;
+        /* back to frame 1 classified for the next round's preclassified render */
+        vp_quantise(&p, src->frames[1]);
+        ok = ok && vpClassifyVolume(p.vpc) == VP_OK;
+        if (f < dgb_warmup(b)) continue;
+        t_pre[timed] = pre * 1e3, t_dmgl_static[timed] = dm_static * 1e3;
+        t_every[timed] = every * 1e3, t_dmgl[timed] = dm * 1e3;
+        ++timed;
+    }
+    if (!ok || timed == 0) {
+        fprintf(stderr, "  volpack %d^3: rendering failed (%s)\n", n, vpGetErrorString(vpGetError(p.vpc)));
+        goto done;
+    }
+    char cname[96];
+    snprintf(cname, sizeof cname, "smoke %d^3 256x256 vs volpack", n);
+    dgb_row(b, "volume", cname, "cpu", "volpack_classify_every_frame_time", dgb_median(t_every, timed), "ms");
+    dgb_row(b, "volume", cname, "cpu", "dmgl_volume_changing_time", dgb_median(t_dmgl, timed), "ms");
+    dgb_row(b, "volume", cname, "cpu", "volpack_preclassified_time", dgb_median(t_pre, timed), "ms");
+    dgb_row(b, "volume", cname, "cpu", "volpack_classify_once_time", classify_once, "ms");
+    dgb_row(b, "volume", cname, "cpu", "dmgl_volume_unchanged_time", dgb_median(t_dmgl_static, timed), "ms");
+    /* accuracy: frame 1 from view 7 against the converged ray cast */
+    dg_volume_view view = frame_view(7, false);
+    dg_volume_set_density(vol, src->frames[1]);
+    vp_quantise(&p, src->frames[1]);
+    vp_set_view(&p, &view, extent);
+    dg_raycast_desc rd = {.step = 0.1f, .termination = 1.0f};
+    double rmse = -1, rmse_flip = -1;
+    if (dg_volume_raycast_cpu(vol, tf, &view, &rd, &ref) == DG_OK && vpClassifyVolume(p.vpc) == VP_OK &&
+        vpRenderClassifiedVolume(p.vpc) == VP_OK) {
+        vp_to_image(&p, false, &img);
+        dg_volume_image_rmse(&img, &ref, &rmse);
+        vp_to_image(&p, true, &img);
+        dg_volume_image_rmse(&img, &ref, &rmse_flip);
+        /* VolPack's row order is not documented alongside its matrices: the
+         * orientation that matches is reported (a wrong view would match neither) */
+        dgb_row(b, "volume", cname, "cpu", "volpack_rmse_vs_raycast", rmse < rmse_flip ? rmse : rmse_flip, "0..1");
+        dgb_row(b, "volume", cname, "cpu", "volpack_rows_top_down", rmse_flip < rmse ? 1.0 : 0.0, "bool");
+        if (dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK && dg_volume_image_rmse(&img, &ref, &rmse) == DG_OK)
+            dgb_row(b, "volume", cname, "cpu", "dmgl_rmse_vs_raycast", rmse, "0..1");
+    }
+done:
+    vp_destroy(&p);
+    dg_shear_warp_destroy(sw);
+    dg_volume_image_free(&img);
+    dg_volume_image_free(&ref);
+}
+#endif
+
 void dgb_suite_volume_render(dgb_bench *b) {
     dg_transfer_function_desc td = dg_transfer_function_smoke(8.0f);
     dg_transfer_function *tf = NULL;
@@ -219,6 +408,19 @@ void dgb_suite_volume_render(dgb_bench *b) {
             int w = k_out[o];
             char family[64];
             snprintf(family, sizeof family, "smoke %d^3 %dx%d", n, w, w);
+            if (w == 256) {
+                char vcase[64];
+                snprintf(vcase, sizeof vcase, "smoke %d^3 256x256 vs volpack", n);
+#if defined(DGB_HAVE_VOLPACK)
+                if (dgb_wants(b, vcase)) {
+                    dgb_progress(b, "volume render %d^3 256x256 VolPack and DMGL side by side", n);
+                    bench_volpack(b, &src, vol, tf);
+                }
+#else
+                if (dgb_wants(b, vcase) && s == 0)
+                    printf("\nVolPack peer skipped: dmgl-bench was built without VolPack (libvolpack1-dev)\n");
+#endif
+            }
             if (!dgb_wants_family(b, family)) continue;
             dgb_progress(b, "volume render %d^3 %dx%d cpu shear-warp", n, w, w);
             ms[o][0][s] = bench_cpu(b, &src, vol, tf, w);
