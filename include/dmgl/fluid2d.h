@@ -77,6 +77,7 @@ typedef struct dg_fluid2d dg_fluid2d;
 #define DG_FLUID2D_MAX_COORD 1e6f            /**< |splat position| in cells                   */
 #define DG_FLUID2D_MAX_AMOUNT 1e8f           /**< |splat velocity, dye, temperature, fuel|    */
 #define DG_FLUID2D_MAX_FORCE 1e4f            /**< vorticity, |buoyancy_*|, |gravity.*|        */
+#define DG_FLUID2D_MAX_NDC 1e4f              /**< |x/w|, |y/w| of an injected mesh's vertices */
 
 typedef enum dg_fluid2d_engine {
     DG_FLUID2D_ENGINE_AUTO = 0, /**< GPU on a shader-backend context that can run a GPU path, else CPU */
@@ -276,7 +277,11 @@ DG_API dg_result dg_fluid2d_set_obstacles(dg_fluid2d *fluid, const uint8_t *soli
  *  centre a triangle covers become solid and move with that velocity. No
  *  face culling. Several meshes may be injected before one step; cells
  *  that are not covered keep the static obstacles. The GPU engine draws the
- *  mesh with a vertex shader, the CPU engine with a CPU rasteriser. */
+ *  mesh with a vertex shader, the CPU engine with a CPU rasteriser. Every
+ *  vertex must be in front of the eye (clip w > 0) and project within
+ *  +-DG_FLUID2D_MAX_NDC under both matrices (the engines rasterised a mesh
+ *  crossing the eye plane, or scaled 1e10, differently): otherwise
+ *  DG_ERR_INVALID_ARGUMENT; clip such a mesh first. */
 DG_API dg_result dg_fluid2d_inject_mesh(dg_fluid2d *fluid, const dg_mesh_data *mesh,
                                         dg_mat4 prev_mvp, dg_mat4 cur_mvp, float dt);
 

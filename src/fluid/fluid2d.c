@@ -412,6 +412,25 @@ dg_result dg_fluid2d_inject_mesh(dg_fluid2d *f, const dg_mesh_data *mesh, dg_mat
                             mesh->indices[k], mesh->vertex_count);
     if (!dg_mat4_is_finite(&prev_mvp) || !dg_mat4_is_finite(&cur_mvp))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: a matrix has NaN or infinite entries", fn);
+    /* The GPU clips what crosses the eye plane and the CPU rasteriser does
+     * not, and coordinates of 1e10 overflow the CPU's cell arithmetic: both
+     * rasterised such meshes differently. Refused, the same on both. */
+    const dg_mat4 *mats[2] = {&prev_mvp, &cur_mvp};
+    for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+        const float *p = mesh->vertices[v].position;
+        for (int k = 0; k < 2; ++k) {
+            const float *m = mats[k]->m;
+            double c[4];
+            for (int r = 0; r < 4; ++r)
+                c[r] = (double)m[r] * p[0] + (double)m[4 + r] * p[1] + (double)m[8 + r] * p[2] + (double)m[12 + r];
+            if (!(c[3] > 0.0))
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: vertex %u is on or behind the eye plane (clip w %g under %s_mvp): clip the mesh first",
+                                fn, v, c[3], k ? "cur" : "prev");
+            if (!(fabs(c[0]) <= DG_FLUID2D_MAX_NDC * c[3]) || !(fabs(c[1]) <= DG_FLUID2D_MAX_NDC * c[3]))
+                return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: vertex %u projects beyond +-%g of the grid (NDC) under %s_mvp", fn, v,
+                                (double)DG_FLUID2D_MAX_NDC, k ? "cur" : "prev");
+        }
+    }
     if (!dgi_finite(dt) || dt <= 0.0f)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt %g must be finite and > 0", fn, (double)dt);
     dg_result r = f->ops->inject_mesh(f, mesh, &prev_mvp, &cur_mvp, dt);

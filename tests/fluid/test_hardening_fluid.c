@@ -253,6 +253,41 @@ static void test_agreement(dg_context *ctx) {
     }
 }
 
+/* Obstacle meshes crossing the eye plane or scaled 1e10: refused on both
+ * engines (they rasterised them differently); an ordinary one is taken. */
+static void test_inject_limits(dg_context *ctx) {
+    dg_mesh_data md;
+    DGT_CHECK_OK(dg_mesh_data_sphere(0.3f, 12, 8, &md));
+    dg_mat4 ok = dg_mat4_identity();
+    dg_mat4 persp = dg_mat4_perspective(60, 1, 0.1f, 10); /* the eye at the sphere's centre */
+    dg_mat4 huge = dg_mat4_scale(dg_v3(1e10f, 1e10f, 1));
+    dg_fluid2d_desc dg = f2_desc(16, 16), dc = f2_desc(16, 16);
+    dg.engine = DG_FLUID2D_ENGINE_GPU;
+    dg_fluid2d *pair[2] = {NULL, NULL};
+    DGT_CHECK_OK(dg_fluid2d_create(ctx, &dg, &pair[0]));
+    DGT_CHECK_OK(dg_fluid2d_create(NULL, &dc, &pair[1]));
+    for (int e = 0; e < 2; ++e) {
+        if (!pair[e]) continue;
+        DGT_CHECK_ERR(dg_fluid2d_inject_mesh(pair[e], &md, ok, persp, 0.1f), DG_ERR_INVALID_ARGUMENT);
+        DGT_CHECK(strstr(dg_last_error(), "eye plane") != NULL);
+        DGT_CHECK_ERR(dg_fluid2d_inject_mesh(pair[e], &md, huge, ok, 0.1f), DG_ERR_INVALID_ARGUMENT);
+        DGT_CHECK(strstr(dg_last_error(), "beyond") != NULL);
+        DGT_CHECK_OK(dg_fluid2d_inject_mesh(pair[e], &md, ok, ok, 0.1f));
+        DGT_CHECK_OK(dg_fluid2d_step(pair[e], 0.1f));
+    }
+    if (pair[0] && pair[1]) { /* the accepted one: the same solid cells on both */
+        float *a = f2_read(pair[0], DG_FLUID2D_OBSTACLE), *b = f2_read(pair[1], DG_FLUID2D_OBSTACLE);
+        int differ = 0;
+        for (int k = 0; k < 16 * 16; ++k) differ += a[k] != b[k];
+        DGT_CHECK_MSG(differ == 0, "mesh obstacle: %d cells differ between the engines (exact)", differ);
+        free(a);
+        free(b);
+    }
+    dg_fluid2d_destroy(pair[0]);
+    dg_fluid2d_destroy(pair[1]);
+    dg_mesh_data_free(&md);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     test_refusals_2d();
@@ -260,6 +295,7 @@ int main(int argc, char **argv) {
     dg_context *ctx = dgt_context(32, 32);
     if (ctx) {
         test_agreement(ctx);
+        test_inject_limits(ctx);
         dg_context_destroy(ctx);
     }
     return dgt_end();
