@@ -254,15 +254,19 @@ static void test_agreement(dg_context *ctx) {
 }
 
 /* Obstacle meshes crossing the eye plane or scaled 1e10: refused on both
- * engines (they rasterised them differently); an ordinary one is taken. */
+ * engines (they rasterised them differently); an ordinary moving one is
+ * taken and pushes the fluid the same way on both (float32: 1e-4, half:
+ * 3e-2 of the largest velocity, as test_fluid2d_gpu). */
 static void test_inject_limits(dg_context *ctx) {
     dg_mesh_data md;
     DGT_CHECK_OK(dg_mesh_data_sphere(0.3f, 12, 8, &md));
-    dg_mat4 ok = dg_mat4_identity();
+    dg_mat4 ok = dg_mat4_identity(), before = dg_mat4_translate(dg_v3(-0.1f, 0, 0));
     dg_mat4 persp = dg_mat4_perspective(60, 1, 0.1f, 10); /* the eye at the sphere's centre */
     dg_mat4 huge = dg_mat4_scale(dg_v3(1e10f, 1e10f, 1));
-    dg_fluid2d_desc dg = f2_desc(16, 16), dc = f2_desc(16, 16);
+    const dg_caps *caps = dg_context_caps(ctx);
+    dg_fluid2d_desc dg = f2_desc(24, 24), dc = f2_desc(24, 24);
     dg.engine = DG_FLUID2D_ENGINE_GPU;
+    dg.storage = caps->float_render ? DG_FLUID2D_STORAGE_FLOAT32 : DG_FLUID2D_STORAGE_AUTO;
     dg_fluid2d *pair[2] = {NULL, NULL};
     DGT_CHECK_OK(dg_fluid2d_create(ctx, &dg, &pair[0]));
     DGT_CHECK_OK(dg_fluid2d_create(NULL, &dc, &pair[1]));
@@ -272,16 +276,15 @@ static void test_inject_limits(dg_context *ctx) {
         DGT_CHECK(strstr(dg_last_error(), "eye plane") != NULL);
         DGT_CHECK_ERR(dg_fluid2d_inject_mesh(pair[e], &md, huge, ok, 0.1f), DG_ERR_INVALID_ARGUMENT);
         DGT_CHECK(strstr(dg_last_error(), "beyond") != NULL);
-        DGT_CHECK_OK(dg_fluid2d_inject_mesh(pair[e], &md, ok, ok, 0.1f));
+        DGT_CHECK_OK(dg_fluid2d_inject_mesh(pair[e], &md, before, ok, 0.1f));
         DGT_CHECK_OK(dg_fluid2d_step(pair[e], 0.1f));
     }
-    if (pair[0] && pair[1]) { /* the accepted one: the same solid cells on both */
-        float *a = f2_read(pair[0], DG_FLUID2D_OBSTACLE), *b = f2_read(pair[1], DG_FLUID2D_OBSTACLE);
-        int differ = 0;
-        for (int k = 0; k < 16 * 16; ++k) differ += a[k] != b[k];
-        DGT_CHECK_MSG(differ == 0, "mesh obstacle: %d cells differ between the engines (exact)", differ);
-        free(a);
-        free(b);
+    if (pair[0] && pair[1]) {
+        dg_fluid2d_info info;
+        DGT_CHECK_OK(dg_fluid2d_get_info(pair[0], &info));
+        double tol = info.storage == DG_FLUID2D_STORAGE_FLOAT32 ? 1e-4 : 3e-2;
+        DGT_CHECK(f2_max_abs(pair[1], DG_FLUID2D_VELOCITY_FACES) > 0.1f); /* the mesh moved the fluid */
+        compare("moving mesh", pair[0], pair[1], DG_FLUID2D_VELOCITY_FACES, tol);
     }
     dg_fluid2d_destroy(pair[0]);
     dg_fluid2d_destroy(pair[1]);
