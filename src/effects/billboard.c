@@ -314,15 +314,15 @@ static void destroy_gl(dg_billboard_batch *b) {
 void dg_billboard_batch_destroy(dg_billboard_batch *b) {
     if (!b) return;
     destroy_gl(b);
-    free(b->recs);
-    free(b->order);
-    free(b->order_new);
-    free(b->keys);
-    free(b->keys_tmp);
-    free(b->idx_tmp);
-    free(b->staging);
+    dgi_free(b->recs);
+    dgi_free(b->order);
+    dgi_free(b->order_new);
+    dgi_free(b->keys);
+    dgi_free(b->keys_tmp);
+    dgi_free(b->idx_tmp);
+    dgi_free(b->staging);
     dgi_context_detach(b->ctx, b);
-    free(b);
+    dgi_free(b);
 }
 
 static void write_natural_indices(void *dst, int first, int count, bool index32) {
@@ -348,7 +348,7 @@ static void write_order_indices(void *dst, const uint32_t *order, int count, boo
 
 static bool ensure_staging(dg_billboard_batch *b, size_t bytes) {
     if (b->staging_size >= bytes) return true;
-    void *p = realloc(b->staging, bytes);
+    void *p = dgi_realloc(b->staging, b->staging_size, bytes);
     if (!p) return false;
     b->staging = p;
     b->staging_size = bytes;
@@ -375,7 +375,7 @@ dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_de
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "%s: batches above 16384 billboards need 32-bit indices (OES_element_index_uint) on this context",
                         fn);
-    dg_billboard_batch *b = calloc(1, sizeof *b);
+    dg_billboard_batch *b = dgi_calloc(1, sizeof *b);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     b->ctx = ctx;
     b->style = style;
@@ -384,7 +384,7 @@ dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_de
     b->index32 = index32;
     b->recs = dgi_calloc((size_t)b->capacity, sizeof(bb_rec));
     if (!b->recs) {
-        free(b);
+        dgi_free(b);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for %d billboards", fn, desc->capacity);
     }
     dgi_ensure_current(ctx);
@@ -637,7 +637,7 @@ static dg_result ensure_sorted(dg_billboard_batch *b, const bb_camera *cam) {
         b->keys_tmp = dgi_calloc(cap, sizeof(uint32_t));
         b->idx_tmp = dgi_calloc(cap, sizeof(uint32_t));
         if (!b->order || !b->order_new || !b->keys || !b->keys_tmp || !b->idx_tmp) {
-            free(b->order); free(b->order_new); free(b->keys); free(b->keys_tmp); free(b->idx_tmp);
+            dgi_free(b->order); dgi_free(b->order_new); dgi_free(b->keys); dgi_free(b->keys_tmp); dgi_free(b->idx_tmp);
             b->order = b->order_new = b->keys = b->keys_tmp = b->idx_tmp = NULL;
             return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_batch_draw: out of memory for sorting");
         }

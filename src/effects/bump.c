@@ -47,14 +47,14 @@ dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bum
                       "the normal map must be RGB8 or RGBA8 (encoded normals)");
     }
     dgi_ensure_current(ctx);
-    dg_bumpmap *b = calloc(1, sizeof *b);
+    dg_bumpmap *b = dgi_calloc(1, sizeof *b);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     b->ctx = ctx;
     b->no_base_texture = desc->no_base_texture;
     if (!nm) {
         dg_result r = dg_bump_normal_texture(ctx, desc->height_map, &desc->gen, &b->owned);
         if (r != DG_OK) {
-            free(b);
+            dgi_free(b);
             return r;
         }
         nm = b->owned;
@@ -93,7 +93,7 @@ void dg_bumpmap_destroy(dg_bumpmap *b) {
         if (b->mad_tex[i]) glDeleteTextures(1, &b->mad_tex[i]);
     dg_texture_destroy(b->owned);
     dgi_context_detach(b->ctx, b);
-    free(b);
+    dgi_free(b);
 }
 
 const dg_texture *dg_bumpmap_normal_map(const dg_bumpmap *b) { return b ? b->normal_map : NULL; }

@@ -104,7 +104,7 @@ dg_result dg_bump_normal_map(const dg_image *img, const dg_bump_gen_desc *desc, 
         h[i] = v * (1.0f / 255.0f);
     }
     r = generate(h, img->width, img->height, s, edge, fn, out);
-    free(h);
+    dgi_free(h);
     return r;
 }
 

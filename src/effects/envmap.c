@@ -373,7 +373,7 @@ static dg_result create_2d(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *
         dg_result r = dg_image_copy(img, &env->latlong);
         if (r != DG_OK) return r;
         env->sample = SAMPLE_SPHERE;
-        env->scratch->sphere_rgba = malloc((size_t)ENV_FALLBACK_SPHERE_SIZE * ENV_FALLBACK_SPHERE_SIZE * 4);
+        env->scratch->sphere_rgba = dgi_malloc((size_t)ENV_FALLBACK_SPHERE_SIZE * ENV_FALLBACK_SPHERE_SIZE * 4);
         if (!env->scratch->sphere_rgba) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_create: out of memory");
         dg_texture_desc td;
         memset(&td, 0, sizeof td);
@@ -424,11 +424,11 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
     if (desc->kind != DG_ENVMAP_CUBE && (desc->dynamic || desc->faces))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: faces and dynamic need kind DG_ENVMAP_CUBE");
     dgi_ensure_current(ctx);
-    dg_envmap *env = calloc(1, sizeof *env);
-    envmap_scratch *scratch = calloc(1, sizeof *scratch);
+    dg_envmap *env = dgi_calloc(1, sizeof *env);
+    envmap_scratch *scratch = dgi_calloc(1, sizeof *scratch);
     if (!env || !scratch) {
-        free(env);
-        free(scratch);
+        dgi_free(env);
+        dgi_free(scratch);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_create: out of memory");
     }
     env->ctx = ctx;
@@ -457,13 +457,13 @@ void dg_envmap_destroy(dg_envmap *env) {
     dg_render_target_destroy(env->rt);
     if (env->owns_tex) dg_texture_destroy(env->tex);
     if (env->scratch) {
-        free(env->scratch->coords);
-        free(env->scratch->sphere_rgba);
-        free(env->scratch);
+        dgi_free(env->scratch->coords);
+        dgi_free(env->scratch->sphere_rgba);
+        dgi_free(env->scratch);
     }
     dg_image_free(&env->latlong);
     dgi_context_detach(env->ctx, env);
-    free(env);
+    dgi_free(env);
 }
 
 dg_result dg_envmap_set_strength(dg_envmap *env, float s) {
@@ -760,7 +760,7 @@ static dg_result sphere_coords(const dg_envmap *env, const dgi_draw_state *st, c
     envmap_scratch *sc = env->scratch;
     size_t need = (size_t)md->vertex_count * 2;
     if (need > sc->coords_cap) {
-        float *c = realloc(sc->coords, need * sizeof *c);
+        float *c = dgi_realloc(sc->coords, sc->coords_cap * sizeof *c, need * sizeof *c);
         if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: envmap coordinates: out of memory");
         sc->coords = c;
         sc->coords_cap = need;

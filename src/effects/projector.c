@@ -109,7 +109,7 @@ dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg
     if (dgi_is_fixed(ctx) && !ctx->caps.fbo)
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_projector_create: ES 1.1 projectors need framebuffer objects "
                                             "(GL_OES_framebuffer_object) to copy the slide");
-    dg_projector *p = calloc(1, sizeof *p);
+    dg_projector *p = dgi_calloc(1, sizeof *p);
     if (!p) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_projector_create: out of memory");
     assign(p, &tmp);
     p->ctx = ctx;
@@ -201,7 +201,7 @@ void dg_projector_destroy(dg_projector *p) {
 #endif
     dg_texture_destroy(p->owned_slide);
     dgi_context_detach(p->ctx, p);
-    free(p);
+    dgi_free(p);
 }
 
 dg_result dg_projector_get_desc(const dg_projector *p, dg_projector_desc *out) {

@@ -103,7 +103,7 @@ static dg_result ensure_copy_texture(dg_projector *p, int w, int h) {
     dg_texture_destroy(p->copy);
     p->copy = NULL;
     p->copy_valid = false;
-    uint8_t *zeros = calloc((size_t)w * (size_t)h, 4);
+    uint8_t *zeros = dgi_calloc((size_t)w * (size_t)h, 4);
     if (!zeros) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_projector: out of memory for the slide copy");
     dg_texture_desc td;
     memset(&td, 0, sizeof td);
@@ -116,7 +116,7 @@ static dg_result ensure_copy_texture(dg_projector *p, int w, int h) {
     td.render_target = true;
     for (int f = 0; f < 6; ++f) td.data[f] = zeros;
     dg_result r = dg_texture_create(p->ctx, &td, &p->copy);
-    free(zeros);
+    dgi_free(zeros);
     if (r != DG_OK) return r;
     p->copy_width = w;
     p->copy_height = h;

@@ -420,7 +420,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     for (int i = 0; i < desc->receiver_count && r == DG_OK; ++i)
         r = plan_receiver(ctx, &desc->receivers[i], i, L, &plans[i]);
     if (r != DG_OK) {
-        free(plans);
+        dgi_free(plans);
         return r;
     }
 
@@ -431,7 +431,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     GLint stencil_bits = 0;
     glGetIntegerv(GL_STENCIL_BITS, &stencil_bits);
     if (stencil_bits < 1) {
-        free(plans);
+        dgi_free(plans);
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "dg_draw_planar_shadows: the bound framebuffer has no stencil buffer (create the render "
                         "target with stencil = true)");
@@ -461,7 +461,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     {
         r = flat_program(ctx, fog != NULL, &fp.prog);
         if (r != DG_OK) {
-            free(plans);
+            dgi_free(plans);
             return r;
         }
         if (dgi_es3(ctx)) glBindVertexArray(0); /* client-side arrays for rectangles need the default VAO */
@@ -598,6 +598,6 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
         glDisableVertexAttribArray(DGI_ATTR_POSITION);
         glUseProgram(0);
     }
-    free(plans);
+    dgi_free(plans);
     return dgi_gl_check(ctx, "dg_draw_planar_shadows");
 }

@@ -198,7 +198,7 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
     if (d.storage == DG_SHADOW_MAP_DEPTH_TEXTURE && !ctx->caps.depth_texture)
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "%s: depth textures need ES 3 or GL_OES_depth_texture (use DG_SHADOW_MAP_AUTO or PACKED_RGBA8)", fn);
-    dg_shadow_map *m = calloc(1, sizeof *m);
+    dg_shadow_map *m = dgi_calloc(1, sizeof *m);
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     m->ctx = ctx;
     m->size = d.size;
@@ -220,14 +220,14 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
     }
     dgi_fb_restore(ctx, &saved);
     if (!ok) {
-        free(m);
+        dgi_free(m);
         return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the shadow-map framebuffer (%dx%d) is incomplete on this context", fn,
                         d.size, d.size);
     }
     if (!depth_program(ctx, m->storage == DG_SHADOW_MAP_PACKED_RGBA8)) { /* compiled now: errors show here */
         dg_result r = dg_last_error_code();
         release_gl(m);
-        free(m);
+        dgi_free(m);
         return r;
     }
     dgi_context_attach(ctx, m); /* detached by its destroy (lifetimes: context_internal.h) */
@@ -242,7 +242,7 @@ void dg_shadow_map_destroy(dg_shadow_map *m) {
     dgi_ensure_current(m->ctx);
     release_gl(m);
     dgi_context_detach(m->ctx, m);
-    free(m);
+    dgi_free(m);
 }
 
 /* Light camera fitted to the view sphere. */

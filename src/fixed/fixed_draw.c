@@ -15,7 +15,7 @@ const dgi_fixed_feature *const dgi_fixed_features[] = {
 const int dgi_fixed_feature_count = (int)(sizeof dgi_fixed_features / sizeof dgi_fixed_features[0]);
 
 void dgi_fixed_backend_destroy(dg_context *ctx) {
-    free(ctx->fixed);
+    dgi_free(ctx->fixed);
     ctx->fixed = NULL;
 }
 

@@ -88,7 +88,7 @@ dg_result dgi_lit_program_build(dg_context *ctx, uint64_t key, dgi_program *out)
 
 struct dgi_shader_backend *dgi_shader_backend_get(dg_context *ctx) {
     if (!ctx || !dgi_is_shader(ctx)) return NULL;
-    if (!ctx->shader) ctx->shader = calloc(1, sizeof *ctx->shader);
+    if (!ctx->shader) ctx->shader = dgi_calloc(1, sizeof *ctx->shader);
     return ctx->shader;
 }
 
@@ -99,7 +99,7 @@ void dgi_shader_backend_destroy(dg_context *ctx) {
     dgi_program_destroy(&b->textured_quad);
     if (b->fullscreen_vbo) glDeleteBuffers(1, &b->fullscreen_vbo);
     if (b->quad_vbo) glDeleteBuffers(1, &b->quad_vbo);
-    free(b);
+    dgi_free(b);
     ctx->shader = NULL;
 }
 

@@ -141,10 +141,10 @@ dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char 
         fs_prelude_100(fs_prelude_buf, sizeof fs_prelude_buf, ctx->caps.standard_derivatives, ctx->caps.highp_fragment);
         fs_prelude = fs_prelude_buf;
     }
-    stage_source *vsrc = malloc(sizeof *vsrc), *fsrc = malloc(sizeof *fsrc);
+    stage_source *vsrc = dgi_malloc(sizeof *vsrc), *fsrc = dgi_malloc(sizeof *fsrc);
     if (!vsrc || !fsrc) {
-        free(vsrc);
-        free(fsrc);
+        dgi_free(vsrc);
+        dgi_free(fsrc);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", name);
     }
     int nv = compose(vsrc, vs_prelude, defines, vs), nf = compose(fsrc, fs_prelude, defines, fs);
@@ -158,8 +158,8 @@ dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char 
         r = compile(GL_FRAGMENT_SHADER, name, fsrc->parts, nf, &f);
         if (r != DG_OK) glDeleteShader(v);
     }
-    free(vsrc);
-    free(fsrc);
+    dgi_free(vsrc);
+    dgi_free(fsrc);
     if (r != DG_OK) return r;
     GLuint p = glCreateProgram();
     glAttachShader(p, v);

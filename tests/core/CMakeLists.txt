@@ -41,3 +41,4 @@ dmgl_test(test_hardening_context_loss SOURCES test_hardening_context_loss.c PROF
 if(NOT EMSCRIPTEN)
   dmgl_test(test_hardening_obj SOURCES test_hardening_obj.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
 endif()
+dmgl_test(test_allocator SOURCES test_allocator.c PROFILES ${DMGL_ALL_PROFILES})
