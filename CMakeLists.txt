@@ -81,7 +81,8 @@ find_package(Threads REQUIRED)
 file(GLOB DMGL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.c)
 file(GLOB DMGL_SHADER_SOURCES CONFIGURE_DEPENDS src/shader/*.c)
 file(GLOB DMGL_FIXED_SOURCES CONFIGURE_DEPENDS src/fixed/*.c)
-file(GLOB DMGL_EFFECT_SOURCES CONFIGURE_DEPENDS src/effects/*.c)
+# One folder per effect (src/effects/<effect>/): <effect>.c, <effect>_shader.c, <effect>_fixed.c.
+file(GLOB DMGL_EFFECT_SOURCES CONFIGURE_DEPENDS src/effects/*.c src/effects/*/*.c)
 file(GLOB DMGL_FLUID_SOURCES CONFIGURE_DEPENDS src/fluid/*.c)
 file(GLOB DMGL_VOLUME_SOURCES CONFIGURE_DEPENDS src/volume/*.c)
 set(DMGL_SOURCES ${DMGL_CORE_SOURCES} ${DMGL_SHADER_SOURCES} ${DMGL_EFFECT_SOURCES}
