@@ -1,5 +1,6 @@
 /* DMGL billboards: quads that turn towards the viewer, one at a time or in
- * batches of up to a million drawn with one draw call (particles, foliage).
+ * batches of up to a million drawn by one call (particles, foliage): one GL
+ * draw, or on a software rasteriser equal parts of one (see below).
  *
  * Orientation (dg_billboard_mode), with R, U the quad's right and up axes:
  *   SCREEN  screen-aligned: R, U are the camera's right and up axes, so the
@@ -55,9 +56,9 @@
  *       varying each point sets up.
  *   On llvmpipe a batch over 16,384 primitives (points, or two triangles
  *       per quad) is drawn in equal parts of at most that many with a
- *       glFlush between, in the same order, so the same pixels: llvmpipe
- *       then rasterises one part while it bins the next (100,000 particles:
- *       up to 1.7x faster). dg_billboard_stats.draw_calls counts the parts.
+ *       glFlush between, in the same order, so the same pixels (the gain
+ *       is measured in docs/guide/billboards.md).
+ *       dg_billboard_stats.draw_calls counts the parts.
  *       GPUs always get one draw.
  * On every pipeline only the billboards that changed since the last draw are
  * re-uploaded when the order is unchanged. Batches above 16,384 billboards
@@ -153,8 +154,10 @@ DG_API dg_result dg_billboard_batch_update(dg_billboard_batch *batch, int first,
 /** Drop every billboard (the next draw draws nothing). */
 DG_API void dg_billboard_batch_clear(dg_billboard_batch *batch);
 DG_API int dg_billboard_batch_count(const dg_billboard_batch *batch);
-/** Draw the batch with the context's current camera, viewport and fog, in
- *  one draw call (desc may be NULL: untextured, opaque, unsorted). */
+/** Draw the batch with the context's current camera, viewport and fog: one
+ *  GL draw, or on llvmpipe equal parts of it for batches over 16,384
+ *  primitives (dg_billboard_stats.draw_calls); desc may be NULL:
+ *  untextured, opaque, unsorted. */
 DG_API dg_result dg_billboard_batch_draw(dg_billboard_batch *batch, const dg_billboard_draw_desc *desc);
 DG_API dg_result dg_billboard_batch_stats(const dg_billboard_batch *batch, dg_billboard_stats *out);
 /** The billboard indices in the order the last draw drew them (count of

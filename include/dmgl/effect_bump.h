@@ -16,41 +16,17 @@
  * one-sided differences on the border texels).
  *
  * Shading, per backend:
- *  - Shader backend (ES 2.0 / 3.x): per pixel. The normal map texel is
- *    decoded and turned into world space through the TBN frame built per
- *    vertex and interpolated (T from the vertex tangent through the model
- *    matrix, made orthogonal to the normal; B = w * cross(N, T), w the
- *    vertex's bitangent sign, flipped for mirroring model matrices; N the
- *    interpolated normal), and replaces the normal of the lit shader's
- *    Blinn-Phong model, specular included. So
- *    bump mapping combines with fog, projectors and environment maps
- *    (reflections use the bumped normal).
- *  - Fixed backend (ES 1.1): per-vertex light vector, per-pixel N.L. The
- *    vector to the light is computed on the CPU for every vertex in its
- *    tangent frame and sent as the primary colour (c = 127.5 + 127.5 L);
- *    texture stage 0 computes s = N.L = DOT3_RGB(normal map, primary colour)
- *    (classic dgCombineImage) and the following stages finish
- *      clamp(Ke + att * (La*Kd + Ld*Kd*s)) * base texture:
- *    a grey Ld*Kd scales the light vector; a coloured one is applied with
- *    the ambient in one stage, INTERPOLATE(Ld*Kd + La*Kd, La*Kd, s), whose
- *    constant is GL_TEXTURE_ENV_COLOR and whose second colour is a cached
- *    1x1 texture (or, when Ld*Kd + La*Kd exceeds 1, MODULATE by Ld*Kd then
- *    ADD La*Kd); a directional light adds Ke in the same term; a point
- *    light's attenuation travels per vertex in the primary alpha and is
- *    applied by a MODULATE stage (the stages before carry half the value,
- *    that stage doubles it with GL_RGB_SCALE, so nothing clamps early),
- *    then Ke is added; the last stage modulates by the base texture.
- *    Fixed-function lighting is off for such a draw. There is no specular
- *    term (DOT3 gives diffuse only). Attenuation above 1 (constant
- *    attenuation < 1) is clamped to 1. The chain takes 1 to 6 texture units
- *    depending on the material and light (e.g. 2 for a coloured material
- *    with ambient under a directional light, 3 with a base texture), and
- *    keeps one unit free for each attached projector or environment map;
- *    when the context has fewer, a point light's attenuation is folded into
- *    the light vector and the ambient term attenuated once per draw at the
- *    mesh's centre; if that still does not fit, the draw fails with
- *    DG_ERR_UNSUPPORTED. A context without DOT3 combine (caps.texture_dot3)
- *    returns DG_ERR_UNSUPPORTED.
+ *  - Shader backend (ES 2.0 / 3.x): per pixel, through the TBN frame of
+ *    each vertex; the bumped normal replaces the lit shader's normal,
+ *    specular included, and combines with fog, projectors and environment
+ *    maps (reflections use the bumped normal).
+ *  - Fixed backend (ES 1.1): per-vertex light vector, per-pixel N.L with the
+ *    DOT3 texture combiner; diffuse only (no specular term). It takes 1 to
+ *    6 texture units depending on material and light, leaving one free for
+ *    each attached projector or environment map; a draw that cannot fit
+ *    fails with DG_ERR_UNSUPPORTED, as does a context without DOT3 combine
+ *    (caps.texture_dot3). How the combiner chain computes the lighting:
+ *    docs/guide/bump.md, "Inside the ES 1.1 combiner chain".
  *
  * Bump maps change lit draws; on ES 1.1 an unlit draw (or one with no light
  * set) ignores the bump map; on the shader backend it only changes the
