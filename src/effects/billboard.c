@@ -265,7 +265,7 @@ dg_result dg_billboard_quad_data(dg_mesh_data *out) {
     out->indices = dgi_calloc(6, sizeof(uint32_t));
     if (!out->vertices || !out->indices) {
         dg_mesh_data_free(out);
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_billboard_quad_data: out of memory");
+        return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     }
     for (int k = 0; k < 4; ++k) {
         dg_vertex *v = &out->vertices[k];

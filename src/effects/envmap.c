@@ -422,14 +422,14 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
                   "strength must be in 0..1");
     DGI_CHECK_ARG(desc->size >= 0, "dg_envmap_create", "size must be >= 0 (0: default)");
     if (desc->kind != DG_ENVMAP_CUBE && (desc->dynamic || desc->faces))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_create: faces and dynamic need kind DG_ENVMAP_CUBE");
+        return DGI_FAIL(DG_ERR_INVALID_ARGUMENT, "faces and dynamic need kind DG_ENVMAP_CUBE");
     dgi_ensure_current(ctx);
     dg_envmap *env = dgi_calloc(1, sizeof *env);
     envmap_scratch *scratch = dgi_calloc(1, sizeof *scratch);
     if (!env || !scratch) {
         dgi_free(env);
         dgi_free(scratch);
-        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_create: out of memory");
+        return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     }
     env->ctx = ctx;
     env->kind = desc->kind;
@@ -482,8 +482,8 @@ dg_texture *dg_envmap_texture(const dg_envmap *env) { return env ? env->tex : NU
 dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
     DGI_CHECK_ARG(env, "dg_envmap_update", "envmap is NULL");
     DGI_CHECK_ALIVE(env->ctx, "dg_envmap_update");
-    if (!env->dynamic) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: the envmap is not dynamic");
-    if (env->updating) return dgi_fail(DG_ERR_STATE, "dg_envmap_update: called from its own draw_scene");
+    if (!env->dynamic) return DGI_FAIL(DG_ERR_STATE, "the envmap is not dynamic");
+    if (env->updating) return DGI_FAIL(DG_ERR_STATE, "called from its own draw_scene");
     DGI_CHECK_ARG(dgi_finite(centre.x) && dgi_finite(centre.y) && dgi_finite(centre.z), "dg_envmap_update",
                   "centre has NaN or Inf");
     dg_context *ctx = env->ctx;
@@ -668,18 +668,18 @@ dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
     DGI_CHECK_CTX(ctx, "dg_envmap_draw_background");
     DGI_CHECK_ARG(env, "dg_envmap_draw_background", "envmap is NULL");
     if (env->ctx != ctx)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_envmap_draw_background: the envmap belongs to another context");
+        return DGI_FAIL(DG_ERR_INVALID_ARGUMENT, "the envmap belongs to another context");
     if (env->updating)
-        return dgi_fail(DG_ERR_STATE, "dg_envmap_draw_background: the envmap is being updated");
+        return DGI_FAIL(DG_ERR_STATE, "the envmap is being updated");
     if (env->sample == SAMPLE_SPHERE)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_envmap_draw_background: %s",
+        return DGI_FAIL(DG_ERR_UNSUPPORTED, "%s",
                         env->kind == DG_ENVMAP_SPHERE
                             ? "sphere maps cannot make a background (their singular point is the view centre)"
                             : "lat-long backgrounds on the fixed backend need GL_OES_texture_cube_map");
     dgi_ensure_current(ctx);
     dg_mat4 inv;
     if (!inverse_rotation_proj(&ctx->render.view, &ctx->render.proj, &inv))
-        return dgi_fail(DG_ERR_STATE, "dg_envmap_draw_background: the camera's projection is singular");
+        return DGI_FAIL(DG_ERR_STATE, "the camera's projection is singular");
     /* Magnified (a pixel at the view centre spans less than a texel): the
      * top level bilinearly, which spares llvmpipe the mip selection. */
     const dg_mat4 *pr = &ctx->render.proj;

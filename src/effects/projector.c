@@ -107,10 +107,10 @@ dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg
     dg_result r = resolve(ctx, desc, NULL, "dg_projector_create", &tmp);
     if (r != DG_OK) return r;
     if (dgi_is_fixed(ctx) && !ctx->caps.fbo)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_projector_create: ES 1.1 projectors need framebuffer objects "
+        return DGI_FAIL(DG_ERR_UNSUPPORTED, "ES 1.1 projectors need framebuffer objects "
                                             "(GL_OES_framebuffer_object) to copy the slide");
     dg_projector *p = dgi_calloc(1, sizeof *p);
-    if (!p) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_projector_create: out of memory");
+    if (!p) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     assign(p, &tmp);
     p->ctx = ctx;
     p->use_cube = ctx->caps.cube_map && !dgi_projector_force_planar;
@@ -165,7 +165,7 @@ dg_result dg_projector_load_slide(dg_projector *p, const char *path) {
     if (r != DG_OK) return r;
     if (img.width <= 0 || img.height <= 0) {
         dg_image_free(&img);
-        return dgi_fail(DG_ERR_FORMAT, "dg_projector_load_slide: %s has zero size", path);
+        return DGI_FAIL(DG_ERR_FORMAT, "%s has zero size", path);
     }
     dg_texture_desc td;
     memset(&td, 0, sizeof td);
@@ -188,7 +188,7 @@ dg_result dg_projector_refresh_slide(dg_projector *p) {
     DGI_CHECK_ARG(p, "dg_projector_refresh_slide", "projector is NULL");
     DGI_CHECK_ALIVE(p->ctx, "dg_projector_refresh_slide");
     if (!dgi_context_has(p->ctx, p->desc.slide))
-        return dgi_fail(DG_ERR_STATE, "dg_projector_refresh_slide: the slide texture was destroyed");
+        return DGI_FAIL(DG_ERR_STATE, "the slide texture was destroyed");
     dgi_ensure_current(p->ctx);
     return sync(p, true);
 }

@@ -416,7 +416,7 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
     r = light_homogeneous(light, "dg_draw_planar_shadows", L);
     if (r != DG_OK) return r;
     receiver_plan *plans = dgi_calloc((size_t)desc->receiver_count, sizeof *plans);
-    if (!plans) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
+    if (!plans) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     for (int i = 0; i < desc->receiver_count && r == DG_OK; ++i)
         r = plan_receiver(ctx, &desc->receivers[i], i, L, &plans[i]);
     if (r != DG_OK) {

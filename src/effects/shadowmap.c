@@ -370,16 +370,16 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
 dg_result dg_set_shadow_map(dg_context *ctx, dg_shadow_map *map) {
     DGI_CHECK_CTX(ctx, "dg_set_shadow_map");
     if (map && map->ctx != ctx)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_set_shadow_map: the shadow map belongs to another context");
+        return DGI_FAIL(DG_ERR_INVALID_ARGUMENT, "the shadow map belongs to another context");
     if (map && !dgi_is_shader(ctx))
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_set_shadow_map: shadow maps need the shader backend (ES 2.0+)");
+        return DGI_FAIL(DG_ERR_UNSUPPORTED, "shadow maps need the shader backend (ES 2.0+)");
     if (!map) {
         sm_slot *s = dgi_context_slot_peek(ctx, DGI_SLOT_SHADOW_MAP);
         if (s) s->active = NULL;
         return DG_OK;
     }
     sm_slot *s = slot_of(ctx);
-    if (!s) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_set_shadow_map: out of memory");
+    if (!s) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     s->active = map;
     return DG_OK;
 }

@@ -25,7 +25,7 @@ dg_result dg_set_fog(dg_context *ctx, const dg_fog *fog) {
         DGI_CHECK_ARG(dgi_finite(fog->density) && fog->density > 0, "dg_set_fog", "exp/exp2 fog needs density > 0");
     }
     if (fog->distance == DG_FOG_DISTANCE_RADIAL && dgi_is_fixed(ctx))
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_set_fog: radial fog distance needs the shader backend (glFog uses depth)");
+        return DGI_FAIL(DG_ERR_UNSUPPORTED, "radial fog distance needs the shader backend (glFog uses depth)");
     ctx->render.fog = *fog;
     ctx->render.fog_enabled = true;
     return DG_OK;
