@@ -110,7 +110,13 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
     return true;
 }
 
+/* A GPU engine may lack a feature on its context (DG_ERR_UNSUPPORTED, e.g.
+ * multigrid in fixed8 storage on ES 2.0); returns true when the CPU engine
+ * accepted what the GPU engine could not, so the caller undoes it there. */
+static bool gpu_unsupported(dg_result cpu, dg_result gpu) { return cpu == DG_OK && gpu == DG_ERR_UNSUPPORTED; }
+
 static void check_same_result(const char *path, const char *call, dg_result cpu, dg_result gpu) {
+    if (gpu_unsupported(cpu, gpu)) return;
     FUZZ_CHECK((cpu == DG_OK) == (gpu == DG_OK), "%s: %s: CPU engine says %s, GPU engine %s (%s)", path, call,
                dg_result_string(cpu), dg_result_string(gpu), dg_last_error());
 }
@@ -274,9 +280,11 @@ static void run_fluid2d(reader *r, int path) {
             break;
         }
         case 2: {
+            dg_fluid2d_params before = params;
             f2_params(r, &params);
             dg_result a = dg_fluid2d_set_params(cpu, &params), b = dg_fluid2d_set_params(gpu, &params);
             check_same_result(name, "set_params", a, b);
+            if (gpu_unsupported(a, b)) dg_fluid2d_set_params(cpu, &before), a = DG_ERR_UNSUPPORTED;
             if (a != DG_OK) dg_fluid2d_get_params(cpu, &params); /* keep what the engines hold */
             break;
         }
@@ -447,9 +455,11 @@ static void run_fluid3d(reader *r, int path) {
             break;
         }
         case 2: {
+            dg_fluid3d_params before = params;
             f3_params(r, &params);
             dg_result a = dg_fluid3d_set_params(cpu, &params), b = dg_fluid3d_set_params(gpu, &params);
             check_same_result(name, "set_params", a, b);
+            if (gpu_unsupported(a, b)) dg_fluid3d_set_params(cpu, &before), a = DG_ERR_UNSUPPORTED;
             if (a != DG_OK) dg_fluid3d_get_params(cpu, &params);
             break;
         }
