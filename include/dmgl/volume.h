@@ -216,13 +216,24 @@ typedef struct dg_shear_warp_info {
     double samples;              /**< samples resampled and composited           */
     double samples_possible;     /**< slices x their footprint                    */
     double encode_ms, composite_ms, warp_ms; /**< time in each stage              */
+    /** This render encoded the volume. An unchanged volume is encoded once
+     *  and reused: only a new volume version (dg_volume_set_density,
+     *  dg_volume_touch, ...), transfer-function version, principal axis or,
+     *  with gradient lighting, light direction in the volume's frame
+     *  encodes again. */
+    bool encoded;
+    uint64_t encode_count;       /**< encodes since the renderer was created      */
 } dg_shear_warp_info;
 
 DG_API dg_result dg_shear_warp_create(const dg_shear_warp_desc *desc, dg_shear_warp **out);
 DG_API void dg_shear_warp_destroy(dg_shear_warp *sw);
 /** Render into out (its size is the output size): classify and encode the
- *  volume, composite the sheared slices front to back into the intermediate
- *  image, warp that into out. Floating-point opacity throughout. */
+ *  volume (skipped when the renderer holds this volume's encoding already,
+ *  see dg_shear_warp_info.encoded), composite the sheared slices front to
+ *  back into the intermediate image, warp that into out. Floating-point
+ *  opacity throughout. One renderer keeps one volume's encoding: use one
+ *  renderer per volume shown. Writing through dg_volume_density() needs
+ *  dg_volume_touch() before the next render (as for the GL renderers). */
 DG_API dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol,
                                           const dg_transfer_function *tf,
                                           const dg_volume_view *view, dg_volume_image *out);

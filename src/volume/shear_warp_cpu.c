@@ -93,6 +93,20 @@ struct dg_shear_warp {
     float etab[(DGI_TF_N + 1) * 4];
     int levels;
     bool valid;
+    /* What the encoded fields hold: an unchanged volume is not encoded again
+     * (versions are unique across objects, so pointer + version names one
+     * state of one volume or transfer function). */
+    struct {
+        bool valid;
+        const dg_volume *vol;
+        const dg_transfer_function *tf;
+        uint64_t vol_version, tf_version;
+        int k;
+        bool emit;
+        float thr_d, thr_t;
+        dgi_grad_light light;
+    } enc_key;
+    uint64_t encode_count;
     dgi_shear_factor f;
     dg_shear_warp_info info;
 };
@@ -412,9 +426,23 @@ typedef struct sw_frame {
     float thr_d, thr_t;       /* table positions at or below which a sample is empty */
 } sw_frame;
 
+/* Whether the encoded fields already hold this volume, transfer function,
+ * principal axis and shading. */
+static bool encoding_current(const dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_grad_light *a = &sw->enc_key.light, *b = &fr->light;
+    bool same_light = a->on == b->on && (!b->on || (a->to_light[0] == b->to_light[0] &&
+                                                     a->to_light[1] == b->to_light[1] &&
+                                                     a->to_light[2] == b->to_light[2] && a->ambient == b->ambient &&
+                                                     a->wscale == b->wscale));
+    return sw->enc_key.valid && same_light && sw->enc_key.vol == fr->vol && sw->enc_key.vol_version == fr->vol->version &&
+           sw->enc_key.tf == fr->tf && sw->enc_key.tf_version == fr->tf->version && sw->enc_key.k == sw->f.k &&
+           sw->enc_key.emit == fr->emit && sw->enc_key.thr_d == fr->thr_d && sw->enc_key.thr_t == fr->thr_t;
+}
+
 /* 1. Encode the volume in slice order as table positions, with each
  * scanline's non-empty range. */
 static dg_result encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
+    sw->enc_key.valid = false; /* a failed encode leaves nothing to reuse */
     const dgi_shear_factor *f = &sw->f;
     const dg_volume *vol = fr->vol;
     const char *fn = fr->fn;
@@ -443,6 +471,17 @@ static dg_result encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
                                   sw->row_hi))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
     if (fr->light.on) dgi_sw_encode_shade(vol, f, &fr->light, sw->enc_s);
+    sw->enc_key.valid = true;
+    sw->enc_key.vol = vol;
+    sw->enc_key.vol_version = vol->version;
+    sw->enc_key.tf = fr->tf;
+    sw->enc_key.tf_version = fr->tf->version;
+    sw->enc_key.k = f->k;
+    sw->enc_key.emit = fr->emit;
+    sw->enc_key.thr_d = fr->thr_d;
+    sw->enc_key.thr_t = fr->thr_t;
+    sw->enc_key.light = fr->light;
+    sw->encode_count++;
     return DG_OK;
 }
 
@@ -648,8 +687,11 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     dg_shear_warp_info *info = &sw->info;
     memset(info, 0, sizeof *info);
     double t_start = dg_time_seconds();
-    r = encode_volume(sw, &fr);
-    if (r != DG_OK) return r;
+    const bool reencode = !encoding_current(sw, &fr);
+    if (reencode) {
+        r = encode_volume(sw, &fr);
+        if (r != DG_OK) return r;
+    }
     double t_encoded = dg_time_seconds();
     r = clear_intermediate(sw, fn);
     if (r == DG_OK) r = build_tables(sw, &fr);
@@ -671,6 +713,8 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     for (int c = 0; c < 9; ++c) info->warp[c] = (float)g[c];
     info->samples = samples;
     info->samples_possible = possible;
+    info->encoded = reencode;
+    info->encode_count = sw->encode_count;
     info->encode_ms = (t_encoded - t_start) * 1e3;
     info->composite_ms = (t_composited - t_encoded) * 1e3;
     info->warp_ms = (t_end - t_composited) * 1e3;

@@ -6,3 +6,6 @@ dmgl_test(test_volume_gl SOURCES test_volume_gl.c PROFILES ${DMGL_ALL_PROFILES})
 # marching against the converged CPU ray cast.
 dmgl_test(test_volume_oracle SOURCES test_volume_oracle.c)
 dmgl_test(test_volume_oracle_gl SOURCES test_volume_oracle.c PROFILES ${DMGL_ALL_PROFILES})
+# The CPU shear-warp's kept encoding: equal to a fresh encode, re-encoded on
+# each change it depends on, once per principal axis otherwise.
+dmgl_test(test_volume_encode_cache SOURCES test_volume_encode_cache.c)

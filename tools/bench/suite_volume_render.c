@@ -296,10 +296,14 @@ static void vp_to_image(const vp_peer *p, bool flip, dg_volume_image *img) {
 
 static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, const dg_transfer_function *tf) {
     vp_peer p;
-    dg_shear_warp *sw = NULL;
+    dg_shear_warp *sw = NULL, *sw_static = NULL;
+    dg_volume *vol_static = NULL; /* frame 1, set once: its own renderer keeps its encoding */
     dg_volume_image img = {0, 0, NULL}, ref = {0, 0, NULL};
     const int w = 256, n = src->n;
-    if (!vp_create(&p, tf, vol) || dg_shear_warp_create(NULL, &sw) != DG_OK || dg_volume_image_alloc(w, w, &img) != DG_OK ||
+    dg_volume_desc vsd = {n, n, n, {0, 0, 0}, false};
+    if (!vp_create(&p, tf, vol) || dg_shear_warp_create(NULL, &sw) != DG_OK ||
+        dg_shear_warp_create(NULL, &sw_static) != DG_OK || dg_volume_create(&vsd, &vol_static) != DG_OK ||
+        dg_volume_set_density(vol_static, src->frames[1]) != DG_OK || dg_volume_image_alloc(w, w, &img) != DG_OK ||
         dg_volume_image_alloc(w, w, &ref) != DG_OK) {
         fprintf(stderr, "  volpack %d^3: set-up failed\n", n);
         goto done;
@@ -307,6 +311,7 @@ static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, c
     dg_vec3 extent = dg_volume_extent(vol);
     int total = dgb_warmup(b) + dgb_frames(b), timed = 0;
     double t_every[256], t_pre[256], t_dmgl[256], t_dmgl_static[256], classify_once = -1;
+    int static_encodes = 0; /* timed unchanged-volume renders that encoded (principal axis changes) */
     /* preclassified: the volume of frame 1, classified once */
     vp_quantise(&p, src->frames[1]);
     double c0 = thread_seconds();
@@ -319,11 +324,13 @@ static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, c
         double t0 = thread_seconds();
         ok = vpRenderClassifiedVolume(p.vpc) == VP_OK;
         double pre = thread_seconds() - t0;
-        /* DMGL, volume unchanged (frame 1), this view */
-        dg_volume_set_density(vol, src->frames[1]);
+        /* DMGL, volume unchanged (frame 1, encoded on the first view and on
+         * each change of principal axis), this view */
         t0 = thread_seconds();
-        ok = ok && dg_shear_warp_render_cpu(sw, vol, tf, &view, &img) == DG_OK;
+        ok = ok && dg_shear_warp_render_cpu(sw_static, vol_static, tf, &view, &img) == DG_OK;
         double dm_static = thread_seconds() - t0;
+        dg_shear_warp_info si;
+        if (ok && f >= dgb_warmup(b) && dg_shear_warp_get_info(sw_static, &si) == DG_OK && si.encoded) ++static_encodes;
         /* both with the volume changing: a new frame's density, classified and rendered */
         const float *dens = src->frames[f % NFRAMES_SRC];
         vp_quantise(&p, dens); /* not timed, as DMGL's dg_volume_set_density */
@@ -353,6 +360,8 @@ static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, c
     dgb_row(b, "volume", cname, "cpu", "volpack_preclassified_time", dgb_median(t_pre, timed), "ms");
     dgb_row(b, "volume", cname, "cpu", "volpack_classify_once_time", classify_once, "ms");
     dgb_row(b, "volume", cname, "cpu", "dmgl_volume_unchanged_time", dgb_median(t_dmgl_static, timed), "ms");
+    dgb_row(b, "volume", cname, "cpu", "dmgl_volume_unchanged_encodes", (double)static_encodes, "renders");
+    dgb_row(b, "volume", cname, "cpu", "dmgl_volume_unchanged_views", (double)timed, "renders");
     /* accuracy: frame 1 from view 7 against the converged ray cast */
     dg_volume_view view = frame_view(7, false);
     dg_volume_set_density(vol, src->frames[1]);
@@ -376,6 +385,8 @@ static void bench_volpack(dgb_bench *b, const src_frames *src, dg_volume *vol, c
 done:
     vp_destroy(&p);
     dg_shear_warp_destroy(sw);
+    dg_shear_warp_destroy(sw_static);
+    dg_volume_destroy(vol_static);
     dg_volume_image_free(&img);
     dg_volume_image_free(&ref);
 }
