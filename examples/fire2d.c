@@ -29,7 +29,7 @@ int main(int argc, char **argv) {
     dg_fluid2d_params fire = {.vorticity = 0.35f, .buoyancy_temperature = 30, .velocity_dissipation = 0.2f,
                               .temperature_dissipation = 3, .dye_dissipation = 0.25f, .fuel_dissipation = 0.3f,
                               .burn_rate = 2.5f, .ignition_temperature = 0.25f, .burn_smoke = 0.6f,
-                              .open_edges = DG_FLUID2D_OPEN_TOP}; /* hot gas leaves through the top */
+                              .open_edges = DG_FLUID2D_OPEN_ALL & ~DG_FLUID2D_OPEN_BOTTOM}; /* out by top and sides */
     dg_fluid2d *fluid; /* GPU engine on es2/es3, CPU engine on es1 */
     if (dg_fluid2d_create(ctx, &(dg_fluid2d_desc){.width = W, .height = H, .params = fire}, &fluid) != DG_OK)
         return fprintf(stderr, "%s\n", dg_last_error()), 1;

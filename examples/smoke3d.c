@@ -28,7 +28,7 @@ int main(int argc, char **argv) {
     dg_fluid3d *fluid; /* GPU engine on es2/es3, CPU engine on es1 */
     dg_fluid3d_desc fd = {.width = NX, .height = NY, .depth = NZ,
                           .params = {.buoyancy_temperature = 6, .vorticity = 2, .temperature_dissipation = 0.3f,
-                                     .open_faces = DG_FLUID3D_OPEN_POS_Y}};
+                                     .open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y}}; /* out: top, sides */
     dg_volume *vol; /* the renderers' host volume: the grid's dimensions and layout */
     dg_transfer_function *tf;
     dg_transfer_function_desc smoke = dg_transfer_function_smoke(6);

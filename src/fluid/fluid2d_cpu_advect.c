@@ -412,12 +412,27 @@ void dgi_f2_cpu_apply_velocity_splats(dg_fluid2d *f) {
 
 /* ---- Step 3: scalars ---------------------------------------------------------- */
 
+/* Inflow through an open edge brings ambient air (no dye, ambient
+ * temperature): a back-trace beyond an open edge reads a ghost cell of 0
+ * one cell outside, bilinearly (x, y in index space, cell centres at
+ * integers). Zero-gradient inflow re-entrained the edge's own smoke and
+ * built a layer under an open top (test_boundary_open_2d). */
+static inline float inflow_fade(unsigned open, int w, int h, float x, float y) {
+    float a = 1.0f;
+    if (open & DG_FLUID2D_OPEN_LEFT) a *= dgi_clampf(1.0f + x, 0.0f, 1.0f);
+    if (open & DG_FLUID2D_OPEN_RIGHT) a *= dgi_clampf((float)w - x, 0.0f, 1.0f);
+    if (open & DG_FLUID2D_OPEN_BOTTOM) a *= dgi_clampf(1.0f + y, 0.0f, 1.0f);
+    if (open & DG_FLUID2D_OPEN_TOP) a *= dgi_clampf((float)h - y, 0.0f, 1.0f);
+    return a;
+}
+
 static void scalar_task_cells(void *arg, int index, int count) {
     step_ctx *s = arg;
     cpu_f2 *c = s->c;
     const int w = c->w, h = c->h;
     const float dt = s->dt, kd = s->kd, kt = s->kt;
     const bool mc = s->maccormack;
+    const unsigned open = s->f->params.open_edges;
     int j0, j1;
     rows_of(h, index, count, &j0, &j1);
     for (int j = j0; j < j1; ++j)
@@ -430,6 +445,7 @@ static void scalar_task_cells(void *arg, int index, int count) {
             const float fi = (float)i, fj = (float)j;
             float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
             bw b = bil_weights(w, h, fi - dt * uc, fj - dt * vc);
+            const float fade = open ? inflow_fade(open, w, h, fi - dt * uc, fj - dt * vc) : 1.0f;
             for (int ch = 0; ch < 4; ++ch) {
                 float val = bil_at(c->sc[ch], &b);
                 if (mc) {
@@ -438,7 +454,7 @@ static void scalar_task_cells(void *arg, int index, int count) {
                     minmax4(c->sc[ch], &b, &mn, &mx);
                     val = dgi_clampf(val + 0.5f * (c->sc[ch][k] - back), mn, mx);
                 }
-                c->sc2[ch][k] = val * (ch < 3 ? kd : kt);
+                c->sc2[ch][k] = val * (ch < 3 ? kd : kt) * fade;
             }
         }
 }
@@ -451,6 +467,7 @@ static void scalar_task_rows(void *arg, int index, int count) {
     float *buf = c->rowbuf[index];
     float *bx = buf, *by = buf + w, *fx = buf + 2 * w, *fy = buf + 3 * w, *out = buf + 4 * w;
     int32_t *idx = (int32_t *)(void *)(buf + 5 * w);
+    const unsigned open = s->f->params.open_edges;
     int j0, j1;
     rows_of(h, index, count, &j0, &j1);
     for (int j = j0; j < j1; ++j) {
@@ -471,6 +488,11 @@ static void scalar_task_rows(void *arg, int index, int count) {
             sample_row_again(c->sc[ch], w, w, fx, fy, idx, d);
             const float k = ch < 3 ? kd : kt;
             for (int i = 0; i < w; ++i) d[i] *= k;
+        }
+        if (open) {
+            for (int i = 0; i < w; ++i) out[i] = inflow_fade(open, w, h, bx[i], by[i]);
+            for (int ch = 0; ch < 4; ++ch)
+                for (int i = 0; i < w; ++i) c->sc2[ch][o + (size_t)i] *= out[i];
         }
         if (c->any_solid) {
             const uint8_t *sr = c->solid + o;

@@ -5,3 +5,7 @@ dmgl_test(test_fluid3d_gpu SOURCES test_fluid3d_gpu.c PROFILES ${DMGL_ALL_PROFIL
 # dissipation law in dt): CPU engine (cpu), GPU engine (es2, es3).
 dmgl_test(test_fluid3d_oracle SOURCES test_fluid3d_oracle.c)
 dmgl_test(test_fluid3d_oracle_gpu SOURCES test_fluid3d_oracle.c PROFILES es2 es3)
+# Open ceiling: mass balance (emitted = inside + measured outflow) and no
+# accumulation layer under it, CPU (cpu) and GPU (es2, es3).
+dmgl_test(test_boundary_open_3d SOURCES test_boundary_open_3d.c)
+dmgl_test(test_boundary_open_3d_gpu SOURCES test_boundary_open_3d.c PROFILES es2 es3)

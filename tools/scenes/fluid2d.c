@@ -191,7 +191,7 @@ static dg_result fire_make(dg_context *ctx, fire_state *s, const dgs_params *p) 
     d.params.burn_heat = 1.0f;
     d.params.burn_smoke = 0.6f;
     d.params.smoke_color = dg_v3(0.32f, 0.3f, 0.28f);
-    d.params.open_edges = DG_FLUID2D_OPEN_TOP;
+    d.params.open_edges = DG_FLUID2D_OPEN_ALL & ~DG_FLUID2D_OPEN_BOTTOM; /* hot gas leaves by the top and sides */
     apply_controls(&d.params, p);
     s->generation = p->controls ? p->controls->generation : 0;
     return dg_fluid2d_create(ctx, &d, &s->fluid);

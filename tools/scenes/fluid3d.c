@@ -102,7 +102,7 @@ static dg_result smoke_init(dg_context *ctx, void *state, const dgs_params *p) {
     fd.params.buoyancy_density = 0.6f;
     fd.params.vorticity = 3.0f;
     fd.params.temperature_dissipation = 0.3f;
-    fd.params.open_faces = DG_FLUID3D_OPEN_POS_Y;
+    fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.5f;
     dg_transfer_function_desc td = dg_transfer_function_smoke(6.0f);
     return common_setup(ctx, s, &fd, false, &td);
@@ -152,7 +152,7 @@ static dg_result fire_init(dg_context *ctx, void *state, const dgs_params *p) {
     fd.params.ignition_temperature = 0.15f;
     fd.params.burn_heat = 2.0f;
     fd.params.burn_smoke = 0.5f;
-    fd.params.open_faces = DG_FLUID3D_OPEN_POS_Y;
+    fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.6f;
     dg_transfer_function_desc td = dg_transfer_function_fire(6.0f, 5.0f, 0.15f, 2.2f);
     dg_result r = common_setup(ctx, s, &fd, true, &td);
@@ -266,7 +266,7 @@ static dg_result suzanne_init(dg_context *ctx, void *state, const dgs_params *p)
     fd.params.vorticity = 1.5f;
     fd.params.temperature_dissipation = 0.5f;
     fd.params.density_dissipation = 0.08f;
-    fd.params.open_faces = DG_FLUID3D_OPEN_POS_Y;
+    fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.6f;
     dg_transfer_function_desc td = dg_transfer_function_smoke(4.0f);
     dg_result r = common_setup(ctx, s, &fd, false, &td);

@@ -252,7 +252,7 @@ static dg_result sim_setup(dg_context *ctx, sim_state *s, bool fire) {
         fd.params.burn_smoke = 0.6f;
         fd.params.ignition_temperature = 0.1f;
     }
-    fd.params.open_faces = DG_FLUID3D_OPEN_POS_Y;
+    fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     dg_result r = dg_fluid3d_create(NULL, &fd, &s->fluid);
     dg_volume_desc vd = {s->n[0], s->n[1], s->n[2], {0, 0, 0}, fire};
     if (r == DG_OK) r = dg_volume_create(&vd, &s->vol);

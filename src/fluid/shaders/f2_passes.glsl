@@ -328,6 +328,10 @@ void main() {
 #else
   vec4 s = Sb(bk);
 #endif
+  // inflow through an open edge brings ambient air: a ghost of 0 one cell
+  // outside (as the CPU engine's inflow_fade)
+  vec2 lo = clamp(1.0 + bk, 0.0, 1.0), hi = clamp(u_size - bk, 0.0, 1.0);
+  s *= mix(1.0, lo.x, u_open.x) * mix(1.0, hi.x, u_open.y) * mix(1.0, lo.y, u_open.z) * mix(1.0, hi.y, u_open.w);
   s *= vec4(u_kd, u_kd, u_kd, u_kt);
   vec2 pc = c + 0.5;
   SPLAT_LOOP(k) {
