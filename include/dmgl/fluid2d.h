@@ -331,6 +331,14 @@ DG_API dg_result dg_fluid2d_render(dg_fluid2d *fluid, const dg_fluid2d_render_de
  *  blackbody-like ramp black -> deep red -> orange -> yellow -> white. */
 DG_API dg_vec3 dg_fluid2d_fire_color(float t, float t_white);
 
+/** The colour of a blackbody at `kelvin` (Planck's law integrated against
+ *  the CIE 1931 colour matching functions in the analytic fit of Wyman,
+ *  Sloan & Shirley 2013, converted to linear sRGB): chromaticity only,
+ *  components outside the sRGB gamut clipped to 0 and the largest scaled
+ *  to 1 (1000 K: red-orange; 6500 K: near white). Black for kelvin outside
+ *  (0, 1e6] or NaN. */
+DG_API dg_vec3 dg_blackbody_rgb(float kelvin);
+
 #ifdef __cplusplus
 }
 #endif

@@ -12,3 +12,9 @@ dmgl_test(test_fluid2d_oracle_gpu SOURCES test_fluid2d_oracle.c PROFILES es2 es3
 # Hardening: the documented input ranges, refused beyond, finite and equal
 # on the CPU and GPU engines at the limits.
 dmgl_test(test_hardening_fluid SOURCES test_hardening_fluid.c PROFILES es2 es3)
+# Open edges: mass balance (emitted = inside + measured outflow) and no
+# accumulation layer under an open top, CPU (cpu) and GPU (es2, es3).
+dmgl_test(test_boundary_open_2d SOURCES test_boundary_open_2d.c)
+dmgl_test(test_boundary_open_2d_gpu SOURCES test_boundary_open_2d.c PROFILES es2 es3)
+# The blackbody colour against the CIE 1931 Planckian locus (cpu).
+dmgl_test(test_look_blackbody SOURCES test_look_blackbody.c)
