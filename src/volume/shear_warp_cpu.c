@@ -107,6 +107,13 @@ struct dg_shear_warp {
         dgi_grad_light light;
     } enc_key;
     uint64_t encode_count;
+    /* Runs of non-empty voxels per (slice, scanline pair j, j + 1), start
+     * offsets (rows + 1) into L, R pairs: the finer skipping of the paper's
+     * run-length encoding, built when an encoding is first reused (a volume
+     * changing every frame never pays for it). */
+    int32_t *run_start, *runs;
+    size_t run_start_cap, runs_cap;
+    bool runs_valid;
     dgi_shear_factor f;
     dg_shear_warp_info info;
 };
@@ -161,6 +168,8 @@ void dg_shear_warp_destroy(dg_shear_warp *sw) {
     free(sw->level);
     free(sw->tab);
     free(sw->wtab);
+    free(sw->run_start);
+    free(sw->runs);
     free(sw);
 }
 
@@ -443,6 +452,7 @@ static bool encoding_current(const dg_shear_warp *sw, const sw_frame *fr) {
  * scanline's non-empty range. */
 static dg_result encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
     sw->enc_key.valid = false; /* a failed encode leaves nothing to reuse */
+    sw->runs_valid = false;
     const dgi_shear_factor *f = &sw->f;
     const dg_volume *vol = fr->vol;
     const char *fn = fr->fn;
@@ -483,6 +493,70 @@ static dg_result encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
     sw->enc_key.light = fr->light;
     sw->encode_count++;
     return DG_OK;
+}
+
+/* Empty gaps shorter than this stay inside a run: a few empty samples cost
+ * less than starting a run. */
+#define RUN_MERGE_GAP 4
+
+/* The runs of the encoded fields (see runs_valid); false when out of
+ * memory (the scanline ranges still serve). */
+static bool build_runs(dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_shear_factor *f = &sw->f;
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1), rows = (size_t)n_j * (size_t)n_k;
+    bool ok = true;
+    RESERVE(sw->run_start, sw->run_start_cap, rows + 1, ok);
+    if (!ok) return false;
+    size_t count = 0;
+    const float thr_d = fr->thr_d, thr_t = fr->thr_t;
+    for (int s = 0; s < n_k; ++s)
+        for (int j = 0; j < n_j; ++j) {
+            const size_t r = (size_t)s * (size_t)n_j + (size_t)j;
+            sw->run_start[r] = (int32_t)count;
+            const int j1 = j + 1 < n_j ? j + 1 : j;
+            const size_t r1 = (size_t)s * (size_t)n_j + (size_t)j1;
+            int lo = sw->row_lo[r] < sw->row_lo[r1] ? sw->row_lo[r] : sw->row_lo[r1];
+            int hi = sw->row_hi[r] > sw->row_hi[r1] ? sw->row_hi[r] : sw->row_hi[r1];
+            const float *d0 = sw->enc_d + (size_t)s * ss + (size_t)j * rw, *d1 = sw->enc_d + (size_t)s * ss + (size_t)j1 * rw;
+            const float *t0 = fr->emit ? sw->enc_t + (size_t)s * ss + (size_t)j * rw : NULL;
+            const float *t1 = fr->emit ? sw->enc_t + (size_t)s * ss + (size_t)j1 * rw : NULL;
+            int run_lo = -1, run_hi = -1;
+            for (int x = lo; x <= hi + 1; ++x) {
+                bool live = x <= hi && (d0[x] > thr_d || d1[x] > thr_d || (t0 && (t0[x] > thr_t || t1[x] > thr_t)));
+                if (live) {
+                    if (run_lo < 0) run_lo = x;
+                    else if (x - run_hi - 1 >= RUN_MERGE_GAP) {
+                        /* close the run before the gap */
+                        if (count + 1 > sw->runs_cap) {
+                            size_t cap = sw->runs_cap ? sw->runs_cap * 2 : rows;
+                            int32_t *p = realloc(sw->runs, dgi_mul_size(cap, 2 * sizeof(int32_t)));
+                            if (!p) return false;
+                            sw->runs = p;
+                            sw->runs_cap = cap;
+                        }
+                        sw->runs[2 * count] = run_lo;
+                        sw->runs[2 * count + 1] = run_hi;
+                        ++count;
+                        run_lo = x;
+                    }
+                    run_hi = x;
+                } else if (x > hi && run_lo >= 0) {
+                    if (count + 1 > sw->runs_cap) {
+                        size_t cap = sw->runs_cap ? sw->runs_cap * 2 : rows;
+                        int32_t *p = realloc(sw->runs, dgi_mul_size(cap, 2 * sizeof(int32_t)));
+                        if (!p) return false;
+                        sw->runs = p;
+                        sw->runs_cap = cap;
+                    }
+                    sw->runs[2 * count] = run_lo;
+                    sw->runs[2 * count + 1] = run_hi;
+                    ++count;
+                }
+            }
+        }
+    sw->run_start[rows] = (int32_t)count;
+    return true;
 }
 
 /* The intermediate image (cleared) and its skip links (all open). */
@@ -596,11 +670,6 @@ static void composite_slice(dg_shear_warp *sw, const sw_frame *fr, row_job *J, i
         int rlo = lo[yi] < lo[yi1] ? lo[yi] : lo[yi1];
         int rhi = hi[yi] > hi[yi1] ? hi[yi] : hi[yi1];
         if (rlo > rhi) continue;
-        /* x must reach into (rlo - 1, rhi + 1) for a non-empty sample. */
-        int p_lo = (int)ceil((rlo - 1 - x0) / dx), p_hi = (int)floor((rhi + 1 - x0) / dx);
-        if (p_lo < p_box_lo) p_lo = p_box_lo;
-        if (p_hi > p_box_hi) p_hi = p_box_hi;
-        if (p_lo > p_hi) continue;
         J->fy = y - (float)yi;
         J->r0 = slice + (size_t)yi * rw;
         J->r1 = J->r0 + rw;
@@ -612,12 +681,32 @@ static void composite_slice(dg_shear_warp *sw, const sw_frame *fr, row_job *J, i
             J->s0 = sslice + (size_t)yi * rw;
             J->s1 = J->s0 + rw;
         }
-        J->p_lo = p_lo;
-        J->p_hi = p_hi;
         J->pix = sw->inter + (((size_t)q + 1) * istride + 1) * 4;
         J->next = sw->next + (size_t)q * ((size_t)W + 1);
         J->level = sw->level + (size_t)q * (size_t)W;
-        *samples += (double)(fr->emit || sslice ? composite_row_general(J) : composite_row_absorb(J));
+        /* the voxel runs of this scanline pair, or its one range */
+        const int32_t *run, *run_end;
+        const int32_t one[2] = {rlo, rhi};
+        if (sw->runs_valid) {
+            const size_t r = (size_t)s * (size_t)n_j + (size_t)yi;
+            run = sw->runs + 2 * (size_t)sw->run_start[r];
+            run_end = sw->runs + 2 * (size_t)sw->run_start[r + 1];
+        } else {
+            run = one;
+            run_end = one + 2;
+        }
+        int p_done = p_box_lo - 1; /* no pixel twice where two runs' pixels meet */
+        for (; run < run_end; run += 2) {
+            /* x must reach into (L - 1, R + 1) for a non-empty sample. */
+            int p_lo = (int)ceil((run[0] - 1 - x0) / dx), p_hi = (int)floor((run[1] + 1 - x0) / dx);
+            if (p_lo <= p_done) p_lo = p_done + 1;
+            if (p_hi > p_box_hi) p_hi = p_box_hi;
+            if (p_lo > p_hi) continue;
+            J->p_lo = p_lo;
+            J->p_hi = p_hi;
+            p_done = p_hi;
+            *samples += (double)(fr->emit || sslice ? composite_row_general(J) : composite_row_absorb(J));
+        }
     }
 }
 
@@ -691,6 +780,8 @@ dg_result dg_shear_warp_render_cpu(dg_shear_warp *sw, const dg_volume *vol, cons
     if (reencode) {
         r = encode_volume(sw, &fr);
         if (r != DG_OK) return r;
+    } else if (!sw->runs_valid) {
+        sw->runs_valid = build_runs(sw, &fr);
     }
     double t_encoded = dg_time_seconds();
     r = clear_intermediate(sw, fn);
