@@ -52,7 +52,9 @@ int main(int argc, char **argv) {
     int scenes = 0;
     for (int i = 0; i < dgs_count(); ++i) {
         const dgs_scene *s = dgs_get(i);
-        if (!s->bench || !s->group || strcmp(s->group, "effects") || !(s->profiles & dgs_profile_bit(prof))) continue;
+        /* the effects bench's scenes: group "effects" and the showcase (all six at once) */
+        bool effects = s->group && (!strcmp(s->group, "effects") || !strcmp(s->name, "showcase"));
+        if (!s->bench || !effects || !(s->profiles & dgs_profile_bit(prof))) continue;
         dgs_params p;
         memset(&p, 0, sizeof p);
         p.width = w;

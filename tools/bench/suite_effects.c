@@ -34,6 +34,14 @@ static void gl_table_line(FILE *f, const dgb_bench *b, const char *scene, const 
         fprintf(f, "%s %s %u+%u/%u", shown ? "," : "", dgi_glc_function_name(best), r, v, calls);
         shown++;
     }
+    /* the queries (glGet*, glGetError...): each a round trip where the GL is remote (a browser, a GPU process) */
+    fprintf(f, " |");
+    shown = 0;
+    for (int i = 0; i < nf; ++i) {
+        uint32_t calls = 0;
+        if (dgi_glc_function_kind(i) == DG_GL_CALL_QUERY && dgb_last_gl_function(b, i, &calls, NULL, NULL) && calls)
+            fprintf(f, "%s %s %u", shown++ ? "," : "", dgi_glc_function_name(i), calls);
+    }
     fprintf(f, " |\n");
 }
 
@@ -127,8 +135,8 @@ void dgb_suite_effects(dgb_bench *b) {
         printf("\n### GL calls per frame (%dx%d; redundant: state already set, or a uniform at location -1;"
                " reverted: state set back to its value before the last change)\n\n"
                "| scene | profile | calls | state | vertex | uniform | draw | query | upload | other | redundant |"
-               " reverted | redundant+reverted/calls by function |\n"
-               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+               " reverted | redundant+reverted/calls by function | queries |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n",
                sizes[table_size][0], sizes[table_size][1]);
         for (int i = 0; i < table_lines; ++i) fputs(table[i], stdout);
     }
