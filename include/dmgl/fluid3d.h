@@ -73,6 +73,7 @@ typedef struct dg_fluid3d dg_fluid3d;
 #define DG_FLUID3D_MAX_COORD 1e6f            /**< |splat position| in cells                   */
 #define DG_FLUID3D_MAX_AMOUNT 1e8f           /**< |splat velocity, density, temperature, fuel| */
 #define DG_FLUID3D_MAX_FORCE 1e4f            /**< vorticity, |buoyancy_*|, |gravity.*|        */
+#define DG_FLUID3D_MAX_VALUE 1e12f           /**< |each value given to dg_fluid3d_write| (as fluid2d) */
 
 typedef enum dg_fluid3d_engine {
     DG_FLUID3D_ENGINE_AUTO = 0, /**< GPU engine on a shader context that can run it, else CPU */
@@ -300,7 +301,8 @@ DG_API dg_result dg_fluid3d_inject_mesh(dg_fluid3d *fluid, const dg_mesh_data *m
  *  width*height*depth * dg_fluid3d_field_components(field)). The GPU
  *  engine reads back. */
 DG_API dg_result dg_fluid3d_read(dg_fluid3d *fluid, dg_fluid3d_field field, float *out, size_t count);
-/** Replace a field (velocity, velocity faces, pressure, density, temperature, fuel). */
+/** Replace a field (velocity, velocity faces, pressure, density, temperature, fuel);
+ *  each value finite and within +-DG_FLUID3D_MAX_VALUE. */
 DG_API dg_result dg_fluid3d_write(dg_fluid3d *fluid, dg_fluid3d_field field, const float *data, size_t count);
 /** Zero every field (obstacles stay). */
 DG_API dg_result dg_fluid3d_clear(dg_fluid3d *fluid);

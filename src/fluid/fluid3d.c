@@ -461,7 +461,11 @@ dg_result dg_fluid3d_write(dg_fluid3d *fluid, dg_fluid3d_field field, const floa
     if (count < need)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: data holds %zu floats, the field needs %zu", fn, count, need);
     for (size_t i = 0; i < need; i++)
-        if (!dgi_finite(data[i])) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: data[%zu] is not finite", fn, i);
+        /* bounded as in fluid2d: a velocity near FLT_MAX overflowed the
+         * CPU engine's divergence to Inf in the next step */
+        if (!dgi_finite(data[i]) || fabsf(data[i]) > DG_FLUID3D_MAX_VALUE)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: data[%zu] = %g is not finite or beyond +-%g", fn, i,
+                            (double)data[i], (double)DG_FLUID3D_MAX_VALUE);
     return fluid->ops->write(fluid, field, data);
 }
 
