@@ -16,7 +16,13 @@ gen=src/core/gl_count_gen.h
 direct=$(grep -rlE '#include *<(GLES|GLES2|GLES3|EGL)/' src | grep -v '^src/core/gl.h$' || true)
 check "GL headers only through core/gl.h (others: ${direct:-none})" '[ -z "$direct" ]'
 missing=""
-for f in $(grep -rhoE '\bgl[A-Z][A-Za-z0-9]*\s*\(' src --include='*.c' --include='*.h' | sed 's/[ (]//g' | sort -u); do
+# calls in the code, comments left out (cc -fpreprocessed strips them without expanding anything)
+code_calls() {
+  for f in $(find src -name '*.c' -o -name '*.h'); do
+    ${CC:-cc} -fpreprocessed -dD -E -P "$f" 2> /dev/null || cat "$f"
+  done | grep -oE '\bgl[A-Z][A-Za-z0-9]*\s*\(' | sed 's/[ (]//g' | sort -u
+}
+for f in $(code_calls); do
   grep -q "DGI_GLC_F_$f,\$" "$gen" || missing="$missing $f"
 done
 check "every GL function called has a wrapper (missing:${missing:- none})" '[ -z "$missing" ]'
