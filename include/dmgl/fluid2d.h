@@ -288,7 +288,10 @@ DG_API dg_result dg_fluid2d_inject_mesh(dg_fluid2d *fluid, const dg_mesh_data *m
 /** Copy a field into out (count floats available, at least width*height *
  *  dg_fluid2d_field_components(field)). The GPU engine reads back. */
 DG_API dg_result dg_fluid2d_read(dg_fluid2d *fluid, dg_fluid2d_field field, float *out, size_t count);
-/** Replace a field (velocity, velocity faces, pressure, dye, temperature, fuel). */
+/** Replace a field (velocity, velocity faces, pressure, dye, temperature, fuel);
+ *  each value finite and within +-1e12. HALF storage holds +-65504: values
+ *  written beyond it, and what the passes produce beyond it, saturate there
+ *  (the CPU engine, the reference, does not; compare within 65504). */
 DG_API dg_result dg_fluid2d_write(dg_fluid2d *fluid, dg_fluid2d_field field, const float *data, size_t count);
 /** Zero every field (obstacles stay). */
 DG_API dg_result dg_fluid2d_clear(dg_fluid2d *fluid);

@@ -302,7 +302,9 @@ DG_API dg_result dg_fluid3d_inject_mesh(dg_fluid3d *fluid, const dg_mesh_data *m
  *  engine reads back. */
 DG_API dg_result dg_fluid3d_read(dg_fluid3d *fluid, dg_fluid3d_field field, float *out, size_t count);
 /** Replace a field (velocity, velocity faces, pressure, density, temperature, fuel);
- *  each value finite and within +-DG_FLUID3D_MAX_VALUE. */
+ *  each value finite and within +-DG_FLUID3D_MAX_VALUE. HALF format: values
+ *  written beyond +-65000, and what the passes produce beyond it, saturate
+ *  there (the CPU engine, the reference, does not). */
 DG_API dg_result dg_fluid3d_write(dg_fluid3d *fluid, dg_fluid3d_field field, const float *data, size_t count);
 /** Zero every field (obstacles stay). */
 DG_API dg_result dg_fluid3d_clear(dg_fluid3d *fluid);

@@ -119,7 +119,9 @@ static dg_result upload_tex(gpu_f2 *g, const gtex *t, int w, int h, const float 
     } else {
         uint16_t *tmp = malloc(n * sizeof(uint16_t));
         if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
-        for (size_t k = 0; k < n; ++k) tmp[k] = dgi_float_to_half(rgba[k]);
+        /* saturated at the half-float limit, as the passes' outputs are
+         * (dgi_float_to_half gives Inf beyond it) */
+        for (size_t k = 0; k < n; ++k) tmp[k] = dgi_float_to_half(fminf(fmaxf(rgba[k], -65504.0f), 65504.0f));
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, g->type, tmp);
         free(tmp);
     }

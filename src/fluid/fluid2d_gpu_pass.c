@@ -109,12 +109,13 @@ dgi_program *dgi_f2_gpu_get_prog(gpu_f2 *g, int pass, unsigned variant) {
     unsigned sb = (variant >> V_SPLAT_SHIFT) & 7u;
     int nsplat = sb ? 1 << (sb - 1) : 0;
     snprintf(defines, sizeof defines,
-             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s",
+             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s%s",
              dgi_f2_gpu_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat, g->bands > 1 ? "#define DG_BANDS 1\n" : "",
              dgi_f2_gpu_linear_pass(pass) ? "#define DG_LINEAR_PASS 1\n" : "", g->fixed ? "#define DG_FIXED 1\n" : "",
              g->hwlin ? "#define DG_HWLIN 1\n" : "", (variant & V_OBST) ? "#define DG_OBST 1\n" : "",
              (variant & V_MC) ? "#define DG_MC 1\n" : "", (variant & V_VORT) ? "#define DG_VORT 1\n" : "",
-             (variant & V_HALF1) ? 1 : 0, (variant & V_HAT_S) ? "#define DG_HAT_S 1\n" : "");
+             (variant & V_HALF1) ? 1 : 0, (variant & V_HAT_S) ? "#define DG_HAT_S 1\n" : "",
+             !g->fixed && g->type != GL_FLOAT ? "#define DG_HALF 1\n" : "");
     char name[64];
     snprintf(name, sizeof name, "fluid2d %s", dgi_f2_gpu_pass_define[pass] + 8);
     prog *p = &g->progs[g->nprog];

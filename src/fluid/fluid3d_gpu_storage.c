@@ -78,7 +78,10 @@ dg_result dgi_f3_gpu_upload(g3 *g, const g3_level *L, g3_tex *t, const float *pa
             free(buf);
             return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a texture upload");
         }
-        for (size_t i = 0; i < n * 4; i++) halves[i] = dgi_float_to_half(buf[i]);
+        /* saturated at the passes' limit (dgi_float_to_half gives Inf
+         * beyond 65504, and a written 2e10 stayed Inf through the step) */
+        for (size_t i = 0; i < n * 4; i++)
+            halves[i] = dgi_float_to_half(fminf(fmaxf(buf[i], -G3_HALF_LIMIT), G3_HALF_LIMIT));
         data = halves;
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);

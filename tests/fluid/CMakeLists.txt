@@ -13,7 +13,7 @@ dmgl_test(test_fluid2d_oracle_gpu SOURCES test_fluid2d_oracle.c PROFILES es2 es3
 # on the CPU and GPU engines at the limits.
 dmgl_test(test_hardening_fluid SOURCES test_hardening_fluid.c PROFILES es2 es3)
 # Findings of fuzz_fluid_api (fuzz/regressions/fluid_api), one focused case each.
-dmgl_test(test_fuzz_findings SOURCES test_fuzz_findings.c)
+dmgl_test(test_fuzz_findings SOURCES test_fuzz_findings.c PROFILES es2 es3)
 # Open edges: mass balance (emitted = inside + measured outflow) and no
 # accumulation layer under an open top, CPU (cpu) and GPU (es2, es3).
 dmgl_test(test_boundary_open_2d SOURCES test_boundary_open_2d.c)

@@ -2,6 +2,12 @@
  * focused case beside its input in fuzz/regressions/fluid_api/ (replayed by
  * test_fuzz_regressions.fluid_api).
  *
+ * half_storage_inf_es3, half_storage_inf_es2, half_storage_inf_fluid3d_es2_atlas:
+ * on half-float storage a write of 1e12 (accepted: the API's bound) became
+ * Inf on upload, and splats of 1e8 grew to Inf in the passes; the GPU
+ * engines now saturate at the half limit (fluid2d 65504, fluid3d 65000) on
+ * upload and on every pass's output, so the fields stay finite.
+ *
  * fluid3d_cpu_velocity_inf: dg_fluid3d_write took any finite value, and a
  * velocity of 3e38 overflowed the CPU engine's divergence to Inf in the next
  * step. Writes are now bounded by DG_FLUID3D_MAX_VALUE (1e12, fluid2d's
@@ -57,8 +63,71 @@ static void test_fluid3d_write_bound(void) {
     dg_fluid3d_destroy(f);
 }
 
+static float max_abs(const float *a, size_t n) {
+    float m = 0;
+    for (size_t i = 0; i < n; ++i) m = fmaxf(m, fabsf(a[i]));
+    return m;
+}
+
+/* Half storage at the API's bounds: finite, saturated at the half limit. */
+static void test_half_saturates(dg_context *ctx) {
+    dg_fluid2d_desc d;
+    memset(&d, 0, sizeof d);
+    d.width = 12, d.height = 10;
+    d.engine = DG_FLUID2D_ENGINE_GPU;
+    d.storage = DG_FLUID2D_STORAGE_HALF;
+    dg_fluid2d *f = NULL;
+    DGT_CHECK_OK(dg_fluid2d_create(ctx, &d, &f)); /* llvmpipe has half-float targets on ES 2 and 3 */
+    if (!f) return;
+    static float v[4 * 120], out[4 * 120];
+    for (size_t i = 0; i < 4 * 120; ++i) v[i] = (i % 3 ? 1.0f : -1.0f) * 1e12f;
+    DGT_CHECK_OK(dg_fluid2d_write(f, DG_FLUID2D_VELOCITY, v, 2 * 120));
+    DGT_CHECK_OK(dg_fluid2d_read(f, DG_FLUID2D_VELOCITY, out, 2 * 120));
+    DGT_CHECK_MSG(all_finite(out, 2 * 120) && max_abs(out, 2 * 120) == 65504.0f,
+                  "2D half write of +-1e12 reads back saturated at 65504 (max %g)", (double)max_abs(out, 2 * 120));
+    dg_fluid2d_splat_desc s;
+    memset(&s, 0, sizeof s);
+    s.position = (dg_vec2){6, 5};
+    s.radius = 3;
+    s.velocity = (dg_vec2){DG_FLUID2D_MAX_AMOUNT, -DG_FLUID2D_MAX_AMOUNT};
+    s.dye = dg_v3(DG_FLUID2D_MAX_AMOUNT, 1, 1);
+    s.temperature = DG_FLUID2D_MAX_AMOUNT;
+    DGT_CHECK_OK(dg_fluid2d_splat(f, &s));
+    DGT_CHECK_OK(dg_fluid2d_step(f, 0.1f));
+    const dg_fluid2d_field fields[] = {DG_FLUID2D_VELOCITY, DG_FLUID2D_PRESSURE, DG_FLUID2D_DYE};
+    for (int k = 0; k < 3; ++k) {
+        size_t n = (size_t)dg_fluid2d_field_components(fields[k]) * 120;
+        DGT_CHECK_OK(dg_fluid2d_read(f, fields[k], out, n));
+        DGT_CHECK_MSG(all_finite(out, n) && max_abs(out, n) <= 65504.0f, "2D half field %d finite after 1e8 splats (max %g)",
+                      (int)fields[k], (double)max_abs(out, n));
+    }
+    dg_fluid2d_destroy(f);
+
+    dg_fluid3d_desc d3;
+    memset(&d3, 0, sizeof d3);
+    d3.width = W, d3.height = H, d3.depth = D;
+    d3.engine = DG_FLUID3D_ENGINE_GPU;
+    d3.format = DG_FLUID3D_FORMAT_HALF;
+    d3.storage = DG_FLUID3D_STORAGE_ATLAS;
+    dg_fluid3d *f3 = NULL;
+    DGT_CHECK_OK(dg_fluid3d_create(ctx, &d3, &f3));
+    if (!f3) return;
+    for (size_t i = 0; i < 3 * CELLS; ++i) v[i] = (i % 3 ? 1.0f : -1.0f) * 2e10f;
+    DGT_CHECK_OK(dg_fluid3d_write(f3, DG_FLUID3D_VELOCITY, v, 3 * CELLS));
+    DGT_CHECK_OK(dg_fluid3d_step(f3, 0.1f));
+    DGT_CHECK_OK(dg_fluid3d_read(f3, DG_FLUID3D_VELOCITY, out, 3 * CELLS));
+    DGT_CHECK_MSG(all_finite(out, 3 * CELLS) && max_abs(out, 3 * CELLS) <= 65504.0f,
+                  "3D half atlas velocity finite after a write of +-2e10 and a step (max %g)", (double)max_abs(out, 3 * CELLS));
+    dg_fluid3d_destroy(f3);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     test_fluid3d_write_bound();
+    dg_context *ctx = dgt_context(16, 16);
+    if (ctx) {
+        test_half_saturates(ctx);
+        dg_context_destroy(ctx);
+    }
     return dgt_end();
 }

@@ -6,6 +6,7 @@
 //   DG_FIXED    fields stored as 16-bit fixed point, two values per RGBA8
 //               texel: a logical RGBA field is two textures (xy, zw), and
 //               DG_OUT_HALF 0/1 says which half this draw writes
+//   DG_HALF     fields stored as half floats (store() saturates at 65504)
 //   DG_HWLIN    bilinear samples by the texture unit (float storage with
 //               linear filtering); otherwise four fetches and mix()
 //   DG_OBST     obstacles present (the obstacle texture is read)
@@ -103,7 +104,13 @@ vec4 VPt(vec2 c) { return FFETCH(u_vp0, c); }
 vec4 St(vec2 c) { return FFETCH(u_s0, c); }
 vec4 Ht(vec2 c) { return FFETCH(u_h0, c); }
 vec3 Ot(vec2 c) { return FETCH(u_obs, c).xyz; }
+#ifdef DG_HALF
+// half floats hold at most 65504 (beyond: Inf, then NaN in the next pass);
+// the output saturates there, as fixed8 saturates at its range
+void store(vec4 v) { gl_FragColor = clamp(v, -65504.0, 65504.0); }
+#else
 void store(vec4 v) { gl_FragColor = v; }
+#endif
 #endif
 // Bilinear samples at index-space p (sample (i, j) at (i, j)), clamped.
 #ifdef DG_HWLIN
