@@ -146,10 +146,7 @@ static dg_mesh_data g_cube; /* the injected obstacle */
  *   - fluid2d inject_mesh with a vertex at or behind the eye plane (w <= 0:
  *     the CPU rasteriser drops the triangle, GL clips it), beyond a guard
  *     band of 64 NDC units or moving faster than 1e6 cells/s (CPU and GPU
- *     rasterise such triangles differently);
- *   - fluid2d set_obstacles between an inject_mesh and the step it is for
- *     (the GPU engine keeps a solid velocity next to the new static
- *     obstacles that the CPU engine does not: fuzz/known/fluid_api). */
+ *     rasterise such triangles differently). */
 static bool g_open_classes;
 
 static bool f2_mesh_in_known_domain(const dg_mat4 *prev, const dg_mat4 *cur, float dt) {
@@ -259,7 +256,7 @@ static void run_fluid2d(reader *r, int path) {
                "default params: %s", dg_last_error());
     FUZZ_CHECK(dg_fluid2d_set_obstacles(cpu, NULL, NULL) == DG_OK && dg_fluid2d_set_obstacles(gpu, NULL, NULL) == DG_OK,
                "no obstacles: %s", dg_last_error());
-    bool compare = true, mesh_pending = false;
+    bool compare = true;
     int steps = 0;
     for (int op = 0; op < 32 && rd_more(r) && steps < 6; ++op) {
         switch (rd_u8(r) % 6) {
@@ -276,7 +273,7 @@ static void run_fluid2d(reader *r, int path) {
             float dt = rd_float(r);
             dg_result a = dg_fluid2d_step(cpu, dt), b = dg_fluid2d_step(gpu, dt);
             check_same_result(name, "step", a, b);
-            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare, ++steps, mesh_pending = false;
+            if (a == DG_OK && b == DG_OK) compare = f2_compare(path, compare) && compare, ++steps;
             break;
         }
         case 2: {
@@ -300,7 +297,6 @@ static void run_fluid2d(reader *r, int path) {
             if (!f2_mesh_in_known_domain(&prev, &cur, dt)) break;
             dg_result a = dg_fluid2d_inject_mesh(cpu, &g_cube, prev, cur, dt), b = dg_fluid2d_inject_mesh(gpu, &g_cube, prev, cur, dt);
             check_same_result(name, "inject_mesh", a, b);
-            mesh_pending |= a == DG_OK;
             break;
         }
         case 4: {
@@ -314,7 +310,6 @@ static void run_fluid2d(reader *r, int path) {
                     vel[2 * (i + F2_W * j)] = vx, vel[2 * (i + F2_W * j) + 1] = vy;
                 }
             bool moving = rd_u8(r) & 1;
-            if (mesh_pending && !g_open_classes) break;
             check_same_result(name, "set_obstacles", dg_fluid2d_set_obstacles(cpu, solid, moving ? vel : NULL),
                               dg_fluid2d_set_obstacles(gpu, solid, moving ? vel : NULL));
             break;

@@ -194,10 +194,52 @@ static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, cons
     return r;
 }
 
+/* set_obstacles between an inject_mesh and its step: the pending mesh layer
+ * holds the old static obstacles, copied when it began. The cells no mesh
+ * covered (depth still the clear value 1.0; glDepthRangef(1, 1) puts the
+ * copy there, GL_LEQUAL passes only those) take the new ones from src, as
+ * the CPU engine combines static obstacles and meshes at the step. */
+static dg_result restatic_mesh_layer(gpu_f2 *g, gtex *src) {
+    dgi_f2_gpu_begin_gl(g);
+    dgi_program *p = dgi_f2_gpu_get_prog(g, PASS_COPY_OBS, 0);
+    if (!p) {
+        dgi_f2_gpu_end_gl(g);
+        return dg_last_error_code();
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, g->obs_dyn[g->dyn_index]->fbo);
+    glViewport(0, 0, g->w, g->h);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDepthRangef(1.0f, 1.0f);
+    dgi_program_use(p);
+    set2(p, "u_inv", 1.0f / (float)g->w, 1.0f / (float)g->h);
+    set2(p, "u_size", (float)g->w, (float)g->h);
+    dgi_f2_gpu_sampler_unit(p, "u_src", 0);
+    dgi_f2_gpu_tex_unit(p, "u_src", 0, src);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthRangef(0.0f, 1.0f);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_DEPTH_TEST);
+    dg_result r = dgi_gl_check_always(g->ctx, "dg_fluid2d_set_obstacles");
+    dgi_f2_gpu_end_gl(g);
+    return r;
+}
+
 dg_result dgi_f2_gpu_obstacles_changed(dg_fluid2d *f) {
     gpu_f2 *g = GPU(f);
     dgi_ensure_current(g->ctx);
     if (!f->static_solid) {
+        if (g->dyn_pending && g->obs_static) {
+            /* the pending mesh layer's static cells become fluid again */
+            const size_t n = (size_t)g->w * (size_t)g->h;
+            uint8_t *none = calloc(n, 1);
+            if (!none) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: out of memory");
+            dg_result r = upload_obstacles(g, g->obs_static, none, NULL);
+            free(none);
+            if (r == DG_OK) r = restatic_mesh_layer(g, g->obs_static);
+            if (r != DG_OK) return r;
+        }
         dgi_f2_gpu_tex_delete(g->obs_static);
         g->obs_static = NULL;
         g->obs_cur = NULL;
@@ -208,7 +250,9 @@ dg_result dgi_f2_gpu_obstacles_changed(dg_fluid2d *f) {
         if (!g->obs_static) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: no texture");
     }
     g->obs_cur = g->obs_static;
-    return upload_obstacles(g, g->obs_static, f->static_solid, f->static_vel);
+    dg_result r = upload_obstacles(g, g->obs_static, f->static_solid, f->static_vel);
+    if (r == DG_OK && g->dyn_pending) r = restatic_mesh_layer(g, g->obs_static);
+    return r;
 }
 
 /* The mesh program and buffers, made at the first injection. */

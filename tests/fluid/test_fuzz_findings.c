@@ -16,6 +16,7 @@
 #include "dmgl/dmgl.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -121,12 +122,67 @@ static void test_half_saturates(dg_context *ctx) {
     dg_fluid3d_destroy(f3);
 }
 
+/* inject_mesh, then set_obstacles, then the step: the GPU engine's pending
+ * mesh layer kept the static obstacles of the time of the injection, so the
+ * new static block stayed fluid there (a face velocity of -8.99 where the
+ * CPU engine has 0). Both engines now combine them at the step. */
+static void test_mesh_then_static(dg_context *ctx) {
+    dg_fluid2d_desc d;
+    memset(&d, 0, sizeof d);
+    d.width = 12, d.height = 10;
+    d.engine = DG_FLUID2D_ENGINE_GPU;
+    d.storage = dgt_profile() == DG_PROFILE_ES2 ? DG_FLUID2D_STORAGE_HALF : DG_FLUID2D_STORAGE_FLOAT32;
+    dg_fluid2d *e[2] = {NULL, NULL};
+    DGT_CHECK_OK(dg_fluid2d_create(ctx, &d, &e[0]));
+    d.engine = DG_FLUID2D_ENGINE_CPU;
+    d.threads = 1;
+    DGT_CHECK_OK(dg_fluid2d_create(NULL, &d, &e[1]));
+    dg_mesh_data cube;
+    DGT_CHECK_OK(dg_mesh_data_cube(1.0f, &cube));
+    static float v[2 * 120], faces[2][2 * 120], solid[2][120];
+    static uint8_t mask[120];
+    for (int k = 0; k < 120; ++k) v[2 * k] = -9.0f, v[2 * k + 1] = 0.0f, mask[k] = (k % 12 >= 7 && k % 12 <= 8 && k / 12 >= 2 && k / 12 <= 4);
+    /* a small cube moving right in the left half (NDC), the block on the right */
+    dg_mat4 prev = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.6f, 0, 0)), dg_mat4_scale(dg_v3(0.3f, 0.3f, 0.3f)));
+    dg_mat4 cur = dg_mat4_mul(dg_mat4_translate(dg_v3(-0.5f, 0, 0)), dg_mat4_scale(dg_v3(0.3f, 0.3f, 0.3f)));
+    for (int k = 0; k < 2 && e[0] && e[1]; ++k) {
+        DGT_CHECK_OK(dg_fluid2d_write(e[k], DG_FLUID2D_VELOCITY, v, 2 * 120));
+        DGT_CHECK_OK(dg_fluid2d_inject_mesh(e[k], &cube, prev, cur, 0.1f));
+        DGT_CHECK_OK(dg_fluid2d_set_obstacles(e[k], mask, NULL));
+        DGT_CHECK_OK(dg_fluid2d_step(e[k], 0.1f));
+        DGT_CHECK_OK(dg_fluid2d_read(e[k], DG_FLUID2D_VELOCITY_FACES, faces[k], 2 * 120));
+        DGT_CHECK_OK(dg_fluid2d_read(e[k], DG_FLUID2D_OBSTACLE, solid[k], 120));
+    }
+    if (e[0] && e[1]) {
+        int solid_differs = 0, solid_count = 0;
+        double maxd = 0, scale = 0;
+        for (int k = 0; k < 120; ++k) {
+            solid_differs += solid[0][k] != solid[1][k];
+            solid_count += solid[1][k] != 0.0f;
+        }
+        for (int k = 0; k < 2 * 120; ++k) {
+            maxd = fmax(maxd, fabs((double)faces[0][k] - faces[1][k]));
+            scale = fmax(scale, fabs((double)faces[1][k]));
+        }
+        DGT_CHECK_MSG(solid_differs == 0 && solid_count > 6, "mesh then static obstacles: solid cells agree (%d differ of %d)",
+                      solid_differs, solid_count);
+        /* float32 1e-4, half 3e-2 of the field, as test_fluid2d_gpu */
+        double tol = (d.storage == DG_FLUID2D_STORAGE_HALF ? 3e-2 : 1e-4) * scale;
+        DGT_CHECK_MSG(maxd <= tol, "mesh then static obstacles: faces agree (max diff %g, bound %g)", maxd, tol);
+        printf("mesh then static obstacles: faces differ by %g at most (bound %g)\n", maxd, tol);
+    }
+    dg_mesh_data_free(&cube);
+    dg_fluid2d_destroy(e[0]);
+    dg_fluid2d_destroy(e[1]);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     test_fluid3d_write_bound();
     dg_context *ctx = dgt_context(16, 16);
     if (ctx) {
         test_half_saturates(ctx);
+        test_mesh_then_static(ctx);
         dg_context_destroy(ctx);
     }
     return dgt_end();
