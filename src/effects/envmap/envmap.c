@@ -1,51 +1,11 @@
 /* Environment mapping: lat-long, sphere and cube maps (static or rendered
  * from the scene every frame), reflection on both backends and a sky
  * background from the same map. Conventions in include/dmgl/effect_envmap.h. */
-#include "shader/shader_backend.h"
-#include "core/util.h"
-#include "dgi_shaders.h"
-#if defined(DMGL_HAVE_FIXED)
-#include "fixed/fixed_backend.h"
-#endif
-#include "dmgl/effect_envmap.h"
+#include "effects/envmap/envmap_internal.h"
+#include "core/backend_ops.h"
 
 #include <math.h>
 #include <string.h>
-
-/* How the map is sampled on its context (may differ from the kind: the
- * fixed backend samples lat-long images through a cube map). */
-typedef enum envmap_sample { SAMPLE_CUBE = 0, SAMPLE_LATLONG = 1, SAMPLE_SPHERE = 2 } envmap_sample;
-
-#define ENV_DEFAULT_DYNAMIC_SIZE 128
-#define ENV_FALLBACK_SPHERE_SIZE 256
-#define ENV_TWO_PI 6.28318530717958647692f
-
-/* State changed during draws through a const dg_envmap. */
-typedef struct envmap_scratch {
-    float *coords;        /* fixed: per-vertex sphere-map coordinates      */
-    size_t coords_cap;    /* floats                                        */
-    uint8_t *sphere_rgba; /* fixed fallback: resampled sphere map          */
-    float sphere_rot[9];  /* view rotation the sphere map was made for     */
-    bool sphere_valid;
-} envmap_scratch;
-
-struct dg_envmap {
-    dg_context *ctx;
-    dg_envmap_kind kind;
-    envmap_sample sample;
-    dg_texture *tex;
-    bool owns_tex;
-    bool dynamic;
-    dg_render_target *rt;
-    dg_envmap_scene_fn draw_scene;
-    void *user;
-    float znear, zfar;
-    dg_vec4 clear_color;
-    float strength;
-    bool updating;
-    dg_image latlong; /* fixed without cube maps: kept to rebuild the sphere map */
-    envmap_scratch *scratch;
-};
 
 /* ---- mappings (GL-free) ------------------------------------------------- */
 
@@ -158,7 +118,7 @@ static void latlong_sample(const dg_image *img, float u, float v, float *out) {
 }
 
 /* Bilinear sample of the lat-long image in direction d. */
-static void latlong_sample_dir(const dg_image *img, dg_vec3 d, float *out) {
+void dgi_envmap_latlong_sample_dir(const dg_image *img, dg_vec3 d, float *out) {
     float u, v;
     dg_envmap_latlong_coords(d, &u, &v);
     latlong_sample(img, u, v, out);
@@ -199,7 +159,7 @@ dg_result dg_envmap_cube_from_latlong(const dg_image *src, int size, dg_image fa
                     for (int si = 0; si < k; ++si) {
                         float s = ((float)i + ((float)si + 0.5f) / (float)k) / (float)size;
                         float t = ((float)j + ((float)sj + 0.5f) / (float)k) / (float)size;
-                        latlong_sample_dir(src, cube_direction(f, s, t), px);
+                        dgi_envmap_latlong_sample_dir(src, cube_direction(f, s, t), px);
                         for (int q = 0; q < c; ++q) acc[q] += px[q];
                     }
                 /* Face images are stored as seen in dg_texture_cube_from_images:
@@ -432,6 +392,7 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
         return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     }
     env->ctx = ctx;
+    env->ops = dgi_is_fixed(ctx) ? DGI_FIXED_OPS(dgi_envmap_fixed_ops) : &dgi_envmap_shader_ops;
     env->kind = desc->kind;
     env->scratch = scratch;
     env->strength = desc->strength > 0 ? desc->strength : 1.0f;
@@ -509,19 +470,14 @@ dg_result dg_envmap_update(dg_envmap *env, dg_vec3 centre) {
     return dgi_gl_check(ctx, "dg_envmap_update");
 }
 
-/* ---- shader backend ------------------------------------------------------ */
+/* ---- checks shared by the backends' draw features --------------------------- */
 
-static bool env_enabled(dg_context *ctx, const dgi_draw_state *st) {
+bool dgi_envmap_enabled(dg_context *ctx, const dgi_draw_state *st) {
     (void)ctx;
     return st->desc->envmap != NULL;
 }
 
-static unsigned env_variant(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    return (unsigned)st->desc->envmap->sample;
-}
-
-static dg_result env_check(dg_context *ctx, const dgi_draw_state *st) {
+dg_result dgi_envmap_check(dg_context *ctx, const dgi_draw_state *st) {
     const dg_envmap *env = st->desc->envmap;
     if (env->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the envmap belongs to another context");
     if (env->updating)
@@ -532,37 +488,12 @@ static dg_result env_check(dg_context *ctx, const dgi_draw_state *st) {
     return DG_OK;
 }
 
-static dg_mat3 view_rotation(const dg_mat4 *v) {
+dg_mat3 dgi_envmap_view_rotation(const dg_mat4 *v) {
     dg_mat3 m;
     for (int c = 0; c < 3; ++c)
         for (int k = 0; k < 3; ++k) m.m[c * 3 + k] = v->m[c * 4 + k];
     return m;
 }
-
-static void env_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
-    (void)ctx;
-    const dg_envmap *env = st->desc->envmap;
-    dgi_set_float(p, "u_env_strength", env->strength);
-    if (env->sample == SAMPLE_CUBE) {
-        dgi_set_texture(p, "u_env_cube", env->tex, (*unit)++);
-    } else {
-        dg_mat3 rot = view_rotation(&st->view);
-        dgi_set_texture(p, "u_env_map", env->tex, (*unit)++);
-        dgi_set_mat3(p, "u_env_view", &rot);
-    }
-}
-
-const dgi_shader_feature dgi_shader_feature_envmap = {
-    .name = "envmap",
-    .variant_count = 3u,
-    /* the lookups are shared with the sky program */
-    .fs_decl = DGI_GLSL(dgi_shader_envmap_fs_decl_glsl, dgi_shader_envmap_lookup_glsl),
-    .fs_color = DGI_GLSL(dgi_shader_envmap_fs_color_glsl),
-    .enabled = env_enabled,
-    .variant = env_variant,
-    .check = env_check,
-    .bind = env_bind,
-};
 
 /* ---- sky background -------------------------------------------------------- */
 
@@ -573,96 +504,6 @@ static bool inverse_rotation_proj(const dg_mat4 *view, const dg_mat4 *proj, dg_m
     rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
     return dg_mat4_inverse(dg_mat4_mul(*proj, rot), out);
 }
-
-/* The background programs (cube, lat-long), one per context. */
-typedef struct sky_slot {
-    dgi_program prog[2];
-    bool ready[2];
-} sky_slot;
-
-static void sky_slot_destroy(dg_context *ctx, void *data) {
-    (void)ctx;
-    sky_slot *s = data;
-    for (int i = 0; i < 2; ++i)
-        if (s->ready[i]) dgi_program_destroy(&s->prog[i]);
-}
-
-static dg_result sky_shader(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
-    sky_slot *slot = dgi_context_slot(ctx, DGI_SLOT_SKY, sizeof *slot, sky_slot_destroy);
-    if (!slot) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_envmap_draw_background: out of memory");
-    const int v = env->sample == SAMPLE_CUBE ? 0 : 1;
-    if (!slot->ready[v]) {
-        const char *defines = v == 0 ? "#define DG_ENVMAP_VARIANT 0\n" : "#define DG_ENVMAP_VARIANT 1\n";
-        dg_result r = dgi_program_build_parts(ctx, "envmap background", DGI_GLSL(dgi_shader_envmap_sky_vert),
-                                              DGI_GLSL(dgi_shader_envmap_lookup_glsl, dgi_shader_envmap_sky_frag), defines,
-                                              &slot->prog[v]);
-        if (r != DG_OK) return r;
-        slot->ready[v] = true;
-    }
-    dgi_program *p = &slot->prog[v];
-    dgi_program_use(p);
-    dgi_set_mat4(p, "u_inv_rot_proj", inv);
-    dgi_set_texture(p, env->sample == SAMPLE_CUBE ? "u_env_cube" : "u_env_map", env->tex, 0);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_FALSE);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    dgi_draw_fullscreen(ctx);
-    glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(env->sample == SAMPLE_CUBE ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, 0);
-    glUseProgram(0);
-    return dgi_gl_check(ctx, "dg_envmap_draw_background");
-}
-
-#if defined(DMGL_HAVE_FIXED)
-/* World-space view ray through NDC (x, y): from the unprojected near point
- * to the far point (right for perspective and orthographic cameras). */
-static dg_vec3 view_ray(const dg_mat4 *inv, float x, float y) {
-    dg_vec4 a = dg_mat4_mul_vec4(*inv, dg_v4(x, y, -1, 1)), b = dg_mat4_mul_vec4(*inv, dg_v4(x, y, 1, 1));
-    dg_vec3 pa = dg_v3(a.x / a.w, a.y / a.w, a.z / a.w), pb = dg_v3(b.x / b.w, b.y / b.w, b.z / b.w);
-    return dg_vec3_sub(pb, pa);
-}
-
-static dg_result sky_fixed(dg_context *ctx, const dg_envmap *env, const dg_mat4 *inv) {
-    /* Corner rays interpolated across the screen are exact (the ray is
-     * linear in NDC); the cube lookup needs no normalisation. */
-    const float pos[12] = {-1, -1, 1, 1, -1, 1, -1, 1, 1, 1, 1, 1};
-    float dirs[12];
-    for (int i = 0; i < 4; ++i) {
-        dg_vec3 d = view_ray(inv, pos[i * 3], pos[i * 3 + 1]);
-        dirs[i * 3] = d.x;
-        dirs[i * 3 + 1] = d.y;
-        dirs[i * 3 + 2] = d.z;
-    }
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glDisable(GL_LIGHTING);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_FALSE);
-    glActiveTexture(GL_TEXTURE0);
-    glClientActiveTexture(GL_TEXTURE0);
-    glDisable(GL_TEXTURE_2D);
-    glEnable(GL_TEXTURE_CUBE_MAP_OES);
-    glBindTexture(GL_TEXTURE_CUBE_MAP_OES, env->tex->name);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
-    glColor4f(1, 1, 1, 1);
-    dgi_fixed_draw_strip4(3, pos, 3, dirs);
-    glDisable(GL_TEXTURE_CUBE_MAP_OES);
-    glBindTexture(GL_TEXTURE_CUBE_MAP_OES, 0);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-    glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    return dgi_gl_check(ctx, "dg_envmap_draw_background");
-}
-#endif
 
 dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
     DGI_CHECK_CTX(ctx, "dg_envmap_draw_background");
@@ -693,12 +534,7 @@ dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
         glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
         glBindTexture(env->tex->target, 0);
     }
-    dg_result r;
-#if defined(DMGL_HAVE_FIXED)
-    if (dgi_is_fixed(ctx)) r = sky_fixed(ctx, env, &inv);
-    else
-#endif
-        r = sky_shader(ctx, env, &inv);
+    dg_result r = env->ops->draw_background(ctx, env, &inv);
     if (swap) {
         glBindTexture(env->tex->target, env->tex->name);
         glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, min_filter);
@@ -706,168 +542,3 @@ dg_result dg_envmap_draw_background(dg_context *ctx, const dg_envmap *env) {
     }
     return r;
 }
-
-/* ---- fixed backend --------------------------------------------------------- */
-
-#if defined(DMGL_HAVE_FIXED)
-static PFNGLTEXGENIOESPROC texgeni(void) {
-    static PFNGLTEXGENIOESPROC fn;
-    if (!fn) fn = (PFNGLTEXGENIOESPROC)eglGetProcAddress("glTexGeniOES");
-    return fn;
-}
-
-/* Rebuild the fallback sphere map from the lat-long image for the current
- * view rotation: texel (s, t) is the mirror ball's reflection
- * r_e = (2 n_z x, 2 n_z y, 2 n_z^2 - 1) with (x, y) = (2s-1, 2t-1),
- * n_z = sqrt(1 - x^2 - y^2), looked up in world space R^T r_e. */
-static dg_result fallback_sphere_update(const dg_envmap *env, const dg_mat3 *rot) {
-    envmap_scratch *sc = env->scratch;
-    if (sc->sphere_valid && !memcmp(sc->sphere_rot, rot->m, sizeof sc->sphere_rot)) return DG_OK;
-    const int n = ENV_FALLBACK_SPHERE_SIZE;
-    const dg_image *img = &env->latlong;
-    float px[4];
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            float x = 2.0f * ((float)i + 0.5f) / (float)n - 1.0f, y = 2.0f * ((float)j + 0.5f) / (float)n - 1.0f;
-            float rr = x * x + y * y;
-            if (rr > 1.0f) { /* outside the ball: repeat the rim */
-                float k = 1.0f / sqrtf(rr);
-                x *= k;
-                y *= k;
-                rr = 1.0f;
-            }
-            float nz = sqrtf(fmaxf(0.0f, 1.0f - rr));
-            dg_vec3 re = dg_v3(2 * nz * x, 2 * nz * y, 2 * nz * nz - 1);
-            /* world = R^T re; R columns are the world axes' images */
-            dg_vec3 rw = dg_v3(rot->m[0] * re.x + rot->m[1] * re.y + rot->m[2] * re.z,
-                               rot->m[3] * re.x + rot->m[4] * re.y + rot->m[5] * re.z,
-                               rot->m[6] * re.x + rot->m[7] * re.y + rot->m[8] * re.z);
-            latlong_sample_dir(img, rw, px);
-            uint8_t *d = sc->sphere_rgba + ((size_t)j * (size_t)n + (size_t)i) * 4; /* GL rows: t = 0 first */
-            for (int q = 0; q < 3; ++q) d[q] = (uint8_t)dgi_clampf(px[img->channels == 1 ? 0 : q] + 0.5f, 0, 255);
-            d[3] = img->channels == 4 ? (uint8_t)dgi_clampf(px[3] + 0.5f, 0, 255) : 255;
-        }
-    dg_result r = dg_texture_update(env->tex, 0, sc->sphere_rgba);
-    if (r != DG_OK) return r;
-    memcpy(sc->sphere_rot, rot->m, sizeof sc->sphere_rot);
-    sc->sphere_valid = true;
-    return DG_OK;
-}
-
-/* Per-vertex eye-space sphere-map coordinates (dgTexGen). */
-static dg_result sphere_coords(const dg_envmap *env, const dgi_draw_state *st, const float **out) {
-    const dg_mesh_data *md = &st->mesh->data;
-    envmap_scratch *sc = env->scratch;
-    size_t need = (size_t)md->vertex_count * 2;
-    if (need > sc->coords_cap) {
-        float *c = dgi_realloc(sc->coords, sc->coords_cap * sizeof *c, need * sizeof *c);
-        if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: envmap coordinates: out of memory");
-        sc->coords = c;
-        sc->coords_cap = need;
-    }
-    const dg_mat4 *mv = &st->model_view;
-    dg_mat3 nrm = st->normal_matrix;
-    dg_mat3 rot = view_rotation(&st->view);
-    for (uint32_t i = 0; i < md->vertex_count; ++i) {
-        const dg_vertex *v = &md->vertices[i];
-        dg_vec3 pe = dg_mat4_transform_point(*mv, dg_v3(v->position[0], v->position[1], v->position[2]));
-        dg_vec3 nw = dg_mat3_mul_vec3(nrm, dg_v3(v->normal[0], v->normal[1], v->normal[2]));
-        dg_vec3 ne = dg_vec3_normalize(dg_mat3_mul_vec3(rot, nw));
-        dg_vec3 e = dg_vec3_normalize(pe);
-        dg_vec3 r = dg_vec3_sub(e, dg_vec3_scale(ne, 2.0f * dg_vec3_dot(ne, e)));
-        dg_envmap_sphere_coords(r, &sc->coords[i * 2], &sc->coords[i * 2 + 1]);
-    }
-    *out = sc->coords;
-    return DG_OK;
-}
-
-static dg_result env_fixed_check(dg_context *ctx, const dgi_draw_state *st) {
-    dg_result r = env_check(ctx, st);
-    if (r != DG_OK) return r;
-    const dg_envmap *env = st->desc->envmap;
-    if (env->sample == SAMPLE_CUBE && !(ctx->caps.cube_map_texgen && texgeni()))
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_draw: cube envmaps need GL_OES_texture_cube_map reflection texgen");
-    return DG_OK;
-}
-
-static dg_result env_fixed_begin(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd) {
-    const dg_envmap *env = st->desc->envmap;
-    int unit = fd->next_unit;
-    if (unit >= ctx->caps.max_texture_units)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_draw: no texture unit left for the envmap (%d in use)", unit);
-    fd->next_unit++;
-    GLenum tu = GL_TEXTURE0 + (GLenum)unit;
-    if (env->sample == SAMPLE_CUBE) {
-        glActiveTexture(tu);
-        glDisable(GL_TEXTURE_2D);
-        glEnable(GL_TEXTURE_CUBE_MAP_OES);
-        glBindTexture(GL_TEXTURE_CUBE_MAP_OES, env->tex->name);
-        texgeni()(GL_TEXTURE_GEN_STR_OES, GL_TEXTURE_GEN_MODE_OES, GL_REFLECTION_MAP_OES);
-        glEnable(GL_TEXTURE_GEN_STR_OES);
-        /* The texgen reflection is in eye space: the inverse view rotation
-         * turns it into the world-space direction the map is indexed by. */
-        dg_mat4 rot = st->view, inv;
-        rot.m[12] = rot.m[13] = rot.m[14] = 0.0f;
-        if (!dg_mat4_inverse(rot, &inv)) inv = dg_mat4_identity();
-        dgi_fixed_texture_matrix(unit, &inv);
-    } else {
-        if (env->latlong.pixels) {
-            dg_mat3 rot = view_rotation(&st->view);
-            dg_result r = fallback_sphere_update(env, &rot);
-            if (r != DG_OK) return r;
-        }
-        const float *coords = NULL;
-        dg_result r = sphere_coords(env, st, &coords);
-        if (r != DG_OK) return r;
-        glActiveTexture(tu);
-        glDisable(GL_TEXTURE_CUBE_MAP_OES);
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, env->tex->name);
-        glClientActiveTexture(tu);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glBindBuffer(GL_ARRAY_BUFFER, 0);
-        glTexCoordPointer(2, GL_FLOAT, 0, coords);
-        glBindBuffer(GL_ARRAY_BUFFER, st->mesh->vbo); /* later features read the mesh buffer */
-        glClientActiveTexture(GL_TEXTURE0);
-    }
-    /* c = (1 - s) * previous + s * env: GL_INTERPOLATE with s in the
-     * constant colour's alpha (8 bits on most implementations). */
-    const float env_color[4] = {0, 0, 0, env->strength};
-    glActiveTexture(tu);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
-    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_INTERPOLATE);
-    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_RGB, GL_TEXTURE);
-    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
-    glTexEnvi(GL_TEXTURE_ENV, GL_SRC1_RGB, GL_PREVIOUS);
-    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
-    glTexEnvi(GL_TEXTURE_ENV, GL_SRC2_RGB, GL_CONSTANT);
-    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_RGB, GL_SRC_ALPHA);
-    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
-    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_ALPHA, GL_PREVIOUS);
-    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
-    glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, env_color);
-    glActiveTexture(GL_TEXTURE0);
-    return DG_OK;
-}
-
-static void env_fixed_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *fd) {
-    (void)ctx;
-    (void)st;
-    (void)fd; /* the draw disables every claimed unit (texgen, matrix, env mode) */
-}
-
-static int env_fixed_units(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    (void)st;
-    return 1;
-}
-
-const dgi_fixed_feature dgi_fixed_feature_envmap = {
-    .name = "envmap",
-    .enabled = env_enabled,
-    .check = env_fixed_check,
-    .begin = env_fixed_begin,
-    .end = env_fixed_end,
-    .units = env_fixed_units,
-};
-#endif
