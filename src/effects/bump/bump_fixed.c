@@ -1,158 +1,14 @@
-/* Bump mapping on both backends (see include/dmgl/effect_bump.h):
- *  - shader: the lit shader's normal is replaced per pixel by the normal
- *    map's normal taken through the interpolated TBN frame (fs_normal hook);
- *  - ES 1.1: the tangent-space light vector is computed per vertex on the
- *    CPU, sent as the primary colour, and a chain of texture combiner
- *    stages computes DOT3(normal map, colour) and the rest of the diffuse
- *    lighting (classic dgCombineImage). */
-#include "shader/shader_backend.h"
-#include "core/util.h"
-#include "dgi_shaders.h"
-#if defined(DMGL_HAVE_FIXED)
+/* Bump mapping on the ES 1.1 fixed pipeline: the tangent-space light
+ * vector is computed per vertex on the CPU, sent as the primary colour, and
+ * a chain of texture combiner stages computes DOT3(normal map, colour) and
+ * the rest of the diffuse lighting (classic dgCombineImage). Built only with
+ * the fixed backend. */
+#include "effects/bump/bump_internal.h"
 #include "fixed/fixed_backend.h"
-#endif
-#include "dmgl/effect_bump.h"
 
 #include <math.h>
 #include <string.h>
 
-struct dg_bumpmap {
-    dg_context *ctx;
-    const dg_texture *normal_map;
-    dg_texture *owned; /* generated from a height map */
-    bool no_base_texture;
-    GLuint color_vbo;  /* ES 1.1: per-vertex light vectors, refilled per draw */
-    GLuint unit_tex;   /* ES 1.1: 1x1 texture that keeps constant-only stages enabled */
-    /* ES 1.1: 1x1 textures holding the ambient colour of the one-stage
-     * multiply-add, a few colours cached so that draws alternating between
-     * materials do not rewrite a texture still in use */
-    GLuint mad_tex[4];
-    uint8_t mad_rgba[4][4];
-    int mad_next;
-};
-
-dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bumpmap **out) {
-    static const char *fn = "dg_bumpmap_create";
-    DGI_CHECK_ARG(out, fn, "out is NULL");
-    *out = NULL;
-    DGI_CHECK_CTX(ctx, fn);
-    DGI_CHECK_ARG(desc, fn, "desc is NULL");
-    DGI_CHECK_ARG(desc->normal_map || desc->height_map, fn, "desc needs a normal_map or a height_map");
-    DGI_CHECK_ARG(!(desc->normal_map && desc->height_map), fn, "desc has both a normal_map and a height_map: give one");
-    const dg_texture *nm = desc->normal_map;
-    if (nm) {
-        DGI_CHECK_ARG(nm->ctx == ctx, fn, "the normal map belongs to another context");
-        DGI_CHECK_ARG(nm->type == DG_TEXTURE_2D, fn, "the normal map must be a 2D texture");
-        DGI_CHECK_ARG(nm->format == DG_FORMAT_RGB8 || nm->format == DG_FORMAT_RGBA8, fn,
-                      "the normal map must be RGB8 or RGBA8 (encoded normals)");
-    }
-    dgi_ensure_current(ctx);
-    dg_bumpmap *b = dgi_calloc(1, sizeof *b);
-    if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
-    b->ctx = ctx;
-    b->no_base_texture = desc->no_base_texture;
-    if (!nm) {
-        dg_result r = dg_bump_normal_texture(ctx, desc->height_map, &desc->gen, &b->owned);
-        if (r != DG_OK) {
-            dgi_free(b);
-            return r;
-        }
-        nm = b->owned;
-    }
-    b->normal_map = nm;
-    if (dgi_is_fixed(ctx)) {
-        glGenBuffers(1, &b->color_vbo);
-        /* A stage runs only with a complete texture bound. Constant-only
-         * stages bind this 1x1 nearest-filtered one, which their combiner
-         * never reads (and which costs little where a driver samples it
-         * anyway, unlike a trilinear fetch of the normal map). */
-        static const uint8_t white[4] = {255, 255, 255, 255};
-        glGenTextures(1, &b->unit_tex);
-        glBindTexture(GL_TEXTURE_2D, b->unit_tex);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
-        glBindTexture(GL_TEXTURE_2D, 0);
-        dg_result r = dgi_gl_check_always(ctx, fn);
-        if (r != DG_OK || !b->color_vbo || !b->unit_tex) {
-            dg_bumpmap_destroy(b);
-            return r != DG_OK ? r : dgi_fail(DG_ERR_GL, "%s: no buffer object", fn);
-        }
-    }
-    dgi_context_attach(ctx, b); /* detached by its destroy (lifetimes: context_internal.h) */
-    *out = b;
-    return DG_OK;
-}
-
-void dg_bumpmap_destroy(dg_bumpmap *b) {
-    if (!b) return;
-    dgi_ensure_current(b->ctx);
-    if (b->color_vbo) glDeleteBuffers(1, &b->color_vbo);
-    if (b->unit_tex) glDeleteTextures(1, &b->unit_tex);
-    for (int i = 0; i < 4; ++i)
-        if (b->mad_tex[i]) glDeleteTextures(1, &b->mad_tex[i]);
-    dg_texture_destroy(b->owned);
-    dgi_context_detach(b->ctx, b);
-    dgi_free(b);
-}
-
-const dg_texture *dg_bumpmap_normal_map(const dg_bumpmap *b) { return b ? b->normal_map : NULL; }
-
-static bool bump_enabled(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    return st->desc->bump != NULL;
-}
-
-static dg_result bump_check(dg_context *ctx, const dgi_draw_state *st) {
-    const dg_bumpmap *b = st->desc->bump;
-    if (b->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the bump map belongs to another context");
-    if (!dgi_context_has(ctx, b->normal_map)) /* not owned unless generated */
-        return dgi_fail(DG_ERR_STATE, "dg_draw: the bump map's normal map texture was destroyed");
-    return DG_OK;
-}
-
-/* Sign of the model's handedness: mirroring flips the bitangent. */
-static float handedness(const dg_mat4 *m) { return dg_mat4_determinant(*m) < 0.0f ? -1.0f : 1.0f; }
-
-/* Test hook: pretend the context has at most this many texture units (0: off). */
-static int g_unit_limit;
-void dgi_bump_set_unit_limit(int units);
-void dgi_bump_set_unit_limit(int units) { g_unit_limit = units < 0 ? 0 : units; }
-
-/* ---- shader backend ---------------------------------------------------- */
-
-static unsigned bump_variant(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    return st->desc->bump->no_base_texture ? 1u : 0u;
-}
-
-static void bump_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
-    (void)ctx;
-    dgi_set_texture(p, "u_bump_map", st->desc->bump->normal_map, (*unit)++);
-    dgi_set_float(p, "u_bump_handedness", handedness(&st->model));
-}
-
-/* The tangent goes to world space through the model matrix (tangents follow
- * the surface, unlike normals) and is made orthogonal to the normal per
- * vertex; a zero or normal-parallel tangent gets the perpendicular
- * dg_mesh_data_compute_tangents would choose. The fragment shader only
- * decodes the texel, as (c - 128) / 127 so that a flat texel leaves n
- * exactly as it was, and takes it through the interpolated frame. */
-const dgi_shader_feature dgi_shader_feature_bump = {
-    .name = "bump",
-    .variant_count = 2u,
-    .vs_decl = DGI_GLSL(dgi_shader_bump_vs_decl_glsl),
-    .vs_main = DGI_GLSL(dgi_shader_bump_vs_main_glsl),
-    .fs_decl = DGI_GLSL(dgi_shader_bump_fs_decl_glsl),
-    .fs_normal = DGI_GLSL(dgi_shader_bump_fs_normal_glsl),
-    .enabled = bump_enabled,
-    .variant = bump_variant,
-    .check = bump_check,
-    .bind = bump_bind,
-};
-
-/* ---- fixed backend (ES 1.1) -------------------------------------------- */
-#if defined(DMGL_HAVE_FIXED)
 
 typedef enum bump_op {
     BUMP_DOT3,      /* rgb = N.L from the normal map and the primary colour          */
@@ -261,7 +117,7 @@ static void plan_chain(const dgi_draw_state *st, bool fold_attenuation, bump_pla
 extern const dgi_fixed_feature dgi_fixed_feature_bump;
 static int available_units(dg_context *ctx, const dgi_draw_state *st) {
     int units = ctx->caps.max_texture_units;
-    if (g_unit_limit > 0 && g_unit_limit < units) units = g_unit_limit;
+    if (dgi_bump_unit_limit > 0 && dgi_bump_unit_limit < units) units = dgi_bump_unit_limit;
     return units - dgi_fixed_units_after(ctx, st, &dgi_fixed_feature_bump); /* what the effects after us claim */
 }
 
@@ -278,7 +134,7 @@ static dg_result plan_fixed(dg_context *ctx, const dgi_draw_state *st, bump_plan
 }
 
 static dg_result bump_fixed_check(dg_context *ctx, const dgi_draw_state *st) {
-    dg_result r = bump_check(ctx, st);
+    dg_result r = dgi_bump_check(ctx, st);
     if (r != DG_OK) return r;
     if (!st->lit) return DG_OK;
     if (!ctx->caps.texture_combine || !ctx->caps.texture_dot3)
@@ -307,7 +163,7 @@ static void light_vectors(const dgi_draw_state *st, const bump_plan *p, uint8_t 
     const float *m = st->model.m, *nm = st->normal_matrix.m;
     const bool point = l->type == DG_LIGHT_POINT;
     const dg_vec3 dir = dgi_light_direction_to_light(l);
-    const float hand = handedness(&st->model);
+    const float hand = dgi_bump_handedness(&st->model);
     const float lpx = l->position.x, lpy = l->position.y, lpz = l->position.z;
     for (uint32_t i = 0; i < md->vertex_count; ++i) {
         const dg_vertex *v = &md->vertices[i];
@@ -487,9 +343,8 @@ static void bump_end(dg_context *ctx, const dgi_draw_state *st, dgi_fixed_pass *
 
 const dgi_fixed_feature dgi_fixed_feature_bump = {
     .name = "bump",
-    .enabled = bump_enabled,
+    .enabled = dgi_bump_enabled,
     .check = bump_fixed_check,
     .prepare = bump_prepare,
     .end = bump_end,
 };
-#endif
