@@ -18,9 +18,10 @@
  *     range / 65535 (signed fields 2 range / 65535): fields much smaller
  *     than the range differ by that much whatever their scale, so its
  *     bound adds 8 quanta (a step reads and writes each field through
- *     several passes). Half floats hold at most 65504: fields are compared
- *     only while the CPU engine's stay within it (beyond, they must still
- *     be finite).
+ *     several passes). Half floats hold at most 65504 (the GPU engines
+ *     saturate there): fields are compared only while the CPU engine's
+ *     stay within half of it (beyond, they must still be finite), against
+ *     the field's peak in the input (compare_fields says why).
  * The simulations are made once per path (shaders compile once) and
  * cleared for each input, so that an input replays the same way alone. */
 #include "fuzz_common.h"
@@ -83,8 +84,22 @@ typedef struct field_check {
     bool quantised;    /* fixed8: a quantum of range / 65535 */
 } field_check;
 
+/* Half storage: the largest |CPU value| each field had in this input
+ * (reset per input). A field that shrank from large values keeps the
+ * absolute rounding of the large ones (2^-11 of them per stored pass), so
+ * its bound is relative to this peak, not to its own size. */
+static double g_half_peak[32];
+/* ... and of the pressure, whose rounding (2^-11 of it, one ulp 2^-10 of
+ * it near powers of two) the projection's gradient puts into the velocity:
+ * a pressure of 1 +- 0.03 gave velocities of 1e-3 that differ by 1.07 ulp
+ * of 1 (half_small_field_differs); velocity bounds add 4 such ulps. */
+static double g_half_pressure_peak;
+
 /* Returns false (and stops comparing this input) when the CPU field left a
- * fixed8 range; aborts on a finding. */
+ * fixed8 range, or on half storage came within half of 65504 (the GPU
+ * engine saturates there, and a step's intermediate values, such as the
+ * velocity before projection, reach past the stored ones); aborts on a
+ * finding. */
 static bool compare_fields(const char *path, const field_check *fc, const float *cpu, const float *gpu, size_t n,
                            double tol, bool compare) {
     double scale = 0, maxd = 0;
@@ -94,6 +109,12 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         FUZZ_CHECK(isfinite(gpu[i]), "%s: GPU engine %s[%zu] = %g (CPU %g)", path, fc->name, i, (double)gpu[i],
                    (double)cpu[i]);
         scale = fmax(scale, fabs(cpu[i]));
+    }
+    bool half = fc->fixed_range == 65504.0f && !fc->quantised;
+    if (half) {
+        if (scale > 0.5 * 65504.0) return false;
+        g_half_peak[fc->field & 31] = fmax(g_half_peak[fc->field & 31], scale);
+        if (!strcmp(fc->name, "pressure")) g_half_pressure_peak = fmax(g_half_pressure_peak, scale);
     }
     if (fc->fixed_range > 0 && scale > fc->fixed_range) return false;
     if (fc->fixed_range > 0 && !fc->is_signed)
@@ -105,6 +126,10 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         if (d > maxd) maxd = d, worst = i;
     }
     double quanta = fc->quantised ? 8.0 * fc->fixed_range * (fc->is_signed ? 2.0 : 1.0) / 65535.0 : 0.0;
+    if (half) {
+        scale = g_half_peak[fc->field & 31];
+        if (!strcmp(fc->name, "velocity")) quanta += 4.0 * g_half_pressure_peak / 1024.0;
+    }
     FUZZ_CHECK(maxd <= tol * fmax(scale, 1e-3) + quanta, "%s: %s differs by %g at %zu (CPU %g, GPU %g), over %g x %g + %g",
                path, fc->name, maxd, worst, (double)cpu[worst], (double)gpu[worst], tol, scale, quanta);
     return true;
@@ -250,6 +275,7 @@ static void f2_params(reader *r, dg_fluid2d_params *p) {
 static void run_fluid2d(reader *r, int path) {
     dg_fluid2d *cpu = g_f2[path].cpu, *gpu = g_f2[path].gpu;
     const char *name = g_f2[path].name;
+    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0;
     FUZZ_CHECK(dg_fluid2d_clear(cpu) == DG_OK && dg_fluid2d_clear(gpu) == DG_OK, "clear: %s", dg_last_error());
     dg_fluid2d_params params = {0};
     FUZZ_CHECK(dg_fluid2d_set_params(cpu, &params) == DG_OK && dg_fluid2d_set_params(gpu, &params) == DG_OK,
@@ -422,6 +448,7 @@ static void f3_params(reader *r, dg_fluid3d_params *p) {
 static void run_fluid3d(reader *r, int path) {
     dg_fluid3d *cpu = g_f3[path].cpu, *gpu = g_f3[path].gpu;
     const char *name = g_f3[path].name;
+    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0;
     FUZZ_CHECK(dg_fluid3d_clear(cpu) == DG_OK && dg_fluid3d_clear(gpu) == DG_OK, "clear: %s", dg_last_error());
     dg_fluid3d_params params = {0};
     FUZZ_CHECK(dg_fluid3d_set_params(cpu, &params) == DG_OK && dg_fluid3d_set_params(gpu, &params) == DG_OK,
