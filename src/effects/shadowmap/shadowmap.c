@@ -1,4 +1,5 @@
-/* Shadow mapping on the shader backend: depth from the light into a depth
+/* Shadow mapping, the API (shadowmap_shader.c holds the depth programs and
+ * the lit-shader feature). On the shader backend only: depth from the light into a depth
  * texture (or packed into RGBA8 without one), looked up with PCF in the lit
  * shader through the `shadowmap` feature (fs_shadow hook).
  *
@@ -20,112 +21,10 @@
  * centre is k texels away on a surface sloped by theta holds the surface
  * k*texel*tan(theta) nearer, and the box reaches (width+1)/2 texels each
  * way (sqrt(2) times that diagonally). */
-#include "shader/shader_backend.h"
-#include "core/util.h"
-#include "dgi_shaders.h"
-#include "dmgl/effect_shadow.h"
+#include "effects/shadowmap/shadowmap_internal.h"
 
 #include <math.h>
 #include <string.h>
-
-struct dg_shadow_map {
-    dg_context *ctx;
-    int size, width; /* width 0: hard edges */
-    dg_shadow_map_storage storage;
-    float darkness, bias_scale;
-    GLuint fbo, tex, depth_rb;
-    bool rendered, perspective;
-    dg_mat4 view, proj, tex_proj;
-    float znear, zfar;
-    float texel_const, texel_per_depth, texel_world;
-};
-
-/* ---- Per context: the active shadow map and the depth programs ------------ */
-
-typedef struct sm_slot {
-    dg_shadow_map *active;
-    dgi_program depth[2]; /* depth texture, packed RGBA8 */
-    bool ready[2];
-} sm_slot;
-
-static void sm_slot_destroy(dg_context *ctx, void *data) {
-    (void)ctx;
-    sm_slot *s = data;
-    for (int i = 0; i < 2; ++i)
-        if (s->ready[i]) dgi_program_destroy(&s->depth[i]);
-}
-
-static sm_slot *slot_of(dg_context *ctx) { return dgi_context_slot(ctx, DGI_SLOT_SHADOW_MAP, sizeof(sm_slot), sm_slot_destroy); }
-
-static dg_shadow_map *active_map(const dg_context *ctx) {
-    const sm_slot *s = dgi_context_slot_peek(ctx, DGI_SLOT_SHADOW_MAP);
-    return s ? s->active : NULL;
-}
-
-/* ---- Depth pass program ---------------------------------------------------- */
-
-/* Packed: window depth z in [0,1) split into three exact base-255 digits
- * (floor, not fract tricks, so 8-bit rounding cannot carry). The depth
- * texture path writes no colour (there is no colour attachment). */
-
-/* The context's depth program for the storage (made on first use). */
-static dgi_program *depth_program(dg_context *ctx, bool packed) {
-    sm_slot *s = slot_of(ctx);
-    if (!s) {
-        dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_shadow_map: out of memory");
-        return NULL;
-    }
-    int k = packed ? 1 : 0;
-    if (!s->ready[k]) {
-        if (dgi_program_build(ctx, "shadow map depth", dgi_shader_shadowmap_depth_vert, dgi_shader_shadowmap_depth_frag, packed ? "#define DG_SM_PACKED 1\n" : NULL,
-                              &s->depth[k]) != DG_OK)
-            return NULL;
-        s->ready[k] = true;
-    }
-    return &s->depth[k];
-}
-
-/* ---- Lit shader feature ---------------------------------------------------- */
-
-static bool sm_enabled(dg_context *ctx, const dgi_draw_state *st) {
-    if (!st->lit || st->desc->no_shadow_map) return false;
-    dg_shadow_map *m = active_map(ctx);
-    return m && m->rendered;
-}
-
-/* Variant: box width (1..7, 0 = hard edges) + 8 if packed + 16 if perspective. */
-static unsigned sm_variant(dg_context *ctx, const dgi_draw_state *st) {
-    (void)st;
-    dg_shadow_map *m = active_map(ctx);
-    if (!m) return 0;
-    return (unsigned)m->width + (m->storage == DG_SHADOW_MAP_PACKED_RGBA8 ? 8u : 0u) + (m->perspective ? 16u : 0u);
-}
-
-static void sm_bind(dg_context *ctx, dgi_program *p, const dgi_draw_state *st, int *unit) {
-    (void)st;
-    dg_shadow_map *m = active_map(ctx);
-    if (!m) return;
-    glActiveTexture(GL_TEXTURE0 + (GLenum)*unit);
-    glBindTexture(GL_TEXTURE_2D, m->tex);
-    glActiveTexture(GL_TEXTURE0);
-    dgi_set_int(p, "u_shadow_map", *unit);
-    (*unit)++;
-    dgi_set_mat4(p, "u_shadow_view", &m->view);
-    dgi_set_mat4(p, "u_shadow_proj", &m->tex_proj);
-    dgi_set_vec4(p, "u_shadow_params", dg_v4(m->znear, m->zfar, (float)m->size, m->darkness));
-    float slope = m->bias_scale * (m->width ? 0.75f * (float)(m->width + 1) : 1.0f);
-    dgi_set_vec4(p, "u_shadow_bias", dg_v4(m->texel_const, m->texel_per_depth, slope, m->bias_scale));
-}
-
-const dgi_shader_feature dgi_shader_feature_shadowmap = {
-    .name = "shadowmap",
-    .variant_count = 32u /* pcf width 0..7 + 8 if packed + 16 if perspective */,
-    .fs_decl = DGI_GLSL(dgi_shader_shadowmap_fs_decl_glsl),
-    .fs_shadow = DGI_GLSL(dgi_shader_shadowmap_fs_shadow_glsl),
-    .enabled = sm_enabled,
-    .variant = sm_variant,
-    .bind = sm_bind,
-};
 
 /* ---- Objects ------------------------------------------------------------------- */
 
@@ -224,7 +123,7 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
         return dgi_fail(DG_ERR_UNSUPPORTED, "%s: the shadow-map framebuffer (%dx%d) is incomplete on this context", fn,
                         d.size, d.size);
     }
-    if (!depth_program(ctx, m->storage == DG_SHADOW_MAP_PACKED_RGBA8)) { /* compiled now: errors show here */
+    if (!dgi_shadow_map_depth_program(ctx, m->storage == DG_SHADOW_MAP_PACKED_RGBA8)) { /* compiled now: errors show here */
         dg_result r = dg_last_error_code();
         release_gl(m);
         dgi_free(m);
@@ -326,7 +225,7 @@ dg_result dg_shadow_map_render(dg_shadow_map *m, const dg_shadow_view *view, con
 
     dgi_ensure_current(ctx);
     bool packed = m->storage == DG_SHADOW_MAP_PACKED_RGBA8;
-    dgi_program *dp = depth_program(ctx, packed);
+    dgi_program *dp = dgi_shadow_map_depth_program(ctx, packed);
     if (!dp) return dg_last_error_code();
     dgi_fb_state saved;
     dgi_fb_save(ctx, &saved);
@@ -378,13 +277,13 @@ dg_result dg_set_shadow_map(dg_context *ctx, dg_shadow_map *map) {
         if (s) s->active = NULL;
         return DG_OK;
     }
-    sm_slot *s = slot_of(ctx);
+    sm_slot *s = dgi_shadow_map_slot(ctx);
     if (!s) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     s->active = map;
     return DG_OK;
 }
 
-dg_shadow_map *dg_get_shadow_map(const dg_context *ctx) { return ctx ? active_map(ctx) : NULL; }
+dg_shadow_map *dg_get_shadow_map(const dg_context *ctx) { return ctx ? dgi_shadow_map_active(ctx) : NULL; }
 
 dg_result dg_shadow_map_get_info(const dg_shadow_map *m, dg_shadow_map_info *out) {
     DGI_CHECK_ARG(m, "dg_shadow_map_get_info", "shadow map is NULL");
