@@ -2,13 +2,8 @@
  * shadow pass, on both backends. The two backends run the same passes; only
  * how a mesh is sent with a matrix and a flat colour differs (a tiny GLSL
  * program on ES 2/3, matrices + glColor on ES 1.1). */
-#include "shader/shader_backend.h"
-#include "core/util.h"
-#include "dgi_shaders.h"
-#if defined(DMGL_HAVE_FIXED)
-#include "fixed/fixed_backend.h"
-#endif
-#include "dmgl/effect_shadow.h"
+#include "effects/shadow/shadow_internal.h"
+#include "core/backend_ops.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -95,76 +90,11 @@ dg_mat4 dg_shadow_matrix(dg_vec4 plane, const dg_light *light) {
 
 /* ---- The shadow pass ---------------------------------------------------- */
 
-/* Fog: the shadow colour is fogged like the receiver under it (the
- * flattened point lies on the receiver, so it has the receiver's fog
- * distance); blending c_fogged over fog(receiver) with alpha a gives
- * exactly fog(receiver*(1-a) + c*a). The eye position stays homogeneous
- * (the shadow matrix makes w != 1) and is divided per fragment. */
-/* DG_FLAT_FOG: the fogged variant; without it no varying is interpolated
- * (the shadow of a detailed caster is mostly triangle setup). */
-
-typedef struct flat_slot {
-    dgi_program prog[2]; /* plain, fogged */
-    bool ready[2];
-} flat_slot;
-
-static void flat_slot_destroy(dg_context *ctx, void *data) {
-    (void)ctx;
-    flat_slot *fs = data;
-    for (int i = 0; i < 2; ++i)
-        if (fs->ready[i]) dgi_program_destroy(&fs->prog[i]);
-}
-
-/* The flat programs, one per context each, made on first use. */
-static dg_result flat_program(dg_context *ctx, bool fog, dgi_program **out) {
-    flat_slot *fs = dgi_context_slot(ctx, DGI_SLOT_PLANAR_SHADOW, sizeof *fs, flat_slot_destroy);
-    if (!fs) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw_planar_shadows: out of memory");
-    const int k = fog ? 1 : 0;
-    if (!fs->ready[k]) {
-        dg_result r = dgi_program_build(ctx, "planar shadow", dgi_shader_planar_shadow_vert, dgi_shader_planar_shadow_frag, fog ? "#define DG_FLAT_FOG 1\n" : NULL,
-                                        &fs->prog[k]);
-        if (r != DG_OK) return r;
-        fs->ready[k] = true;
-    }
-    *out = &fs->prog[k];
-    return DG_OK;
-}
-
-typedef struct flat_pass {
-    dg_context *ctx;
-    bool fixed;
-    dgi_program *prog;
-    dg_mat4 view, proj;
-} flat_pass;
-
-static void flat_color(flat_pass *fp, float r, float g, float b, float a) {
-#if defined(DMGL_HAVE_FIXED)
-    if (fp->fixed) {
-        glColor4f(r, g, b, a);
-        return;
-    }
-#endif
-    dgi_set_vec4(fp->prog, "u_color", dg_v4(r, g, b, a));
-}
-
 /* world: the object-to-world transform (shadow matrix included). */
 static void flat_draw_mesh(flat_pass *fp, const dg_mesh *mesh, dg_mat4 world) {
     glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
-#if defined(DMGL_HAVE_FIXED)
-    if (fp->fixed) {
-        dg_mat4 mv = dg_mat4_mul(fp->view, world);
-        glMatrixMode(GL_MODELVIEW);
-        glLoadMatrixf(mv.m);
-        glVertexPointer(3, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-        dgi_draw_elements(fp->ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
-        return;
-    }
-#endif
-    dg_mat4 mv = dg_mat4_mul(fp->view, world);
-    dgi_set_mat4(fp->prog, "u_model_view", &mv);
-    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-    dgi_draw_elements(fp->ctx, GL_TRIANGLES, mesh->index_count, mesh->index_type, 0);
+    fp->ops->draw_mesh(fp, mesh, world);
 }
 
 static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {
@@ -173,26 +103,8 @@ static void flat_draw_rect(flat_pass *fp, dg_vec3 o, dg_vec3 u, dg_vec3 v) {
     for (int i = 0; i < 4; ++i) xyz[3 * i] = c[i].x, xyz[3 * i + 1] = c[i].y, xyz[3 * i + 2] = c[i].z;
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-#if defined(DMGL_HAVE_FIXED)
-    if (fp->fixed) {
-        glMatrixMode(GL_MODELVIEW);
-        glLoadMatrixf(fp->view.m);
-        glVertexPointer(3, GL_FLOAT, 0, xyz);
-        glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        return;
-    }
-#endif
-    dgi_set_mat4(fp->prog, "u_model_view", &fp->view);
-    glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0, xyz);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    fp->ops->draw_rect(fp, xyz);
 }
-
-#if defined(DMGL_HAVE_FIXED)
-/* glFog uses the eye-space z of each vertex without dividing by its w,
- * so it is only right where the shadow matrix keeps w constant: for
- * directional lights, whose matrix shadow_matrix_from scales to w = 1. */
-static void fixed_fog_on(const dg_fog *f) { dgi_fixed_fog_apply(f); }
-#endif
 
 typedef struct receiver_plan {
     dg_mat4 shadow;      /* world -> flattened world                        */
@@ -407,86 +319,13 @@ static bool receiver_bounded(const dg_shadow_receiver *rc) {
     return rc->mesh || dg_vec3_length(rc->edge_u) > 0 || dg_vec3_length(rc->edge_v) > 0;
 }
 
-dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *desc) {
-    DGI_CHECK_CTX(ctx, "dg_draw_planar_shadows");
-    const dg_light *light = NULL;
-    dg_result r = validate(ctx, desc, &light);
-    if (r != DG_OK) return r;
-    double L[4];
-    r = light_homogeneous(light, "dg_draw_planar_shadows", L);
-    if (r != DG_OK) return r;
-    receiver_plan *plans = dgi_calloc((size_t)desc->receiver_count, sizeof *plans);
-    if (!plans) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
-    for (int i = 0; i < desc->receiver_count && r == DG_OK; ++i)
-        r = plan_receiver(ctx, &desc->receivers[i], i, L, &plans[i]);
-    if (r != DG_OK) {
-        dgi_free(plans);
-        return r;
-    }
-
-    cull_receivers(ctx, desc, plans);
-    dgi_ensure_current(ctx);
-    while (glGetError() != GL_NO_ERROR) {
-    }
-    GLint stencil_bits = 0;
-    glGetIntegerv(GL_STENCIL_BITS, &stencil_bits);
-    if (stencil_bits < 1) {
-        dgi_free(plans);
-        return dgi_fail(DG_ERR_UNSUPPORTED,
-                        "dg_draw_planar_shadows: the bound framebuffer has no stencil buffer (create the render "
-                        "target with stencil = true)");
-    }
-    flat_pass fp;
-    memset(&fp, 0, sizeof fp);
-    fp.ctx = ctx;
-    fp.fixed = dgi_is_fixed(ctx);
-    fp.view = ctx->render.view;
-    fp.proj = ctx->render.proj;
-    const dg_fog *fog = ctx->render.fog_enabled && !desc->no_fog ? &ctx->render.fog : NULL;
-#if defined(DMGL_HAVE_FIXED)
-    if (fp.fixed) {
-        glMatrixMode(GL_PROJECTION);
-        glLoadMatrixf(fp.proj.m);
-        glDisable(GL_LIGHTING);
-        glDisable(GL_FOG);
-        glActiveTexture(GL_TEXTURE0);
-        glClientActiveTexture(GL_TEXTURE0);
-        glDisable(GL_TEXTURE_2D);
-        glDisableClientState(GL_NORMAL_ARRAY);
-        glDisableClientState(GL_COLOR_ARRAY);
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        glEnableClientState(GL_VERTEX_ARRAY);
-    } else
-#endif
-    {
-        r = flat_program(ctx, fog != NULL, &fp.prog);
-        if (r != DG_OK) {
-            dgi_free(plans);
-            return r;
-        }
-        if (dgi_es3(ctx)) glBindVertexArray(0); /* client-side arrays for rectangles need the default VAO */
-        dgi_program_use(fp.prog);
-        dgi_set_mat4(fp.prog, "u_proj", &fp.proj);
-        if (fog) {
-            dgi_set_vec3(fp.prog, "u_fog_color", fog->color);
-            float a = fog->mode == DG_FOG_LINEAR ? fog->start : fog->density;
-            float b = fog->mode == DG_FOG_LINEAR ? fog->end : 0.0f;
-            dgi_set_vec4(fp.prog, "u_fog", dg_v4((float)fog->mode, a, b, fog->distance == DG_FOG_DISTANCE_RADIAL ? 1.0f : 0.0f));
-        }
-        glEnableVertexAttribArray(DGI_ATTR_POSITION);
-    }
-
-    const float opacity = desc->opacity > 0 ? desc->opacity : 0.5f;
-    const float factor = desc->offset_factor != 0 ? desc->offset_factor : -1.0f;
-    const float units = desc->offset_units != 0 ? desc->offset_units : -2.0f;
-    const GLuint max_value = stencil_bits >= 8 ? 255u : (1u << stencil_bits) - 1u;
-
-    /* Scissor to where shadows can fall (within the caller's scissor, if any). */
-    GLboolean user_scissor = glIsEnabled(GL_SCISSOR_TEST);
-    GLint user_box[4] = {0, 0, 0, 0};
-    glGetIntegerv(GL_SCISSOR_BOX, user_box);
-    int clear_rect[4] = {1 << 30, 1 << 30, -(1 << 30), -(1 << 30)};
-    for (int i = 0; i < desc->receiver_count; ++i) {
+/* Clip each receiver's scissor to the caller's scissor (dropping receivers
+ * left with nothing) and gather the union of the rest into clear_rect. */
+static void scissor_plans(receiver_plan *plans, int count, bool user_scissor, const GLint user_box[4],
+                          int clear_rect[4]) {
+    clear_rect[0] = clear_rect[1] = 1 << 30;
+    clear_rect[2] = clear_rect[3] = -(1 << 30);
+    for (int i = 0; i < count; ++i) {
         if (plans[i].skip) continue;
         if (user_scissor) {
             if (plans[i].rect[0] < user_box[0]) plans[i].rect[0] = user_box[0];
@@ -503,9 +342,142 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
             if (plans[i].rect[k + 2] > clear_rect[k + 2]) clear_rect[k + 2] = plans[i].rect[k + 2];
         }
     }
+}
+
+static void scissor_to(const int rect[4]) {
+    glScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
+}
+
+/* One receiver: mark where shadows may fall in the stencil, then draw every
+ * caster flattened onto it. */
+static void draw_receiver(flat_pass *fp, const dg_planar_shadow_desc *desc, int i, const receiver_plan *plan,
+                          GLuint value, const dg_fog *fog, bool directional, float opacity) {
+    const dg_shadow_receiver *rc = &desc->receivers[i];
+    scissor_to(plan->rect);
+    if (receiver_bounded(rc)) {
+        /* Mark the receiver's visible pixels with `value`. */
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        glDisable(GL_BLEND);
+        glStencilFunc(GL_ALWAYS, (GLint)value, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        if (rc->mesh) flat_draw_mesh(fp, rc->mesh, plan->model);
+        else flat_draw_rect(fp, rc->origin, rc->edge_u, rc->edge_v);
+        /* Darken marked pixels once: the first shadow fragment clears the mark. */
+        glStencilFunc(GL_EQUAL, (GLint)value, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+    } else {
+        /* Whole plane: the first shadow fragment sets the mark, later ones skip. */
+        glStencilFunc(GL_NOTEQUAL, (GLint)value, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    }
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE); /* keep destination alpha */
+    glEnable(GL_BLEND);
+    fp->ops->color(fp, desc->color.x, desc->color.y, desc->color.z, opacity);
+    fp->ops->receiver_begin(fp, fog, directional);
+    for (int c = 0; c < desc->caster_count; ++c) {
+        const dg_shadow_caster *cs = &desc->casters[c];
+        dg_mat4 model = dgi_mat4_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
+        /* Flattened from the light, a closed mesh's light-facing and
+         * light-averted triangles each cover the whole shadow, with
+         * opposite windings: keeping one winding (whichever it is from
+         * this side of the plane) halves the triangles to set up. */
+        if (cs->closed) {
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_BACK);
+            glFrontFace(GL_CCW);
+        } else {
+            glDisable(GL_CULL_FACE);
+        }
+        flat_draw_mesh(fp, cs->mesh, dg_mat4_mul(plan->shadow, model));
+    }
+    glDisable(GL_CULL_FACE);
+    fp->ops->receiver_end(fp);
+}
+
+/* The GL state the draws expect, back after the pass. */
+static void restore_state(flat_pass *fp, bool user_scissor, const GLint user_box[4]) {
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glScissor(user_box[0], user_box[1], user_box[2], user_box[3]);
+    if (!user_scissor) glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(0, 0);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LEQUAL);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    fp->ops->end(fp);
+}
+
+/* Validate and plan every receiver (culled and scissored); NULL on error. */
+static receiver_plan *plan_receivers(dg_context *ctx, const dg_planar_shadow_desc *desc, double L[4], dg_result *res) {
+    const dg_light *light = NULL;
+    dg_result r = validate(ctx, desc, &light);
+    if (r == DG_OK) r = light_homogeneous(light, "dg_draw_planar_shadows", L);
+    *res = r;
+    if (r != DG_OK) return NULL;
+    receiver_plan *plans = dgi_calloc((size_t)desc->receiver_count, sizeof *plans);
+    if (!plans) {
+        *res = dgi_fail_in("dg_draw_planar_shadows", DG_ERR_OUT_OF_MEMORY, "out of memory");
+        return NULL;
+    }
+    for (int i = 0; i < desc->receiver_count && r == DG_OK; ++i)
+        r = plan_receiver(ctx, &desc->receivers[i], i, L, &plans[i]);
+    *res = r;
+    if (r != DG_OK) {
+        dgi_free(plans);
+        return NULL;
+    }
+    cull_receivers(ctx, desc, plans);
+    return plans;
+}
+
+dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *desc) {
+    DGI_CHECK_CTX(ctx, "dg_draw_planar_shadows");
+    double L[4];
+    dg_result r;
+    receiver_plan *plans = plan_receivers(ctx, desc, L, &r);
+    if (!plans) return r;
+    dgi_ensure_current(ctx);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    GLint stencil_bits = 0;
+    glGetIntegerv(GL_STENCIL_BITS, &stencil_bits);
+    if (stencil_bits < 1) {
+        dgi_free(plans);
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "dg_draw_planar_shadows: the bound framebuffer has no stencil buffer (create the render "
+                        "target with stencil = true)");
+    }
+    flat_pass fp;
+    memset(&fp, 0, sizeof fp);
+    fp.ctx = ctx;
+    fp.ops = dgi_is_fixed(ctx) ? DGI_FIXED_OPS(dgi_planar_shadow_fixed_ops) : &dgi_planar_shadow_shader_ops;
+    fp.view = ctx->render.view;
+    fp.proj = ctx->render.proj;
+    const dg_fog *fog = ctx->render.fog_enabled && !desc->no_fog ? &ctx->render.fog : NULL;
+    r = fp.ops->begin(&fp, fog);
+    if (r != DG_OK) {
+        dgi_free(plans);
+        return r;
+    }
+
+    const float opacity = desc->opacity > 0 ? desc->opacity : 0.5f;
+    const float factor = desc->offset_factor != 0 ? desc->offset_factor : -1.0f;
+    const float units = desc->offset_units != 0 ? desc->offset_units : -2.0f;
+    const GLuint max_value = stencil_bits >= 8 ? 255u : (1u << stencil_bits) - 1u;
+
+    /* Scissor to where shadows can fall (within the caller's scissor, if any). */
+    GLboolean user_scissor = glIsEnabled(GL_SCISSOR_TEST);
+    GLint user_box[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_SCISSOR_BOX, user_box);
+    int clear_rect[4];
+    scissor_plans(plans, desc->receiver_count, user_scissor, user_box, clear_rect);
     glEnable(GL_SCISSOR_TEST);
-    if (clear_rect[2] > clear_rect[0])
-        glScissor(clear_rect[0], clear_rect[1], clear_rect[2] - clear_rect[0], clear_rect[3] - clear_rect[1]);
+    if (clear_rect[2] > clear_rect[0]) scissor_to(clear_rect);
     glStencilMask(0xFF);
     glClearStencil(0);
     glClear(GL_STENCIL_BUFFER_BIT);
@@ -520,84 +492,15 @@ dg_result dg_draw_planar_shadows(dg_context *ctx, const dg_planar_shadow_desc *d
 
     GLuint value = 0;
     for (int i = 0; i < desc->receiver_count; ++i) {
-        const dg_shadow_receiver *rc = &desc->receivers[i];
         if (plans[i].skip) continue;
         if (++value > max_value) { /* out of distinct marks: start over */
-            if (clear_rect[2] > clear_rect[0])
-                glScissor(clear_rect[0], clear_rect[1], clear_rect[2] - clear_rect[0], clear_rect[3] - clear_rect[1]);
+            if (clear_rect[2] > clear_rect[0]) scissor_to(clear_rect);
             glClear(GL_STENCIL_BUFFER_BIT);
             value = 1;
         }
-        glScissor(plans[i].rect[0], plans[i].rect[1], plans[i].rect[2] - plans[i].rect[0], plans[i].rect[3] - plans[i].rect[1]);
-        if (receiver_bounded(rc)) {
-            /* Mark the receiver's visible pixels with `value`. */
-            glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-            glDisable(GL_BLEND);
-            glStencilFunc(GL_ALWAYS, (GLint)value, 0xFF);
-            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-            if (rc->mesh) flat_draw_mesh(&fp, rc->mesh, plans[i].model);
-            else flat_draw_rect(&fp, rc->origin, rc->edge_u, rc->edge_v);
-            /* Darken marked pixels once: the first shadow fragment clears the mark. */
-            glStencilFunc(GL_EQUAL, (GLint)value, 0xFF);
-            glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
-        } else {
-            /* Whole plane: the first shadow fragment sets the mark, later ones skip. */
-            glStencilFunc(GL_NOTEQUAL, (GLint)value, 0xFF);
-            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        }
-        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE); /* keep destination alpha */
-        glEnable(GL_BLEND);
-        flat_color(&fp, desc->color.x, desc->color.y, desc->color.z, opacity);
-#if defined(DMGL_HAVE_FIXED)
-        if (fp.fixed && fog && L[3] == 0.0) fixed_fog_on(fog);
-#endif
-        for (int c = 0; c < desc->caster_count; ++c) {
-            const dg_shadow_caster *cs = &desc->casters[c];
-            dg_mat4 model = dgi_mat4_is_zero(&cs->model) ? dg_mat4_identity() : cs->model;
-            /* Flattened from the light, a closed mesh's light-facing and
-             * light-averted triangles each cover the whole shadow, with
-             * opposite windings: keeping one winding (whichever it is from
-             * this side of the plane) halves the triangles to set up. */
-            if (cs->closed) {
-                glEnable(GL_CULL_FACE);
-                glCullFace(GL_BACK);
-                glFrontFace(GL_CCW);
-            } else {
-                glDisable(GL_CULL_FACE);
-            }
-            flat_draw_mesh(&fp, cs->mesh, dg_mat4_mul(plans[i].shadow, model));
-        }
-        glDisable(GL_CULL_FACE);
-#if defined(DMGL_HAVE_FIXED)
-        if (fp.fixed) glDisable(GL_FOG);
-#endif
+        draw_receiver(&fp, desc, i, &plans[i], value, fog, L[3] == 0.0, opacity);
     }
-
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glScissor(user_box[0], user_box[1], user_box[2], user_box[3]);
-    if (!user_scissor) glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_STENCIL_TEST);
-    glStencilFunc(GL_ALWAYS, 0, 0xFF);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(0, 0);
-    glDisable(GL_BLEND);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LEQUAL);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-#if defined(DMGL_HAVE_FIXED)
-    if (fp.fixed) {
-        glDisableClientState(GL_VERTEX_ARRAY);
-        glColor4f(1, 1, 1, 1);
-        glMatrixMode(GL_MODELVIEW);
-        glLoadIdentity();
-    } else
-#endif
-    {
-        glDisableVertexAttribArray(DGI_ATTR_POSITION);
-        glUseProgram(0);
-    }
+    restore_state(&fp, user_scissor, user_box);
     dgi_free(plans);
     return dgi_gl_check(ctx, "dg_draw_planar_shadows");
 }
