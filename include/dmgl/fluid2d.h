@@ -38,7 +38,7 @@
  *      start of the step: buoyancy, gravity, vorticity confinement, splats;
  *      faces of solid cells take the solid's velocity (free slip), closed
  *      walls have zero normal velocity; fuel is advected with the velocity
- *      and loses what burned in the previous step;
+ *      (what burns is taken away in step 3, where it burns);
  *   2. projection: pressure solve (Jacobi, warm-started from the previous
  *      pressure; or multigrid V-cycles with red-black Gauss-Seidel
  *      smoothing; optionally adaptive) and gradient subtraction;
@@ -144,7 +144,11 @@ typedef struct dg_fluid2d_params {
     float buoyancy_temperature;  /**< beta: upward acceleration per unit temperature, cells/s^2      */
     float buoyancy_density;      /**< alpha: downward acceleration per unit smoke (mean of dye RGB)  */
     dg_vec2 gravity;             /**< constant acceleration, cells/s^2, default none                 */
-    /* Fire: fuel in a cell hotter than ignition_temperature burns. */
+    /* Fire: fuel in a cell hotter than ignition_temperature burns. After
+     * the scalars are advected, each cell whose temperature T is above
+     * ignition_temperature burns b = min(fuel, burn_rate * dt) of the fuel
+     * advected there in the same step: fuel -= b, T += burn_heat * b,
+     * dye += burn_smoke * smoke_color * b, all from that one b (both engines). */
     float burn_rate;             /**< fuel burned per second in a burning cell; default 0 (no fire)  */
     float ignition_temperature;  /**< default 0: any cell warmer than ambient burns                  */
     float burn_heat;             /**< temperature gained per unit of fuel burned, default 1          */

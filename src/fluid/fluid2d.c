@@ -332,8 +332,6 @@ dg_result dg_fluid2d_step(dg_fluid2d *f, float dt) {
     f->splats.count = 0;
     f->mesh_injected = false;
     if (r != DG_OK) return r;
-    f->prev_burn_amount = f->params.burn_rate > 0.0f ? f->params.burn_rate * dt : 0.0f;
-    f->prev_ignition = f->params.ignition_temperature;
     f->stats.steps++;
     f->stats.step_seconds = dg_time_seconds() - t0;
     return DG_OK;
@@ -557,7 +555,6 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
 dg_result dg_fluid2d_clear(dg_fluid2d *f) {
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_fluid2d_clear: fluid is NULL");
     F2_CHECK_ATTACHED(f, "dg_fluid2d_clear");
-    f->prev_burn_amount = 0.0f;
     f->splats.count = 0;
     return f->ops->clear(f);
 }

@@ -163,7 +163,6 @@ static void velocity_task_cells(void *arg, int index, int count) {
     const bool right_open = (open & DG_FLUID2D_OPEN_RIGHT) != 0, top_open = (open & DG_FLUID2D_OPEN_TOP) != 0;
     const float gx = p->gravity.x, gy = p->gravity.y;
     const float beta = p->buoyancy_temperature, alpha = p->buoyancy_density * (1.0f / 3.0f);
-    const float burn_prev = f->prev_burn_amount, ign_prev = f->prev_ignition;
     const bool mc = s->maccormack, vort = s->vort;
     const bool cold = p->cold_start;
     const float *u = c->u, *v = c->v, *fu = c->fuel, *T = c->sc[3];
@@ -219,15 +218,14 @@ static void velocity_task_cells(void *arg, int index, int count) {
             }
             c->u2[k] = un;
             c->v2[k] = vn;
-            /* Fuel at the centre, minus what burned in the last step. */
+            /* Fuel at the centre (combustion takes what burns, at the end of the step). */
             float fn = 0.0f;
             if (!(c->any_solid && c->solid[k])) {
                 const float fi = (float)i, fj = (float)j;
                 float uc = u_at_centre(u, w, i, j, s->wl), vc = v_at_centre(v, w, i, j, s->wb);
                 float fa = advect_value(fu, c->fh, mc, w, h, fi - dt * uc, fj - dt * vc, fi + dt * uc, fj + dt * vc,
                                         fu[k], WALL_NONE);
-                float burned = (burn_prev > 0.0f && T[k] > ign_prev) ? minf(fu[k], burn_prev) : 0.0f;
-                fn = maxf(fa - burned, 0.0f) * kf;
+                fn = maxf(fa, 0.0f) * kf;
             }
             c->fuel2[k] = fn;
         }
@@ -257,7 +255,6 @@ static void velocity_task_rows(void *arg, int index, int count) {
     const float gx = p->gravity.x, gy = p->gravity.y;
     const float beta = p->buoyancy_temperature, alpha = p->buoyancy_density * (1.0f / 3.0f);
     const bool buoy = beta != 0.0f || alpha != 0.0f;
-    const float burn_prev = f->prev_burn_amount, ign_prev = f->prev_ignition;
     const bool vort = s->vort, cold = p->cold_start;
     const float *u = c->u, *v = c->v, *fu = c->fuel, *T = c->sc[3];
     float *buf = c->rowbuf[index];
@@ -327,17 +324,7 @@ static void velocity_task_rows(void *arg, int index, int count) {
             by[i] = fj - dt * (0.5f * (vb[i] + vr[i]));
         }
         sample_row(fu, w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, fac);
-        {
-            const float *fr = fu + o, *tr = T + o;
-            if (burn_prev > 0.0f) {
-                for (int i = 0; i < w; ++i) {
-                    float burned = tr[i] > ign_prev ? minf(fr[i], burn_prev) : 0.0f;
-                    fn[i] = maxf(out[i] - burned, 0.0f) * kf;
-                }
-            } else {
-                for (int i = 0; i < w; ++i) fn[i] = maxf(out[i], 0.0f) * kf;
-            }
-        }
+        for (int i = 0; i < w; ++i) fn[i] = maxf(out[i], 0.0f) * kf;
         /* Solids: faces take their velocity, cells hold no fuel. */
         if (c->any_solid) {
             const uint8_t *sr = c->solid + o, *st = j + 1 < h ? sr + w : NULL;
@@ -554,9 +541,13 @@ void dgi_f2_cpu_combustion(dg_fluid2d *f, float dt) {
     const float sr = p->burn_smoke * p->smoke_color.x, sg = p->burn_smoke * p->smoke_color.y,
                 sb = p->burn_smoke * p->smoke_color.z;
     float *T = c->sc2[3], *r = c->sc2[0], *g = c->sc2[1], *b = c->sc2[2];
-    const float *fu = c->fuel;
+    float *fu = c->fuel;
+    /* The fuel that burns is taken away here, in the cell and step where
+     * it gives its heat and smoke (taken a step later from the advected
+     * fuel, the heat release pulsed every other step: issue 15's rings). */
     for (size_t k = 0; k < c->n; ++k) {
         float burn = T[k] > ign ? minf(fu[k], amount) : 0.0f;
+        fu[k] -= burn;
         T[k] += heat * burn;
         r[k] += sr * burn;
         g[k] += sg * burn;

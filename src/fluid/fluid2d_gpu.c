@@ -12,7 +12,8 @@
  * Passes per step (Jacobi with N iterations): velocity + forces + fuel (1),
  * ceil(N / 2) Jacobi passes of two sweeps each (the divergence is
  * recomputed from the texels they fetch anyway, so it needs no texture and
- * no pass), gradient subtraction (1), scalars + combustion (1). MacCormack
+ * no pass), gradient subtraction (1), scalars + combustion (1), with fire
+ * the burned fuel taken from VP (1). MacCormack
  * adds one prediction per advected field; the fixed-point path doubles the
  * draws that write both halves.
  *
@@ -137,7 +138,6 @@ static void vel_uniforms(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const void *a
     set1(p, "u_eps", pr->vorticity);
     set2(p, "u_grav", pr->gravity.x, pr->gravity.y);
     set2(p, "u_buoy", pr->buoyancy_temperature, pr->buoyancy_density * (1.0f / 3.0f));
-    set2(p, "u_burnprev", f->prev_burn_amount, f->prev_ignition);
     splat_uniforms(f, p, false);
 }
 
@@ -156,6 +156,14 @@ static void scalar_uniforms(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const void
         glUniform3f(l, pr->burn_smoke * pr->smoke_color.x, pr->burn_smoke * pr->smoke_color.y,
                     pr->burn_smoke * pr->smoke_color.z);
     splat_uniforms(f, p, true);
+}
+
+static void burn_uniforms(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const void *arg) {
+    (void)g;
+    const vel_args *a = arg;
+    const dg_fluid2d_params *pr = &f->params;
+    const float burn[4] = {pr->burn_rate * a->dt, pr->ignition_temperature, pr->burn_heat, 0.0f};
+    set4(p, "u_burn", burn);
 }
 
 /* Multigrid --------------------------------------------------------------------------------- */
@@ -382,6 +390,9 @@ static dg_result gpu_step(dg_fluid2d *f, float dt) {
     /* 3. scalars */
     unsigned svar = var | splat_var | (mc ? V_MC | V_HAT_S : 0u);
     if (r == DG_OK) r = advect_pass(g, f, mc, PASS_PREDICT_S, PASS_SCALARS, var, svar, &g->s, scalar_uniforms, &a, true);
+    /* the fuel that burned, taken from VP (z, w: the fixed path's second half) */
+    if (r == DG_OK && p->burn_rate > 0.0f)
+        r = dgi_f2_gpu_run_pass(g, f, PASS_BURN, var, &g->vp, 2, NULL, burn_uniforms, &a, false, true);
     if (r == DG_OK) r = dgi_gl_check(g->ctx, "dg_fluid2d_step");
     dgi_f2_gpu_end_gl(g);
     g->dyn_pending = false;

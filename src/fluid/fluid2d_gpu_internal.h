@@ -25,6 +25,7 @@ enum {
     PASS_MG_SMOOTH,
     PASS_MG_RESTRICT,
     PASS_MG_PROLONG,
+    PASS_BURN,
     PASS_COUNT
 };
 _Static_assert(PASS_COUNT <= DGI_F2_PROFILE_KINDS, "the profile has a slot per pass kind");

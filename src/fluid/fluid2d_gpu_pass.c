@@ -13,7 +13,7 @@
 const char *const dgi_f2_gpu_pass_define[PASS_COUNT] = {
     "DG_PASS_VEL",       "DG_PASS_PREDICT_VEL", "DG_PASS_JACOBI",     "DG_PASS_GRADIENT",
     "DG_PASS_SCALARS",   "DG_PASS_PREDICT_S",   "DG_PASS_COLOR",      "DG_PASS_COPY_OBS",
-    "DG_PASS_MG_SMOOTH", "DG_PASS_MG_RESTRICT", "DG_PASS_MG_PROLONG"};
+    "DG_PASS_MG_SMOOTH", "DG_PASS_MG_RESTRICT", "DG_PASS_MG_PROLONG", "DG_PASS_BURN"};
 
 /* ---- Textures ---------------------------------------------------------------- */
 

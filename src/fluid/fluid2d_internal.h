@@ -63,8 +63,6 @@ struct dg_fluid2d {
     dgi_f2_splats splats;
     /* Combustion of the last step, for the fuel it consumed (see step 1 in
      * the header: the fuel a cell burned is removed in the next step). */
-    float prev_burn_amount;   /* burn_rate * dt of the last step, 0 if none */
-    float prev_ignition;
     /* Static obstacles as given (NULL when none). */
     uint8_t *static_solid;
     float *static_vel;        /* 2 per cell, may be NULL */

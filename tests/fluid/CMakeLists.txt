@@ -20,3 +20,6 @@ dmgl_test(test_boundary_open_2d SOURCES test_boundary_open_2d.c)
 dmgl_test(test_boundary_open_2d_gpu SOURCES test_boundary_open_2d.c PROFILES es2 es3)
 # The blackbody colour against the CIE 1931 Planckian locus (cpu).
 dmgl_test(test_look_blackbody SOURCES test_look_blackbody.c)
+# The 2D flame without a two-step pulse on its axis (issue 15 onion rings).
+dmgl_test(test_look_fire SOURCES test_look_fire.c)
+dmgl_test(test_look_fire_gpu SOURCES test_look_fire.c PROFILES es2 es3)

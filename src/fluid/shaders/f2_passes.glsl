@@ -189,7 +189,7 @@ uniform float u_dt;
 // ---- velocity and fuel ---------------------------------------------
 #if defined(DG_PASS_VEL) || defined(DG_PASS_PREDICT_VEL)
 uniform float u_kv, u_kf, u_cold, u_eps;
-uniform vec2 u_grav, u_buoy, u_burnprev;
+uniform vec2 u_grav, u_buoy;
 #ifdef DG_VORT
 // curl at the corner of texel a from a, its right and its upper neighbour
 float wc(vec4 a, vec4 ar, vec4 au) { return (ar.y - a.y) - (au.x - a.x); }
@@ -278,8 +278,7 @@ void main() {
 // fuel at the centre
   vec2 bf = vec2(c.x - dt * uc, c.y - dt * vc), ff = vec2(c.x + dt * uc, c.y + dt * vc);
   float fa = adv_vp(bf, ff, C.w, 3, 1.0, 1.0);
-  float burned = (u_burnprev.x > 0.0 && s0.w > u_burnprev.y) ? min(C.w, u_burnprev.x) : 0.0;
-  float fn = max(fa - burned, 0.0) * u_kf;
+  float fn = max(fa, 0.0) * u_kf;
 // splats
   vec2 pu = c + vec2(1.0, 0.5), pv = c + vec2(0.5, 1.0), pc = c + 0.5;
   SPLAT_LOOP(k) {
@@ -351,6 +350,20 @@ void main() {
   }
   store(s);
 #endif
+}
+#endif
+// ---- burn: the fuel the scalar pass burned leaves VP -------------------------
+// The scalar pass took min(fuel, amount) where its advected T was above the
+// ignition temperature; T there only grew (burn_heat >= 0), so the new T is
+// above it exactly where the old one was, and the same amount is taken from
+// the same fuel value in the same cell and step (as the CPU combustion).
+#ifdef DG_PASS_BURN
+uniform vec4 u_burn;  // amount (rate * dt), ignition, heat, 0
+void main() {
+  vec2 c = frag_cell();
+  vec4 C = VPt(c);
+  float burn = St(c).w > u_burn.y ? min(C.w, u_burn.x) : 0.0;
+  store(vec4(C.xyz, C.w - burn));
 }
 #endif
 // ---- colours for rendering (same formulas as fluid2d_color.c) -----------------
