@@ -4,9 +4,7 @@
  * map whose +Z face holds the slide (see include/dmgl/effect_projector.h).
  * Fallback without cube maps: a 2D copy with a black border plus a
  * two-texel q step. */
-#include "effects/projector_internal.h"
-
-#if defined(DMGL_HAVE_FIXED)
+#include "effects/projector/projector_internal.h"
 #include "fixed/fixed_backend.h"
 
 #include <math.h>
@@ -478,6 +476,8 @@ const dgi_fixed_feature dgi_fixed_feature_projector = {
     .end = fx_end,
     .units = fx_units,
 };
-#else
-typedef int dgi_projector_fixed_unused; /* ISO C: no empty translation unit */
-#endif
+
+const dgi_projector_ops dgi_projector_fixed_ops = {
+    .sync = dgi_projector_fixed_sync,
+    .release = dgi_projector_fixed_release,
+};

@@ -1,10 +1,9 @@
 /* Projective texture lighting: the projector object and the shader-backend
  * feature (per-pixel q test, frustum test and slide lookup). The ES 1.1
  * implementation is in projector_fixed.c. */
-#include "effects/projector_internal.h"
+#include "effects/projector/projector_internal.h"
 #include "core/util.h"
-#include "shader/shader_backend.h"
-#include "dgi_shaders.h"
+#include "core/backend_ops.h"
 
 #include <math.h>
 #include <string.h>
@@ -89,14 +88,7 @@ static void assign(dg_projector *p, const dg_projector *r) {
     p->throw_distance = r->throw_distance;
 }
 
-static dg_result sync(dg_projector *p, bool force_copy) {
-#if defined(DMGL_HAVE_FIXED)
-    if (dgi_is_fixed(p->ctx)) return dgi_projector_fixed_sync(p, force_copy);
-#endif
-    (void)p;
-    (void)force_copy;
-    return DG_OK;
-}
+static dg_result sync(dg_projector *p, bool force_copy) { return p->ops->sync(p, force_copy); }
 
 dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg_projector **out) {
     DGI_CHECK_ARG(out, "dg_projector_create", "out is NULL");
@@ -113,6 +105,7 @@ dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg
     if (!p) return DGI_FAIL(DG_ERR_OUT_OF_MEMORY, "out of memory");
     assign(p, &tmp);
     p->ctx = ctx;
+    p->ops = dgi_is_fixed(ctx) ? DGI_FIXED_OPS(dgi_projector_fixed_ops) : &dgi_projector_shader_ops;
     p->use_cube = ctx->caps.cube_map && !dgi_projector_force_planar;
     dgi_ensure_current(ctx);
     r = sync(p, true);
@@ -196,9 +189,7 @@ dg_result dg_projector_refresh_slide(dg_projector *p) {
 void dg_projector_destroy(dg_projector *p) {
     if (!p) return;
     dgi_ensure_current(p->ctx);
-#if defined(DMGL_HAVE_FIXED)
-    dgi_projector_fixed_release(p);
-#endif
+    p->ops->release(p);
     dg_texture_destroy(p->owned_slide);
     dgi_context_detach(p->ctx, p);
     dgi_free(p);
@@ -218,7 +209,7 @@ dg_result dg_projector_matrices(const dg_projector *p, dg_mat4 *view, dg_mat4 *p
     return DG_OK;
 }
 
-static dg_mat4 bias_matrix(void) {
+dg_mat4 dgi_projector_bias_matrix(void) {
     dg_mat4 b = dg_mat4_identity();
     b.m[0] = b.m[5] = b.m[10] = 0.5f;
     b.m[12] = b.m[13] = b.m[14] = 0.5f;
@@ -229,7 +220,7 @@ dg_result dg_projector_texture_matrix(const dg_projector *p, dg_mat4 model, dg_m
     DGI_CHECK_ARG(p, "dg_projector_texture_matrix", "projector is NULL");
     DGI_CHECK_ARG(out, "dg_projector_texture_matrix", "out is NULL");
     DGI_CHECK_ARG(dg_mat4_is_finite(&model), "dg_projector_texture_matrix", "model matrix has NaN or Inf");
-    *out = dg_mat4_mul(bias_matrix(), dg_mat4_mul(p->proj, dg_mat4_mul(p->view, model)));
+    *out = dg_mat4_mul(dgi_projector_bias_matrix(), dg_mat4_mul(p->proj, dg_mat4_mul(p->view, model)));
     return DG_OK;
 }
 
@@ -258,56 +249,3 @@ bool dgi_projector_applies(const dgi_draw_state *st) {
     return true;
 }
 
-/* ---- shader backend ---------------------------------------------------- */
-
-static bool proj_enabled(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    return dgi_projector_applies(st);
-}
-
-/* Variant: 1 for add mode, + 2 with attenuation. */
-static unsigned proj_variant(dg_context *ctx, const dgi_draw_state *st) {
-    (void)ctx;
-    const dg_projector *p = st->desc->projector;
-    return (p->desc.mode == DG_PROJECTOR_ADD ? 1u : 0u) + (p->desc.attenuation ? 2u : 0u);
-}
-
-static dg_result proj_check(dg_context *ctx, const dgi_draw_state *st) {
-    const dg_projector *p = st->desc->projector;
-    if (p->ctx != ctx) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_draw: the projector belongs to another context");
-    if (!dgi_context_has(ctx, p->desc.slide)) /* not owned: the application may have destroyed it */
-        return dgi_fail(DG_ERR_STATE, "dg_draw: the projector's slide texture was destroyed (dg_projector_update with a new one)");
-    return DG_OK;
-}
-
-static void proj_bind(dg_context *ctx, dgi_program *prog, const dgi_draw_state *st, int *unit) {
-    (void)ctx;
-    const dg_projector *p = st->desc->projector;
-    dg_mat4 tm = dg_mat4_mul(bias_matrix(), dg_mat4_mul(p->proj, dg_mat4_mul(p->view, st->model)));
-    dgi_set_mat4(prog, "u_proj_tex", &tm);
-    const dg_texture *slide = p->desc.slide;
-    dgi_set_texture(prog, "u_proj_slide", slide, (*unit)++);
-    /* Clamp lookups half a texel inside, as CLAMP_TO_EDGE would, whatever
-     * the slide's own wrap mode. */
-    float hu = 0.5f / (float)slide->width, hv = 0.5f / (float)slide->height;
-    dgi_set_vec4(prog, "u_proj_clamp", dg_v4(hu, hv, 1.0f - hu, 1.0f - hv));
-    dgi_set_vec3(prog, "u_proj_tint", p->tint);
-    dgi_set_vec3(prog, "u_proj_att",
-                 dg_v3(p->desc.constant_attenuation, p->desc.linear_attenuation, p->desc.quadratic_attenuation));
-}
-
-/* The lookup is done unconditionally (derivatives stay defined for
- * mipmapped slides) and selected by the exact frustum test; dividing by
- * max(q, 1e-4) keeps the coordinates finite behind the projector. */
-const dgi_shader_feature dgi_shader_feature_projector = {
-    .name = "projector",
-    .variant_count = 4u /* add + 2 * attenuation */,
-    .vs_decl = DGI_GLSL(dgi_shader_projector_vs_decl_glsl),
-    .vs_main = DGI_GLSL(dgi_shader_projector_vs_main_glsl),
-    .fs_decl = DGI_GLSL(dgi_shader_projector_fs_decl_glsl),
-    .fs_color = DGI_GLSL(dgi_shader_projector_fs_color_glsl),
-    .enabled = proj_enabled,
-    .variant = proj_variant,
-    .check = proj_check,
-    .bind = proj_bind,
-};
