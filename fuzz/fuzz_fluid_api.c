@@ -95,6 +95,17 @@ static double g_half_peak[32];
  * of 1 (half_small_field_differs); velocity bounds add 4 such ulps. */
 static double g_half_pressure_peak;
 
+/* Half storage: an input amount past half of 65504 (a splat's velocity or
+ * a written value) can pass the limit inside a step, where the GPU engine
+ * saturates and the CPU engine does not, and change what the step makes of
+ * the other fields (a splat of 65504 cells/s gave a temperature 16 % off).
+ * Such an input is checked for finite fields only. */
+static bool half_amounts_ok(bool half, const float *v, int n) {
+    for (int k = 0; half && k < n; ++k)
+        if (!(fabsf(v[k]) <= 0.5f * 65504.0f)) return false;
+    return true;
+}
+
 /* Returns false (and stops comparing this input) when the CPU field left a
  * fixed8 range, or on half storage came within half of 65504 (the GPU
  * engine saturates there, and a step's intermediate values, such as the
@@ -293,6 +304,8 @@ static void run_fluid2d(reader *r, int path) {
             s.temperature = rd_float(r);
             s.fuel = rd_float(r);
             check_same_result(name, "splat", dg_fluid2d_splat(cpu, &s), dg_fluid2d_splat(gpu, &s));
+            const float amounts2[] = {s.velocity.x, s.velocity.y, s.dye.x, s.dye.y, s.dye.z, s.temperature, s.fuel};
+            compare = compare && half_amounts_ok(k_f2_paths[path].storage == DG_FLUID2D_STORAGE_HALF, amounts2, 7);
             break;
         }
         case 1: {
@@ -467,6 +480,8 @@ static void run_fluid3d(reader *r, int path) {
             s.temperature = rd_float(r);
             s.fuel = rd_float(r);
             check_same_result(name, "splat", dg_fluid3d_splat(cpu, &s), dg_fluid3d_splat(gpu, &s));
+            const float amounts3[] = {s.velocity.x, s.velocity.y, s.velocity.z, s.density, s.temperature, s.fuel};
+            compare = compare && half_amounts_ok(k_f3_paths[path].format == DG_FLUID3D_FORMAT_HALF, amounts3, 6);
             break;
         }
         case 1: {
