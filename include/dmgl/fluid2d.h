@@ -333,9 +333,14 @@ typedef struct dg_fluid2d_render_desc {
  *  views are opaque. Needs the context the simulation was created with. */
 DG_API dg_result dg_fluid2d_render(dg_fluid2d *fluid, const dg_fluid2d_render_desc *desc);
 
-/** The emission colour (linear RGB, 0..1 each, before fire_intensity) the
- *  renderer uses for a temperature t, t_white mapping to white-hot: a
- *  blackbody-like ramp black -> deep red -> orange -> yellow -> white. */
+/** The fire colour of temperature t as displayed (0..1 each, sRGB-encoded;
+ *  the temperature view shows it): x = t / t_white is a blackbody at
+ *  6500 K * x (t_white is white-hot), emission x * dg_blackbody_rgb(6500 x)
+ *  (a 17-entry ramp made once, interpolated linearly), then the ACES fitted
+ *  tone curve (Narkowicz 2015) and the sRGB encoding. The smoke view scales
+ *  the emission by fire_intensity (the exposure) and by exp(-0.5 *
+ *  density_scale * density) (the half of the smoke in front absorbs) before
+ *  the tone curve, and adds it to the smoke's premultiplied colour. */
 DG_API dg_vec3 dg_fluid2d_fire_color(float t, float t_white);
 
 /** The colour of a blackbody at `kelvin` (Planck's law integrated against

@@ -3,6 +3,8 @@
  * computed from the stored ones the same way for both engines. */
 #include "fluid/fluid2d_internal.h"
 
+#include "fluid/blackbody.h"
+
 #include "core/context_internal.h"
 
 #include <float.h>
@@ -47,28 +49,52 @@ int dg_fluid2d_field_components(dg_fluid2d_field field) {
     return 0;
 }
 
-dg_vec3 dgi_f2_fire_color(float t, float t_white) {
-    /* Piecewise-linear ramp through the colours of a cooling blackbody
-     * (Planck's law seen through an sRGB display, normalised): black,
-     * deep red, orange, yellow, white. x = t / t_white. */
-    static const float stops[6][4] = {
-        {0.00f, 0.00f, 0.00f, 0.00f}, {0.15f, 0.50f, 0.02f, 0.00f}, {0.35f, 0.95f, 0.25f, 0.02f},
-        {0.60f, 1.00f, 0.60f, 0.10f}, {0.85f, 1.00f, 0.90f, 0.50f}, {1.00f, 1.00f, 1.00f, 1.00f}};
+/* The fire ramp: entry k holds x * dg_blackbody_rgb(DGI_F2_WHITE_KELVIN * x)
+ * at x = k / (DGI_F2_FIRE_RAMP - 1) (x = t / t_white, so t_white is white-hot),
+ * made once; the CPU colourizer and the GPU colour pass interpolate the same
+ * entries. */
+const float (*dgi_f2_fire_ramp(void))[3] {
+    static float ramp[DGI_F2_FIRE_RAMP][3];
+    static bool made;
+    if (!made) {
+        for (int k = 1; k < DGI_F2_FIRE_RAMP; ++k) {
+            float x = (float)k / (float)(DGI_F2_FIRE_RAMP - 1), rgb[3];
+            dgi_blackbody_rgb((double)(DGI_F2_WHITE_KELVIN * x), rgb);
+            for (int c = 0; c < 3; ++c) ramp[k][c] = x * rgb[c];
+        }
+        made = true;
+    }
+    return (const float(*)[3])ramp;
+}
+
+dg_vec3 dgi_f2_fire_emission(float t, float t_white) {
     dg_vec3 c = {0.0f, 0.0f, 0.0f};
     if (!(t_white > 0.0f) || !(t > 0.0f)) return c;
+    const float(*ramp)[3] = dgi_f2_fire_ramp();
     float x = t / t_white;
-    if (x >= 1.0f) return dg_v3(1.0f, 1.0f, 1.0f);
-    for (int k = 1; k < 6; ++k) {
-        if (x <= stops[k][0]) {
-            float a = (x - stops[k - 1][0]) / (stops[k][0] - stops[k - 1][0]);
-            c.x = stops[k - 1][1] + a * (stops[k][1] - stops[k - 1][1]);
-            c.y = stops[k - 1][2] + a * (stops[k][2] - stops[k - 1][2]);
-            c.z = stops[k - 1][3] + a * (stops[k][3] - stops[k - 1][3]);
-            return c;
-        }
-    }
-    return dg_v3(1.0f, 1.0f, 1.0f);
+    if (x >= 1.0f) /* hotter than white: brighter, the same colour */
+        return dg_v3(ramp[DGI_F2_FIRE_RAMP - 1][0] * x, ramp[DGI_F2_FIRE_RAMP - 1][1] * x,
+                     ramp[DGI_F2_FIRE_RAMP - 1][2] * x);
+    float fk = x * (float)(DGI_F2_FIRE_RAMP - 1);
+    int k = (int)fk;
+    float a = fk - (float)k;
+    c.x = ramp[k][0] + a * (ramp[k + 1][0] - ramp[k][0]);
+    c.y = ramp[k][1] + a * (ramp[k + 1][1] - ramp[k][1]);
+    c.z = ramp[k][2] + a * (ramp[k + 1][2] - ramp[k][2]);
+    return c;
 }
+
+/* ACES filmic curve, the fit of Narkowicz (2015), then the sRGB encoding. */
+static float aces_srgb(float v) {
+    v = v > 0.0f ? v : 0.0f;
+    float a = (v * (2.51f * v + 0.03f)) / (v * (2.43f * v + 0.59f) + 0.14f);
+    a = a < 0.0f ? 0.0f : (a > 1.0f ? 1.0f : a);
+    return a <= 0.0031308f ? 12.92f * a : 1.055f * powf(a, 1.0f / 2.4f) - 0.055f;
+}
+
+dg_vec3 dgi_f2_fire_display(dg_vec3 e) { return dg_v3(aces_srgb(e.x), aces_srgb(e.y), aces_srgb(e.z)); }
+
+dg_vec3 dgi_f2_fire_color(float t, float t_white) { return dgi_f2_fire_display(dgi_f2_fire_emission(t, t_white)); }
 
 dg_vec3 dg_fluid2d_fire_color(float t, float t_white) {
     if (!dgi_finite(t)) t = 0.0f;

@@ -34,10 +34,14 @@ void dgi_f2_colorize(const dgi_f2_color_in *in, const dg_fluid2d_render_desc *d,
                 g = sat(in->sc[1][k]) * inv * s;
                 b = sat(in->sc[2][k]) * inv * s;
                 if (in->fire) {
-                    dg_vec3 e = dgi_f2_fire_color(in->sc[3][k], d->fire_temperature);
-                    r += d->fire_intensity * e.x;
-                    g += d->fire_intensity * e.y;
-                    b += d->fire_intensity * e.z;
+                    /* emission from the middle of the smoke: the half in
+                     * front absorbs, then exposure and the tone curve */
+                    dg_vec3 e = dgi_f2_fire_emission(in->sc[3][k], d->fire_temperature);
+                    float tr = d->fire_intensity * expf(-0.5f * d->density_scale * m);
+                    e = dgi_f2_fire_display(dg_v3(tr * e.x, tr * e.y, tr * e.z));
+                    r += e.x;
+                    g += e.y;
+                    b += e.z;
                 }
                 break;
             }

@@ -525,6 +525,8 @@ static void color_uniforms(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const dg_fl
     set4(p, "u_rp", rp);
     set2(p, "u_rs", d->velocity_scale, d->pressure_scale);
     set1(p, "u_fire", f->params.burn_rate > 0.0f ? 1.0f : 0.0f);
+    GLint l = dgi_uniform(p, "u_ramp");
+    if (l >= 0) glUniform3fv(l, DGI_F2_FIRE_RAMP, &dgi_f2_fire_ramp()[0][0]);
 }
 
 dg_result dgi_f2_gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, const int vp[4]) {

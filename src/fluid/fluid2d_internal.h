@@ -97,6 +97,15 @@ static inline int dgi_f2_kind(const uint8_t *solid, int w, int h, unsigned open,
 }
 
 /* The blackbody-like emission ramp shared by both engines' renderers. */
+/* Fire colour: x = t / t_white maps to DGI_F2_WHITE_KELVIN * x kelvin;
+ * emission = x * dg_blackbody_rgb(kelvin) (linear, from a ramp of
+ * DGI_F2_FIRE_RAMP entries made once); display = ACES fit (Narkowicz 2015)
+ * then sRGB encoding; fire_color = display(emission). */
+#define DGI_F2_FIRE_RAMP 17
+#define DGI_F2_WHITE_KELVIN 6500.0f
+const float (*dgi_f2_fire_ramp(void))[3];
+dg_vec3 dgi_f2_fire_emission(float t, float t_white);
+dg_vec3 dgi_f2_fire_display(dg_vec3 e);
 dg_vec3 dgi_f2_fire_color(float t, float t_white);
 
 /* Number of multigrid levels for a w x h grid and the size of level l. */

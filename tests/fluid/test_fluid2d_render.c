@@ -43,6 +43,26 @@ static void render_centre(dg_context *ctx, dg_fluid2d *f, const dg_fluid2d_rende
     dg_image_free(&img);
 }
 
+/* The fire colour worked out here: x = t / t_white is 6500 K * x, the
+ * ramp's entries x_k * dg_blackbody_rgb(6500 K * x_k) at x_k = k / 16 are
+ * interpolated linearly, scaled by the exposure, then the ACES fit
+ * (Narkowicz 2015) and the sRGB encoding. */
+static float aces_srgb(float v) {
+    float a = (v * (2.51f * v + 0.03f)) / (v * (2.43f * v + 0.59f) + 0.14f);
+    a = fminf(fmaxf(a, 0.0f), 1.0f);
+    return a <= 0.0031308f ? 12.92f * a : 1.055f * powf(a, 1.0f / 2.4f) - 0.055f;
+}
+
+static dg_vec3 fire_expected(float x, float exposure) {
+    int k = (int)(x * 16.0f);
+    float a = x * 16.0f - (float)k, x0 = (float)k / 16.0f, x1 = (float)(k + 1) / 16.0f;
+    dg_vec3 c0 = dg_blackbody_rgb(6500.0f * x0), c1 = dg_blackbody_rgb(6500.0f * x1), e;
+    e.x = aces_srgb(exposure * (x0 * c0.x + a * (x1 * c1.x - x0 * c0.x)));
+    e.y = aces_srgb(exposure * (x0 * c0.y + a * (x1 * c1.y - x0 * c0.y)));
+    e.z = aces_srgb(exposure * (x0 * c0.z + a * (x1 * c1.z - x0 * c0.z)));
+    return e;
+}
+
 static void test_analytic(dg_context *ctx, dg_fluid2d_engine engine, const char *tag) {
     dg_fluid2d_params p;
     memset(&p, 0, sizeof p);
@@ -61,22 +81,29 @@ static void test_analytic(dg_context *ctx, dg_fluid2d_engine engine, const char 
     snprintf(name, sizeof name, "fluid2d_smoke_%s", tag);
     render_centre(ctx, f, &d, bg, px, name);
     /* Expected: m = max dye = 0.3, a = 1 - exp(-3 m), premultiplied colour
-     * a * dye / m plus the emission of T = 1.2 on the ramp with white at
-     * 4 (x = 0.3: between deep red (0.15) and orange (0.35)), over bg. */
+     * a * dye / m plus the emission of T = 1.2 with white at 4 (x = 0.3,
+     * 1950 K), seen through the half of the smoke in front (exp(-1.5 m)),
+     * tone-mapped, over bg. */
     float m = 0.3f, a = 1.0f - expf(-3.0f * m);
-    dg_vec3 e = dg_fluid2d_fire_color(temp, 4.0f);
+    dg_vec3 e = dg_fluid2d_fire_color(temp, 4.0f), es = fire_expected(0.3f, expf(-1.5f * m));
     float want[3];
     for (int k = 0; k < 3; ++k) {
-        float src = fminf(a * dye[k] / m + (&e.x)[k], 1.0f);
+        float src = fminf(a * dye[k] / m + (&es.x)[k], 1.0f);
         want[k] = fminf(src + bg[k] * (1.0f - a), 1.0f); /* the framebuffer saturates */
     }
     /* 8-bit colour texture, 8-bit framebuffer: 3/255 */
     for (int k = 0; k < 3; ++k) DGT_CHECK_NEAR(px[k], want[k], 3.0 / 255.0);
-    /* Check the ramp itself at a known stop: x = 0.35 is (0.95, 0.25, 0.02). */
-    dg_vec3 c35 = dg_fluid2d_fire_color(1.4f, 4.0f);
-    DGT_CHECK_NEAR(c35.x, 0.95f, 1e-5f);
-    DGT_CHECK_NEAR(c35.y, 0.25f, 1e-5f);
-    DGT_CHECK_NEAR(c35.z, 0.02f, 1e-5f);
+    /* The ramp itself (exposure 1): at x = 0.3 between two entries, at an
+     * entry (x = 0.5, 3250 K), and white-hot (6500 K; float rounding 1e-5) */
+    const float xs[3] = {0.3f, 0.5f, 0.999f};
+    for (int n = 0; n < 3; ++n) {
+        dg_vec3 c = dg_fluid2d_fire_color(4.0f * xs[n], 4.0f), w = fire_expected(xs[n], 1.0f);
+        DGT_CHECK_NEAR(c.x, w.x, 1e-5f);
+        DGT_CHECK_NEAR(c.y, w.y, 1e-5f);
+        DGT_CHECK_NEAR(c.z, w.z, 1e-5f);
+    }
+    dg_vec3 c05 = dg_fluid2d_fire_color(2.0f, 4.0f); /* 3250 K is orange: red > green > blue */
+    DGT_CHECK(c05.x > c05.y && c05.y > c05.z);
 
     /* Velocity view: uniform (6, -3) cells/s with scale 12 -> (0.75, 0.375, 0.5). */
     float vel[2] = {6.0f, -3.0f};

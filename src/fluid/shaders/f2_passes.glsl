@@ -372,17 +372,27 @@ uniform int u_view;
 uniform vec4 u_rp;  // density_scale, fire_intensity, fire_temperature, shade
 uniform vec2 u_rs;  // velocity_scale, pressure_scale
 uniform float u_fire;
-vec3 seg(float x, float x0, float x1, vec3 c0, vec3 c1) { return c0 + (x - x0) / (x1 - x0) * (c1 - c0); }
-vec3 fire_color(float t, float tw) {
+// the fire ramp (dgi_f2_fire_ramp): x * blackbody(6500 K * x) at x = k / 16
+uniform vec3 u_ramp[17];
+vec3 fire_emission(float t, float tw) {
   if (!(t > 0.0)) return vec3(0.0);
   float x = t / tw;
-  if (x >= 1.0) return vec3(1.0);
-  if (x <= 0.15) return seg(x, 0.0, 0.15, vec3(0.0), vec3(0.50, 0.02, 0.00));
-  if (x <= 0.35) return seg(x, 0.15, 0.35, vec3(0.50, 0.02, 0.00), vec3(0.95, 0.25, 0.02));
-  if (x <= 0.60) return seg(x, 0.35, 0.60, vec3(0.95, 0.25, 0.02), vec3(1.00, 0.60, 0.10));
-  if (x <= 0.85) return seg(x, 0.60, 0.85, vec3(1.00, 0.60, 0.10), vec3(1.00, 0.90, 0.50));
-  return seg(x, 0.85, 1.0, vec3(1.00, 0.90, 0.50), vec3(1.0));
+  if (x >= 1.0) return u_ramp[16] * x;
+  float fk = x * 16.0, k0 = floor(fk), a = fk - k0;
+  vec3 e = vec3(0.0);
+  // GLSL ES 1.00 indexes uniform arrays with loop indices only
+  for (int k = 0; k < 16; ++k)
+    if (float(k) == k0) e = u_ramp[k] + a * (u_ramp[k + 1] - u_ramp[k]);
+  return e;
 }
+// ACES fit (Narkowicz 2015), then the sRGB encoding (as fluid2d.c)
+vec3 fire_display(vec3 v) {
+  v = max(v, 0.0);
+  vec3 a = clamp((v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14), 0.0, 1.0);
+  vec3 lo = 12.92 * a, hi = 1.055 * pow(a, vec3(1.0 / 2.4)) - 0.055;
+  return vec3(a.x <= 0.0031308 ? lo.x : hi.x, a.y <= 0.0031308 ? lo.y : hi.y, a.z <= 0.0031308 ? lo.z : hi.z);
+}
+vec3 fire_color(float t, float tw) { return fire_display(fire_emission(t, tw)); }
 float dmax(vec4 s) { return max(max(max(s.x, s.y), s.z), 0.0); }
 void main() {
   vec2 c = floor(gl_FragCoord.xy);
@@ -398,7 +408,8 @@ void main() {
       sh = clamp(1.0 - 0.5 * u_rp.x * (above - below), 0.35, 1.0);
     }
     o.rgb = vec3(sat(s.x), sat(s.y), sat(s.z)) * inv * sh;
-    if (u_fire > 0.5) o.rgb += u_rp.y * fire_color(s.w, u_rp.z);
+    // emission from the middle of the smoke: the half in front absorbs
+    if (u_fire > 0.5) o.rgb += fire_display(u_rp.y * exp(-0.5 * u_rp.x * m) * fire_emission(s.w, u_rp.z));
     o.a = a;
   } else if (u_view == 1) {
     o.rgb = vec3(0.5 + 0.5 * u_at_centre(c) / u_rs.x, 0.5 + 0.5 * v_at_centre(c) / u_rs.x, 0.5);
