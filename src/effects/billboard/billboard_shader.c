@@ -237,6 +237,72 @@ static void set_vec2(dgi_program *p, const char *name, float x, float y) {
     if (l >= 0) glUniform2f(l, x, y);
 }
 
+/* Point sprites: one vertex per billboard. */
+static void draw_points(dg_billboard_batch *b, const dg_billboard_draw_desc *d, int margin, GLenum itype) {
+    dg_context *ctx = b->ctx;
+    const int *vp = ctx->viewport;
+    int n = b->count;
+    /* Guard band: a viewport larger by the largest point radius on each
+     * side (clip xy scaled to match) keeps points whose centre lies just
+     * off screen, which GL would drop whole; the scissor keeps the
+     * framebuffer's bounds. */
+    glViewport(vp[0] - margin, vp[1] - margin, vp[2] + 2 * margin, vp[3] + 2 * margin);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(vp[0], vp[1], vp[2], vp[3]);
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    if (b->path == BB_INSTANCED) {
+        bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), false);
+        dgi_draw_arrays(ctx, GL_POINTS, 0, n);
+    } else {
+        /* the first of each billboard's four vertices */
+        bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)(4 * sizeof(bb_vert_expanded)),
+                            false);
+        if (d->sort) {
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->point_ibo);
+            dgi_draw_elements(ctx, GL_POINTS, n, itype, 0);
+        } else {
+            dgi_draw_arrays(ctx, GL_POINTS, 0, n);
+        }
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glViewport(vp[0], vp[1], vp[2], vp[3]);
+    b->stats.draw_calls = dgi_draw_calls(ctx, GL_POINTS, n);
+}
+
+/* ES 3 quads: a 4-vertex corner strip per instance. */
+static void draw_instanced(dg_billboard_batch *b) {
+    dg_context *ctx = b->ctx;
+    int n = b->count;
+    glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
+    glEnableVertexAttribArray(DGI_ATTR_UV);
+    glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, 4, NULL);
+    /* split like dgi_draw_arrays (two triangles per instance): ES 3.0
+     * has no base instance, so each part points the attributes further */
+    int chunk = dgi_draw_part_items(ctx, n, 2);
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    int calls = 0;
+    for (int first = 0; first < n; first += chunk, ++calls) {
+        if (first) glFlush();
+        bind_rec_attributes((const void *)((size_t)first * sizeof(bb_rec)), (GLsizei)sizeof(bb_rec), true);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n - first < chunk ? n - first : chunk);
+    }
+    b->stats.draw_calls = calls;
+}
+
+/* ES 2 quads: four expanded vertices per billboard, indexed. */
+static void draw_expanded(dg_billboard_batch *b, const dg_billboard_draw_desc *d, GLenum itype) {
+    dg_context *ctx = b->ctx;
+    int n = b->count;
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)sizeof(bb_vert_expanded), false);
+    glEnableVertexAttribArray(DGI_ATTR_UV);
+    glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, (GLsizei)sizeof(bb_vert_expanded),
+                          (const void *)offsetof(bb_vert_expanded, corner));
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d->sort ? b->sorted_ibo : b->ibo);
+    dgi_draw_elements(ctx, GL_TRIANGLES, n * 6, itype, 0);
+    b->stats.draw_calls = dgi_draw_calls(ctx, GL_TRIANGLES, n * 6);
+}
+
 static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc *d, const bb_camera *cam, bool fog) {
     dg_context *ctx = b->ctx;
     dgi_draw_state st;
@@ -290,59 +356,10 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
         dgi_set_vec3(prog, "u_fog_color", dgi_billboard_fog_color(d->blend, ctx->render.fog.color));
     }
     dgi_billboard_apply_depth_blend(d);
-    int n = b->count;
     GLenum itype = b->index32 ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT;
-    if (points) {
-        /* Guard band: a viewport larger by the largest point radius on each
-         * side (clip xy scaled to match) keeps points whose centre lies just
-         * off screen, which GL would drop whole; the scissor keeps the
-         * framebuffer's bounds. */
-        glViewport(vp[0] - margin, vp[1] - margin, vp[2] + 2 * margin, vp[3] + 2 * margin);
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(vp[0], vp[1], vp[2], vp[3]);
-        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
-        if (b->path == BB_INSTANCED) {
-            bind_rec_attributes(NULL, (GLsizei)sizeof(bb_rec), false);
-            dgi_draw_arrays(ctx, GL_POINTS, 0, n);
-        } else {
-            /* the first of each billboard's four vertices */
-            bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)(4 * sizeof(bb_vert_expanded)),
-                                false);
-            if (d->sort) {
-                glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->point_ibo);
-                dgi_draw_elements(ctx, GL_POINTS, n, itype, 0);
-            } else {
-                dgi_draw_arrays(ctx, GL_POINTS, 0, n);
-            }
-        }
-        glDisable(GL_SCISSOR_TEST);
-        glViewport(vp[0], vp[1], vp[2], vp[3]);
-        b->stats.draw_calls = dgi_draw_calls(ctx, GL_POINTS, n);
-    } else if (b->path == BB_INSTANCED) {
-        glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
-        glEnableVertexAttribArray(DGI_ATTR_UV);
-        glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, 4, NULL);
-        /* split like dgi_draw_arrays (two triangles per instance): ES 3.0
-         * has no base instance, so each part points the attributes further */
-        int chunk = dgi_draw_part_items(ctx, n, 2);
-        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
-        int calls = 0;
-        for (int first = 0; first < n; first += chunk, ++calls) {
-            if (first) glFlush();
-            bind_rec_attributes((const void *)((size_t)first * sizeof(bb_rec)), (GLsizei)sizeof(bb_rec), true);
-            glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n - first < chunk ? n - first : chunk);
-        }
-        b->stats.draw_calls = calls;
-    } else {
-        glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
-        bind_rec_attributes((const void *)offsetof(bb_vert_expanded, rec), (GLsizei)sizeof(bb_vert_expanded), false);
-        glEnableVertexAttribArray(DGI_ATTR_UV);
-        glVertexAttribPointer(DGI_ATTR_UV, 2, GL_UNSIGNED_BYTE, GL_FALSE, (GLsizei)sizeof(bb_vert_expanded),
-                              (const void *)offsetof(bb_vert_expanded, corner));
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d->sort ? b->sorted_ibo : b->ibo);
-        dgi_draw_elements(ctx, GL_TRIANGLES, n * 6, itype, 0);
-        b->stats.draw_calls = dgi_draw_calls(ctx, GL_TRIANGLES, n * 6);
-    }
+    if (points) draw_points(b, d, margin, itype);
+    else if (b->path == BB_INSTANCED) draw_instanced(b);
+    else draw_expanded(b, d, itype);
     unbind_attributes(b->path == BB_INSTANCED && !points);
     for (int u = unit - 1; u >= 0; --u) {
         glActiveTexture(GL_TEXTURE0 + (GLenum)u);
