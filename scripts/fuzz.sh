@@ -3,7 +3,11 @@
 # SECONDS (default 60), printing the executions per target.
 #   scripts/fuzz.sh [SECONDS]
 # Environment: FUZZ_TARGETS="image obj assimp fluid_api" (default: all
-# built), DMGL_FUZZ_BUILD (default build-fuzz), FUZZ_OUT (default out/fuzz).
+# built), DMGL_FUZZ_BUILD (default build-fuzz), FUZZ_OUT (default out/fuzz),
+# FUZZ_SEED (libFuzzer's -seed: a fixed one makes a run repeatable),
+# FUZZ_REPLAY="fluid_api" (targets that only replay their seeds and kept
+# findings once, -runs=0, instead of exploring: CI does this for the API
+# fuzzer, whose open findings are listed in docs/guide/fuzzing.md).
 # New inputs the fuzzers find go to $FUZZ_OUT/corpus/<target> (the seeds in
 # fuzz/corpus/ stay as they are); a finding is saved as
 # $FUZZ_OUT/<target>-crash-... and makes the script exit 1 after every
@@ -34,6 +38,8 @@ for t in $targets; do
   mkdir -p "$out/corpus/$t"
   args=(-max_total_time="$seconds" -print_final_stats=1 -timeout=60 -rss_limit_mb=4096
         -artifact_prefix="$out/$t-")
+  [ -n "${FUZZ_SEED:-}" ] && args+=(-seed="$FUZZ_SEED")
+  case " ${FUZZ_REPLAY:-} " in *" $t "*) args+=(-runs=0) ;; esac
   case "$t" in
     # Mesa keeps allocations past each input (shader caches, llvmpipe's
     # JIT), which libFuzzer's per-input leak check would report
