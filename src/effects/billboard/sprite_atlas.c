@@ -23,6 +23,8 @@ static int pot_at_least(int n) {
     return p;
 }
 
+/* 88 lines: the argument checks, the layout and the upload read best as
+ * one sequence. */
 dg_result dg_sprite_atlas_create(dg_context *ctx, const dg_sprite_atlas_desc *desc, dg_sprite_atlas **out) {
     static const char *fn = "dg_sprite_atlas_create";
     DGI_CHECK_ARG(out, fn, "out is NULL");

@@ -214,6 +214,8 @@ static dg_result check_faces(const dg_image *faces) {
     return DG_OK;
 }
 
+/* The cube map of a CUBE envmap (85 lines: the shared checks, then one
+ * short branch per source: texture, faces, lat-long image, dynamic). */
 static dg_result create_cube(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *env) {
     const dg_caps *caps = &ctx->caps;
     bool cube_ok = caps->cube_map && (!dgi_is_fixed(ctx) || caps->cube_map_texgen);

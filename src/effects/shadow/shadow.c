@@ -159,7 +159,9 @@ static void rect_intersect(float a[4], const float b[4]) {
     a[0] = fmaxf(a[0], b[0]), a[1] = fmaxf(a[1], b[1]), a[2] = fminf(a[2], b[2]), a[3] = fminf(a[3], b[3]);
 }
 
-/* Decide which receivers get work and their scissor rectangles. */
+/* Decide which receivers get work and their scissor rectangles (82 lines:
+ * per receiver its bounds, the union of its casters' flattened boxes, then
+ * its scissor, which share the receiver's bounds and screen rectangle). */
 static void cull_receivers(dg_context *ctx, const dg_planar_shadow_desc *d, receiver_plan *plans) {
     const dg_mat4 view_proj = dg_mat4_mul(ctx->render.proj, ctx->render.view);
     const int *vp = ctx->viewport;
