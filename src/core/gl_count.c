@@ -173,6 +173,14 @@ int dgi_glc_track_glBindVertexArray(GLuint array) {
 }
 int dgi_glc_track_glEnable(GLenum cap) { return shadow_set(counts(), key3(FAM_CAP, 0, cap), 1); }
 int dgi_glc_track_glDisable(GLenum cap) { return shadow_set(counts(), key3(FAM_CAP, 0, cap), 0); }
+/* ES 1.1's client-array names (GLES/gl.h), for a build without the fixed
+ * backend, where only the ES 2/3 headers are included. */
+#ifndef GL_VERTEX_ARRAY
+#define GL_VERTEX_ARRAY 0x8074
+#define GL_NORMAL_ARRAY 0x8075
+#define GL_COLOR_ARRAY 0x8076
+#define GL_TEXTURE_COORD_ARRAY 0x8078
+#endif
 static int client_cap(GLenum array, uint64_t on) {
     thread_counts *t = counts();
     return t ? shadow_set(t, key3(FAM_CLIENT_CAP, array == GL_TEXTURE_COORD_ARRAY ? t->client_unit : 0, array), on) : 0;
