@@ -18,4 +18,12 @@ if [ "${1:-}" = "--sanitize" ]; then
 fi
 cmake -S . -B "$dir" -G Ninja "${opts[@]}" >/dev/null
 cmake --build "$dir" -j"$(nproc)"
-ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" "$@"
+ctest_args=()
+if [ "$dir" = build-asan ]; then
+  # LeakSanitizer's exit-time scan stops the world with ptrace; now and then
+  # its tracer faults while llvmpipe's threads wind down ("Tracer caught
+  # signal 11 ... LeakSanitizer has encountered a fatal error") and the
+  # test fails without any finding. A test that fails twice is reported.
+  ctest_args+=(--repeat until-pass:2)
+fi
+ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" "${ctest_args[@]}" "$@"
