@@ -121,3 +121,29 @@ double dgs_median(double *s, int n) {
     qsort(s, (size_t)n, sizeof *s, cmp_double);
     return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
 }
+
+dg_result dgs_brick_images(dg_image *height, dg_image *colour) {
+    const int n = 128;
+    dg_result r = dg_image_alloc(n, n, 1, height);
+    if (r == DG_OK) r = dg_image_alloc(n, n, 3, colour);
+    if (r != DG_OK) return r;
+    dg_image noise;
+    r = dg_image_noise(n, n, 3, 11u, &noise);
+    if (r != DG_OK) return r;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            int row = y / 16, shift = (row & 1) ? 16 : 0;
+            bool mortar = (y % 16) < 2 || ((x + shift) % 32) < 2;
+            uint8_t nz = noise.pixels[y * n + x];
+            height->pixels[y * n + x] = mortar ? 20 : (uint8_t)(170 + nz / 6);
+            uint8_t *c = dg_image_at(colour, x, y);
+            if (mortar) c[0] = c[1] = c[2] = 150;
+            else {
+                c[0] = (uint8_t)(150 + nz / 5);
+                c[1] = (uint8_t)(70 + nz / 8);
+                c[2] = (uint8_t)(50 + nz / 10);
+            }
+        }
+    dg_image_free(&noise);
+    return DG_OK;
+}

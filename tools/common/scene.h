@@ -86,6 +86,9 @@ unsigned dgs_profile_bit(dg_profile profile);
 /* Suzanne (models/suzanne.obj in p->asset_dir, or in dg_asset_dir() when
  * that is NULL), centred, unit radius; an error when the model is missing. */
 dg_result dgs_load_suzanne(dg_context *ctx, const dgs_params *p, dg_mesh **out);
+/* A 128x128 brick wall: heights (1 channel, mortar low) and colours (3
+ * channels), for the bump-mapped rooms of the showcases. */
+dg_result dgs_brick_images(dg_image *height, dg_image *colour);
 /* mkdir -p; 0 on success. */
 int dgs_mkdirs(const char *path);
 /* Median of n samples (sorts them in place); 0 for n <= 0. */

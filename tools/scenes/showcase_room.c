@@ -73,32 +73,6 @@ static void read_parts(const dgs_params *p, bool on[DGS_SHOWCASE_PART_COUNT]) {
 
 /* ---- content --------------------------------------------------------------- */
 
-static dg_result make_brick_images(dg_image *height, dg_image *colour) {
-    const int n = 128;
-    dg_result r = dg_image_alloc(n, n, 1, height);
-    if (r == DG_OK) r = dg_image_alloc(n, n, 3, colour);
-    if (r != DG_OK) return r;
-    dg_image noise;
-    r = dg_image_noise(n, n, 3, 11u, &noise);
-    if (r != DG_OK) return r;
-    for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) {
-            int row = y / 16, shift = (row & 1) ? 16 : 0;
-            bool mortar = (y % 16) < 2 || ((x + shift) % 32) < 2;
-            uint8_t nz = noise.pixels[y * n + x];
-            height->pixels[y * n + x] = mortar ? 20 : (uint8_t)(170 + nz / 6);
-            uint8_t *c = dg_image_at(colour, x, y);
-            if (mortar) c[0] = c[1] = c[2] = 150;
-            else {
-                c[0] = (uint8_t)(150 + nz / 5);
-                c[1] = (uint8_t)(70 + nz / 8);
-                c[2] = (uint8_t)(50 + nz / 10);
-            }
-        }
-    dg_image_free(&noise);
-    return DG_OK;
-}
-
 /* The slide: a colour wheel in rings inside a white frame, an arrow up. */
 static dg_result make_slide(dg_context *ctx, dg_texture **out) {
     const int n = 256;
@@ -192,7 +166,7 @@ static dg_result room_init(dg_context *ctx, void *state, const dgs_params *p) {
     dg_image height, colour;
     memset(&height, 0, sizeof height);
     memset(&colour, 0, sizeof colour);
-    if (r == DG_OK) r = make_brick_images(&height, &colour);
+    if (r == DG_OK) r = dgs_brick_images(&height, &colour);
     if (r == DG_OK) r = dg_texture_from_image(ctx, &colour, &(dg_texture_desc){.mipmaps = true}, &s->brick_tex);
     if (r == DG_OK) {
         dg_bumpmap_desc bd = {.height_map = &height, .gen = {.strength = 3.0f}};
