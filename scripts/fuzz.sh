@@ -28,6 +28,9 @@ if [ -z "$targets" ]; then
     [ -x "$dir/fuzz/fuzz_$t" ] && targets="$targets $t"
   done
 fi
+# The same LeakSanitizer tracer fault as in scripts/test.sh (clang 14's
+# runtime has the misdetected glibc 2.19 TLS header too).
+export ASAN_OPTIONS="intercept_tls_get_addr=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$(pwd)/fuzz/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
 export DMGL_LOG=off

@@ -12,18 +12,16 @@ if [ "${1:-}" = "--sanitize" ]; then
   shift
   dir=build-asan
   opts=(-DCMAKE_BUILD_TYPE=Debug -DDMGL_SANITIZE=ON)
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:${ASAN_OPTIONS:-}"
+  # intercept_tls_get_addr=0: GCC 12's runtime takes a dynamic TLS block
+  # whose address is 16 past a page boundary for a glibc 2.19 header, reads
+  # a bogus range from it and LeakSanitizer's tracer faults at exit
+  # ("Tracer caught signal 11", google/sanitizers#1322); llvmpipe's dlopened
+  # driver lands there on every run of test_fog.es1. Static TLS and every
+  # stack and heap are still scanned.
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:intercept_tls_get_addr=0:${ASAN_OPTIONS:-}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
   export LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
 fi
 cmake -S . -B "$dir" -G Ninja "${opts[@]}" >/dev/null
 cmake --build "$dir" -j"$(nproc)"
-ctest_args=()
-if [ "$dir" = build-asan ]; then
-  # LeakSanitizer's exit-time scan stops the world with ptrace; now and then
-  # its tracer faults while llvmpipe's threads wind down ("Tracer caught
-  # signal 11 ... LeakSanitizer has encountered a fatal error") and the
-  # test fails without any finding. A test that fails twice is reported.
-  ctest_args+=(--repeat until-pass:2)
-fi
-ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" "${ctest_args[@]}" "$@"
+ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" "$@"
