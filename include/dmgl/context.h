@@ -120,6 +120,34 @@ DG_API void dg_context_destroy(dg_context *ctx);
 /** Make the context current on this thread. */
 DG_API dg_result dg_context_make_current(dg_context *ctx);
 
+/** Context loss and restore (docs/guide/errors.md, "Context loss").
+ *  Tell DMGL its GL context is gone, when the platform says so before DMGL
+ *  can see it (the browser's webglcontextlost, Android's onPause taking the
+ *  EGL context): from then on calls return DG_ERR_CONTEXT_LOST and send no
+ *  GL until dg_context_restore. NULL or a lost context is ignored. */
+DG_API void dg_context_notify_lost(dg_context *ctx);
+/** Is the context lost? Checks now (makes it current), so a loss DMGL has
+ *  not met yet is found here. False for NULL. */
+DG_API bool dg_context_is_lost(const dg_context *ctx);
+/** After DG_ERR_CONTEXT_LOST: give the context a GL context again and
+ *  recreate every GPU object made on it, in place (the application's
+ *  pointers stay valid), from what DMGL keeps on the CPU. An adopted
+ *  context (dg_context_create_from_current) takes the GL context current
+ *  on this thread, which the application made (same ES version and
+ *  profile); a context DMGL made gets a new one of the same kind (headless
+ *  only: a window context returns DG_ERR_UNSUPPORTED). Meshes, textures
+ *  made from pixels or images (unless made with no_restore_copy),
+ *  programs, effect objects and volume renderers come back as they were;
+ *  render targets and textures drawn into come back cleared; GPU fluid
+ *  fields come back from their last dg_fluid2d_snapshot /
+ *  dg_fluid3d_snapshot, or zero without one. Returns DG_OK when the
+ *  context was not lost (nothing to do). When objects could not be brought
+ *  back whole (a no_restore_copy texture, cleared to zero), the context is
+ *  still restored and usable, and the call returns DG_ERR_STATE naming the
+ *  first such object. Other errors (no GL context current, a different ES
+ *  version) leave it lost; call again once that is put right. */
+DG_API dg_result dg_context_restore(dg_context *ctx);
+
 DG_API const dg_caps *dg_context_caps(const dg_context *ctx);
 DG_API dg_backend dg_context_backend(const dg_context *ctx);
 DG_API dg_profile dg_context_profile(const dg_context *ctx);

@@ -308,6 +308,13 @@ DG_API dg_result dg_fluid3d_read(dg_fluid3d *fluid, dg_fluid3d_field field, floa
 DG_API dg_result dg_fluid3d_write(dg_fluid3d *fluid, dg_fluid3d_field field, const float *data, size_t count);
 /** Zero every field (obstacles stay). */
 DG_API dg_result dg_fluid3d_clear(dg_fluid3d *fluid);
+/** Keep a CPU copy of the stored fields (VELOCITY_FACES, PRESSURE, DENSITY, TEMPERATURE and FUEL; (3+1+1+1+1) = 7 floats
+ *  per cell) in the simulation, for dg_context_restore after a context loss:
+ *  a GPU engine's fields come back from the last snapshot (zero without
+ *  one). A read-back of every field, so call it when a loss is likely
+ *  (Android onPause, before a long stall), not every step. The CPU engine
+ *  keeps its fields on the CPU and needs none (DG_OK, nothing kept). */
+DG_API dg_result dg_fluid3d_snapshot(dg_fluid3d *fluid);
 
 /** Divergence of the current velocity field (fluid cells only). */
 DG_API dg_result dg_fluid3d_measure_divergence(dg_fluid3d *fluid, dg_fluid3d_divergence *out);

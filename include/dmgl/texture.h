@@ -50,6 +50,14 @@ typedef struct dg_texture_desc {
      *  (or NULL). 2D: data[0]; cube: data[0..5] in dg_cube_face order.
      *  8-bit formats: uint8_t; 16F/32F formats: float (converted as needed). */
     const void *data[6];
+    /** Keep no CPU copy of the pixels. By default a texture keeps the pixels
+     *  it was made or last updated with (width * height * bytes per pixel,
+     *  per face: 4 MiB for a 1024x1024 RGBA8 texture; floats kept as 4
+     *  bytes per channel) so dg_context_restore can upload them again after
+     *  a context loss. With this set, restore brings the texture back
+     *  cleared to zero and reports DG_ERR_STATE naming it. Render-target
+     *  textures never keep a copy (they come back cleared, no error). */
+    bool no_restore_copy;
 } dg_texture_desc;
 
 typedef struct dg_texture dg_texture;
