@@ -1,5 +1,5 @@
 # dmgl.html: the gallery scenes on WebGL 1 (ES 2.0 path) and WebGL 2 (ES 3).
-add_executable(dmgl-web web_main.c stb_impl.c)
+add_executable(dmgl-web web_main.c web_tests.c stb_impl.c)
 target_include_directories(dmgl-web PRIVATE ${DMGL_STB_INCLUDE_DIR})
 target_link_libraries(dmgl-web PRIVATE dmgl_tools_common)
 target_compile_options(dmgl-web PRIVATE -Wall -Wextra -Werror -Wno-unused-parameter)

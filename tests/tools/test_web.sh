@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Build the web page with Emscripten, serve it on 127.0.0.1 and let headless
 # Chromium (SwiftShader WebGL) run every scene on WebGL 1 (the ES 2.0 path)
-# and WebGL 2 (ES 3); the page checks pixels and reports into its DOM. Then
+# and WebGL 2 (ES 3); the page checks pixels, anti-aliasing (an analytic
+# edge's coverage with antialias on, hard edges with samples 1) and touch
+# input, and reports into its DOM (web/web_tests.c). Then
 # the showcase and the layout (?test=2) at phone (390x844), tablet (900 px)
 # and desktop (1280x800) window sizes: nothing overflows sideways and the
 # canvas fills the width.

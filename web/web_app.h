@@ -1,0 +1,52 @@
+/* The web page's state and the helpers its parts share: web_main.c (the
+ * page: menu, input, the frame loop, context creation), web_tests.c (the
+ * ?test modes the browser test runs). */
+#ifndef DMGL_WEB_APP_H
+#define DMGL_WEB_APP_H
+
+#include "scene.h"
+
+#include <emscripten/html5.h>
+#include <stddef.h>
+
+typedef struct dgw_app {
+    dg_context *ctx;
+    EMSCRIPTEN_WEBGL_CONTEXT_HANDLE gl; /* the canvas's WebGL context DMGL adopted */
+    dg_context_desc desc;    /* what the page asked for (?samples=) */
+    int webgl;
+    int width, height;
+    const dgs_scene *scene;
+    void *state;
+    bool scene_ok;
+    dgs_params params;
+    dgs_controls controls;
+    bool push_mode;          /* pointer drags push smoke instead of orbiting */
+    bool pointer_down;
+    double px, py;           /* last pointer position in pixels */
+    double last_time, frame_ms;
+} dgw_app;
+
+extern dgw_app dgw;
+
+/* A WebGL context of the page's version on the canvas named by selector
+ * (a CSS selector), made as desc says (samples 1: antialias off; 0 or more:
+ * on, the browser picks the count), made current and adopted by DMGL. */
+dg_result dgw_create_context(const char *selector, const dg_context_desc *desc, EMSCRIPTEN_WEBGL_CONTEXT_HANDLE *gl,
+                             dg_context **out);
+
+bool dgw_start_scene(const dgs_scene *s);
+void dgw_stop_scene(void);
+/* The scene named showcase (else the first showcase*): the menu's first entry. */
+const dgs_scene *dgw_showcase_scene(void);
+
+/* The page's DOM: an element's text, the document's title, the menu shown or not. */
+void dgw_text(const char *id, const char *text);
+void dgw_title(const char *text);
+void dgw_menu(bool on);
+
+/* ?test=1 (every scene, anti-aliasing, touch input) and ?test=2 (the
+ * showcase and the layout at this window size), web_tests.c. */
+void dgw_run_tests(void);
+void dgw_run_layout_tests(void);
+
+#endif
