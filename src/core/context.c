@@ -617,6 +617,7 @@ void dgi_context_detach(dg_context *ctx, const void *object) {
     if (!ctx || !object) return;
     for (int i = ctx->object_count - 1; i >= 0; --i) /* the newest go first, usually */
         if (ctx->objects[i] == object) {
+            dgi_context_forget_restore(ctx, object);
             ctx->objects[i] = ctx->objects[--ctx->object_count];
             context_release(ctx);
             return;
@@ -1013,4 +1014,72 @@ dg_result dg_context_check_gl(dg_context *ctx, const char *operation) {
     DGI_CHECK_CTX(ctx, "dg_context_check_gl");
     dgi_ensure_current(ctx);
     return dgi_gl_check_always(ctx, operation ? operation : "GL");
+}
+
+/* ---- restore after a loss (the object half is core/restore.c) ---------- */
+
+void dgi_release_current(void) { release_current(); }
+
+/* Free the context-wide GL caches with nothing current: the slots' and
+ * backends' destroy functions send deletes that reach no context. */
+static void drop_context_gl(dg_context *ctx) {
+    release_current();
+    for (int i = 0; i < DGI_SLOT_COUNT; ++i) {
+        if (ctx->slots[i].data && ctx->slots[i].destroy) ctx->slots[i].destroy(ctx, ctx->slots[i].data);
+        dgi_free(ctx->slots[i].data);
+        ctx->slots[i].data = NULL;
+        ctx->slots[i].destroy = NULL;
+    }
+    dgi_shader_backend_destroy(ctx);
+    dgi_fixed_backend_destroy(ctx);
+    ctx->default_fbo = ctx->default_color_rb = ctx->default_depth_rb = 0;
+    ctx->default_resolve_fbo = ctx->default_resolve_rb = 0;
+    ctx->bound_fbo = ctx->bound_resolve_fbo = 0;
+    ctx->robustness = 0;
+}
+
+static int profile_es_major(dg_profile p) { return p == DG_PROFILE_ES1 ? 1 : p == DG_PROFILE_ES2 ? 2 : 3; }
+
+dg_result dgi_context_reconnect(dg_context *ctx, const dgi_current_gl *app) {
+    static const char *fn = "dg_context_restore";
+    if (ctx->window)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: window contexts cannot be restored; destroy and create it again", fn);
+    EGLDisplay dpy = app->display;
+    EGLContext egl = app->context;
+    EGLSurface surface = app->surface;
+    if (ctx->adopted && egl == EGL_NO_CONTEXT)
+        return dgi_fail(DG_ERR_NO_CONTEXT, "%s: no GL context is current; make the new one current first", fn);
+    dg_backend backend = ctx->backend;
+    dgi_render_state render = ctx->render;
+    drop_context_gl(ctx);
+    dg_result r;
+    if (ctx->adopted) {
+        ctx->display = dpy;
+        ctx->egl_context = egl;
+        ctx->surface = surface;
+        if (!eglMakeCurrent(dpy, surface, surface, egl))
+            return dgi_fail(DG_ERR_NO_CONTEXT, "%s: eglMakeCurrent of the new context failed (%s)", fn,
+                            egl_error_name(eglGetError()));
+        GLint vp[4] = {0, 0, 0, 0};
+        glGetIntegerv(GL_VIEWPORT, vp);
+        ctx->width = vp[2] > 0 ? vp[2] : ctx->width;
+        ctx->height = vp[3] > 0 ? vp[3] : ctx->height;
+    } else {
+        egl_destroy(ctx); /* what is left of the dead one (may fail: it is gone) */
+        while (eglGetError() != EGL_SUCCESS) {
+        }
+        r = try_platform(ctx, ctx->platform, profile_es_major(ctx->profile));
+        if (r != DG_OK) return r;
+    }
+    ctx->lost = false; /* for the checks of the set-up; lost again if it fails */
+    r = finish_setup(ctx); /* caps for ctx->profile (resolved at creation), default framebuffer */
+    ctx->render = render;  /* the camera, light and fog the application set */
+    if (r == DG_OK && ctx->backend != backend)
+        r = dgi_fail(DG_ERR_UNSUPPORTED, "%s: the new context runs the %s backend, the lost one the %s backend", fn,
+                     dg_backend_name(ctx->backend), dg_backend_name(backend));
+    if (r != DG_OK) { /* still lost: its objects' calls send no GL */
+        ctx->backend = backend;
+        ctx->lost = true;
+    }
+    return r;
 }

@@ -109,7 +109,54 @@ struct dg_context {
      * returns DG_ERR_CONTEXT_LOST and sends no GL. */
     bool lost;
     signed char robustness; /* reset status query: 0 not looked up, 1 there, -1 absent */
+    /* How each object comes back after a loss (dgi_context_on_restore,
+     * core/restore.c): entries are removed by dgi_context_detach. */
+    struct dgi_restorable *restorables;
+    int restorable_count, restorable_cap;
 };
+
+/* ---- Restore after a context loss (core/restore.c) ----
+ * dg_context_restore calls every registered object's restore function
+ * once per stage, in stage order:
+ *   FORGET  nothing is current: drop the dead context's GL names (set them
+ *           to 0; GL calls here reach no context) and GL-side caches;
+ *   CORE    the new context is current: textures and meshes;
+ *   TARGETS render targets (their colour textures are back);
+ *   OBJECTS effects, fluids, volume renderers (what they own is back).
+ * An object returns DG_OK for a stage it has nothing to do in. A result
+ * other than DG_OK (raised through dgi_fail, naming the object) is
+ * reported by dg_context_restore, which goes on with the others. */
+typedef enum dgi_restore_stage {
+    DGI_RESTORE_FORGET = 0,
+    DGI_RESTORE_CORE,
+    DGI_RESTORE_TARGETS,
+    DGI_RESTORE_OBJECTS,
+    DGI_RESTORE_STAGE_COUNT
+} dgi_restore_stage;
+typedef dg_result (*dgi_restore_fn)(void *object, dgi_restore_stage stage);
+typedef struct dgi_restorable {
+    const void *object;
+    dgi_restore_fn restore;
+} dgi_restorable;
+/* Register how an attached object is restored (call after attaching it;
+ * out of memory: logged, and restore reports the object as not restorable). */
+void dgi_context_on_restore(dg_context *ctx, const void *object, dgi_restore_fn restore);
+/* Remove object's entry (dgi_context_detach calls it). */
+void dgi_context_forget_restore(dg_context *ctx, const void *object);
+/* context.c's half of dg_context_restore: with nothing current, free the
+ * context-wide GL caches (slots, backend programs) without sending GL;
+ * then take (adopted: `app`, what was current when dg_context_restore was
+ * called) or make (DMGL's own) a new GL context and set it up as at
+ * creation (caps, default framebuffer), keeping the render state. DG_OK
+ * when the new context is current and ready (ctx->lost cleared). */
+typedef struct dgi_current_gl {
+    EGLDisplay display;
+    EGLContext context;
+    EGLSurface surface;
+} dgi_current_gl;
+dg_result dgi_context_reconnect(dg_context *ctx, const dgi_current_gl *app);
+/* Make nothing current on this thread (GL calls then do nothing). */
+void dgi_release_current(void);
 
 /* The context's resource `id`: `size` zeroed bytes made on the first call
  * (destroy runs on them when the context goes), NULL out of memory. */

@@ -363,6 +363,35 @@ dg_result dg_mesh_data_spherical_uvs(dg_mesh_data *d) {
 
 /* ---- GPU meshes --------------------------------------------------------- */
 
+dg_result dgi_mesh_build_gl(dg_mesh *m) {
+    dg_result r = DG_OK;
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glGenBuffers(1, &m->vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(dg_vertex) * m->data.vertex_count), m->data.vertices, GL_STATIC_DRAW);
+    glGenBuffers(1, &m->ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->ibo);
+    m->index_count = (GLsizei)m->data.index_count;
+    if (m->data.vertex_count <= 65536) {
+        uint16_t *s = dgi_malloc(sizeof *s * m->data.index_count);
+        if (!s) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
+        else {
+            for (uint32_t i = 0; i < m->data.index_count; ++i) s[i] = (uint16_t)m->data.indices[i];
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(sizeof *s * m->data.index_count), s, GL_STATIC_DRAW);
+            dgi_free(s);
+        }
+        m->index_type = GL_UNSIGNED_SHORT;
+    } else {
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(sizeof(uint32_t) * m->data.index_count), m->data.indices, GL_STATIC_DRAW);
+        m->index_type = GL_UNSIGNED_INT;
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    if (r == DG_OK) r = dgi_gl_check_always(m->ctx, "dg_mesh_create");
+    return r;
+}
+
 dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **out) {
     DGI_CHECK_ARG(out, "dg_mesh_create", "out is NULL");
     *out = NULL;
@@ -388,6 +417,7 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
     m->ctx = ctx;
     dgi_context_attach(ctx, m);
+    dgi_context_on_restore(ctx, m, dgi_mesh_restore);
     dg_result r = dg_mesh_data_copy(data, &m->data);
     if (r != DG_OK) {
         dgi_context_detach(ctx, m);
@@ -395,30 +425,7 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
         return r;
     }
     dg_mesh_data_bounds(&m->data, &m->bounds_min, &m->bounds_max);
-    while (glGetError() != GL_NO_ERROR) {
-    }
-    glGenBuffers(1, &m->vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(dg_vertex) * data->vertex_count), data->vertices, GL_STATIC_DRAW);
-    glGenBuffers(1, &m->ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->ibo);
-    m->index_count = (GLsizei)data->index_count;
-    if (data->vertex_count <= 65536) {
-        uint16_t *s = malloc(sizeof *s * data->index_count);
-        if (!s) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
-        else {
-            for (uint32_t i = 0; i < data->index_count; ++i) s[i] = (uint16_t)data->indices[i];
-            glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(sizeof *s * data->index_count), s, GL_STATIC_DRAW);
-            free(s);
-        }
-        m->index_type = GL_UNSIGNED_SHORT;
-    } else {
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(sizeof(uint32_t) * data->index_count), data->indices, GL_STATIC_DRAW);
-        m->index_type = GL_UNSIGNED_INT;
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-    if (r == DG_OK) r = dgi_gl_check_always(ctx, "dg_mesh_create");
+    r = dgi_mesh_build_gl(m);
     if (r != DG_OK) {
         dg_mesh_destroy(m);
         return r;

@@ -13,6 +13,11 @@ struct dg_mesh {
     dg_vec3 bounds_min, bounds_max;
 };
 
+/* Its dg_context_restore function (core/restore.c). */
+dg_result dgi_mesh_restore(void *mesh, dgi_restore_stage stage);
+/* Make the buffers of m from m->data on m->ctx, current (create, restore). */
+dg_result dgi_mesh_build_gl(dg_mesh *m);
+
 #define DGI_VERTEX_STRIDE ((GLsizei)sizeof(dg_vertex))
 #define DGI_OFFSET_POSITION ((const void *)offsetof(dg_vertex, position))
 #define DGI_OFFSET_NORMAL ((const void *)offsetof(dg_vertex, normal))

@@ -170,6 +170,7 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_create: out of memory");
     t->ctx = ctx;
     dgi_context_attach(ctx, t);
+    dgi_context_on_restore(ctx, t, dgi_texture_restore);
     t->type = d.type;
     t->target = d.type == DG_TEXTURE_CUBE ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
     t->format = d.format;
@@ -181,30 +182,20 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
         dg_texture_destroy(t);
         return r;
     }
-    while (glGetError() != GL_NO_ERROR) {
-    }
-    glGenTextures(1, &t->name);
-    glBindTexture(t->target, t->name);
-    GLint minf = d.filter == DG_FILTER_NEAREST ? (d.mipmaps ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST)
-                                               : (d.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
-    glTexParameteri(t->target, GL_TEXTURE_MIN_FILTER, minf);
-    glTexParameteri(t->target, GL_TEXTURE_MAG_FILTER, d.filter == DG_FILTER_NEAREST ? GL_NEAREST : GL_LINEAR);
-    GLint wrap = d.type == DG_TEXTURE_CUBE ? GL_CLAMP_TO_EDGE : gl_wrap(d.wrap);
-    glTexParameteri(t->target, GL_TEXTURE_WRAP_S, wrap);
-    glTexParameteri(t->target, GL_TEXTURE_WRAP_T, wrap);
-#if defined(DMGL_HAVE_FIXED)
-    if (dgi_is_fixed(ctx) && d.mipmaps) glTexParameteri(t->target, GL_GENERATE_MIPMAP, GL_TRUE);
-#endif
+    t->filter = d.filter;
+    t->wrap = d.wrap;
+    t->render_target = d.render_target;
+    t->keep_copy = !d.no_restore_copy && !d.render_target;
+    r = dgi_texture_build_gl(t, d.data);
     int faces = d.type == DG_TEXTURE_CUBE ? 6 : 1;
-    for (int f = 0; f < faces && r == DG_OK; ++f) {
-        GLenum target = d.type == DG_TEXTURE_CUBE ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f) : GL_TEXTURE_2D;
-        r = upload(t, target, d.data[f]);
+    size_t bytes = dgi_texture_face_bytes(t);
+    for (int f = 0; f < faces && r == DG_OK && t->keep_copy; ++f) {
+        if (!d.data[f]) continue;
+        t->kept[f] = dgi_malloc(bytes);
+        if (!t->kept[f]) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_create: out of memory for the restore copy "
+                                                            "(%zu bytes; no_restore_copy keeps none)", bytes);
+        else memcpy(t->kept[f], d.data[f], bytes);
     }
-    if (r == DG_OK && d.mipmaps && !dgi_is_fixed(ctx)) {
-        glGenerateMipmap(t->target);
-        r = dgi_gl_check_always(ctx, "glGenerateMipmap");
-    }
-    glBindTexture(t->target, 0);
     if (r != DG_OK) {
         dg_texture_destroy(t);
         return r;
@@ -213,12 +204,49 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
     return DG_OK;
 }
 
+size_t dgi_texture_face_bytes(const dg_texture *t) {
+    size_t per = is_float_format(t->format) ? 4 * sizeof(float) : (size_t)format_channels(t->format);
+    return (size_t)t->width * (size_t)t->height * per;
+}
+
+dg_result dgi_texture_build_gl(dg_texture *t, const void *const data[6]) {
+    dg_context *ctx = t->ctx;
+    dg_result r = DG_OK;
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glGenTextures(1, &t->name);
+    glBindTexture(t->target, t->name);
+    bool mip = t->mipmaps;
+    GLint minf = t->filter == DG_FILTER_NEAREST ? (mip ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST)
+                                                : (mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTexParameteri(t->target, GL_TEXTURE_MIN_FILTER, minf);
+    glTexParameteri(t->target, GL_TEXTURE_MAG_FILTER, t->filter == DG_FILTER_NEAREST ? GL_NEAREST : GL_LINEAR);
+    GLint wrap = t->type == DG_TEXTURE_CUBE ? GL_CLAMP_TO_EDGE : gl_wrap(t->wrap);
+    glTexParameteri(t->target, GL_TEXTURE_WRAP_S, wrap);
+    glTexParameteri(t->target, GL_TEXTURE_WRAP_T, wrap);
+#if defined(DMGL_HAVE_FIXED)
+    if (dgi_is_fixed(ctx) && mip) glTexParameteri(t->target, GL_GENERATE_MIPMAP, GL_TRUE);
+#endif
+    int faces = t->type == DG_TEXTURE_CUBE ? 6 : 1;
+    for (int f = 0; f < faces && r == DG_OK; ++f) {
+        GLenum target = t->type == DG_TEXTURE_CUBE ? (GLenum)(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f) : GL_TEXTURE_2D;
+        r = upload(t, target, data ? data[f] : NULL);
+    }
+    if (r == DG_OK && mip && !dgi_is_fixed(ctx)) {
+        glGenerateMipmap(t->target);
+        r = dgi_gl_check_always(ctx, "glGenerateMipmap");
+    }
+    glBindTexture(t->target, 0);
+    return r;
+}
+
 void dg_texture_destroy(dg_texture *t) {
     if (!t) return;
     if (t->name) {
         dgi_ensure_current(t->ctx);
         glDeleteTextures(1, &t->name);
     }
+    for (int f = 0; f < 6; ++f) dgi_free(t->kept[f]);
     dgi_context_detach(t->ctx, t);
     free(t);
 }
@@ -246,7 +274,13 @@ dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
     free(scratch);
     if (t->mipmaps && !dgi_is_fixed(t->ctx)) glGenerateMipmap(t->target);
     glBindTexture(t->target, 0);
-    return dgi_gl_check_always(t->ctx, "dg_texture_update");
+    r = dgi_gl_check_always(t->ctx, "dg_texture_update");
+    size_t bytes = dgi_texture_face_bytes(t);
+    if (r == DG_OK && t->keep_copy && !t->kept[face]) t->kept[face] = dgi_malloc(bytes);
+    if (r == DG_OK && t->keep_copy && !t->kept[face])
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_update: out of memory for the restore copy (%zu bytes)", bytes);
+    if (r == DG_OK && t->keep_copy) memcpy(t->kept[face], data, bytes);
+    return r;
 }
 
 void dg_texture_size(const dg_texture *t, int *w, int *h) {
@@ -374,6 +408,7 @@ static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
     t->ctx = ctx;
     dgi_context_attach(ctx, t);
+    dgi_context_on_restore(ctx, t, dgi_texture_restore);
     t->target = GL_TEXTURE_2D;
     t->type = DG_TEXTURE_2D;
     t->format = DG_FORMAT_R8;
@@ -389,21 +424,25 @@ static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc
         t->gl_format = GL_DEPTH_COMPONENT;
         t->gl_type = GL_UNSIGNED_INT;
     }
-    glGenTextures(1, &t->name);
-    glBindTexture(GL_TEXTURE_2D, t->name);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexImage2D(GL_TEXTURE_2D, 0, t->internal_format, d->width, d->height, 0, t->gl_format, t->gl_type, NULL);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    dg_result r = dgi_gl_check_always(ctx, "dg_render_target_create (depth texture)");
+    dg_result r = dgi_depth_texture_build_gl(t);
     if (r != DG_OK) {
         dg_texture_destroy(t);
         return r;
     }
     *out = t;
     return DG_OK;
+}
+
+dg_result dgi_depth_texture_build_gl(dg_texture *t) {
+    glGenTextures(1, &t->name);
+    glBindTexture(GL_TEXTURE_2D, t->name);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, t->internal_format, t->width, t->height, 0, t->gl_format, t->gl_type, NULL);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return dgi_gl_check_always(t->ctx, "dg_render_target_create (depth texture)");
 }
 
 /* ES 3 anti-aliased target: the complete single-sample FBO (colour texture)
@@ -440,79 +479,13 @@ static dg_result make_multisampled(dg_context *ctx, dg_render_target *rt, int sa
     return r;
 }
 
-dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
-    DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
-    *out = NULL;
-    DGI_CHECK_CTX(ctx, "dg_render_target_create");
-    DGI_CHECK_ARG(desc, "dg_render_target_create", "desc is NULL");
-    dgi_ensure_current(ctx);
+dg_result dgi_render_target_build_gl(dg_render_target *rt) {
+    dg_context *ctx = rt->ctx;
     const dg_caps *caps = &ctx->caps;
-    if (!caps->fbo) return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: no framebuffer objects on this context");
-    dg_render_target_desc d = *desc;
-    if (d.cube) {
-        if (d.cube->type != DG_TEXTURE_CUBE)
-            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: desc.cube is not a cube texture");
-        d.width = d.cube->width;
-        d.height = d.cube->height;
-        d.color_format = d.cube->format;
-    }
-    int max = caps->max_renderbuffer_size > 0 ? caps->max_renderbuffer_size : caps->max_texture_size;
-    if (max > caps->max_texture_size) max = caps->max_texture_size;
-    if (d.width <= 0 || d.height <= 0 || d.width > max || d.height > max)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: size %dx%d out of range 1..%d", d.width, d.height, max);
-    if ((unsigned)d.color_format > DG_FORMAT_RGBA32F)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: unknown colour format");
-    if (d.color_format == DG_FORMAT_RGBA32F && !caps->float_render)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA32F is not colour-renderable here (%s)",
-                        caps->es3 ? "needs GL_EXT_color_buffer_float" : "ES 2 has no float render targets");
-    if (d.color_format == DG_FORMAT_RGBA16F && !caps->half_float_render)
-        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA16F is not colour-renderable here (%s)",
-                        caps->es3 ? "needs GL_EXT_color_buffer_(half_)float" : "needs GL_EXT_color_buffer_half_float");
+    const dg_render_target_desc d = rt->desc;
     bool want_depth = !d.no_depth;
-    if (d.depth_texture) {
-        if (d.no_depth)
-            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: depth_texture with no_depth");
-        if (!caps->depth_texture)
-            return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: depth textures need ES 3 or GL_OES_depth_texture%s",
-                            dgi_is_fixed(ctx) ? " (and a shader pipeline to read them; this is ES 1.1)" : "");
-        if (d.stencil && !caps->es3)
-            return dgi_fail(DG_ERR_UNSUPPORTED,
-                            "dg_render_target_create: a depth texture with stencil needs ES 3 (packed depth-stencil textures)");
-    }
-    if (d.stencil && !caps->fbo_packed_depth_stencil && !caps->fbo_separate_depth_stencil)
-        return dgi_fail(DG_ERR_UNSUPPORTED,
-                        "dg_render_target_create: stencil needs packed depth-stencil (GL_OES_packed_depth_stencil) on this context");
-    if (d.samples < 0 || d.samples > 64)
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples %d out of range 0..64", d.samples);
-    if (d.samples > 1 && (d.cube || d.depth_texture))
-        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples > 1 with a cube or depth_texture target");
-    /* Multisampled renderbuffers are ES 3 (max_samples is 1 elsewhere). */
-    int samples = d.samples > caps->max_samples ? caps->max_samples : d.samples;
-
-    dg_render_target *rt = calloc(1, sizeof *rt);
-    if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
-    rt->ctx = ctx;
-    dgi_context_attach(ctx, rt);
-    rt->width = d.width;
-    rt->height = d.height;
-    rt->cube = d.cube;
+    int samples = rt->samples_asked;
     dg_result r = DG_OK;
-    if (!d.cube) {
-        dg_texture_desc td;
-        memset(&td, 0, sizeof td);
-        td.width = d.width;
-        td.height = d.height;
-        td.format = d.color_format;
-        td.filter = d.filter;
-        td.wrap = d.wrap == DG_WRAP_REPEAT ? DG_WRAP_CLAMP : d.wrap; /* zero means clamp here */
-        td.render_target = true;
-        r = dg_texture_create(ctx, &td, &rt->color);
-        if (r != DG_OK) {
-            dgi_context_detach(ctx, rt);
-            free(rt);
-            return r;
-        }
-    }
     dgi_fbo_api *f = &ctx->fbo;
     while (glGetError() != GL_NO_ERROR) {
     }
@@ -523,9 +496,9 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     if (rt->color)
         f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, rt->color->name, 0);
     else
-        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X, d.cube->name, 0);
+        f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X, rt->cube->name, 0);
     if (d.depth_texture) {
-        r = make_depth_texture(ctx, &d, &rt->depth_tex);
+        if (!rt->depth_tex) r = make_depth_texture(ctx, &d, &rt->depth_tex); /* kept by a restore */
         if (r == DG_OK) {
             f->framebuffer_texture_2d(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, rt->depth_tex->name, 0);
             if (d.stencil) {
@@ -562,6 +535,85 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     rt->samples = 1;
     if (r == DG_OK && samples > 1) r = make_multisampled(ctx, rt, samples);
     dgi_fb_restore(ctx, &saved); /* the caller's binding and viewport, origin included */
+    return r;
+}
+
+dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
+    DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
+    *out = NULL;
+    DGI_CHECK_CTX(ctx, "dg_render_target_create");
+    DGI_CHECK_ARG(desc, "dg_render_target_create", "desc is NULL");
+    dgi_ensure_current(ctx);
+    const dg_caps *caps = &ctx->caps;
+    if (!caps->fbo) return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: no framebuffer objects on this context");
+    dg_render_target_desc d = *desc;
+    if (d.cube) {
+        if (d.cube->type != DG_TEXTURE_CUBE)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: desc.cube is not a cube texture");
+        d.width = d.cube->width;
+        d.height = d.cube->height;
+        d.color_format = d.cube->format;
+    }
+    int max = caps->max_renderbuffer_size > 0 ? caps->max_renderbuffer_size : caps->max_texture_size;
+    if (max > caps->max_texture_size) max = caps->max_texture_size;
+    if (d.width <= 0 || d.height <= 0 || d.width > max || d.height > max)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: size %dx%d out of range 1..%d", d.width, d.height, max);
+    if ((unsigned)d.color_format > DG_FORMAT_RGBA32F)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: unknown colour format");
+    if (d.color_format == DG_FORMAT_RGBA32F && !caps->float_render)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA32F is not colour-renderable here (%s)",
+                        caps->es3 ? "needs GL_EXT_color_buffer_float" : "ES 2 has no float render targets");
+    if (d.color_format == DG_FORMAT_RGBA16F && !caps->half_float_render)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: RGBA16F is not colour-renderable here (%s)",
+                        caps->es3 ? "needs GL_EXT_color_buffer_(half_)float" : "needs GL_EXT_color_buffer_half_float");
+    if (d.depth_texture) {
+        if (d.no_depth)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: depth_texture with no_depth");
+        if (!caps->depth_texture)
+            return dgi_fail(DG_ERR_UNSUPPORTED, "dg_render_target_create: depth textures need ES 3 or GL_OES_depth_texture%s",
+                            dgi_is_fixed(ctx) ? " (and a shader pipeline to read them; this is ES 1.1)" : "");
+        if (d.stencil && !caps->es3)
+            return dgi_fail(DG_ERR_UNSUPPORTED,
+                            "dg_render_target_create: a depth texture with stencil needs ES 3 (packed depth-stencil textures)");
+    }
+    if (d.stencil && !caps->fbo_packed_depth_stencil && !caps->fbo_separate_depth_stencil)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "dg_render_target_create: stencil needs packed depth-stencil (GL_OES_packed_depth_stencil) on this context");
+    if (d.samples < 0 || d.samples > 64)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples %d out of range 0..64", d.samples);
+    if (d.samples > 1 && (d.cube || d.depth_texture))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_render_target_create: samples > 1 with a cube or depth_texture target");
+    /* Multisampled renderbuffers are ES 3 (max_samples is 1 elsewhere). */
+    int samples = d.samples > caps->max_samples ? caps->max_samples : d.samples;
+
+    dg_render_target *rt = calloc(1, sizeof *rt);
+    if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
+    rt->ctx = ctx;
+    dgi_context_attach(ctx, rt);
+    dgi_context_on_restore(ctx, rt, dgi_render_target_restore);
+    rt->width = d.width;
+    rt->height = d.height;
+    rt->cube = d.cube;
+    dg_result r = DG_OK;
+    if (!d.cube) {
+        dg_texture_desc td;
+        memset(&td, 0, sizeof td);
+        td.width = d.width;
+        td.height = d.height;
+        td.format = d.color_format;
+        td.filter = d.filter;
+        td.wrap = d.wrap == DG_WRAP_REPEAT ? DG_WRAP_CLAMP : d.wrap; /* zero means clamp here */
+        td.render_target = true;
+        r = dg_texture_create(ctx, &td, &rt->color);
+        if (r != DG_OK) {
+            dgi_context_detach(ctx, rt);
+            free(rt);
+            return r;
+        }
+    }
+    rt->desc = d;
+    rt->samples_asked = samples;
+    r = dgi_render_target_build_gl(rt);
     if (r != DG_OK) {
         dg_render_target_destroy(rt);
         return r;

@@ -16,6 +16,13 @@ struct dg_texture {
     GLint internal_format;
     GLenum gl_format, gl_type;
     bool depth;           /* a render target's depth texture */
+    /* What dg_context_restore needs to make it again (core/restore.c). */
+    dg_filter filter;
+    dg_wrap wrap;
+    bool render_target;   /* drawn into: comes back cleared, nothing kept */
+    bool keep_copy;       /* pixels kept in `kept` (not no_restore_copy) */
+    void *kept[6];        /* per face, as given to create/update; NULL: no pixels given */
+    dg_render_target_desc depth_of; /* depth textures: the target's desc */
 };
 
 struct dg_render_target {
@@ -31,7 +38,25 @@ struct dg_render_target {
      * and is resolved into resolve_fbo, which holds the colour texture. */
     int samples;
     GLuint msaa_color_rb, resolve_fbo;
+    dg_render_target_desc desc; /* resolved, for dg_context_restore */
+    int samples_asked;
 };
+
+/* Make the GL texture of t (name, parameters, level 0 of each face from
+ * data[face] or empty, mipmaps) on t->ctx, current. Used by create and
+ * restore. */
+dg_result dgi_texture_build_gl(dg_texture *t, const void *const data[6]);
+/* Bytes of one face's pixels as create and update take them. */
+size_t dgi_texture_face_bytes(const dg_texture *t);
+/* Make the framebuffer of rt (its colour texture made already) from
+ * rt->desc on rt->ctx, current. Used by create and restore. */
+dg_result dgi_render_target_build_gl(dg_render_target *rt);
+/* The depth texture of a render target (make_depth_texture's GL part). */
+dg_result dgi_depth_texture_build_gl(dg_texture *t);
+
+/* Their dg_context_restore functions (core/restore.c). */
+dg_result dgi_texture_restore(void *texture, dgi_restore_stage stage);
+dg_result dgi_render_target_restore(void *target, dgi_restore_stage stage);
 
 /* GL upload formats of a dg_format on ctx (see texture.c). */
 dg_result dgi_texture_gl_format(const dg_context *ctx, dg_format format, GLint *internal, GLenum *fmt, GLenum *type);

@@ -6,6 +6,7 @@
 #include "fluid/blackbody.h"
 
 #include "core/context_internal.h"
+#include "fluid/fluid_restore.h"
 
 #include <float.h>
 #include <stdio.h>
@@ -265,6 +266,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     f->ctx = ctx;
     dgi_context_attach(ctx, f);
+    dgi_context_on_restore(ctx, f, dgi_fluid2d_restore);
     f->w = d.width;
     f->h = d.height;
     f->desc = d;
@@ -284,7 +286,8 @@ void dg_fluid2d_destroy(dg_fluid2d *f) {
     if (!f) return;
     if (f->ops) f->ops->destroy(f);
     free(f->static_solid);
-    free(f->static_vel);
+    dgi_free(f->static_vel);
+    dgi_free(f->snapshot);
     dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
     free(f);
 }
@@ -294,6 +297,9 @@ void dg_fluid2d_destroy(dg_fluid2d *f) {
 static dg_result dgi_f2_detached(const dg_fluid2d *f, const char *fn) {
     if (f->engine_kind == DG_FLUID2D_ENGINE_GPU && dgi_context_gone(f->ctx))
         return dgi_fail(DG_ERR_NO_CONTEXT, "%s: the simulation's context was destroyed", fn);
+    if (f->engine_kind == DG_FLUID2D_ENGINE_GPU && dgi_context_lost(f->ctx))
+        return dgi_fail(DG_ERR_CONTEXT_LOST, "%s: the GL context was lost", fn);
+    if (!f->ops) return dgi_fail(DG_ERR_STATE, "%s: the engine could not be made again after a context loss", fn);
     return DG_OK;
 }
 #define F2_CHECK_ATTACHED(f, fn)                        \
@@ -334,7 +340,7 @@ dg_result dg_fluid2d_get_info(const dg_fluid2d *f, dg_fluid2d_info *out) {
     out->width = f->w;
     out->height = f->h;
     out->threads = 1;
-    f->ops->info(f, out);
+    if (f->ops) f->ops->info(f, out); /* NULL: not made again after a context loss */
     return DG_OK;
 }
 

@@ -69,6 +69,7 @@ struct dg_fluid2d {
     bool mesh_injected;       /* mesh obstacles are waiting for the next step */
     dg_fluid2d_stats stats;
     void *impl;               /* engine data */
+    float *snapshot;          /* dg_fluid2d_snapshot: the stored fields, for dg_context_restore */
 };
 
 /* Engines: their ops tables and creation (which sets f->ops). */

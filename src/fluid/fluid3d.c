@@ -1,6 +1,7 @@
 /* fluid3d public API: argument checks, defaults, obstacles, engine choice. */
 #include "fluid/fluid3d_internal.h"
 #include "core/context_internal.h"
+#include "fluid/fluid_restore.h"
 
 #include <math.h>
 #include <string.h>
@@ -141,6 +142,7 @@ static void free_fluid(dg_fluid3d *f) {
     free(f->mesh_velocity);
     free(f->combined_solid);
     free(f->combined_velocity);
+    dgi_free(f->snapshot);
     dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
     free(f);
 }
@@ -208,6 +210,7 @@ dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_flu
     if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     f->ctx = ctx;
     dgi_context_attach(ctx, f);
+    dgi_context_on_restore(ctx, f, dgi_fluid3d_restore);
     f->nx = d.width;
     f->ny = d.height;
     f->nz = d.depth;
@@ -241,6 +244,8 @@ void dg_fluid3d_destroy(dg_fluid3d *fluid) { free_fluid(fluid); }
     do {                                                                      \
         DGI_CHECK_ARG((f) != NULL, fn, "fluid is NULL");                      \
         if ((f)->engine == DG_FLUID3D_ENGINE_GPU) DGI_CHECK_ALIVE((f)->ctx, fn); \
+        if (!(f)->impl)                                                       \
+            return dgi_fail(DG_ERR_STATE, "%s: the engine could not be made again after a context loss", fn); \
     } while (0)
 
 dg_result dg_fluid3d_set_params(dg_fluid3d *fluid, const dg_fluid3d_params *params) {

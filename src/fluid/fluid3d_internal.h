@@ -49,6 +49,7 @@ struct dg_fluid3d {
     bool obstacles_dirty;
     uint8_t *combined_solid;      /* scratch for the engine upload */
     float *combined_velocity;
+    float *snapshot;              /* dg_fluid3d_snapshot: the stored fields, for dg_context_restore */
 };
 
 /* Parameters with zero fields replaced by their defaults. */

@@ -35,6 +35,21 @@ static const dgi_volume_renderer_ops *method_ops(dg_volume_method m) {
     }
 }
 
+/* dg_context_restore: the renderer's GL state (programs, volume and
+ * transfer-function textures, intermediate images) is a cache made from
+ * the volumes and functions it is given: dropped, and made again, empty,
+ * so the next draw fills it. */
+static dg_result renderer_restore(void *object, dgi_restore_stage stage) {
+    dg_volume_renderer *r = object;
+    if (stage == DGI_RESTORE_FORGET) {
+        r->ops->destroy(r); /* nothing is current: its deletes reach no context */
+        memset(r->impl, 0, r->ops->impl_size);
+        return DG_OK;
+    }
+    if (stage != DGI_RESTORE_OBJECTS) return DG_OK;
+    return r->ops->create ? r->ops->create(r) : DG_OK;
+}
+
 dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_desc *desc, dg_volume_renderer **out) {
     static const char *fn = "dg_volume_renderer_create";
     DGI_CHECK_ARG(out != NULL, fn, "out is NULL");
@@ -81,6 +96,7 @@ dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_de
         return res;
     }
     dgi_context_attach(ctx, r); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, r, renderer_restore);
     *out = r;
     return DG_OK;
 }

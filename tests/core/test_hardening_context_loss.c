@@ -4,15 +4,197 @@
  * DG_ERR_CONTEXT_LOST, dg_read_pixels hands back no bytes (never
  * uninitialised ones), nothing crashes or touches a freed or stale GL name
  * (ASan+UBSan+LSan in the sanitizer build), and a new context works
- * afterwards. */
+ * afterwards.
+ *
+ * Restore: a scene of several object kinds (a textured lit sphere, a
+ * billboard batch with a texture, a 2D simulation drawn over it, a 3D
+ * simulation read back) is drawn, the context lost, a new one made
+ * current and dg_context_restore called; the scene's pixels after the
+ * restore equal those before, bit for bit, and so do the simulations'
+ * fields (from their snapshots). The same for a context DMGL made itself,
+ * lost through dg_context_notify_lost. */
 #include "dgtest.h"
 #include "dmgl/dmgl.h"
 
 #include <stdio.h>
 #include <string.h>
 
+#define SCENE 48
+
+typedef struct scene {
+    dg_render_target *rt;
+    dg_mesh *sphere;
+    dg_texture *checker, *unkept;
+    dg_billboard_batch *sprites;
+    dg_fluid2d *smoke;
+    dg_fluid3d *volume;
+} scene;
+
+static void scene_make(dg_context *ctx, scene *s) {
+    memset(s, 0, sizeof *s);
+    DGT_CHECK_OK(dg_render_target_create(ctx, &(dg_render_target_desc){.width = SCENE, .height = SCENE}, &s->rt));
+    dg_mesh_data md;
+    DGT_CHECK_OK(dg_mesh_data_sphere(1, 16, 12, &md));
+    DGT_CHECK_OK(dg_mesh_create(ctx, &md, &s->sphere));
+    dg_mesh_data_free(&md);
+    dg_image img;
+    DGT_CHECK_OK(dg_image_checker(16, 16, 4, (const uint8_t[4]){255, 200, 40, 255}, (const uint8_t[4]){30, 60, 220, 255}, &img));
+    DGT_CHECK_OK(dg_texture_from_image(ctx, &img, &(dg_texture_desc){.filter = DG_FILTER_NEAREST}, &s->checker));
+    dg_image_free(&img);
+    uint8_t px[4 * 4 * 4];
+    memset(px, 90, sizeof px);
+    DGT_CHECK_OK(dg_texture_create(ctx, &(dg_texture_desc){.width = 4, .height = 4, .data = {px}, .no_restore_copy = true},
+                                   &s->unkept));
+    DGT_CHECK_OK(dg_billboard_batch_create(ctx, &(dg_billboard_batch_desc){.capacity = 4}, &s->sprites));
+    dg_vec3 pos[3] = {{-1.2f, 1.1f, 0.5f}, {1.2f, -1.0f, 0.8f}, {0.0f, 1.4f, -0.5f}};
+    dg_vec4 col[3] = {{1, 0.3f, 0.3f, 1}, {0.3f, 1, 0.3f, 1}, {1, 1, 1, 1}};
+    if (s->sprites)
+        DGT_CHECK_OK(dg_billboard_batch_set(s->sprites, 3, &(dg_billboard_data){.positions = pos, .size = {0.6f, 0.6f}, .colors = col}));
+    DGT_CHECK_OK(dg_fluid2d_create(ctx, &(dg_fluid2d_desc){.width = 24, .height = 24}, &s->smoke));
+    DGT_CHECK_OK(dg_fluid3d_create(ctx, &(dg_fluid3d_desc){.width = 8, .height = 8, .depth = 8}, &s->volume));
+    for (int k = 0; k < 3 && s->smoke && s->volume; ++k) {
+        DGT_CHECK_OK(dg_fluid2d_splat(s->smoke, &(dg_fluid2d_splat_desc){.position = {12, 6}, .radius = 3, .velocity = {2, 20}, .dye = {0.9f, 0.5f, 0.2f}}));
+        DGT_CHECK_OK(dg_fluid2d_step(s->smoke, 0.05f));
+        DGT_CHECK_OK(dg_fluid3d_splat(s->volume, &(dg_fluid3d_splat_desc){.position = {4, 2, 4}, .radius = 2, .velocity = {0, 8, 0}, .density = 1}));
+        DGT_CHECK_OK(dg_fluid3d_step(s->volume, 0.05f));
+    }
+}
+
+static void scene_destroy(scene *s) {
+    dg_fluid3d_destroy(s->volume);
+    dg_fluid2d_destroy(s->smoke);
+    dg_billboard_batch_destroy(s->sprites);
+    dg_texture_destroy(s->unkept);
+    dg_texture_destroy(s->checker);
+    dg_mesh_destroy(s->sphere);
+    dg_render_target_destroy(s->rt);
+}
+
+/* Draw the scene into its target and read it back (empty image on error). */
+static dg_image scene_draw(dg_context *ctx, scene *s) {
+    dg_image img;
+    memset(&img, 0, sizeof img);
+    if (!s->rt || dg_render_target_bind(s->rt) != DG_OK) return img;
+    dg_clear(ctx, 0.1f, 0.15f, 0.2f, 1);
+    DGT_CHECK_OK(dg_set_camera_look_at(ctx, dg_v3(0, 0, 5), dg_v3(0, 0, 0), dg_v3(0, 1, 0), 45, 1, 0.5f, 20));
+    DGT_CHECK_OK(dg_set_light(ctx, &(dg_light){.direction = {-0.4f, -0.6f, -1}, .color = {1, 1, 1}, .ambient = {0.2f, 0.2f, 0.2f}}));
+    dg_material mat = {.diffuse = {1, 1, 1, 1}, .texture = s->checker};
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->sphere, .material = &mat}));
+    DGT_CHECK_OK(dg_billboard_batch_draw(s->sprites, &(dg_billboard_draw_desc){.texture = s->checker}));
+    DGT_CHECK_OK(dg_fluid2d_render(s->smoke, &(dg_fluid2d_render_desc){.x = 0, .y = 0, .width = SCENE / 2, .height = SCENE / 2}));
+    DGT_CHECK_OK(dg_read_pixels(ctx, 0, 0, SCENE, SCENE, &img));
+    DGT_CHECK_OK(dg_context_bind_default(ctx));
+    return img;
+}
+
+/* Fields to compare across the restore. */
+typedef struct fields {
+    float dye[24 * 24 * 3], density[8 * 8 * 8];
+} fields;
+static void read_fields(scene *s, fields *f) {
+    memset(f, 0, sizeof *f);
+    DGT_CHECK_OK(dg_fluid2d_read(s->smoke, DG_FLUID2D_DYE, f->dye, 24 * 24 * 3));
+    DGT_CHECK_OK(dg_fluid3d_read(s->volume, DG_FLUID3D_DENSITY, f->density, 8 * 8 * 8));
+}
+static void check_fields(const fields *a, const fields *b, const char *what) {
+    int dye_diff = 0, density_diff = 0;
+    for (size_t i = 0; i < sizeof a->dye / sizeof a->dye[0]; ++i) dye_diff += a->dye[i] != b->dye[i];
+    for (size_t i = 0; i < sizeof a->density / sizeof a->density[0]; ++i) density_diff += a->density[i] != b->density[i];
+    DGT_CHECK_MSG(dye_diff == 0 && density_diff == 0, "%s: %d dye and %d density values differ after the restore", what,
+                  dye_diff, density_diff);
+}
+
+static bool has_pixels(const dg_image *img) { return img->pixels && img->width == SCENE && img->height == SCENE; }
+
+/* An adopted context: the application destroys it, makes a new one
+ * current and calls dg_context_restore. */
+static void restore_adopted(void) {
+    dg_context *app = dgt_context(SCENE, SCENE);
+    if (!app) return;
+    DGT_CHECK_OK(dg_context_make_current(app));
+    dg_context *ctx = NULL;
+    DGT_CHECK_OK(dg_context_create_from_current(dgt_profile(), &ctx));
+    if (!ctx) return;
+    scene s;
+    scene_make(ctx, &s);
+    DGT_CHECK_OK(dg_fluid2d_snapshot(s.smoke));
+    DGT_CHECK_OK(dg_fluid3d_snapshot(s.volume));
+    fields before, after;
+    read_fields(&s, &before);
+    dg_image a = scene_draw(ctx, &s);
+    DGT_CHECK(has_pixels(&a));
+
+    /* nothing lost: a no-op */
+    DGT_CHECK(!dg_context_is_lost(ctx));
+    DGT_CHECK_OK(dg_context_restore(ctx));
+    dg_image a2 = scene_draw(ctx, &s);
+    if (has_pixels(&a) && has_pixels(&a2)) dgt_check_similar(&a, &a2, "restore_noop", 0, 0.0);
+    dg_image_free(&a2);
+
+    dg_context_destroy(app); /* lost behind DMGL's back */
+    DGT_CHECK_ERR(dg_draw(ctx, &(dg_draw_desc){.mesh = s.sphere}), DG_ERR_CONTEXT_LOST);
+    if (dg_fluid2d_get_engine(s.smoke) == DG_FLUID2D_ENGINE_GPU) /* (a CPU engine steps on) */
+        DGT_CHECK_ERR(dg_fluid2d_step(s.smoke, 0.05f), DG_ERR_CONTEXT_LOST);
+    DGT_CHECK(dg_context_is_lost(ctx));
+    /* no GL context current: refused, still lost, and it can be tried again */
+    DGT_CHECK_ERR(dg_context_restore(ctx), DG_ERR_NO_CONTEXT);
+    DGT_CHECK(dg_context_is_lost(ctx));
+
+    dg_context *app2 = dgt_context(SCENE, SCENE);
+    if (app2) {
+        DGT_CHECK_OK(dg_context_make_current(app2));
+        /* the texture made with no_restore_copy comes back cleared: named, the rest restored */
+        DGT_CHECK_ERR(dg_context_restore(ctx), DG_ERR_STATE);
+        DGT_CHECK_MSG(strstr(dg_last_error(), "no_restore_copy") != NULL, "message: %s", dg_last_error());
+        DGT_CHECK(!dg_context_is_lost(ctx));
+        uint8_t px[4 * 4 * 4];
+        memset(px, 7, sizeof px);
+        DGT_CHECK_OK(dg_texture_update(s.unkept, 0, px)); /* the application fills it again */
+        read_fields(&s, &after);
+        check_fields(&before, &after, "adopted");
+        dg_image b = scene_draw(ctx, &s);
+        DGT_CHECK(has_pixels(&b));
+        if (has_pixels(&a) && has_pixels(&b)) dgt_check_similar(&a, &b, "restore_adopted", 0, 0.0);
+        dg_image_free(&b);
+        DGT_CHECK_OK(dg_context_restore(ctx)); /* restored already: a no-op */
+        DGT_CHECK_OK(dg_fluid2d_step(s.smoke, 0.05f));
+        DGT_CHECK_OK(dg_fluid3d_step(s.volume, 0.05f));
+    }
+    dg_image_free(&a);
+    scene_destroy(&s);
+    dg_context_destroy(ctx);
+    dg_context_destroy(app2);
+}
+
+/* A context DMGL made: lost by the platform's word, restored in place. */
+static void restore_own(void) {
+    dg_context *ctx = dgt_context(SCENE, SCENE);
+    if (!ctx) return;
+    scene s;
+    scene_make(ctx, &s);
+    dg_image a = scene_draw(ctx, &s);
+    DGT_CHECK_OK(dg_fluid2d_snapshot(s.smoke));
+    DGT_CHECK_OK(dg_fluid3d_snapshot(s.volume));
+    fields before, after;
+    read_fields(&s, &before);
+    dg_context_notify_lost(ctx);
+    DGT_CHECK(dg_context_is_lost(ctx));
+    DGT_CHECK_ERR(dg_render_target_bind(s.rt), DG_ERR_CONTEXT_LOST);
+    DGT_CHECK_ERR(dg_context_restore(ctx), DG_ERR_STATE); /* the unkept texture again */
+    read_fields(&s, &after);
+    check_fields(&before, &after, "own");
+    dg_image b = scene_draw(ctx, &s);
+    if (has_pixels(&a) && has_pixels(&b)) dgt_check_similar(&a, &b, "restore_own", 0, 0.0);
+    dg_image_free(&a);
+    dg_image_free(&b);
+    scene_destroy(&s);
+    dg_context_destroy(ctx);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
+    restore_adopted();
+    restore_own();
     dg_context *app = dgt_context(16, 16);
     if (!app) return dgt_end();
     DGT_CHECK_OK(dg_context_make_current(app));

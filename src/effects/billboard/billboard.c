@@ -203,6 +203,71 @@ bool dgi_billboard_ensure_staging(dg_billboard_batch *b, size_t bytes) {
     return true;
 }
 
+/* The batch's buffers on its context (current), empty: the data is
+ * uploaded by the next draw. Used by create and restore. */
+static dg_result build_gl(dg_billboard_batch *b, const char *fn) {
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    size_t cap = (size_t)b->capacity;
+    size_t vbytes = b->path == BB_INSTANCED ? cap * sizeof(bb_rec)
+                    : b->path == BB_EXPANDED ? cap * 4 * sizeof(bb_vert_expanded)
+                                          : cap * 4 * sizeof(bb_vert_fixed);
+    glGenBuffers(1, &b->vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)vbytes, NULL, GL_DYNAMIC_DRAW);
+    if (b->path == BB_INSTANCED) {
+        static const uint8_t corners[16] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0};
+        glGenBuffers(1, &b->corner_vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
+        glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    } else {
+        size_t ibytes = cap * 6 * (b->index32 ? 4 : 2);
+        if (!dgi_billboard_ensure_staging(b, ibytes)) {
+            glBindBuffer(GL_ARRAY_BUFFER, 0);
+            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+        }
+        write_natural_indices(b->staging, 0, b->capacity, b->index32);
+        glGenBuffers(1, &b->ibo);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->ibo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)ibytes, b->staging, GL_DYNAMIC_DRAW);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    if (b->path != BB_FIXED) {
+        GLfloat range[2] = {1, 1};
+        GLint dims[2] = {0, 0};
+        glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+        b->max_point_size = range[1] > 4096 ? 4096 : range[1];
+        b->max_viewport[0] = dims[0];
+        b->max_viewport[1] = dims[1];
+    }
+    return DG_OK;
+}
+
+/* dg_context_restore: buffers made again, every billboard uploaded again by
+ * the next draw (the records are on the CPU), programs rebuilt on use. */
+static dg_result batch_restore(void *object, dgi_restore_stage stage) {
+    dg_billboard_batch *b = object;
+    if (stage == DGI_RESTORE_FORGET) {
+        destroy_gl(b); /* nothing is current: frees the programs' host side only */
+        b->vbo = b->ibo = b->corner_vbo = b->sorted_ibo = b->point_ibo = 0;
+        b->program_count = 0;
+        return DG_OK;
+    }
+    if (stage != DGI_RESTORE_OBJECTS) return DG_OK;
+    b->dirty_lo = 0;
+    b->dirty_hi = b->count;
+    b->gpu_sorted = false;
+    b->point_ibo_valid = false;
+    b->gpu_camera_valid = false;
+    b->points_valid = false;
+    b->gpu_order_id = ~(uint64_t)0;
+    b->version++;
+    dg_result r = build_gl(b, "dg_context_restore (billboard batch)");
+    return r != DG_OK ? r : dgi_gl_check_always(b->ctx, "dg_context_restore (billboard batch)");
+}
+
 dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_desc *desc, dg_billboard_batch **out) {
     static const char *fn = "dg_billboard_batch_create";
     DGI_CHECK_ARG(out, fn, "out is NULL");
@@ -236,49 +301,14 @@ dg_result dg_billboard_batch_create(dg_context *ctx, const dg_billboard_batch_de
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for %d billboards", fn, desc->capacity);
     }
     dgi_ensure_current(ctx);
-    while (glGetError() != GL_NO_ERROR) {
-    }
-    size_t cap = (size_t)b->capacity;
-    size_t vbytes = path == BB_INSTANCED ? cap * sizeof(bb_rec)
-                    : path == BB_EXPANDED ? cap * 4 * sizeof(bb_vert_expanded)
-                                          : cap * 4 * sizeof(bb_vert_fixed);
-    glGenBuffers(1, &b->vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, b->vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)vbytes, NULL, GL_DYNAMIC_DRAW);
-    if (path == BB_INSTANCED) {
-        static const uint8_t corners[16] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0};
-        glGenBuffers(1, &b->corner_vbo);
-        glBindBuffer(GL_ARRAY_BUFFER, b->corner_vbo);
-        glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
-    } else {
-        size_t ibytes = cap * 6 * (index32 ? 4 : 2);
-        if (!dgi_billboard_ensure_staging(b, ibytes)) {
-            glBindBuffer(GL_ARRAY_BUFFER, 0);
-            dg_billboard_batch_destroy(b);
-            return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
-        }
-        write_natural_indices(b->staging, 0, b->capacity, index32);
-        glGenBuffers(1, &b->ibo);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b->ibo);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)ibytes, b->staging, GL_DYNAMIC_DRAW);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    if (path != BB_FIXED) {
-        GLfloat range[2] = {1, 1};
-        GLint dims[2] = {0, 0};
-        glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
-        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
-        b->max_point_size = range[1] > 4096 ? 4096 : range[1];
-        b->max_viewport[0] = dims[0];
-        b->max_viewport[1] = dims[1];
-    }
-    r = dgi_gl_check_always(ctx, fn);
+    r = build_gl(b, fn);
+    if (r == DG_OK) r = dgi_gl_check_always(ctx, fn);
     if (r != DG_OK) {
         dg_billboard_batch_destroy(b);
         return r;
     }
     dgi_context_attach(ctx, b); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, b, batch_restore);
     *out = b;
     return DG_OK;
 }

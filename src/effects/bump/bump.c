@@ -8,6 +8,9 @@
  *    lighting (classic dgCombineImage). */
 #include "effects/bump/bump_internal.h"
 
+static dg_result fixed_gl(dg_bumpmap *b);
+static dg_result bump_restore(void *object, dgi_restore_stage stage);
+
 dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bumpmap **out) {
     static const char *fn = "dg_bumpmap_create";
     DGI_CHECK_ARG(out, fn, "out is NULL");
@@ -38,27 +41,47 @@ dg_result dg_bumpmap_create(dg_context *ctx, const dg_bumpmap_desc *desc, dg_bum
     }
     b->normal_map = nm;
     if (dgi_is_fixed(ctx)) {
-        glGenBuffers(1, &b->color_vbo);
-        /* A stage runs only with a complete texture bound. Constant-only
-         * stages bind this 1x1 nearest-filtered one, which their combiner
-         * never reads (and which costs little where a driver samples it
-         * anyway, unlike a trilinear fetch of the normal map). */
-        static const uint8_t white[4] = {255, 255, 255, 255};
-        glGenTextures(1, &b->unit_tex);
-        glBindTexture(GL_TEXTURE_2D, b->unit_tex);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
-        glBindTexture(GL_TEXTURE_2D, 0);
-        dg_result r = dgi_gl_check_always(ctx, fn);
+        dg_result r = fixed_gl(b);
         if (r != DG_OK || !b->color_vbo || !b->unit_tex) {
             dg_bumpmap_destroy(b);
             return r != DG_OK ? r : dgi_fail(DG_ERR_GL, "%s: no buffer object", fn);
         }
     }
     dgi_context_attach(ctx, b); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, b, bump_restore);
     *out = b;
     return DG_OK;
+}
+
+/* ES 1.1: the light-vector buffer and the 1x1 texture (create, restore). */
+static dg_result fixed_gl(dg_bumpmap *b) {
+    glGenBuffers(1, &b->color_vbo);
+    /* A stage runs only with a complete texture bound. Constant-only
+     * stages bind this 1x1 nearest-filtered one, which their combiner
+     * never reads (and which costs little where a driver samples it
+     * anyway, unlike a trilinear fetch of the normal map). */
+    static const uint8_t white[4] = {255, 255, 255, 255};
+    glGenTextures(1, &b->unit_tex);
+    glBindTexture(GL_TEXTURE_2D, b->unit_tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return dgi_gl_check_always(b->ctx, "dg_bumpmap_create");
+}
+
+/* dg_context_restore: a generated normal map is a texture of its own (it
+ * comes back from its kept pixels); the ES 1.1 names are made again, the
+ * MAD lookup textures on their next use. */
+static dg_result bump_restore(void *object, dgi_restore_stage stage) {
+    dg_bumpmap *b = object;
+    if (stage == DGI_RESTORE_FORGET) {
+        b->color_vbo = b->unit_tex = 0;
+        for (int i = 0; i < 4; ++i) b->mad_tex[i] = 0;
+        return DG_OK;
+    }
+    if (stage != DGI_RESTORE_OBJECTS || !dgi_is_fixed(b->ctx)) return DG_OK;
+    return fixed_gl(b);
 }
 
 void dg_bumpmap_destroy(dg_bumpmap *b) {

@@ -374,6 +374,15 @@ static dg_result create_2d(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *
     return dg_texture_from_image(ctx, img, &td, &env->tex);
 }
 
+/* dg_context_restore: an envmap holds GL only through its texture and
+ * render target, which come back by themselves (a dynamic one is drawn
+ * again by its next dg_envmap_update). */
+static dg_result envmap_restore(void *object, dgi_restore_stage stage) {
+    (void)object;
+    (void)stage;
+    return DG_OK;
+}
+
 dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envmap **out) {
     DGI_CHECK_ARG(out, "dg_envmap_create", "out is NULL");
     *out = NULL;
@@ -410,6 +419,7 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
         glBindTexture(env->tex->target, 0);
     }
     dgi_context_attach(ctx, env); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, env, envmap_restore);
     *out = env;
     return DG_OK;
 }

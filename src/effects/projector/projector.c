@@ -90,6 +90,15 @@ static void assign(dg_projector *p, const dg_projector *r) {
 
 static dg_result sync(dg_projector *p, bool force_copy) { return p->ops->sync(p, force_copy); }
 
+/* dg_context_restore: the slide, the ramp and the q step are textures of
+ * their own (back from their kept pixels); the ES 1.1 slide copy is drawn,
+ * so it is made again at the next draw. */
+static dg_result projector_restore(void *object, dgi_restore_stage stage) {
+    dg_projector *p = object;
+    if (stage == DGI_RESTORE_FORGET) p->copy_valid = false;
+    return DG_OK;
+}
+
 dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg_projector **out) {
     DGI_CHECK_ARG(out, "dg_projector_create", "out is NULL");
     *out = NULL;
@@ -114,6 +123,7 @@ dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg
         return r;
     }
     dgi_context_attach(ctx, p); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, p, projector_restore);
     *out = p;
     return DG_OK;
 }

@@ -28,6 +28,23 @@
 
 /* ---- Objects ------------------------------------------------------------------- */
 
+static bool make_targets(dg_shadow_map *m);
+
+/* dg_context_restore: the depth target made again, empty until the next
+ * dg_shadow_map_render. */
+static dg_result shadow_map_restore(void *object, dgi_restore_stage stage) {
+    dg_shadow_map *m = object;
+    if (stage == DGI_RESTORE_FORGET) {
+        m->fbo = m->depth_rb = m->tex = 0;
+        return DG_OK;
+    }
+    if (stage != DGI_RESTORE_OBJECTS) return DG_OK;
+    if (!make_targets(m))
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_context_restore: the shadow map's %dx%d framebuffer is incomplete on the new context",
+                        m->size, m->size);
+    return DG_OK;
+}
+
 static void release_gl(dg_shadow_map *m) {
     dg_context *ctx = m->ctx;
     if (m->fbo) ctx->fbo.delete_framebuffers(1, &m->fbo);
@@ -130,6 +147,7 @@ dg_result dg_shadow_map_create(dg_context *ctx, const dg_shadow_map_desc *desc, 
         return r;
     }
     dgi_context_attach(ctx, m); /* detached by its destroy (lifetimes: context_internal.h) */
+    dgi_context_on_restore(ctx, m, shadow_map_restore);
     *out = m;
     return DG_OK;
 }
