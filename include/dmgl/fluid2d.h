@@ -326,18 +326,44 @@ typedef struct dg_fluid2d_render_desc {
     dg_fluid2d_view view;
     int x, y, width, height;     /**< pixel rectangle of the bound framebuffer, default its viewport */
     float density_scale;         /**< smoke opacity: alpha = 1 - exp(-scale * density), default 2 */
-    bool shade;                  /**< darken smoke along the density gradient (light from the top) */
+    bool shade;                  /**< darken smoke along the density gradient towards the light     */
+    dg_vec2 light_direction;     /**< towards the light, grid space (normalised), for shade and rays;
+                                      default (0, 1): light from the top                               */
     float fire_intensity;        /**< emission scale, default 1                                    */
     float fire_temperature;      /**< temperature that maps to white-hot emission, default 4       */
     float velocity_scale;        /**< VIEW_VELOCITY: cells/s for full colour, default 0.5 * max(w, h) */
     float pressure_scale;        /**< VIEW_PRESSURE: q for full colour, default 1                   */
     bool nearest;                /**< nearest-cell magnification instead of bilinear                */
+    /* Light stages of VIEW_SMOKE (ES 2.0 and 3.x, either engine; on ES 1.1
+     * a non-zero bloom or rays is DG_ERR_UNSUPPORTED). Both work on the
+     * colour image at grid resolution (one texel per cell), after the
+     * smoke and fire colours, see dg_fluid2d_render. */
+    float bloom;                 /**< glow added around bright pixels, default 0 (off), at most 16   */
+    float bloom_threshold;       /**< displayed brightness (max of R, G, B) where bloom starts, default 0.6 */
+    float bloom_radius;          /**< Gaussian sigma in cells, default 2, at most 5                  */
+    float rays;                  /**< light shafts: shadow strength 0..1, default 0 (off)            */
+    float rays_length;           /**< cells marched towards the light, default max(w, h) / 4         */
 } dg_fluid2d_render_desc;
 
 /** Draw the simulation over the framebuffer that is bound (desc may be NULL
  *  for VIEW_SMOKE over the whole viewport). SMOKE blends with premultiplied
  *  alpha (GL_ONE, GL_ONE_MINUS_SRC_ALPHA) over what is there; the other
- *  views are opaque. Needs the context the simulation was created with. */
+ *  views are opaque. Needs the context the simulation was created with.
+ *
+ *  VIEW_SMOKE per cell, with m the largest dye component and L the light
+ *  direction: alpha = 1 - exp(-density_scale m); colour = dye alpha / m,
+ *  times (with shade) s = clamp(1 - density_scale dot(grad m, L), 0.35, 1)
+ *  where grad m is the central difference (edges clamped); plus the fire
+ *  emission. Then on the colour image C (premultiplied RGBA, 8 bits):
+ *    rays:  r = 1 - rays * mean_k C.a(p + k rays_length / 16 L), k = 1..16
+ *           (outside the grid: 0, clear air); C.rgb *= r and
+ *           C.a = 1 - (1 - C.a) r, so the smoke shadows itself and what is
+ *           behind it along L;
+ *    bloom: from C as it was before the rays,
+ *           B = C.rgb max(M - bloom_threshold, 0) / M, M = max(C.rgb),
+ *           blurred by a separable Gaussian of sigma bloom_radius (taps out
+ *           to ceil(3 sigma), edges clamped, weights normalised, the
+ *           horizontal pass stored in 8 bits); C.rgb += bloom * blur(B). */
 DG_API dg_result dg_fluid2d_render(dg_fluid2d *fluid, const dg_fluid2d_render_desc *desc);
 
 /** The fire colour of temperature t as displayed (0..1 each, sRGB-encoded;

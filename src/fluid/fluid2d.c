@@ -4,6 +4,7 @@
 #include "fluid/fluid2d_internal.h"
 
 #include "fluid/blackbody.h"
+#include "fluid/fluid2d_color.h"
 
 #include "core/context_internal.h"
 #include "fluid/fluid_restore.h"
@@ -284,6 +285,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
 
 void dg_fluid2d_destroy(dg_fluid2d *f) {
     if (!f) return;
+    dgi_f2_light_destroy(f->light);
     if (f->ops) f->ops->destroy(f);
     free(f->static_solid);
     dgi_free(f->static_vel);
@@ -603,6 +605,29 @@ dg_result dg_fluid2d_get_stats(const dg_fluid2d *f, dg_fluid2d_stats *out) {
     return DG_OK;
 }
 
+/* The light direction and the light stages of a render desc: ranges,
+ * defaults, and the pipelines that run them. */
+static dg_result resolve_light(const dg_fluid2d *f, dg_fluid2d_render_desc *d, const char *fn) {
+    const float vals[] = {d->bloom, d->bloom_threshold, d->bloom_radius, d->rays, d->rays_length};
+    const float max[] = {16.0f, 1.0f, 5.0f, 1.0f, 1e4f};
+    static const char *const names[] = {"bloom", "bloom_threshold", "bloom_radius", "rays", "rays_length"};
+    for (size_t k = 0; k < sizeof vals / sizeof vals[0]; ++k)
+        if (!dgi_finite(vals[k]) || vals[k] < 0.0f || vals[k] > max[k])
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: %s %g is outside 0..%g", fn, names[k], (double)vals[k],
+                            (double)max[k]);
+    float lx = d->light_direction.x, ly = d->light_direction.y;
+    if (!dgi_finite(lx) || !dgi_finite(ly) || fabsf(lx) > 1e6f || fabsf(ly) > 1e6f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light_direction must be finite", fn);
+    float len = sqrtf(lx * lx + ly * ly);
+    d->light_direction = len > 1e-6f ? (dg_vec2){lx / len, ly / len} : (dg_vec2){0.0f, 1.0f};
+    if (d->bloom_threshold == 0.0f) d->bloom_threshold = 0.6f;
+    if (d->bloom_radius == 0.0f) d->bloom_radius = 2.0f;
+    if (d->rays_length == 0.0f) d->rays_length = 0.25f * (float)(f->w > f->h ? f->w : f->h);
+    if ((d->bloom > 0.0f || d->rays > 0.0f) && dg_context_backend(f->ctx) == DG_BACKEND_FIXED)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: bloom and rays need ES 2.0 or 3.x (this context is ES 1.1)", fn);
+    return DG_OK;
+}
+
 dg_result dg_fluid2d_render(dg_fluid2d *f, const dg_fluid2d_render_desc *desc_in) {
     static const char *fn = "dg_fluid2d_render";
     if (!f) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: fluid is NULL", fn);
@@ -625,6 +650,8 @@ dg_result dg_fluid2d_render(dg_fluid2d *f, const dg_fluid2d_render_desc *desc_in
     if (d.fire_temperature == 0.0f) d.fire_temperature = 4.0f;
     if (d.velocity_scale == 0.0f) d.velocity_scale = 0.5f * (float)(f->w > f->h ? f->w : f->h);
     if (d.pressure_scale == 0.0f) d.pressure_scale = 1.0f;
+    dg_result lr = resolve_light(f, &d, fn);
+    if (lr != DG_OK) return lr;
     dgi_ensure_current(f->ctx);
     int vp[4];
     if (d.width == 0 || d.height == 0) {

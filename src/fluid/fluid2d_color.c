@@ -28,7 +28,9 @@ void dgi_f2_colorize(const dgi_f2_color_in *in, const dg_fluid2d_render_desc *d,
                 float s = 1.0f;
                 if (d->shade) {
                     size_t ka = j + 1 < h ? k + (size_t)w : k, kb = j > 0 ? k - (size_t)w : k;
-                    s = dgi_f2_shade(dye_max(in, ka), dye_max(in, kb), d->density_scale);
+                    size_t kr = i + 1 < w ? k + 1 : k, kl = i > 0 ? k - 1 : k;
+                    s = dgi_f2_shade(dye_max(in, kr), dye_max(in, kl), dye_max(in, ka), dye_max(in, kb),
+                                     d->light_direction.x, d->light_direction.y, d->density_scale);
                 }
                 r = sat(in->sc[0][k]) * inv * s;
                 g = sat(in->sc[1][k]) * inv * s;

@@ -351,7 +351,7 @@ static dg_result cpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     dgi_f2_colorize(&in, d, c->rgba);
     dg_result r = dg_texture_update(c->tex, 0, c->rgba);
     if (r != DG_OK) return r;
-    return dgi_f2_draw_texture(f->ctx, c->tex, d, vp);
+    return dgi_f2_light_draw(f, c->tex, d, vp);
 }
 
 static void cpu_info(const dg_fluid2d *f, dg_fluid2d_info *out) {

@@ -524,6 +524,7 @@ static void color_uniforms(gpu_f2 *g, dg_fluid2d *f, dgi_program *p, const dg_fl
     const float rp[4] = {d->density_scale, d->fire_intensity, d->fire_temperature, d->shade ? 1.0f : 0.0f};
     set4(p, "u_rp", rp);
     set2(p, "u_rs", d->velocity_scale, d->pressure_scale);
+    set2(p, "u_ldir", d->light_direction.x, d->light_direction.y);
     set1(p, "u_fire", f->params.burn_rate > 0.0f ? 1.0f : 0.0f);
     GLint l = dgi_uniform(p, "u_ramp");
     if (l >= 0) glUniform3fv(l, DGI_F2_FIRE_RAMP, &dgi_f2_fire_ramp()[0][0]);
@@ -562,5 +563,5 @@ dg_result dgi_f2_gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     }
     dgi_f2_gpu_end_gl(g);
     if (r != DG_OK) return r;
-    return dgi_f2_draw_texture(g->ctx, dg_render_target_texture(g->color_rt), d, vp);
+    return dgi_f2_light_draw(f, dg_render_target_texture(g->color_rt), d, vp);
 }

@@ -68,6 +68,7 @@ struct dg_fluid2d {
     float *static_vel;        /* 2 per cell, may be NULL */
     bool mesh_injected;       /* mesh obstacles are waiting for the next step */
     dg_fluid2d_stats stats;
+    struct dgi_f2_light *light; /* bloom and rays targets, made at the first lit render (fluid2d_light.c) */
     void *impl;               /* engine data */
     float *snapshot;          /* dg_fluid2d_snapshot: the stored fields, for dg_context_restore */
 };

@@ -7,6 +7,7 @@
 #include "fluid/fluid_restore.h"
 #include "fluid/fluid2d_internal.h"
 #include "fluid/fluid3d_internal.h"
+#include "fluid/fluid2d_color.h"
 
 #include <string.h>
 
@@ -43,6 +44,7 @@ dg_result dg_fluid2d_snapshot(dg_fluid2d *f) {
 
 dg_result dgi_fluid2d_restore(void *object, dgi_restore_stage stage) {
     dg_fluid2d *f = object;
+    if (stage == DGI_RESTORE_FORGET) dgi_f2_light_forget(f->light); /* either engine: remade at the next lit render */
     if (f->engine_kind != DG_FLUID2D_ENGINE_GPU) return DG_OK;
     if (stage == DGI_RESTORE_FORGET) {
         /* nothing is current: the engine's deletes reach no context */

@@ -23,3 +23,7 @@ dmgl_test(test_look_blackbody SOURCES test_look_blackbody.c)
 # The 2D flame without a two-step pulse on its axis (issue 15 onion rings).
 dmgl_test(test_look_fire SOURCES test_look_fire.c)
 dmgl_test(test_look_fire_gpu SOURCES test_look_fire.c PROFILES es2 es3)
+# Light on the smoke view: shading along a light direction against the
+# formula (every profile), bloom against its Gaussian and rays behind a
+# block (es2, es3), on both engines.
+dmgl_test(test_fluid2d_light SOURCES test_fluid2d_light.c PROFILES ${DMGL_ALL_PROFILES})

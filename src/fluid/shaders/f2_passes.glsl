@@ -371,6 +371,7 @@ void main() {
 uniform int u_view;
 uniform vec4 u_rp;  // density_scale, fire_intensity, fire_temperature, shade
 uniform vec2 u_rs;  // velocity_scale, pressure_scale
+uniform vec2 u_ldir; // light direction (shade)
 uniform float u_fire;
 // the fire ramp (dgi_f2_fire_ramp): x * blackbody(6500 K * x) at x = k / 16
 uniform vec3 u_ramp[17];
@@ -405,7 +406,8 @@ void main() {
     float sh = 1.0;
     if (u_rp.w > 0.5) {
       float above = dmax(St(c + vec2(0.0, 1.0))), below = dmax(St(c + vec2(0.0, -1.0)));
-      sh = clamp(1.0 - 0.5 * u_rp.x * (above - below), 0.35, 1.0);
+      float right = dmax(St(c + vec2(1.0, 0.0))), left = dmax(St(c + vec2(-1.0, 0.0)));
+      sh = clamp(1.0 - 0.5 * u_rp.x * (u_ldir.x * (right - left) + u_ldir.y * (above - below)), 0.35, 1.0);
     }
     o.rgb = vec3(sat(s.x), sat(s.y), sat(s.z)) * inv * sh;
     // emission from the middle of the smoke: the half in front absorbs
