@@ -94,6 +94,12 @@ static double g_half_peak[32];
  * a pressure of 1 +- 0.03 gave velocities of 1e-3 that differ by 1.07 ulp
  * of 1 (half_small_field_differs); velocity bounds add 4 such ulps. */
 static double g_half_pressure_peak;
+/* Float32 storage likewise: the gradient of a pressure p carries its
+ * rounding, up to an ulp of p (2^-23 p) per value, into the velocity: a
+ * written pressure of -10 - 0.1 k gave velocities of 0.03 that differ by
+ * 4 ulps of 10 (3.8e-6, over the 1e-4 relative bound of 3.0e-6); velocity
+ * bounds add 4 such ulps of the largest pressure. */
+static double g_float_pressure_peak;
 
 /* Half storage: an input amount past half of 65504 (a splat's velocity or
  * a written value) can pass the limit inside a step, where the GPU engine
@@ -127,6 +133,7 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         g_half_peak[fc->field & 31] = fmax(g_half_peak[fc->field & 31], scale);
         if (!strcmp(fc->name, "pressure")) g_half_pressure_peak = fmax(g_half_pressure_peak, scale);
     }
+    if (fc->fixed_range == 0 && !strcmp(fc->name, "pressure")) g_float_pressure_peak = fmax(g_float_pressure_peak, scale);
     if (fc->fixed_range > 0 && scale > fc->fixed_range) return false;
     if (fc->fixed_range > 0 && !fc->is_signed)
         for (size_t i = 0; i < n; ++i)
@@ -141,6 +148,7 @@ static bool compare_fields(const char *path, const field_check *fc, const float 
         scale = g_half_peak[fc->field & 31];
         if (!strcmp(fc->name, "velocity")) quanta += 4.0 * g_half_pressure_peak / 1024.0;
     }
+    if (fc->fixed_range == 0 && !strcmp(fc->name, "velocity")) quanta += 4.0 * g_float_pressure_peak * 0x1p-23;
     FUZZ_CHECK(maxd <= tol * fmax(scale, 1e-3) + quanta, "%s: %s differs by %g at %zu (CPU %g, GPU %g), over %g x %g + %g",
                path, fc->name, maxd, worst, (double)cpu[worst], (double)gpu[worst], tol, scale, quanta);
     return true;
@@ -190,7 +198,8 @@ static bool f2_mesh_in_known_domain(const dg_mat4 *prev, const dg_mat4 *cur, flo
     for (uint32_t i = 0; i < g_cube.vertex_count; ++i) {
         const float *p = g_cube.vertices[i].position;
         dg_vec4 a = dg_mat4_mul_vec4(*prev, dg_v4(p[0], p[1], p[2], 1)), b = dg_mat4_mul_vec4(*cur, dg_v4(p[0], p[1], p[2], 1));
-        if (!(a.w > 1e-3f && b.w > 1e-3f)) return false;
+        /* on or behind the eye: both engines refuse the mesh (dg_fluid2d_inject_mesh), which is compared */
+        if (!(a.w > 1e-3f && b.w > 1e-3f)) return true;
         float ax = a.x / a.w, ay = a.y / a.w, bx = b.x / b.w, by = b.y / b.w;
         if (!(fabsf(ax) <= 64 && fabsf(ay) <= 64 && fabsf(bx) <= 64 && fabsf(by) <= 64)) return false;
         float speed = fmaxf(fabsf(bx - ax) * F2_W, fabsf(by - ay) * F2_H) / dt;
@@ -286,7 +295,7 @@ static void f2_params(reader *r, dg_fluid2d_params *p) {
 static void run_fluid2d(reader *r, int path) {
     dg_fluid2d *cpu = g_f2[path].cpu, *gpu = g_f2[path].gpu;
     const char *name = g_f2[path].name;
-    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0;
+    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0, g_float_pressure_peak = 0;
     FUZZ_CHECK(dg_fluid2d_clear(cpu) == DG_OK && dg_fluid2d_clear(gpu) == DG_OK, "clear: %s", dg_last_error());
     dg_fluid2d_params params = {0};
     FUZZ_CHECK(dg_fluid2d_set_params(cpu, &params) == DG_OK && dg_fluid2d_set_params(gpu, &params) == DG_OK,
@@ -461,7 +470,7 @@ static void f3_params(reader *r, dg_fluid3d_params *p) {
 static void run_fluid3d(reader *r, int path) {
     dg_fluid3d *cpu = g_f3[path].cpu, *gpu = g_f3[path].gpu;
     const char *name = g_f3[path].name;
-    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0;
+    memset(g_half_peak, 0, sizeof g_half_peak), g_half_pressure_peak = 0, g_float_pressure_peak = 0;
     FUZZ_CHECK(dg_fluid3d_clear(cpu) == DG_OK && dg_fluid3d_clear(gpu) == DG_OK, "clear: %s", dg_last_error());
     dg_fluid3d_params params = {0};
     FUZZ_CHECK(dg_fluid3d_set_params(cpu, &params) == DG_OK && dg_fluid3d_set_params(gpu, &params) == DG_OK,

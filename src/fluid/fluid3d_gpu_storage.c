@@ -317,8 +317,19 @@ dg_result dgi_f3_gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, con
     g3_level *L0 = &g->lv[0];
     int sx = L0->tw, sy = L0->th;
     long sxy = (long)sx * sy;
-    host_level_flags(L0, L0->host_fl, open);
     size_t n = (size_t)L0->tw * L0->th * L0->td;
+    /* New open faces rebuild the pressure textures (their ghosts carry the
+     * walls); the pressure itself is the next solve's start, which the CPU
+     * engine keeps across the change: carried over (it was reset to 0, and
+     * a written or solved pressure gave other velocities after the step). */
+    float *keep = NULL;
+    if (open_changed && g->flags_uploaded) {
+        dg_result rk = dgi_f3_gpu_read_level0(g, &L0->x[L0->cur]);
+        keep = rk == DG_OK ? (float *)dgi_malloc(n * sizeof(float)) : NULL;
+        if (rk != DG_OK || !keep) return rk != DG_OK ? rk : dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
+        for (size_t q = 0; q < n; q++) keep[q] = g->host[4 * q];
+    }
+    host_level_flags(L0, L0->host_fl, open);
     float *h = g->host;
     memset(h, 0, n * 4 * sizeof(float));
     int solid_cells = 0;
@@ -336,8 +347,17 @@ dg_result dgi_f3_gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, con
                 }
             }
     dg_result r = dgi_f3_gpu_upload(g, L0, &g->solid, h);
-    if (r != DG_OK) return r;
-    r = dgi_f3_gpu_upload_level_flags(g, L0, open_changed);
+    if (r == DG_OK) r = dgi_f3_gpu_upload_level_flags(g, L0, open_changed);
+    if (r == DG_OK && keep) { /* g->host holds the reset texels (0, 0, n, fl): the interior gets its pressure back */
+        for (int k = 1; k <= f->nz; k++)
+            for (int j = 1; j <= f->ny; j++)
+                for (int i = 1; i <= f->nx; i++) {
+                    long q = i + (long)j * sx + (long)k * sxy;
+                    h[4 * q] = keep[q];
+                }
+        r = dgi_f3_gpu_upload(g, L0, &L0->x[L0->cur], h);
+    }
+    dgi_free(keep);
     if (r == DG_OK && g->levels_ready) r = upload_coarse_flags(g, open);
     if (r != DG_OK) return r;
     g->open_faces = open;

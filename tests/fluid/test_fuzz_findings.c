@@ -11,7 +11,14 @@
  * fluid3d_cpu_velocity_inf: dg_fluid3d_write took any finite value, and a
  * velocity of 3e38 overflowed the CPU engine's divergence to Inf in the next
  * step. Writes are now bounded by DG_FLUID3D_MAX_VALUE (1e12, fluid2d's
- * bound); at that bound one step stays finite. */
+ * bound); at that bound one step stays finite.
+ *
+ * fluid3d_es3_float32_velocity_5e-3, fluid3d_open_faces_keep_pressure: a
+ * pressure written (or solved) and then a change of open faces: the GPU
+ * engine rebuilt its pressure textures with zero pressure, the CPU engine
+ * kept its pressure as the next solve's start, so the step after gave
+ * other velocities (2.8 against 0 at an open face). The GPU engine now
+ * carries the pressure over. */
 #include "dgtest.h"
 #include "dmgl/dmgl.h"
 
@@ -176,6 +183,44 @@ static void test_mesh_then_static(dg_context *ctx) {
     dg_fluid2d_destroy(e[1]);
 }
 
+/* Both engines: write a pressure, open a face, step; the velocities agree. */
+static void test_open_faces_keep_pressure(dg_context *ctx) {
+    dg_fluid3d *e[2] = {NULL, NULL};
+    for (int k = 0; k < 2; ++k) {
+        dg_fluid3d_desc d = {.width = W, .height = H, .depth = D, .threads = 1,
+                             .engine = k ? DG_FLUID3D_ENGINE_GPU : DG_FLUID3D_ENGINE_CPU};
+        if (dg_fluid3d_create(k ? ctx : NULL, &d, &e[k]) != DG_OK) {
+            DGT_CHECK_MSG(k == 1 && dg_last_error_code() == DG_ERR_UNSUPPORTED, "create: %s", dg_last_error());
+            dg_fluid3d_destroy(e[0]);
+            return; /* no GPU engine on this context (ES 1.1) */
+        }
+    }
+    static float p[CELLS], v[2][3 * CELLS];
+    for (int i = 0; i < CELLS; ++i) p[i] = -10.0f - 0.1f * (float)(i % 7);
+    dg_fluid3d_params prm;
+    double scale = 0, maxd = 0;
+    for (int k = 0; k < 2; ++k) {
+        DGT_CHECK_OK(dg_fluid3d_write(e[k], DG_FLUID3D_PRESSURE, p, CELLS));
+        DGT_CHECK_OK(dg_fluid3d_get_params(e[k], &prm));
+        prm.open_faces = DG_FLUID3D_OPEN_POS_Y;
+        DGT_CHECK_OK(dg_fluid3d_set_params(e[k], &prm));
+        DGT_CHECK_OK(dg_fluid3d_step(e[k], 0.1f));
+        DGT_CHECK_OK(dg_fluid3d_read(e[k], DG_FLUID3D_VELOCITY_FACES, v[k], 3 * CELLS));
+    }
+    for (int i = 0; i < 3 * CELLS; ++i) {
+        scale = fmax(scale, fabs(v[0][i]));
+        maxd = fmax(maxd, fabs((double)v[1][i] - (double)v[0][i]));
+    }
+    dg_fluid3d_info info;
+    dg_fluid3d_get_info(e[1], &info);
+    double tol = (info.format == DG_FLUID3D_FORMAT_HALF ? 5e-2 : 1e-4) * scale;
+    DGT_CHECK_MSG(scale > 1.0, "the written pressure drives a flow through the open face (largest velocity %g)", scale);
+    DGT_CHECK_MSG(maxd <= tol, "pressure kept across new open faces: velocities agree (max diff %g, bound %g)", maxd, tol);
+    printf("open faces after a written pressure: velocities differ by %g at most (bound %g, largest %g)\n", maxd, tol, scale);
+    dg_fluid3d_destroy(e[0]);
+    dg_fluid3d_destroy(e[1]);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     test_fluid3d_write_bound();
@@ -183,6 +228,7 @@ int main(int argc, char **argv) {
     if (ctx) {
         test_half_saturates(ctx);
         test_mesh_then_static(ctx);
+        test_open_faces_keep_pressure(ctx);
         dg_context_destroy(ctx);
     }
     return dgt_end();
