@@ -577,7 +577,7 @@ static void context_free(dg_context *ctx) {
         }
     }
     for (int i = 0; i < DGI_SLOT_COUNT; ++i) {
-        free(ctx->slots[i].data);
+        dgi_free(ctx->slots[i].data);
         ctx->slots[i].data = NULL;
     }
     if (ctx->window) dgi_window_destroy(ctx);
@@ -589,15 +589,15 @@ static void context_free(dg_context *ctx) {
 
 static void context_release(dg_context *ctx) {
     if (--ctx->refs > 0) return;
-    free(ctx->objects);
-    free(ctx);
+    dgi_free(ctx->objects);
+    dgi_free(ctx);
 }
 
 void dgi_context_attach(dg_context *ctx, const void *object) {
     if (!ctx || !object) return;
     if (ctx->object_count == ctx->object_cap) {
         int cap = ctx->object_cap ? 2 * ctx->object_cap : 16;
-        const void **p = realloc(ctx->objects, (size_t)cap * sizeof *p);
+        const void **p = dgi_realloc(ctx->objects, (size_t)ctx->object_cap * sizeof *p, (size_t)cap * sizeof *p);
         if (!p) return; /* untracked: its context then outlives it (never the reverse) */
         ctx->objects = p;
         ctx->object_cap = cap;
@@ -642,7 +642,7 @@ dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
                         desc.samples);
     if (desc.samples == 0) desc.samples = 4;
 
-    dg_context *ctx = calloc(1, sizeof *ctx);
+    dg_context *ctx = dgi_calloc(1, sizeof *ctx);
     if (ctx) ctx->refs = 1; /* the application's */
     if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create: out of memory");
     ctx->profile = desc.profile;
@@ -714,7 +714,7 @@ dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create_from_current: unknown profile");
     if (!glGetString(GL_VERSION))
         return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_create_from_current: no OpenGL ES context is current");
-    dg_context *ctx = calloc(1, sizeof *ctx);
+    dg_context *ctx = dgi_calloc(1, sizeof *ctx);
     if (ctx) ctx->refs = 1; /* the application's */
     if (!ctx) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_context_create_from_current: out of memory");
     ctx->adopted = true;
@@ -733,7 +733,7 @@ dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
     dg_result r = finish_setup(ctx);
     if (r != DG_OK) {
         ctx->display = EGL_NO_DISPLAY;
-        free(ctx);
+        dgi_free(ctx);
         return r;
     }
     *out = ctx;
@@ -880,7 +880,7 @@ void *dgi_context_slot(dg_context *ctx, dgi_slot_id id, size_t size, dgi_slot_de
 
 static void scratch_destroy(dg_context *ctx, void *data) {
     (void)ctx;
-    free(((dgi_scratch *)data)->data);
+    dgi_free(((dgi_scratch *)data)->data);
 }
 
 void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes) {
@@ -889,7 +889,7 @@ void *dgi_context_scratch(dg_context *ctx, dgi_slot_id id, size_t bytes) {
     if (s->size < bytes) {
         size_t size = s->size ? s->size : 4096;
         while (size < bytes) size *= 2;
-        void *p = realloc(s->data, size);
+        void *p = dgi_realloc(s->data, s->size, size);
         if (!p) return NULL;
         s->data = p;
         s->size = size;

@@ -43,7 +43,10 @@ typedef struct thread_counts {
 static _Thread_local thread_counts *t_counts;
 
 static thread_counts *counts(void) {
-    if (!t_counts) t_counts = calloc(1, sizeof *t_counts); /* one per GL thread, kept for the process */
+    /* One per GL thread, kept until the process exits: plain calloc, since it
+     * is never freed and must not come from an allocator the application may
+     * change or remove (test_alloc_calls allows it). */
+    if (!t_counts) t_counts = calloc(1, sizeof *t_counts);
     return t_counts;
 }
 

@@ -30,7 +30,7 @@ dg_result dg_image_alloc(int w, int h, int c, dg_image *out) {
 
 void dg_image_free(dg_image *img) {
     if (!img) return;
-    free(img->pixels);
+    dgi_free(img->pixels);
     memset(img, 0, sizeof *img);
 }
 
@@ -176,6 +176,7 @@ static dg_result decode(const char *fn, const char *what, const uint8_t *data, s
     int iw, ih, n;
     if (!stbi_info_from_memory(data, (int)size, &iw, &ih, &n))
         return dgi_fail(DG_ERR_FORMAT, "%s: %s: unreadable %s (%s)", fn, what, format, stbi_failure_reason());
+    /* stb_image's memory (its own malloc): released by stbi_image_free only */
     unsigned char *pix = stbi_load_from_memory(data, (int)size, &iw, &ih, &n, channels);
     if (!pix) return dgi_fail(DG_ERR_FORMAT, "%s: %s: corrupt %s (%s)", fn, what, format, stbi_failure_reason());
     if ((uint32_t)iw != w || (uint32_t)ih != h) {
@@ -225,7 +226,7 @@ dg_result dg_image_load(const char *path, int channels, dg_image *out) {
         fclose(f);
         return dgi_fail(DG_ERR_UNSUPPORTED, "%s: \"%s\" is %ld bytes, more than an image file may have (2 GiB)", fn, path, size);
     }
-    uint8_t *data = malloc((size_t)size);
+    uint8_t *data = dgi_malloc((size_t)size);
     if (!data) {
         fclose(f);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: \"%s\": out of memory for %ld bytes", fn, path, size);
@@ -233,13 +234,13 @@ dg_result dg_image_load(const char *path, int channels, dg_image *out) {
     size_t got = fread(data, 1, (size_t)size, f);
     fclose(f);
     if (got != (size_t)size) {
-        free(data);
+        dgi_free(data);
         return dgi_fail(DG_ERR_IO, "%s: short read of \"%s\"", fn, path);
     }
     char what[300];
     snprintf(what, sizeof what, "\"%s\"", path);
     dg_result r = decode(fn, what, data, (size_t)size, channels, out);
-    free(data);
+    dgi_free(data);
     return r;
 }
 

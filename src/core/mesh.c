@@ -10,8 +10,8 @@
 
 void dg_mesh_data_free(dg_mesh_data *d) {
     if (!d) return;
-    free(d->vertices);
-    free(d->indices);
+    dgi_free(d->vertices);
+    dgi_free(d->indices);
     memset(d, 0, sizeof *d);
 }
 
@@ -259,7 +259,7 @@ dg_result dg_mesh_data_compute_tangents(dg_mesh_data *d) {
         float w = dg_vec3_dot(dg_vec3_cross(nn, t), b) < 0.0f ? -1.0f : 1.0f;
         v->tangent[0] = t.x; v->tangent[1] = t.y; v->tangent[2] = t.z; v->tangent[3] = w;
     }
-    free(tan);
+    dgi_free(tan);
     return DG_OK;
 }
 
@@ -285,7 +285,7 @@ dg_result dg_mesh_data_compute_normals(dg_mesh_data *d) {
         if (dg_vec3_length(v) == 0.0f) v = dg_v3(0, 1, 0);
         nn[0] = v.x; nn[1] = v.y; nn[2] = v.z;
     }
-    free(sum);
+    dgi_free(sum);
     return DG_OK;
 }
 
@@ -413,7 +413,7 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     if (data->vertex_count > 65536 && !ctx->caps.uint_index)
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_mesh_create: %u vertices need 32-bit indices (GL_OES_element_index_uint)",
                         data->vertex_count);
-    dg_mesh *m = calloc(1, sizeof *m);
+    dg_mesh *m = dgi_calloc(1, sizeof *m);
     if (!m) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_mesh_create: out of memory");
     m->ctx = ctx;
     dgi_context_attach(ctx, m);
@@ -421,7 +421,7 @@ dg_result dg_mesh_create(dg_context *ctx, const dg_mesh_data *data, dg_mesh **ou
     dg_result r = dg_mesh_data_copy(data, &m->data);
     if (r != DG_OK) {
         dgi_context_detach(ctx, m);
-        free(m);
+        dgi_free(m);
         return r;
     }
     dg_mesh_data_bounds(&m->data, &m->bounds_min, &m->bounds_max);
@@ -441,7 +441,7 @@ void dg_mesh_destroy(dg_mesh *m) {
     if (m->ibo) glDeleteBuffers(1, &m->ibo);
     dg_mesh_data_free(&m->data);
     dgi_context_detach(m->ctx, m);
-    free(m);
+    dgi_free(m);
 }
 
 const dg_mesh_data *dg_mesh_get_data(const dg_mesh *m) { return m ? &m->data : NULL; }

@@ -21,7 +21,7 @@ typedef struct fvec {
 static bool fpush(fvec *a, const float *x, int k) {
     if (a->n + (size_t)k > a->cap) {
         size_t cap = a->cap ? a->cap * 2 : 1024;
-        float *p = realloc(a->v, cap * sizeof *p);
+        float *p = dgi_realloc(a->v, a->cap * sizeof *p, cap * sizeof *p);
         if (!p) return false;
         a->v = p;
         a->cap = cap;
@@ -119,10 +119,10 @@ static dg_result load_obj(FILE *f, const char *path, const dg_model_load_desc *d
         if (r == DG_OK && !has_uv) r = dg_mesh_data_spherical_uvs(out);
         if (r == DG_OK) r = dg_mesh_data_compute_tangents(out);
     }
-    free(pos.v);
-    free(nrm.v);
-    free(uv.v);
-    free(verts.v);
+    dgi_free(pos.v);
+    dgi_free(nrm.v);
+    dgi_free(uv.v);
+    dgi_free(verts.v);
     if (r != DG_OK) dg_mesh_data_free(out);
     return r;
 }

@@ -93,7 +93,7 @@ static dg_result upload_pixels(const dg_texture *t, const void *data, uint16_t *
     *out = data;
     if (!data || (t->gl_type != GL_HALF_FLOAT && t->gl_type != GL_HALF_FLOAT_OES)) return DG_OK;
     size_t count = (size_t)t->width * t->height * (size_t)format_channels(t->format);
-    uint16_t *halves = malloc(count * sizeof *halves);
+    uint16_t *halves = dgi_malloc(count * sizeof *halves);
     if (!halves) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture upload: out of memory");
     const float *f = data;
     for (size_t i = 0; i < count; ++i) halves[i] = dgi_float_to_half(f[i]);
@@ -110,7 +110,7 @@ static dg_result upload(dg_texture *t, GLenum target, const void *data) {
     if (r != DG_OK) return r;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(target, 0, t->internal_format, t->width, t->height, 0, t->gl_format, t->gl_type, src);
-    free(scratch);
+    dgi_free(scratch);
     return dgi_gl_check_always(t->ctx, "glTexImage2D");
 }
 
@@ -166,7 +166,7 @@ dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_tex
         d.filter = DG_FILTER_NEAREST;
     }
 
-    dg_texture *t = calloc(1, sizeof *t);
+    dg_texture *t = dgi_calloc(1, sizeof *t);
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_create: out of memory");
     t->ctx = ctx;
     dgi_context_attach(ctx, t);
@@ -248,7 +248,7 @@ void dg_texture_destroy(dg_texture *t) {
     }
     for (int f = 0; f < 6; ++f) dgi_free(t->kept[f]);
     dgi_context_detach(t->ctx, t);
-    free(t);
+    dgi_free(t);
 }
 
 dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
@@ -271,7 +271,7 @@ dg_result dg_texture_update(dg_texture *t, int face, const void *data) {
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexSubImage2D(target, 0, 0, 0, t->width, t->height, t->gl_format, t->gl_type, src);
-    free(scratch);
+    dgi_free(scratch);
     if (t->mipmaps && !dgi_is_fixed(t->ctx)) glGenerateMipmap(t->target);
     glBindTexture(t->target, 0);
     r = dgi_gl_check_always(t->ctx, "dg_texture_update");
@@ -294,7 +294,7 @@ unsigned dg_texture_gl_name(const dg_texture *t) { return t ? t->name : 0; }
 /* Image rows top-to-bottom -> GL rows bottom-to-top, channels matched. */
 static dg_result image_to_gl(const dg_image *img, int channels, uint8_t **out) {
     size_t w = (size_t)img->width, h = (size_t)img->height;
-    uint8_t *buf = malloc(w * h * (size_t)channels);
+    uint8_t *buf = dgi_malloc(w * h * (size_t)channels);
     if (!buf) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "texture from image: out of memory");
     for (size_t y = 0; y < h; ++y) {
         const uint8_t *src = img->pixels + (h - 1 - y) * w * (size_t)img->channels;
@@ -336,7 +336,7 @@ dg_result dg_texture_from_image(dg_context *ctx, const dg_image *img, const dg_t
     if (r != DG_OK) return r;
     d.data[0] = buf;
     r = dg_texture_create(ctx, &d, out);
-    free(buf);
+    dgi_free(buf);
     return r;
 }
 
@@ -382,7 +382,7 @@ dg_result dg_texture_cube_from_images(dg_context *ctx, const dg_image faces[6], 
         /* Cube faces are addressed with t growing downwards in the image
          * (the RenderMan convention GL adopted), so rows go in unflipped. */
         size_t n = (size_t)faces[f].width * faces[f].height;
-        bufs[f] = malloc(n * (size_t)c);
+        bufs[f] = dgi_malloc(n * (size_t)c);
         if (!bufs[f]) { r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_texture_cube_from_images: out of memory"); break; }
         for (size_t i = 0; i < n; ++i) {
             const uint8_t *s = faces[f].pixels + i * (size_t)faces[f].channels;
@@ -394,7 +394,7 @@ dg_result dg_texture_cube_from_images(dg_context *ctx, const dg_image faces[6], 
         d.data[f] = bufs[f];
     }
     if (r == DG_OK) r = dg_texture_create(ctx, &d, out);
-    for (int f = 0; f < 6; ++f) free(bufs[f]);
+    for (int f = 0; f < 6; ++f) dgi_free(bufs[f]);
     return r;
 }
 
@@ -404,7 +404,7 @@ dg_result dg_texture_cube_from_images(dg_context *ctx, const dg_image faces[6], 
  * size, sampled without comparison and filtered NEAREST (depth textures
  * are not filterable on ES 3 without comparison). */
 static dg_result make_depth_texture(dg_context *ctx, const dg_render_target_desc *d, dg_texture **out) {
-    dg_texture *t = calloc(1, sizeof *t);
+    dg_texture *t = dgi_calloc(1, sizeof *t);
     if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
     t->ctx = ctx;
     dgi_context_attach(ctx, t);
@@ -586,7 +586,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
     /* Multisampled renderbuffers are ES 3 (max_samples is 1 elsewhere). */
     int samples = d.samples > caps->max_samples ? caps->max_samples : d.samples;
 
-    dg_render_target *rt = calloc(1, sizeof *rt);
+    dg_render_target *rt = dgi_calloc(1, sizeof *rt);
     if (!rt) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_render_target_create: out of memory");
     rt->ctx = ctx;
     dgi_context_attach(ctx, rt);
@@ -607,7 +607,7 @@ dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *
         r = dg_texture_create(ctx, &td, &rt->color);
         if (r != DG_OK) {
             dgi_context_detach(ctx, rt);
-            free(rt);
+            dgi_free(rt);
             return r;
         }
     }
@@ -636,7 +636,7 @@ void dg_render_target_destroy(dg_render_target *rt) {
     dg_texture_destroy(rt->color);
     dg_texture_destroy(rt->depth_tex);
     dgi_context_detach(ctx, rt);
-    free(rt);
+    dgi_free(rt);
 }
 
 dg_result dg_render_target_bind(dg_render_target *rt) {
@@ -694,7 +694,7 @@ dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *
     if (r != DG_OK) return r;
     r = dg_image_alloc(w, h, 4, out);
     if (r != DG_OK) return r;
-    uint8_t *tmp = calloc((size_t)w * h, 4); /* zeroed: never uninitialised bytes, whatever the GL did */
+    uint8_t *tmp = dgi_calloc((size_t)w * h, 4); /* zeroed: never uninitialised bytes, whatever the GL did */
     if (!tmp) {
         dg_image_free(out);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels: out of memory");
@@ -704,7 +704,7 @@ dg_result dg_read_pixels(dg_context *ctx, int x, int y, int w, int h, dg_image *
     glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
     if (resolved) dgi_read_end(ctx);
     for (int row = 0; row < h; ++row) memcpy(out->pixels + (size_t)row * w * 4, tmp + (size_t)(h - 1 - row) * w * 4, (size_t)w * 4);
-    free(tmp);
+    dgi_free(tmp);
     r = dgi_gl_check_always(ctx, "dg_read_pixels");
     if (r != DG_OK) dg_image_free(out);
     return r;
@@ -743,20 +743,20 @@ static dg_result read_pixels_float(dg_context *ctx, int x, int y, int w, int h, 
             return dgi_gl_check_always(ctx, "dg_read_pixels_float");
         }
         if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
-            uint16_t *tmp = calloc(n, sizeof *tmp);
+            uint16_t *tmp = dgi_calloc(n, sizeof *tmp);
             if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
             glReadPixels(x, y, w, h, GL_RGBA, (GLenum)type, tmp);
             for (size_t i = 0; i < n; ++i) out[i] = dgi_half_to_float(tmp[i]);
-            free(tmp);
+            dgi_free(tmp);
             return dgi_gl_check_always(ctx, "dg_read_pixels_float");
         }
         return dgi_fail(DG_ERR_UNSUPPORTED, "dg_read_pixels_float: float read-back unsupported on this context");
     }
-    uint8_t *tmp = calloc(n, 1);
+    uint8_t *tmp = dgi_calloc(n, 1);
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_read_pixels_float: out of memory");
     glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, tmp);
     for (size_t i = 0; i < n; ++i) out[i] = tmp[i] / 255.0f;
-    free(tmp);
+    dgi_free(tmp);
     return dgi_gl_check_always(ctx, "dg_read_pixels_float");
 }
 

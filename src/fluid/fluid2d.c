@@ -276,7 +276,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     r = kind == DG_FLUID2D_ENGINE_GPU ? dgi_fluid2d_gpu_init(f) : dgi_fluid2d_cpu_init(f);
     if (r != DG_OK) {
         dgi_context_detach(ctx, f);
-        free(f);
+        dgi_free(f);
         return r;
     }
     *out = f;
@@ -287,11 +287,11 @@ void dg_fluid2d_destroy(dg_fluid2d *f) {
     if (!f) return;
     dgi_f2_light_destroy(f->light);
     if (f->ops) f->ops->destroy(f);
-    free(f->static_solid);
+    dgi_free(f->static_solid);
     dgi_free(f->static_vel);
     dgi_free(f->snapshot);
     dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
-    free(f);
+    dgi_free(f);
 }
 
 /* A GPU simulation whose context was destroyed is detached: its calls
@@ -403,8 +403,8 @@ dg_result dg_fluid2d_set_obstacles(dg_fluid2d *f, const uint8_t *solid, const fl
     size_t n = (size_t)f->w * (size_t)f->h;
     if (!solid) {
         if (velocity) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: velocity given without a solid mask", fn);
-        free(f->static_solid);
-        free(f->static_vel);
+        dgi_free(f->static_solid);
+        dgi_free(f->static_vel);
         f->static_solid = NULL;
         f->static_vel = NULL;
         return f->ops->obstacles_changed(f);
@@ -413,17 +413,17 @@ dg_result dg_fluid2d_set_obstacles(dg_fluid2d *f, const uint8_t *solid, const fl
         for (size_t i = 0; i < 2 * n; ++i)
             if (!dgi_finite(velocity[i]) || fabsf(velocity[i]) > 1e9f)
                 return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: obstacle velocity %zu is NaN, Inf or huge", fn, i);
-    uint8_t *m = malloc(n);
-    float *vel = velocity ? malloc(2 * n * sizeof(float)) : NULL;
+    uint8_t *m = dgi_malloc(n);
+    float *vel = velocity ? dgi_malloc(2 * n * sizeof(float)) : NULL;
     if (!m || (velocity && !vel)) {
-        free(m);
-        free(vel);
+        dgi_free(m);
+        dgi_free(vel);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     }
     for (size_t i = 0; i < n; ++i) m[i] = solid[i] ? 1 : 0;
     if (vel) memcpy(vel, velocity, 2 * n * sizeof(float));
-    free(f->static_solid);
-    free(f->static_vel);
+    dgi_free(f->static_solid);
+    dgi_free(f->static_vel);
     f->static_solid = m;
     f->static_vel = vel;
     return f->ops->obstacles_changed(f);
@@ -480,18 +480,18 @@ static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out
     const int w = f->w, h = f->h;
     const size_t n = (size_t)w * (size_t)h;
     const unsigned open = f->params.open_edges;
-    float *faces = malloc(2 * n * sizeof(float));
-    float *solid = malloc(n * sizeof(float));
+    float *faces = dgi_malloc(2 * n * sizeof(float));
+    float *solid = dgi_malloc(n * sizeof(float));
     if (!faces || !solid) {
-        free(faces);
-        free(solid);
+        dgi_free(faces);
+        dgi_free(solid);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     }
     dg_result r = f->ops->read(f, DG_FLUID2D_VELOCITY_FACES, faces);
     if (r == DG_OK) r = f->ops->read_solid(f, solid);
     if (r != DG_OK) {
-        free(faces);
-        free(solid);
+        dgi_free(faces);
+        dgi_free(solid);
         return r;
     }
 #define U(i, j) faces[2 * ((size_t)(j) * (size_t)w + (size_t)(i))]
@@ -527,8 +527,8 @@ static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out
     }
 #undef U
 #undef V
-    free(faces);
-    free(solid);
+    dgi_free(faces);
+    dgi_free(solid);
     return DG_OK;
 }
 
@@ -567,7 +567,7 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
         if (!dgi_finite(data[k]) || fabsf(data[k]) > 1e12f)
             return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: value %zu is NaN, infinite or huge", fn, k);
     if (field != DG_FLUID2D_VELOCITY) return f->ops->write(f, field, data);
-    float *faces = malloc(2 * n * sizeof(float));
+    float *faces = dgi_malloc(2 * n * sizeof(float));
     if (!faces) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     const unsigned open = f->params.open_edges;
     for (int j = 0; j < h; ++j)
@@ -582,7 +582,7 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
             faces[2 * c + 1] = v;
         }
     dg_result r = f->ops->write(f, DG_FLUID2D_VELOCITY_FACES, faces);
-    free(faces);
+    dgi_free(faces);
     return r;
 }
 

@@ -23,12 +23,12 @@
 
 static void free_levels(cpu_f2 *c) {
     for (int l = 0; l < MAX_LEVELS; ++l) {
-        free(c->lv[l].kind);
-        free(c->lv[l].nb);
-        free(c->lv[l].inv_cnt);
+        dgi_free(c->lv[l].kind);
+        dgi_free(c->lv[l].nb);
+        dgi_free(c->lv[l].inv_cnt);
         if (l > 0) {
-            free(c->lv[l].e);
-            free(c->lv[l].rhs);
+            dgi_free(c->lv[l].e);
+            dgi_free(c->lv[l].rhs);
         }
     }
     memset(c->lv, 0, sizeof c->lv);
@@ -39,23 +39,23 @@ static void cpu_free(cpu_f2 *c) {
     if (!c) return;
     float *fs[] = {c->u,  c->v,  c->fuel, c->u2, c->v2, c->fuel2, c->uh,  c->vh,  c->fh,  c->q,  c->qn,
                    c->div, c->ox, c->oy,  c->gu, c->gv, c->mdepth, c->mvel, c->wc, c->fcx, c->fcy};
-    for (size_t k = 0; k < sizeof fs / sizeof fs[0]; ++k) free(fs[k]);
+    for (size_t k = 0; k < sizeof fs / sizeof fs[0]; ++k) dgi_free(fs[k]);
     for (int k = 0; k < 4; ++k) {
-        free(c->sc[k]);
-        free(c->sc2[k]);
-        free(c->sh[k]);
+        dgi_free(c->sc[k]);
+        dgi_free(c->sc2[k]);
+        dgi_free(c->sh[k]);
     }
-    for (int k = 0; k < 5; ++k) free(c->jm[k]);
-    for (int k = 0; k < 16; ++k) free(c->rowbuf[k]);
-    free(c->zero_row);
-    free(c->solid);
-    free(c->kind);
-    free(c->msolid);
-    free(c->rgba);
+    for (int k = 0; k < 5; ++k) dgi_free(c->jm[k]);
+    for (int k = 0; k < 16; ++k) dgi_free(c->rowbuf[k]);
+    dgi_free(c->zero_row);
+    dgi_free(c->solid);
+    dgi_free(c->kind);
+    dgi_free(c->msolid);
+    dgi_free(c->rgba);
     free_levels(c);
     dg_texture_destroy(c->tex);
     dgi_f2_pool_destroy(c->pool);
-    free(c);
+    dgi_free(c);
 }
 
 /* ---- Obstacles and cell kinds -------------------------------------------- */

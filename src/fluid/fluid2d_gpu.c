@@ -264,10 +264,10 @@ static int mg_work(const gpu_f2 *g, int smooth) {
 static dg_result residual_max(gpu_f2 *g, dg_fluid2d *f, float *out) {
     const int w = g->w, h = g->h;
     const size_t n = (size_t)w * (size_t)h;
-    float *vp = malloc(4 * n * sizeof(float)), *solid = calloc(n, sizeof(float));
+    float *vp = dgi_malloc(4 * n * sizeof(float)), *solid = dgi_calloc(n, sizeof(float));
     if (!vp || !solid) {
-        free(vp);
-        free(solid);
+        dgi_free(vp);
+        dgi_free(solid);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_step: out of memory");
     }
     dg_result r = dgi_f2_gpu_read_field(g, &g->vp, g->vp_lo, g->vp_span, vp);
@@ -275,7 +275,7 @@ static dg_result residual_max(gpu_f2 *g, dg_fluid2d *f, float *out) {
     float mx = 0.0f;
     if (r == DG_OK) {
         const unsigned open = f->params.open_edges;
-        uint8_t *m = malloc(n);
+        uint8_t *m = dgi_malloc(n);
         if (!m) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_step: out of memory");
         for (size_t k = 0; m && k < n; ++k) m[k] = solid[k] != 0.0f;
         for (int j = 0; m && j < h; ++j)
@@ -296,10 +296,10 @@ static dg_result residual_max(gpu_f2 *g, dg_fluid2d *f, float *out) {
                 float res = div - (sum - (float)cnt * vp[4 * k + 2]);
                 mx = fmaxf(mx, fabsf(res));
             }
-        free(m);
+        dgi_free(m);
     }
-    free(vp);
-    free(solid);
+    dgi_free(vp);
+    dgi_free(solid);
     *out = mx;
     return r;
 }
@@ -432,7 +432,7 @@ static void gpu_destroy(dg_fluid2d *f) {
     }
     if (g->vbo) glDeleteBuffers(1, &g->vbo);
     dg_render_target_destroy(g->color_rt);
-    free(g);
+    dgi_free(g);
     f->impl = NULL;
 }
 
@@ -494,7 +494,7 @@ dg_result dgi_fluid2d_gpu_init(dg_fluid2d *f) {
         bool f32 = f->desc.storage == DG_FLUID2D_STORAGE_FLOAT32;
         r = dgi_texture_gl_format(ctx, f32 ? DG_FORMAT_RGBA32F : DG_FORMAT_RGBA16F, &g->ifmt, &g->fmt, &g->type);
         if (r != DG_OK) {
-            free(g);
+            dgi_free(g);
             return r;
         }
         g->texel_bytes = f32 ? 16 : 8;

@@ -43,11 +43,11 @@ static dg_result read_tex(gpu_f2 *g, const gtex *t, int w, int h, float *out_f, 
     if (fmt == GL_RGBA && type == GL_FLOAT) {
         glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, out_f);
     } else if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
-        uint16_t *tmp = malloc(n * sizeof(uint16_t));
+        uint16_t *tmp = dgi_malloc(n * sizeof(uint16_t));
         if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
         glReadPixels(0, 0, w, h, GL_RGBA, (GLenum)type, tmp);
         for (size_t k = 0; k < n; ++k) out_f[k] = dgi_half_to_float(tmp[k]);
-        free(tmp);
+        dgi_free(tmp);
     } else {
         return dgi_fail(DG_ERR_UNSUPPORTED,
                         "dg_fluid2d_read: the context cannot read float render targets back (read format 0x%x "
@@ -78,11 +78,11 @@ static void band(const gpu_f2 *g, const void *grid, void *banded, size_t size) {
 static dg_result read_field_tex(gpu_f2 *g, const gtex *t, float *out_f, uint8_t *out_b) {
     if (g->bands == 1) return read_tex(g, t, g->w, g->h, out_f, out_b);
     const size_t size = out_b ? 4 : 4 * sizeof(float);
-    void *tmp = malloc((size_t)g->w * (size_t)g->h * size);
+    void *tmp = dgi_malloc((size_t)g->w * (size_t)g->h * size);
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     dg_result r = read_tex(g, t, g->tw, g->th, out_b ? NULL : tmp, out_b ? tmp : NULL);
     if (r == DG_OK) unband(g, tmp, out_b ? (void *)out_b : (void *)out_f, size);
-    free(tmp);
+    dgi_free(tmp);
     return r;
 }
 
@@ -90,12 +90,12 @@ static dg_result read_field_tex(gpu_f2 *g, const gtex *t, float *out_f, uint8_t 
 dg_result dgi_f2_gpu_read_field(gpu_f2 *g, const field *fl, const float lo[4], const float span[4], float *out) {
     const size_t n = (size_t)g->w * (size_t)g->h;
     if (!g->fixed) return read_field_tex(g, fl->h[0], out, NULL);
-    uint8_t *b = malloc(4 * n);
+    uint8_t *b = dgi_malloc(4 * n);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     for (int half = 0; half < 2; ++half) {
         dg_result r = read_field_tex(g, fl->h[half], NULL, b);
         if (r != DG_OK) {
-            free(b);
+            dgi_free(b);
             return r;
         }
         for (size_t k = 0; k < n; ++k) {
@@ -103,7 +103,7 @@ dg_result dgi_f2_gpu_read_field(gpu_f2 *g, const field *fl, const float lo[4], c
             out[4 * k + 2 * (size_t)half + 1] = dec16(b[4 * k + 2], b[4 * k + 3], lo[2 * half + 1], span[2 * half + 1]);
         }
     }
-    free(b);
+    dgi_free(b);
     return DG_OK;
 }
 
@@ -117,13 +117,13 @@ static dg_result upload_tex(gpu_f2 *g, const gtex *t, int w, int h, const float 
     } else if (g->type == GL_FLOAT) {
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, rgba);
     } else {
-        uint16_t *tmp = malloc(n * sizeof(uint16_t));
+        uint16_t *tmp = dgi_malloc(n * sizeof(uint16_t));
         if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
         /* saturated at the half-float limit, as the passes' outputs are
          * (dgi_float_to_half gives Inf beyond it) */
         for (size_t k = 0; k < n; ++k) tmp[k] = dgi_float_to_half(fminf(fmaxf(rgba[k], -65504.0f), 65504.0f));
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, g->type, tmp);
-        free(tmp);
+        dgi_free(tmp);
     }
     glBindTexture(GL_TEXTURE_2D, 0);
     return dgi_gl_check_always(g->ctx, "dg_fluid2d_write");
@@ -133,18 +133,18 @@ static dg_result upload_tex(gpu_f2 *g, const gtex *t, int w, int h, const float 
 static dg_result upload_field_tex(gpu_f2 *g, const gtex *t, const float *rgba, const uint8_t *bytes) {
     if (g->bands == 1) return upload_tex(g, t, g->w, g->h, rgba, bytes);
     const size_t size = bytes ? 4 : 4 * sizeof(float);
-    void *tmp = malloc((size_t)g->w * (size_t)g->h * size);
+    void *tmp = dgi_malloc((size_t)g->w * (size_t)g->h * size);
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
     band(g, bytes ? (const void *)bytes : (const void *)rgba, tmp, size);
     dg_result r = upload_tex(g, t, g->tw, g->th, bytes ? NULL : tmp, bytes ? tmp : NULL);
-    free(tmp);
+    dgi_free(tmp);
     return r;
 }
 
 static dg_result write_field(gpu_f2 *g, const field *fl, const float lo[4], const float span[4], const float *in) {
     if (!g->fixed) return upload_field_tex(g, fl->h[0], in, NULL);
     const size_t n = (size_t)g->w * (size_t)g->h;
-    uint8_t *b = malloc(4 * n);
+    uint8_t *b = dgi_malloc(4 * n);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
     dg_result r = DG_OK;
     for (int half = 0; half < 2 && r == DG_OK; ++half) {
@@ -154,7 +154,7 @@ static dg_result write_field(gpu_f2 *g, const field *fl, const float lo[4], cons
         }
         r = upload_field_tex(g, fl->h[half], NULL, b);
     }
-    free(b);
+    dgi_free(b);
     return r;
 }
 
@@ -163,7 +163,7 @@ static dg_result write_field(gpu_f2 *g, const field *fl, const float lo[4], cons
 static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, const float *vel) {
     const size_t n = (size_t)g->w * (size_t)g->h;
     if (g->fixed) {
-        uint8_t *b = calloc(4 * n, 1);
+        uint8_t *b = dgi_calloc(4 * n, 1);
         if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: out of memory");
         for (size_t k = 0; k < n; ++k) {
             if (!solid[k]) continue;
@@ -178,10 +178,10 @@ static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, cons
             }
         }
         dg_result r = upload_tex(g, t, g->w, g->h, NULL, b);
-        free(b);
+        dgi_free(b);
         return r;
     }
-    float *p = calloc(4 * n, sizeof(float));
+    float *p = dgi_calloc(4 * n, sizeof(float));
     if (!p) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: out of memory");
     for (size_t k = 0; k < n; ++k)
         if (solid[k]) {
@@ -190,7 +190,7 @@ static dg_result upload_obstacles(gpu_f2 *g, gtex *t, const uint8_t *solid, cons
             p[4 * k + 2] = 1.0f;
         }
     dg_result r = upload_tex(g, t, g->w, g->h, p, NULL);
-    free(p);
+    dgi_free(p);
     return r;
 }
 
@@ -233,10 +233,10 @@ dg_result dgi_f2_gpu_obstacles_changed(dg_fluid2d *f) {
         if (g->dyn_pending && g->obs_static) {
             /* the pending mesh layer's static cells become fluid again */
             const size_t n = (size_t)g->w * (size_t)g->h;
-            uint8_t *none = calloc(n, 1);
+            uint8_t *none = dgi_calloc(n, 1);
             if (!none) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: out of memory");
             dg_result r = upload_obstacles(g, g->obs_static, none, NULL);
-            free(none);
+            dgi_free(none);
             if (r == DG_OK) r = restatic_mesh_layer(g, g->obs_static);
             if (r != DG_OK) return r;
         }
@@ -308,12 +308,12 @@ static dg_result begin_mesh_layer(gpu_f2 *g) {
 /* Upload the mesh's positions and indices (16-bit where the context has no
  * 32-bit indices) and draw it. */
 static dg_result draw_mesh(gpu_f2 *g, const dg_mesh_data *mesh) {
-    float *pos = malloc((size_t)mesh->vertex_count * 3 * sizeof(float));
+    float *pos = dgi_malloc((size_t)mesh->vertex_count * 3 * sizeof(float));
     if (!pos) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_inject_mesh: out of memory");
     for (uint32_t k = 0; k < mesh->vertex_count; ++k) memcpy(pos + 3 * k, mesh->vertices[k].position, 12);
     glBindBuffer(GL_ARRAY_BUFFER, g->mesh_vbo);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(mesh->vertex_count * 3 * sizeof(float)), pos, GL_STREAM_DRAW);
-    free(pos);
+    dgi_free(pos);
     glVertexAttribPointer(DGI_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0, 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->mesh_ibo);
     if (g->ctx->caps.uint_index) {
@@ -321,11 +321,11 @@ static dg_result draw_mesh(gpu_f2 *g, const dg_mesh_data *mesh) {
                      GL_STREAM_DRAW);
         dgi_draw_elements(g->ctx, GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_INT, 0);
     } else {
-        uint16_t *i16 = malloc(mesh->index_count * sizeof(uint16_t));
+        uint16_t *i16 = dgi_malloc(mesh->index_count * sizeof(uint16_t));
         if (!i16) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_inject_mesh: out of memory");
         for (uint32_t k = 0; k < mesh->index_count; ++k) i16[k] = (uint16_t)mesh->indices[k];
         glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * sizeof(uint16_t)), i16, GL_STREAM_DRAW);
-        free(i16);
+        dgi_free(i16);
         dgi_draw_elements(g->ctx, GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_SHORT, 0);
     }
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
@@ -373,7 +373,7 @@ dg_result dgi_f2_gpu_read(dg_fluid2d *f, dg_fluid2d_field field_id, float *out) 
     gpu_f2 *g = GPU(f);
     const size_t n = (size_t)g->w * (size_t)g->h;
     bool from_s = field_id == DG_FLUID2D_DYE || field_id == DG_FLUID2D_TEMPERATURE;
-    float *tmp = malloc(4 * n * sizeof(float));
+    float *tmp = dgi_malloc(4 * n * sizeof(float));
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
     dgi_ensure_current(g->ctx);
     GLint fbo;
@@ -400,7 +400,7 @@ dg_result dgi_f2_gpu_read(dg_fluid2d *f, dg_fluid2d_field field_id, float *out) 
             }
         }
     }
-    free(tmp);
+    dgi_free(tmp);
     return r;
 }
 
@@ -408,7 +408,7 @@ dg_result dgi_f2_gpu_write(dg_fluid2d *f, dg_fluid2d_field field_id, const float
     gpu_f2 *g = GPU(f);
     const size_t n = (size_t)g->w * (size_t)g->h;
     bool to_s = field_id == DG_FLUID2D_DYE || field_id == DG_FLUID2D_TEMPERATURE;
-    float *tmp = malloc(4 * n * sizeof(float));
+    float *tmp = dgi_malloc(4 * n * sizeof(float));
     if (!tmp) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_write: out of memory");
     dgi_ensure_current(g->ctx);
     GLint fbo;
@@ -438,19 +438,19 @@ dg_result dgi_f2_gpu_write(dg_fluid2d *f, dg_fluid2d_field field_id, const float
         r = write_field(g, fl, lo, span, tmp);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)fbo);
-    free(tmp);
+    dgi_free(tmp);
     return r;
 }
 
 dg_result dgi_f2_gpu_clear(dg_fluid2d *f) {
     gpu_f2 *g = GPU(f);
     const size_t n = (size_t)g->w * (size_t)g->h;
-    float *z = calloc(4 * n, sizeof(float));
+    float *z = dgi_calloc(4 * n, sizeof(float));
     if (!z) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_clear: out of memory");
     dgi_ensure_current(g->ctx);
     dg_result r = write_field(g, &g->vp, g->vp_lo, g->vp_span, z);
     if (r == DG_OK) r = write_field(g, &g->s, g->s_lo, g->s_span, z);
-    free(z);
+    dgi_free(z);
     return r;
 }
 
@@ -466,17 +466,17 @@ dg_result dgi_f2_gpu_read_solid(dg_fluid2d *f, float *out) {
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &fbo);
     dg_result r;
     if (g->fixed) {
-        uint8_t *b = malloc(4 * n);
+        uint8_t *b = dgi_malloc(4 * n);
         if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
         r = read_tex(g, g->obs_cur, g->w, g->h, NULL, b);
         for (size_t k = 0; r == DG_OK && k < n; ++k) out[k] = (b[4 * k] | b[4 * k + 1]) ? 1.0f : 0.0f;
-        free(b);
+        dgi_free(b);
     } else {
-        float *t = malloc(4 * n * sizeof(float));
+        float *t = dgi_malloc(4 * n * sizeof(float));
         if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_read: out of memory");
         r = read_tex(g, g->obs_cur, g->w, g->h, t, NULL);
         for (size_t k = 0; r == DG_OK && k < n; ++k) out[k] = t[4 * k + 2] > 0.5f ? 1.0f : 0.0f;
-        free(t);
+        dgi_free(t);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)fbo);
     return r;
@@ -484,10 +484,10 @@ dg_result dgi_f2_gpu_read_solid(dg_fluid2d *f, float *out) {
 
 dg_result dgi_f2_gpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *out) {
     const size_t n = (size_t)f->w * (size_t)f->h;
-    float *d = malloc(n * sizeof(float)), *solid = malloc(n * sizeof(float));
+    float *d = dgi_malloc(n * sizeof(float)), *solid = dgi_malloc(n * sizeof(float));
     if (!d || !solid) {
-        free(d);
-        free(solid);
+        dgi_free(d);
+        dgi_free(solid);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_measure_divergence: out of memory");
     }
     dg_result r = dg_fluid2d_read(f, DG_FLUID2D_DIVERGENCE, d, n);
@@ -496,7 +496,7 @@ dg_result dgi_f2_gpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *ou
     float mx = 0.0f;
     long cells = 0;
     if (r == DG_OK) {
-        uint8_t *m = malloc(n);
+        uint8_t *m = dgi_malloc(n);
         if (!m) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_measure_divergence: out of memory");
         for (size_t k = 0; m && k < n; ++k) m[k] = solid[k] != 0.0f;
         for (int j = 0; m && j < f->h; ++j)
@@ -507,12 +507,12 @@ dg_result dgi_f2_gpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *ou
                 mx = fmaxf(mx, fabsf(v));
                 cells++;
             }
-        free(m);
+        dgi_free(m);
     }
     out->rms = cells ? (float)sqrt(sum / (double)cells) : 0.0f;
     out->max_abs = mx;
-    free(d);
-    free(solid);
+    dgi_free(d);
+    dgi_free(solid);
     return r;
 }
 

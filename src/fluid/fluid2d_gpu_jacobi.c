@@ -48,7 +48,7 @@ static void put(gen *g, const char *fmt, ...) {
         }
         size_t cap = g->cap ? g->cap * 2 : 4096;
         while (cap < g->n + (size_t)k + 1) cap *= 2;
-        char *t = realloc(g->s, cap);
+        char *t = dgi_realloc(g->s, g->cap, cap);
         if (!t) {
             g->failed = true;
             return;
@@ -115,7 +115,7 @@ char *dgi_f2_jacobi_source(int fused) {
     }
     put(&g, "  store(vec4(T8_8.x, T8_8.y, q%d_8_8, T8_8.w));\n}\n#endif\n", F);
     if (g.failed) {
-        free(g.s);
+        dgi_free(g.s);
         return NULL;
     }
     return g.s;

@@ -126,7 +126,7 @@ dgi_program *dgi_f2_gpu_get_prog(gpu_f2 *g, int pass, unsigned variant) {
     }
     dg_result built = dgi_program_build_parts(g->ctx, name, DGI_GLSL(dgi_shader_f2_fullscreen_vert),
                                               DGI_GLSL(dgi_shader_f2_passes_glsl, jac), defines, &p->p);
-    free(jac);
+    dgi_free(jac);
     if (built != DG_OK) return NULL;
     p->key = key;
     g->nprog++;

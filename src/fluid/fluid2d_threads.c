@@ -109,7 +109,7 @@ void dgi_f2_pool_destroy(dgi_f2_pool *pool) {
     pthread_cond_destroy(&pool->wake);
     pthread_cond_destroy(&pool->done);
     pthread_mutex_destroy(&pool->lock);
-    free(pool);
+    dgi_free(pool);
 }
 
 int dgi_f2_pool_threads(const dgi_f2_pool *pool) { return pool ? pool->threads : 1; }

@@ -136,15 +136,15 @@ const char *dg_fluid3d_engine_name(dg_fluid3d_engine engine) {
 static void free_fluid(dg_fluid3d *f) {
     if (!f) return;
     if (f->ops && f->impl) f->ops->destroy(f);
-    free(f->static_solid);
-    free(f->static_velocity);
-    free(f->mesh_solid);
-    free(f->mesh_velocity);
-    free(f->combined_solid);
-    free(f->combined_velocity);
+    dgi_free(f->static_solid);
+    dgi_free(f->static_velocity);
+    dgi_free(f->mesh_solid);
+    dgi_free(f->mesh_velocity);
+    dgi_free(f->combined_solid);
+    dgi_free(f->combined_velocity);
     dgi_free(f->snapshot);
     dgi_context_detach(f->ctx, f); /* after the engine's last GL call */
-    free(f);
+    dgi_free(f);
 }
 
 dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_fluid3d **out) {
@@ -206,7 +206,7 @@ dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_flu
         format = DG_FLUID3D_FORMAT_FLOAT32;
     }
 
-    dg_fluid3d *f = (dg_fluid3d *)calloc(1, sizeof *f);
+    dg_fluid3d *f = (dg_fluid3d *)dgi_calloc(1, sizeof *f);
     if (!f) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     f->ctx = ctx;
     dgi_context_attach(ctx, f);
@@ -375,20 +375,20 @@ dg_result dg_fluid3d_set_obstacles(dg_fluid3d *fluid, const uint8_t *solid, cons
             if (!dgi_finite(velocity[i]))
                 return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: velocity[%zu] is not finite", fn, i);
     if (!solid) {
-        free(fluid->static_solid);
-        free(fluid->static_velocity);
+        dgi_free(fluid->static_solid);
+        dgi_free(fluid->static_velocity);
         fluid->static_solid = NULL;
         fluid->static_velocity = NULL;
     } else {
-        if (!fluid->static_solid) fluid->static_solid = (uint8_t *)malloc(n);
+        if (!fluid->static_solid) fluid->static_solid = (uint8_t *)dgi_malloc(n);
         if (!fluid->static_solid) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
         memcpy(fluid->static_solid, solid, n);
         if (velocity) {
-            if (!fluid->static_velocity) fluid->static_velocity = (float *)malloc(3 * n * sizeof(float));
+            if (!fluid->static_velocity) fluid->static_velocity = (float *)dgi_malloc(3 * n * sizeof(float));
             if (!fluid->static_velocity) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
             memcpy(fluid->static_velocity, velocity, 3 * n * sizeof(float));
         } else {
-            free(fluid->static_velocity);
+            dgi_free(fluid->static_velocity);
             fluid->static_velocity = NULL;
         }
     }
@@ -418,11 +418,11 @@ dg_result dg_fluid3d_inject_mesh(dg_fluid3d *fluid, const dg_mesh_data *mesh, dg
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: dt = %g must be finite and positive", fn, (double)dt);
     size_t n = fluid->cells;
     if (!fluid->mesh_solid) {
-        fluid->mesh_solid = (uint8_t *)calloc(n, 1);
-        fluid->mesh_velocity = (float *)calloc(3 * n, sizeof(float));
+        fluid->mesh_solid = (uint8_t *)dgi_calloc(n, 1);
+        fluid->mesh_velocity = (float *)dgi_calloc(3 * n, sizeof(float));
         if (!fluid->mesh_solid || !fluid->mesh_velocity) {
-            free(fluid->mesh_solid);
-            free(fluid->mesh_velocity);
+            dgi_free(fluid->mesh_solid);
+            dgi_free(fluid->mesh_velocity);
             fluid->mesh_solid = NULL;
             fluid->mesh_velocity = NULL;
             return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);

@@ -239,7 +239,7 @@ static void splat_array(f3_cpu *c, float *a, int stride, float amount, float px,
     if (j1 > jhi) j1 = jhi;
     if (k1 > khi) k1 = khi;
     if (i0 > i1 || j0 > j1 || k0 > k1) return;
-    float *g = (float *)malloc(sizeof(float) * (size_t)((i1 - i0 + 1) + (j1 - j0 + 1) + (k1 - k0 + 1)));
+    float *g = (float *)dgi_malloc(sizeof(float) * (size_t)((i1 - i0 + 1) + (j1 - j0 + 1) + (k1 - k0 + 1)));
     if (!g) return;
     float *gx = g, *gy = gx + (i1 - i0 + 1), *gz = gy + (j1 - j0 + 1);
     for (int i = i0; i <= i1; i++) gx[i - i0] = expf(-((float)i - px) * ((float)i - px) * inv_r2);
@@ -251,7 +251,7 @@ static void splat_array(f3_cpu *c, float *a, int stride, float amount, float px,
             float *row = a + ((long)j * c->sx + (long)k * c->sxy) * stride;
             for (int i = i0; i <= i1; i++) row[(long)i * stride] += w * gx[i - i0];
         }
-    free(g);
+    dgi_free(g);
 }
 
 static dg_result cpu_splat(dg_fluid3d *f, const dg_fluid3d_splat_desc *s) {
@@ -395,18 +395,18 @@ static void cpu_destroy(dg_fluid3d *f) {
     if (!c) return;
     float *arrays[] = {c->u, c->v, c->w, c->s, c->u1, c->v1, c->w1, c->s1, c->u2, c->v2, c->w2, c->s2,
                        c->p, c->p2, c->div, c->fl, c->nn, c->inv_n, c->su, c->sv, c->sw};
-    for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) free(arrays[a]);
+    for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) dgi_free(arrays[a]);
     for (int l = 1; l < c->levels; l++) {
         f3_level *L = &c->lv[l];
-        free(L->x);
-        free(L->b);
-        free(L->r);
-        free(L->fl);
-        free(L->nn);
-        free(L->inv_n);
+        dgi_free(L->x);
+        dgi_free(L->b);
+        dgi_free(L->r);
+        dgi_free(L->fl);
+        dgi_free(L->nn);
+        dgi_free(L->inv_n);
     }
     dgi_f3_pool_destroy(c->pool);
-    free(c);
+    dgi_free(c);
     f->impl = NULL;
 }
 
@@ -456,7 +456,7 @@ static bool level_alloc(f3_level *L, int nx, int ny, int nz, bool own) {
 }
 
 dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f) {
-    f3_cpu *c = (f3_cpu *)calloc(1, sizeof *c);
+    f3_cpu *c = (f3_cpu *)dgi_calloc(1, sizeof *c);
     if (!c) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     f->impl = c;
     f->ops = &dgi_fluid3d_cpu_ops;

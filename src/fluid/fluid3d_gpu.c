@@ -365,14 +365,14 @@ static void gpu_destroy(dg_fluid3d *f) {
         dgi_f3_gpu_delete_tex(&L->r);
         dgi_f3_gpu_delete_tex(&L->flag);
         if (L->vbo) glDeleteBuffers(1, &L->vbo);
-        free(L->host_fl);
+        dgi_free(L->host_fl);
     }
     for (int p = 0; p < G3_P_COUNT; p++)
         if (g->prog_ready[p]) dgi_program_destroy(&g->prog[p]);
     if (g->fbo3d) glDeleteFramebuffers(1, &g->fbo3d);
-    free(g->host);
-    free(g->host_half);
-    free(g);
+    dgi_free(g->host);
+    dgi_free(g->host_half);
+    dgi_free(g);
     f->impl = NULL;
 }
 
@@ -398,7 +398,7 @@ static void level_dims(g3 *g, g3_level *L, int nx, int ny, int nz) {
 }
 
 dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
-    g3 *g = (g3 *)calloc(1, sizeof *g);
+    g3 *g = (g3 *)dgi_calloc(1, sizeof *g);
     if (!g) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     f->impl = g;
     f->ops = &dgi_fluid3d_gpu_ops;
@@ -441,7 +441,7 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
         g->levels++;
     }
     size_t host = (size_t)g->lv[0].tw * g->lv[0].th * g->lv[0].td * 4;
-    g->host = (float *)malloc(host * sizeof(float));
+    g->host = (float *)dgi_malloc(host * sizeof(float));
     if (!g->host) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
     g3_level *L0 = &g->lv[0];
     g->nbuf = 2;
@@ -455,7 +455,7 @@ dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f) {
         if (r == DG_OK) r = dgi_f3_gpu_create_tex(g, L, &L->flag);
         if (r == DG_OK) r = dgi_f3_gpu_level_geometry(g, L);
         if (r == DG_OK) {
-            L->host_fl = (float *)calloc((size_t)L->tw * L->th * L->td, sizeof(float));
+            L->host_fl = (float *)dgi_calloc((size_t)L->tw * L->th * L->td, sizeof(float));
             if (!L->host_fl) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d_create: out of memory");
         }
     }

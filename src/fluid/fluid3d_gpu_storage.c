@@ -73,9 +73,9 @@ dg_result dgi_f3_gpu_upload(g3 *g, const g3_level *L, g3_tex *t, const float *pa
     const void *data = buf;
     uint16_t *halves = NULL;
     if (g->upload_type != GL_FLOAT) {
-        halves = (uint16_t *)malloc(n * 4 * sizeof(uint16_t));
+        halves = (uint16_t *)dgi_malloc(n * 4 * sizeof(uint16_t));
         if (!halves) {
-            free(buf);
+            dgi_free(buf);
             return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a texture upload");
         }
         /* saturated at the passes' limit (dgi_float_to_half gives Inf
@@ -94,15 +94,15 @@ dg_result dgi_f3_gpu_upload(g3 *g, const g3_level *L, g3_tex *t, const float *pa
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, L->aw, L->ah, GL_RGBA, g->upload_type, data);
         glBindTexture(GL_TEXTURE_2D, 0);
     }
-    free(halves);
-    free(buf);
+    dgi_free(halves);
+    dgi_free(buf);
     return dgi_gl_check_always(g->ctx, "dg_fluid3d: texture upload");
 }
 
 /* Read t back into a padded RGBA field. */
 dg_result dgi_f3_gpu_download(g3 *g, const g3_level *L, const g3_tex *t, float *padded) {
     size_t n = level_texels(g, L);
-    float *buf = (float *)malloc(n * 4 * sizeof(float));
+    float *buf = (float *)dgi_malloc(n * 4 * sizeof(float));
     if (!buf) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a read-back");
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     dg_result r = DG_OK;
@@ -125,14 +125,14 @@ dg_result dgi_f3_gpu_download(g3 *g, const g3_level *L, const g3_tex *t, float *
             if (fmt == GL_RGBA && type == GL_FLOAT) {
                 glReadPixels(0, 0, L->aw, L->ah, GL_RGBA, GL_FLOAT, buf);
             } else if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
-                uint16_t *h = (uint16_t *)malloc(n * 4 * sizeof(uint16_t));
+                uint16_t *h = (uint16_t *)dgi_malloc(n * 4 * sizeof(uint16_t));
                 if (!h) {
-                    free(buf);
+                    dgi_free(buf);
                     return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a read-back");
                 }
                 glReadPixels(0, 0, L->aw, L->ah, GL_RGBA, (GLenum)type, h);
                 for (size_t i = 0; i < n * 4; i++) buf[i] = dgi_half_to_float(h[i]);
-                free(h);
+                dgi_free(h);
             } else {
                 r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_fluid3d: the context reads half-float targets only as format "
                              "0x%x type 0x%x, which the GPU engine cannot read back", (unsigned)fmt, (unsigned)type);
@@ -141,7 +141,7 @@ dg_result dgi_f3_gpu_download(g3 *g, const g3_level *L, const g3_tex *t, float *
     }
     if (r == DG_OK) r = dgi_gl_check_always(g->ctx, "dg_fluid3d: read-back");
     if (r == DG_OK) from_texture_order(L, buf, padded, g->tex3d);
-    free(buf);
+    dgi_free(buf);
     return r;
 }
 
@@ -191,7 +191,7 @@ void dgi_f3_gpu_delete_tex(g3_tex *t) {
 dg_result dgi_f3_gpu_level_geometry(g3 *g, g3_level *L) {
     int tiles_c = g->tex3d ? 1 : L->nz, tiles_f = g->tex3d ? 1 : L->nz + 1;
     int nverts = 6 * (tiles_c + tiles_f);
-    float *v = (float *)malloc(sizeof(float) * 5 * (size_t)nverts);
+    float *v = (float *)dgi_malloc(sizeof(float) * 5 * (size_t)nverts);
     if (!v) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
     float W = (float)(g->tex3d ? L->tw : L->aw), H = (float)(g->tex3d ? L->th : L->ah);
     int q = 0;
@@ -219,7 +219,7 @@ dg_result dgi_f3_gpu_level_geometry(g3 *g, g3_level *L) {
     glBindBuffer(GL_ARRAY_BUFFER, L->vbo);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(float) * 5 * (size_t)nverts), v, GL_STATIC_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-    free(v);
+    dgi_free(v);
     return DG_OK;
 }
 
@@ -301,7 +301,7 @@ dg_result dgi_f3_gpu_ensure_levels(g3 *g) {
         if (r == DG_OK) r = dgi_f3_gpu_create_tex(g, L, &L->flag);
         if (r == DG_OK) r = dgi_f3_gpu_level_geometry(g, L);
         if (r == DG_OK) {
-            L->host_fl = (float *)calloc((size_t)L->tw * L->th * L->td, sizeof(float));
+            L->host_fl = (float *)dgi_calloc((size_t)L->tw * L->th * L->td, sizeof(float));
             if (!L->host_fl) r = dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory");
         }
     }

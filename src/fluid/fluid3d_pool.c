@@ -1,5 +1,7 @@
 #include "fluid/fluid3d_pool.h"
 
+#include "core/internal.h"
+
 #include <pthread.h>
 #include <stdlib.h>
 
@@ -35,7 +37,7 @@ static void *worker_main(void *p) {
     worker_arg *wa = (worker_arg *)p;
     dgi_f3_pool *pool = wa->pool;
     int index = wa->index;
-    free(wa);
+    dgi_free(wa);
     unsigned long seen = 0;
     pthread_mutex_lock(&pool->lock);
     for (;;) {
@@ -58,19 +60,19 @@ static void *worker_main(void *p) {
 dgi_f3_pool *dgi_f3_pool_create(int threads) {
     if (threads < 2) return NULL;
     if (threads > DGI_F3_MAX_THREADS) threads = DGI_F3_MAX_THREADS;
-    dgi_f3_pool *pool = (dgi_f3_pool *)calloc(1, sizeof *pool);
+    dgi_f3_pool *pool = (dgi_f3_pool *)dgi_calloc(1, sizeof *pool);
     if (!pool) return NULL;
     pool->threads = threads;
     pthread_mutex_init(&pool->lock, NULL);
     pthread_cond_init(&pool->work, NULL);
     pthread_cond_init(&pool->done, NULL);
     for (int i = 1; i < threads; i++) {
-        worker_arg *wa = (worker_arg *)malloc(sizeof *wa);
+        worker_arg *wa = (worker_arg *)dgi_malloc(sizeof *wa);
         if (!wa) break;
         wa->pool = pool;
         wa->index = i;
         if (pthread_create(&pool->workers[pool->worker_count], NULL, worker_main, wa) != 0) {
-            free(wa);
+            dgi_free(wa);
             break;
         }
         pool->worker_count++;
@@ -92,7 +94,7 @@ void dgi_f3_pool_destroy(dgi_f3_pool *pool) {
     pthread_cond_destroy(&pool->done);
     pthread_cond_destroy(&pool->work);
     pthread_mutex_destroy(&pool->lock);
-    free(pool);
+    dgi_free(pool);
 }
 
 int dgi_f3_pool_threads(const dgi_f3_pool *pool) { return pool ? pool->threads : 1; }

@@ -31,7 +31,7 @@ typedef struct hit_list {
 static bool push_hit(hit_list *l, long ray, double a) {
     if (l->count == l->cap) {
         size_t cap = l->cap ? l->cap * 2 : 4096;
-        hit *n = (hit *)realloc(l->items, cap * sizeof *n);
+        hit *n = (hit *)dgi_realloc(l->items, l->cap * sizeof *n, cap * sizeof *n);
         if (!n) return false;
         l->items = n;
         l->cap = cap;
@@ -203,8 +203,8 @@ long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 
     dg_mat4 back = dg_mat4_mul(prev_model, inv); /* grid now -> grid one step ago */
     const int n[3] = {nx, ny, nz};
     size_t cells = (size_t)nx * (size_t)ny * (size_t)nz;
-    double *pos = (double *)malloc(sizeof(double) * 3 * mesh->vertex_count);
-    uint8_t *votes = (uint8_t *)calloc(cells, 1);
+    double *pos = (double *)dgi_malloc(sizeof(double) * 3 * mesh->vertex_count);
+    uint8_t *votes = (uint8_t *)dgi_calloc(cells, 1);
     hit_list hits = {0};
     long marked = -1;
     if (!pos || !votes) {
@@ -241,9 +241,9 @@ long dgi_fluid3d_voxelize(const dg_mesh_data *mesh, dg_mat4 prev_model, dg_mat4 
         marked += mark_shell(pos + 3 * id[0], pos + 3 * id[1], pos + 3 * id[2], n, &back, idt, solid, velocity);
     }
 done:
-    free(pos);
-    free(votes);
-    free(hits.items);
+    dgi_free(pos);
+    dgi_free(votes);
+    dgi_free(hits.items);
     return marked;
 }
 

@@ -68,7 +68,9 @@ static const unsigned k_import_flags = aiProcess_Triangulate | aiProcess_JoinIde
                                        aiProcess_SortByPType | aiProcess_ValidateDataStructure |
                                        aiProcess_FindInvalidData;
 
-/* The imported scene (released here) as one mesh; path names it in messages. */
+/* The imported scene (released here) as one mesh; path names it in messages.
+ * The scene is assimp's memory and goes back through aiReleaseImport; what
+ * is copied out of it is DMGL's (dgi_calloc). */
 static dg_result from_scene(const struct aiScene *scene, const char *path, dg_model_load_desc d, dg_mesh_data *out) {
     if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
         dg_result r = dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\": %s", path, aiGetErrorString());

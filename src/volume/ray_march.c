@@ -86,7 +86,7 @@ static void march_destroy(dg_volume_renderer *r) {
     for (int i = 0; i < 4; ++i)
         if (tex[i]) glDeleteTextures(1, &tex[i]);
     if (m->depth_fbo) glDeleteFramebuffers(1, &m->depth_fbo);
-    free(m->staging);
+    dgi_free(m->staging);
 }
 
 static dg_result get_program(dg_context *ctx, dgi_ray_march *m, unsigned key, dgi_program **out) {
@@ -127,9 +127,9 @@ static void set_filtering(GLenum target, GLint filter) {
 
 static bool staging(dgi_ray_march *m, size_t floats) {
     if (floats <= m->staging_cap) return true;
-    float *p = malloc(dgi_mul_size(floats, sizeof(float)));
+    float *p = dgi_malloc(dgi_mul_size(floats, sizeof(float)));
     if (!p) return false;
-    free(m->staging);
+    dgi_free(m->staging);
     m->staging = p;
     m->staging_cap = floats;
     return true;

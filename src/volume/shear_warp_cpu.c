@@ -158,19 +158,19 @@ dg_result dg_shear_warp_set_light(dg_shear_warp *sw, const dg_volume_gradient_li
 
 void dg_shear_warp_destroy(dg_shear_warp *sw) {
     if (!sw) return;
-    free(sw->enc_d);
-    free(sw->enc_t);
-    free(sw->enc_s);
-    free(sw->row_lo);
-    free(sw->row_hi);
-    free(sw->inter);
-    free(sw->next);
-    free(sw->level);
-    free(sw->tab);
-    free(sw->wtab);
-    free(sw->run_start);
-    free(sw->runs);
-    free(sw);
+    dgi_free(sw->enc_d);
+    dgi_free(sw->enc_t);
+    dgi_free(sw->enc_s);
+    dgi_free(sw->row_lo);
+    dgi_free(sw->row_hi);
+    dgi_free(sw->inter);
+    dgi_free(sw->next);
+    dgi_free(sw->level);
+    dgi_free(sw->tab);
+    dgi_free(sw->wtab);
+    dgi_free(sw->run_start);
+    dgi_free(sw->runs);
+    dgi_free(sw);
 }
 
 /* A buffer of at least count elements of size bytes (contents not kept);
@@ -178,12 +178,12 @@ void dg_shear_warp_destroy(dg_shear_warp *sw) {
 static void *reserve(void *buf, size_t *cap, size_t count, size_t size, bool *ok) {
     if (buf && count <= *cap) return buf;
     size_t bytes = dgi_mul_size(count, size);
-    void *p = bytes ? malloc(bytes) : NULL;
+    void *p = bytes ? dgi_malloc(bytes) : NULL;
     if (!p) {
         *ok = false;
         return buf;
     }
-    free(buf);
+    dgi_free(buf);
     *cap = count;
     return p;
 }
@@ -530,7 +530,7 @@ static bool build_runs(dg_shear_warp *sw, const sw_frame *fr) {
                         /* close the run before the gap */
                         if (count + 1 > sw->runs_cap) {
                             size_t cap = sw->runs_cap ? sw->runs_cap * 2 : rows;
-                            int32_t *p = realloc(sw->runs, dgi_mul_size(cap, 2 * sizeof(int32_t)));
+                            int32_t *p = dgi_realloc(sw->runs, sw->runs_cap * 2 * sizeof(int32_t), dgi_mul_size(cap, 2 * sizeof(int32_t)));
                             if (!p) return false;
                             sw->runs = p;
                             sw->runs_cap = cap;
@@ -544,7 +544,7 @@ static bool build_runs(dg_shear_warp *sw, const sw_frame *fr) {
                 } else if (x > hi && run_lo >= 0) {
                     if (count + 1 > sw->runs_cap) {
                         size_t cap = sw->runs_cap ? sw->runs_cap * 2 : rows;
-                        int32_t *p = realloc(sw->runs, dgi_mul_size(cap, 2 * sizeof(int32_t)));
+                        int32_t *p = dgi_realloc(sw->runs, sw->runs_cap * 2 * sizeof(int32_t), dgi_mul_size(cap, 2 * sizeof(int32_t)));
                         if (!p) return false;
                         sw->runs = p;
                         sw->runs_cap = cap;

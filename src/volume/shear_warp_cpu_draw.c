@@ -27,7 +27,7 @@ static void cpu_destroy(dg_volume_renderer *r) {
     dg_shear_warp_destroy(c->sw);
     dg_texture_destroy(c->image_tex);
     dg_volume_image_free(&c->image);
-    free(c->image_bytes);
+    dgi_free(c->image_bytes);
 }
 
 /* The image and its texture at the viewport's size (remade when it changes). */
@@ -36,7 +36,7 @@ static dg_result ensure_image(dg_context *ctx, cpu_renderer *c, int w, int h, co
         dg_volume_image_free(&c->image);
         dg_texture_destroy(c->image_tex);
         c->image_tex = NULL;
-        free(c->image_bytes);
+        dgi_free(c->image_bytes);
         c->image_bytes = NULL;
         dg_result res = dg_volume_image_alloc(w, h, &c->image);
         if (res != DG_OK) return res;

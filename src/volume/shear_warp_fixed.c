@@ -62,10 +62,10 @@ static void free_slices(dgi_fixed_sw *f) {
 static void fixed_destroy(dg_volume_renderer *r) {
     dgi_fixed_sw *f = r->impl;
     free_slices(f);
-    free(f->slice_tex);
-    free(f->slice_used);
-    free(f->rgba);
-    free(f->rbytes);
+    dgi_free(f->slice_tex);
+    dgi_free(f->slice_used);
+    dgi_free(f->rgba);
+    dgi_free(f->rbytes);
     if (f->rmap) glDeleteTextures(1, &f->rmap);
     dg_render_target_destroy(f->inter);
 }
@@ -79,10 +79,10 @@ static dg_result ensure_slices(dg_context *ctx, dgi_fixed_sw *f, int n_i, int n_
                         ctx->caps.max_texture_size);
     if (n_k > f->slice_cap) {
         free_slices(f);
-        GLuint *t = realloc(f->slice_tex, sizeof *t * (size_t)n_k);
+        GLuint *t = dgi_realloc(f->slice_tex, sizeof *t * (size_t)f->slice_cap, sizeof *t * (size_t)n_k);
         if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
         f->slice_tex = t;
-        bool *u = realloc(f->slice_used, sizeof *u * (size_t)n_k);
+        bool *u = dgi_realloc(f->slice_used, sizeof *u * (size_t)f->slice_cap, sizeof *u * (size_t)n_k);
         if (!u) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
         f->slice_used = u;
         f->slice_cap = n_k;
@@ -105,7 +105,7 @@ static dg_result ensure_slices(dg_context *ctx, dgi_fixed_sw *f, int n_i, int n_
     }
     size_t need = (size_t)tw * (size_t)th * 4;
     if (need > f->rgba_cap) {
-        uint8_t *p = realloc(f->rgba, need);
+        uint8_t *p = dgi_realloc(f->rgba, f->rgba_cap, need);
         if (!p) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
         f->rgba = p;
         f->rgba_cap = need;
@@ -240,7 +240,7 @@ static dg_result build_rmap(dg_context *ctx, dgi_fixed_sw *f, const dgi_shear_fa
     int tw = ctx->caps.npot ? W : next_pot(W), th = ctx->caps.npot ? H : next_pot(H);
     size_t need = (size_t)tw * (size_t)th * 4;
     if (need > f->rbytes_cap) {
-        uint8_t *b = realloc(f->rbytes, need);
+        uint8_t *b = dgi_realloc(f->rbytes, f->rbytes_cap, need);
         if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
         f->rbytes = b;
         f->rbytes_cap = need;

@@ -177,7 +177,7 @@ dg_result dg_transfer_function_create(const dg_transfer_function_desc *desc, dg_
     return DG_OK;
 }
 
-void dg_transfer_function_destroy(dg_transfer_function *tf) { free(tf); }
+void dg_transfer_function_destroy(dg_transfer_function *tf) { dgi_free(tf); }
 
 dg_result dg_transfer_function_set(dg_transfer_function *tf, const dg_transfer_function_desc *desc) {
     static const char *fn = "dg_transfer_function_set";

@@ -51,9 +51,9 @@ dg_result dg_volume_create(const dg_volume_desc *desc, dg_volume **out) {
 
 void dg_volume_destroy(dg_volume *vol) {
     if (!vol) return;
-    free(vol->density);
-    free(vol->temperature);
-    free(vol);
+    dgi_free(vol->density);
+    dgi_free(vol->temperature);
+    dgi_free(vol);
 }
 
 static size_t volume_count(const dg_volume *v) { return (size_t)v->n[0] * (size_t)v->n[1] * (size_t)v->n[2]; }
@@ -200,7 +200,7 @@ dg_result dg_volume_image_alloc(int width, int height, dg_volume_image *out) {
 
 void dg_volume_image_free(dg_volume_image *img) {
     if (!img) return;
-    free(img->rgba);
+    dgi_free(img->rgba);
     memset(img, 0, sizeof *img);
 }
 

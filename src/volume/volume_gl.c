@@ -86,7 +86,7 @@ dg_result dg_volume_renderer_create(dg_context *ctx, const dg_volume_renderer_de
     r->ops = ops;
     r->impl = dgi_calloc(1, ops->impl_size);
     if (!r->impl) {
-        free(r);
+        dgi_free(r);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
     }
     dgi_ensure_current(ctx);
@@ -105,9 +105,9 @@ void dg_volume_renderer_destroy(dg_volume_renderer *r) {
     if (!r) return;
     dgi_ensure_current(r->ctx);
     r->ops->destroy(r);
-    free(r->impl);
+    dgi_free(r->impl);
     dgi_context_detach(r->ctx, r);
-    free(r);
+    dgi_free(r);
 }
 
 static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, const dg_volume_view *view,

@@ -42,3 +42,7 @@ if(NOT EMSCRIPTEN)
   dmgl_test(test_hardening_obj SOURCES test_hardening_obj.c ${PROJECT_SOURCE_DIR}/src/core/model_obj.c)
 endif()
 dmgl_test(test_allocator SOURCES test_allocator.c PROFILES ${DMGL_ALL_PROFILES})
+# No plain malloc/calloc/realloc/free/strdup in src/ outside the script's
+# allow-list: every allocation goes through the dg_set_allocator hook.
+add_test(NAME test_alloc_calls COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc_calls.sh ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(test_alloc_calls PROPERTIES LABELS "cpu" TIMEOUT 120)
