@@ -40,7 +40,9 @@ static long obj_index(long i, size_t count) {
     return -1;
 }
 
-/* Reads f (and closes it); path names it in messages. */
+/* Reads f (and closes it); path names it in messages. ~85 lines: one loop
+ * over the file's lines whose v / vn / vt / f cases share the four arrays
+ * and the line number for messages. */
 static dg_result load_obj(FILE *f, const char *path, const dg_model_load_desc *d, dg_mesh_data *out) {
     fvec pos = {0}, nrm = {0}, uv = {0}, verts = {0}; /* verts: 8 floats per triangle corner */
     char line[4096];

@@ -97,6 +97,33 @@ int dgi_fixed_units_after(dg_context *ctx, const dgi_draw_state *st, const dgi_f
     return n;
 }
 
+/* The mesh's buffers as client arrays: positions, normals, uvs on unit 0. */
+static void bind_mesh_arrays(const dg_mesh *mesh) {
+    glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glNormalPointer(GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_NORMAL);
+    glClientActiveTexture(GL_TEXTURE0);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glTexCoordPointer(2, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_UV);
+}
+
+/* The material's base texture modulating the lit colour on unit (or no
+ * texture there). */
+static void bind_base_texture(const dg_material *m, int unit) {
+    glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    if (m->texture) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, m->texture->name);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    } else {
+        glDisable(GL_TEXTURE_2D);
+    }
+    glActiveTexture(GL_TEXTURE0);
+}
+
 dg_result dgi_fixed_draw(dg_context *ctx, const dgi_draw_state *st) {
     const dg_draw_desc *d = st->desc;
     bool enabled[8] = {false};
@@ -109,15 +136,7 @@ dg_result dgi_fixed_draw(dg_context *ctx, const dgi_draw_state *st) {
         }
     }
     const dg_mesh *mesh = st->mesh;
-    glBindBuffer(GL_ARRAY_BUFFER, mesh->vbo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh->ibo);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glVertexPointer(3, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_POSITION);
-    glEnableClientState(GL_NORMAL_ARRAY);
-    glNormalPointer(GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_NORMAL);
-    glClientActiveTexture(GL_TEXTURE0);
-    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-    glTexCoordPointer(2, GL_FLOAT, DGI_VERTEX_STRIDE, DGI_OFFSET_UV);
+    bind_mesh_arrays(mesh);
 
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixf(st->proj.m);
@@ -135,18 +154,7 @@ dg_result dgi_fixed_draw(dg_context *ctx, const dgi_draw_state *st) {
     glMatrixMode(GL_MODELVIEW);
     glLoadMatrixf(st->model_view.m);
     glEnable(GL_NORMALIZE); /* models may be scaled */
-    if (r == DG_OK && !fd.base_texture_done) {
-        int unit = fd.next_unit++;
-        glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
-        if (st->material.texture) {
-            glEnable(GL_TEXTURE_2D);
-            glBindTexture(GL_TEXTURE_2D, st->material.texture->name);
-            glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        } else {
-            glDisable(GL_TEXTURE_2D);
-        }
-        glActiveTexture(GL_TEXTURE0);
-    }
+    if (r == DG_OK && !fd.base_texture_done) bind_base_texture(&st->material, fd.next_unit++);
     for (int i = 0; i < dgi_fixed_feature_count && r == DG_OK; ++i)
         if (enabled[i] && dgi_fixed_features[i]->begin) r = dgi_fixed_features[i]->begin(ctx, st, &fd);
 

@@ -125,6 +125,26 @@ void dgi_shader_unbind_mesh_attributes(void) {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
 }
 
+/* The backend's lit program for a feature key, built (evicting the oldest
+ * when the cache is full) the first time the key is drawn. */
+static dg_result lit_program(dg_context *ctx, struct dgi_shader_backend *b, uint64_t key, dgi_program **out) {
+    for (int i = 0; i < b->lit_count; ++i)
+        if (b->lit[i].key == key) *out = &b->lit[i].prog;
+    if (*out) return DG_OK;
+    if (b->lit_count == DGI_MAX_LIT_PROGRAMS) { /* evict the oldest */
+        dgi_program_destroy(&b->lit[0].prog);
+        memmove(&b->lit[0], &b->lit[1], sizeof b->lit[0] * (DGI_MAX_LIT_PROGRAMS - 1));
+        b->lit_count--;
+    }
+    dgi_lit_program *slot = &b->lit[b->lit_count];
+    dg_result r = dgi_lit_program_build(ctx, key, &slot->prog);
+    if (r != DG_OK) return r;
+    slot->key = key;
+    *out = &slot->prog;
+    b->lit_count++;
+    return DG_OK;
+}
+
 dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
     struct dgi_shader_backend *b = dgi_shader_backend_get(ctx);
     if (!b) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_draw: out of memory");
@@ -142,21 +162,8 @@ dg_result dgi_shader_draw(dg_context *ctx, const dgi_draw_state *st) {
     }
     key |= (base_texture ? 1ull << 8 : 0) | (st->lit ? 1ull << 9 : 0);
     dgi_program *prog = NULL;
-    for (int i = 0; i < b->lit_count; ++i)
-        if (b->lit[i].key == key) prog = &b->lit[i].prog;
-    if (!prog) {
-        if (b->lit_count == DGI_MAX_LIT_PROGRAMS) { /* evict the oldest */
-            dgi_program_destroy(&b->lit[0].prog);
-            memmove(&b->lit[0], &b->lit[1], sizeof b->lit[0] * (DGI_MAX_LIT_PROGRAMS - 1));
-            b->lit_count--;
-        }
-        dgi_lit_program *slot = &b->lit[b->lit_count];
-        dg_result r = dgi_lit_program_build(ctx, key, &slot->prog);
-        if (r != DG_OK) return r;
-        slot->key = key;
-        prog = &slot->prog;
-        b->lit_count++;
-    }
+    dg_result built = lit_program(ctx, b, key, &prog);
+    if (built != DG_OK) return built;
     dgi_program_use(prog);
     dgi_set_mat4(prog, "u_model", &st->model);
     dgi_set_mat4(prog, "u_view", &st->view);

@@ -1,8 +1,9 @@
 /* CPU shear-warp, step 1 and the tables (see shear_warp_cpu.c): the fields
  * copied into slice order as table positions with each scanline's
- * non-empty range, the shade of gradient lighting, and the classification
- * table of one sample spacing. */
-#include "volume/volume_internal.h"
+ * non-empty range, the shade of gradient lighting, whether a kept encoding
+ * still serves and its voxel runs, and the classification tables of the
+ * view's sample spacings. */
+#include "volume/shear_warp_cpu_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -153,5 +154,181 @@ void dgi_sw_build_level(const dg_transfer_function *tf, double step, float *tab,
         tab[e * 4 + 3] = (float)a;
         if (wtab) wtab[e] = (float)(sigma > 0.0 ? a / sigma : step);
     }
+}
+
+/* ------------------------------------------------------------------------ */
+/* The encoding a render keeps, its runs and the tables of its view         */
+
+bool dgi_sw_encoding_current(const dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_grad_light *a = &sw->enc_key.light, *b = &fr->light;
+    bool same_light = a->on == b->on && (!b->on || (a->to_light[0] == b->to_light[0] &&
+                                                     a->to_light[1] == b->to_light[1] &&
+                                                     a->to_light[2] == b->to_light[2] && a->ambient == b->ambient &&
+                                                     a->wscale == b->wscale));
+    return sw->enc_key.valid && same_light && sw->enc_key.vol == fr->vol && sw->enc_key.vol_version == fr->vol->version &&
+           sw->enc_key.tf == fr->tf && sw->enc_key.tf_version == fr->tf->version && sw->enc_key.k == sw->f.k &&
+           sw->enc_key.emit == fr->emit && sw->enc_key.thr_d == fr->thr_d && sw->enc_key.thr_t == fr->thr_t;
+}
+
+dg_result dgi_sw_encode_volume(dg_shear_warp *sw, const sw_frame *fr) {
+    sw->enc_key.valid = false; /* a failed encode leaves nothing to reuse */
+    sw->runs_valid = false;
+    const dgi_shear_factor *f = &sw->f;
+    const dg_volume *vol = fr->vol;
+    const char *fn = fr->fn;
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1);
+    const size_t enc_count = ss * (size_t)n_k, rows = (size_t)n_j * (size_t)n_k;
+    bool ok = true;
+    RESERVE(sw->enc_d, sw->enc_cap, enc_count, ok);
+    if (fr->emit) RESERVE(sw->enc_t, sw->enc_t_cap, enc_count, ok);
+    if (fr->light.on) RESERVE(sw->enc_s, sw->enc_s_cap, enc_count, ok);
+    RESERVE(sw->row_lo, sw->lo_cap, rows, ok);
+    RESERVE(sw->row_hi, sw->hi_cap, rows, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fn);
+    const dg_transfer_function_desc *td = &fr->tf->desc;
+    const float top = (float)(DGI_TF_N - 1);
+    for (size_t q = 0; q < rows; ++q) {
+        sw->row_lo[q] = n_i;
+        sw->row_hi[q] = -1;
+    }
+    if (!dgi_sw_encode_field(vol, f, vol->density, sw->enc_d, 0.0f, top / td->density_max, fr->thr_d, sw->row_lo,
+                      sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the density field holds NaN or Inf", fn);
+    if (fr->emit && !dgi_sw_encode_field(vol, f, vol->temperature, sw->enc_t, td->temperature_min,
+                                  top / (td->temperature_max - td->temperature_min), fr->thr_t, sw->row_lo,
+                                  sw->row_hi))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: the temperature field holds NaN or Inf", fn);
+    if (fr->light.on) dgi_sw_encode_shade(vol, f, &fr->light, sw->enc_s);
+    sw->enc_key.valid = true;
+    sw->enc_key.vol = vol;
+    sw->enc_key.vol_version = vol->version;
+    sw->enc_key.tf = fr->tf;
+    sw->enc_key.tf_version = fr->tf->version;
+    sw->enc_key.k = f->k;
+    sw->enc_key.emit = fr->emit;
+    sw->enc_key.thr_d = fr->thr_d;
+    sw->enc_key.thr_t = fr->thr_t;
+    sw->enc_key.light = fr->light;
+    sw->encode_count++;
+    return DG_OK;
+}
+
+/* Empty gaps shorter than this stay inside a run: a few empty samples cost
+ * less than starting a run. */
+#define RUN_MERGE_GAP 4
+
+/* Append the run lo..hi as run *count, growing the list (first to one run
+ * per scanline pair); false when out of memory. */
+static bool push_run(dg_shear_warp *sw, size_t *count, size_t rows, int32_t lo, int32_t hi) {
+    if (*count + 1 > sw->runs_cap) {
+        size_t cap = sw->runs_cap ? sw->runs_cap * 2 : rows;
+        int32_t *p = dgi_realloc(sw->runs, sw->runs_cap * 2 * sizeof(int32_t), dgi_mul_size(cap, 2 * sizeof(int32_t)));
+        if (!p) return false;
+        sw->runs = p;
+        sw->runs_cap = cap;
+    }
+    sw->runs[2 * *count] = lo;
+    sw->runs[2 * *count + 1] = hi;
+    ++*count;
+    return true;
+}
+
+bool dgi_sw_build_runs(dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_shear_factor *f = &sw->f;
+    const int n_i = f->n_i, n_j = f->n_j, n_k = f->n_k;
+    const size_t rw = (size_t)n_i + 1, ss = rw * ((size_t)n_j + 1), rows = (size_t)n_j * (size_t)n_k;
+    bool ok = true;
+    RESERVE(sw->run_start, sw->run_start_cap, rows + 1, ok);
+    if (!ok) return false;
+    size_t count = 0;
+    const float thr_d = fr->thr_d, thr_t = fr->thr_t;
+    for (int s = 0; s < n_k; ++s)
+        for (int j = 0; j < n_j; ++j) {
+            const size_t r = (size_t)s * (size_t)n_j + (size_t)j;
+            sw->run_start[r] = (int32_t)count;
+            const int j1 = j + 1 < n_j ? j + 1 : j;
+            const size_t r1 = (size_t)s * (size_t)n_j + (size_t)j1;
+            int lo = sw->row_lo[r] < sw->row_lo[r1] ? sw->row_lo[r] : sw->row_lo[r1];
+            int hi = sw->row_hi[r] > sw->row_hi[r1] ? sw->row_hi[r] : sw->row_hi[r1];
+            const float *d0 = sw->enc_d + (size_t)s * ss + (size_t)j * rw, *d1 = sw->enc_d + (size_t)s * ss + (size_t)j1 * rw;
+            const float *t0 = fr->emit ? sw->enc_t + (size_t)s * ss + (size_t)j * rw : NULL;
+            const float *t1 = fr->emit ? sw->enc_t + (size_t)s * ss + (size_t)j1 * rw : NULL;
+            int run_lo = -1, run_hi = -1;
+            for (int x = lo; x <= hi + 1; ++x) {
+                bool live = x <= hi && (d0[x] > thr_d || d1[x] > thr_d || (t0 && (t0[x] > thr_t || t1[x] > thr_t)));
+                if (live) {
+                    if (run_lo < 0) run_lo = x;
+                    else if (x - run_hi - 1 >= RUN_MERGE_GAP) {
+                        /* close the run before the gap */
+                        if (!push_run(sw, &count, rows, run_lo, run_hi)) return false;
+                        run_lo = x;
+                    }
+                    run_hi = x;
+                } else if (x > hi && run_lo >= 0) {
+                    if (!push_run(sw, &count, rows, run_lo, run_hi)) return false;
+                }
+            }
+        }
+    sw->run_start[rows] = (int32_t)count;
+    return true;
+}
+
+/* Perspective: the step of a ray is the same through every slice; it
+ * changes slowly across the image, so a few tables serve all rays. Finds
+ * the step range and each pixel's level; returns the level count. */
+static int perspective_levels(dg_shear_warp *sw, double *step_lo, double *step_hi) {
+    const dgi_shear_factor *f = &sw->f;
+    const int W = f->width, H = f->height;
+    *step_lo = INFINITY;
+    *step_hi = 0.0;
+    for (int q = 0; q < H; q += (H > 1 ? H - 1 : 1))
+        for (int p = 0; p < W; p += (W > 1 ? W - 1 : 1)) {
+            double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+            *step_lo = fmin(*step_lo, s);
+            *step_hi = fmax(*step_hi, s);
+        }
+    /* the nearest point of the base plane may lie inside the image */
+    double foot[2] = {(f->eye[f->i] - f->u_min) * f->scale, (f->eye[f->j] - f->v_min) * f->scale};
+    if (foot[0] >= 0 && foot[0] <= W && foot[1] >= 0 && foot[1] <= H)
+        *step_lo = fmin(*step_lo, dgi_shear_step(f, foot[0], foot[1]));
+    double ratio = *step_hi / *step_lo;
+    int levels = (int)ceil(log(ratio) / log(1.0 + LEVEL_RATIO)) + 1;
+    if (levels > DGI_SW_MAX_LEVELS) levels = DGI_SW_MAX_LEVELS;
+    if (levels > 1) {
+        double lr = log(ratio) / (levels - 1);
+        for (int q = 0; q < H; ++q)
+            for (int p = 0; p < W; ++p) {
+                double s = dgi_shear_step(f, p + 0.5, q + 0.5);
+                int l = (int)floor(log(s / *step_lo) / lr + 0.5);
+                sw->level[(size_t)q * W + p] = (uint8_t)(l < 0 ? 0 : (l >= levels ? levels - 1 : l));
+            }
+    }
+    return levels;
+}
+
+dg_result dgi_sw_build_tables(dg_shear_warp *sw, const sw_frame *fr) {
+    const dgi_shear_factor *f = &sw->f;
+    double step_lo = f->step_parallel, step_hi = f->step_parallel;
+    int levels = f->perspective ? perspective_levels(sw, &step_lo, &step_hi) : 1;
+    const size_t lev_entries = (size_t)(DGI_TF_N + 1);
+    bool ok = true;
+    RESERVE(sw->tab, sw->tab_cap, lev_entries * 4 * (size_t)levels, ok);
+    if (fr->emit) RESERVE(sw->wtab, sw->wtab_cap, lev_entries * (size_t)levels, ok);
+    if (!ok)
+        return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory", fr->fn);
+    for (int l = 0; l < levels; ++l) {
+        double s = levels > 1 ? step_lo * pow(step_hi / step_lo, (double)l / (levels - 1)) : step_lo;
+        if (f->perspective && levels == 1) s = 0.5 * (step_lo + step_hi);
+        dgi_sw_build_level(fr->tf, s, sw->tab + (size_t)l * lev_entries * 4, fr->emit ? sw->wtab + (size_t)l * lev_entries : NULL);
+    }
+    sw->levels = levels;
+    if (fr->emit)
+        for (int e = 0; e <= DGI_TF_N; ++e) {
+            for (int c = 0; c < 3; ++c) sw->etab[e * 4 + c] = fr->tf->emission[e][c];
+            sw->etab[e * 4 + 3] = 0.0f;
+        }
+    return DG_OK;
 }
 
