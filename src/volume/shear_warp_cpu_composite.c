@@ -250,4 +250,3 @@ void dgi_sw_composite(dg_shear_warp *sw, const sw_frame *fr, double *samples, do
     for (int c = 0, s = f->first_slice; c < f->n_k; ++c, s += f->slice_step)
         composite_slice(sw, fr, &J, s, samples, possible);
 }
-

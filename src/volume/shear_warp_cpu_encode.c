@@ -331,4 +331,3 @@ dg_result dgi_sw_build_tables(dg_shear_warp *sw, const sw_frame *fr) {
         }
     return DG_OK;
 }
-

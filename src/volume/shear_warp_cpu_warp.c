@@ -145,4 +145,3 @@ dg_result dgi_sw_warp_to_output(dg_shear_warp *sw, dg_volume_image *out, const c
     warp_image(sw->inter, f->width, f->height, gi, out);
     return DG_OK;
 }
-
