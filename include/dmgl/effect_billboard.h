@@ -32,34 +32,22 @@
  * instead of adding the fog colour again. Premultiplied batches fog towards
  * the fog colour (exact for opaque texels).
  *
- * The two pipelines:
- *   ES 3 (shader): one instanced draw per batch; per-billboard data lives in
- *       an instance buffer and the vertex shader builds the corners.
- *   ES 2 (shader): no instancing: each billboard is written four times into
- *       a vertex buffer with a corner attribute, the vertex shader builds the
- *       corners; one indexed draw. Sorting rewrites only the index buffer.
- *   ES 1.1 (fixed): the corners are computed on the CPU (they depend on the
- *       camera), one indexed draw; glFog does the fog, GL_ALPHA_TEST the
- *       alpha test. Corners are recomputed only when the camera (the part
- *       of it the mode depends on) or the data changed.
+ * The pipelines (how each works: docs/guide/billboards.md):
+ *   ES 3 (shader): one instanced draw per batch.
+ *   ES 2 (shader): one indexed draw, four vertices per billboard; sorting
+ *       rewrites only the index buffer.
+ *   ES 1.1 (fixed): corners computed on the CPU, only when the camera (the
+ *       part of it the mode depends on) or the data changed; one indexed
+ *       draw; glFog does the fog, GL_ALPHA_TEST the alpha test.
  *   Point sprites (ES 2 and ES 3, screen-aligned batches): one point per
- *       billboard, sized to the bounding square of its rotated rectangle;
- *       the fragment shader maps gl_PointCoord back into the rectangle and
- *       discards the rest, so coverage and texture coordinates are those of
- *       the quad. A guard-band viewport (scissored to the real one) keeps
- *       points whose centre is just off screen, which GL would drop whole.
- *       Used when every visible billboard fits the largest point size
- *       (255 px on llvmpipe) and the projection has no skew; otherwise the
- *       batch is drawn as quads. dg_billboard_stats.point_sprites tells.
- *       Points cost llvmpipe about half of what two triangles do. When all
- *       billboards share one texture rectangle it is a uniform, not a
- *       varying each point sets up.
- *   On llvmpipe a batch over 16,384 primitives (points, or two triangles
- *       per quad) is drawn in equal parts of at most that many with a
- *       glFlush between, in the same order, so the same pixels (the gain
- *       is measured in docs/guide/billboards.md).
- *       dg_billboard_stats.draw_calls counts the parts.
- *       GPUs always get one draw.
+ *       billboard with the coverage and texture coordinates of its quad,
+ *       used when every visible billboard fits the driver's largest point
+ *       size and the projection has no skew; otherwise quads.
+ *       dg_billboard_stats.point_sprites tells.
+ *   On llvmpipe a batch over 16,384 primitives is drawn in equal parts of
+ *       at most that many, in the same order, so the same pixels;
+ *       dg_billboard_stats.draw_calls counts the parts. GPUs always get one
+ *       draw.
  * On every pipeline only the billboards that changed since the last draw are
  * re-uploaded when the order is unchanged. Batches above 16,384 billboards
  * need 32-bit indices (OES_element_index_uint on ES 1.1 / 2.0) where the

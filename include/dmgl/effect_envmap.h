@@ -24,7 +24,7 @@
  *    and the image pixel is column u = phi / 2pi (mod 1, so u = 0 at the
  *    left edge is phi = 0, world +X) and row v = rho / pi from the top
  *    (the top row is the zenith). A panorama seen from the inside is not
- *    mirrored. The seam phi = 0 leaves no line: see the shader notes below.
+ *    mirrored. The seam phi = 0 leaves no line (see Backends).
  *  - Sphere map: the classic OpenGL GL_SPHERE_MAP convention in EYE space
  *    (the image of a mirror ball photographed by the current camera, a
  *    "matcap"): with r_e the eye-space reflection,
@@ -32,32 +32,17 @@
  *      s = r_e.x / m + 1/2,  t = r_e.y / m + 1/2   (t = 1 is the top row).
  *    A sphere map therefore moves with the camera.
  *
- * Backends:
+ * Backends (how each works: docs/guide/envmap.md):
  *  - Shader (ES 2/3): r per pixel from the interpolated normal (after bump
- *    mapping, if any) and the true eye direction. Lat-long lookups compute
- *    u = atan2(...)/2pi per pixel. That u passes continuously through the
- *    image seam (phi = 0: the texture repeats in u, so bilinear filtering
- *    wraps) and jumps only at phi = +-pi, atan2's branch cut, where the
- *    implicit 2x2-quad derivatives would pick the smallest mip level along
- *    a line. On ES 3 the shader therefore samples with explicit gradients
- *    (textureGrad) computed from the derivatives of the reflection vector,
- *    which has no jump: du = (x dz - z dx) / (2pi (x^2 + z^2)), scaled by
- *    sin(rho) so the mip level follows the angle a pixel spans (the plain
- *    gradient would blur towards the poles). On the ES 2 profile (no
- *    derivatives) lat-long textures are not mipmapped, which makes the
- *    branch cut invisible.
- *  - Fixed (ES 1.1): cube maps through GL_OES_texture_cube_map with
- *    GL_REFLECTION_MAP_OES texgen (per-vertex eye-space reflection,
- *    interpolated, looked up per pixel) and the inverse view rotation on
- *    the texture matrix for world-space lookups. Lat-long images are
- *    converted to a cube map on the CPU at creation (no texgen computes
- *    lat-long coordinates, and per-vertex coordinates cannot be wrapped at
- *    the seam without splitting the mesh). Sphere maps use texture
- *    coordinates computed on the CPU per vertex per frame (ES 1.1 has no
- *    sphere-map texgen; this is what GL_SPHERE_MAP did per vertex).
- *    Where the context has no cube maps, lat-long images are resampled on
- *    the CPU into an eye-space sphere map whenever the camera rotates and
- *    drawn with the sphere-map path; cube maps are unsupported there.
+ *    mapping, if any) and the true eye direction; lat-long maps show no
+ *    line at their seam or at atan2's branch cut (on the ES 2 profile they
+ *    are not mipmapped).
+ *  - Fixed (ES 1.1): r per vertex (cube maps through
+ *    GL_OES_texture_cube_map texgen), looked up per pixel. Lat-long images
+ *    become a cube map on the CPU at creation; sphere-map coordinates are
+ *    computed on the CPU per vertex every frame. Where the context has no
+ *    cube maps, lat-long images are resampled on the CPU into a sphere map
+ *    whenever the camera rotates, and cube maps are DG_ERR_UNSUPPORTED.
  *  - The two backends differ where per-vertex and per-pixel reflection
  *    differ (large curvature per triangle, silhouettes).
  *
@@ -110,9 +95,9 @@ typedef struct dg_envmap_desc {
     dg_vec4 clear_color;           /**< dynamic: faces are cleared to this first */
     float strength;                /**< 0..1; 0 means the default 1 (a mirror)   */
     /** Blend two mip levels (GL_LINEAR_MIPMAP_LINEAR). Default: bilinear in
-     *  the nearest level (GL_LINEAR_MIPMAP_NEAREST), which on llvmpipe makes
-     *  a reflection lookup about a third cheaper; maps given as a texture
-     *  keep their own filter. */
+     *  the nearest level (GL_LINEAR_MIPMAP_NEAREST), the cheaper lookup
+     *  (docs/guide/envmap.md); maps given as a texture keep their own
+     *  filter. */
     bool trilinear;
 } dg_envmap_desc;
 

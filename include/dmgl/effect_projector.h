@@ -36,41 +36,18 @@
  * technique); combine with the shadow effect for occlusion.
  *
  * Backends.
- *  - Shader (ES 2.0 / 3.x): the vertex shader computes (s, t, r, q); the
- *    fragment shader divides, tests q > 0 and 0 <= u, v <= 1 exactly, and
- *    samples the slide texture itself (pixel updates show at once).
- *  - Fixed (ES 1.1, no texgen): object positions are sent as texture
- *    coordinates (x, y, z, 1) on a further texture unit and the texture
- *    matrix applies the projector transform. The slide is copied (through
- *    a framebuffer object, at create/update or dg_projector_refresh_slide)
- *    into the +Z face of a cube map whose other five faces are black, and
- *    the texture matrix maps p to the direction (x_c, -y_c, w_c) of its
- *    clip coordinates: the +Z face is selected exactly when
- *    |x_c| <= w_c and |y_c| <= w_c, i.e. inside the frustum in front of the
- *    projector, and then the face coordinates are (u, v). Everything outside
- *    the frustum or behind it (q <= 0) reads a black face: the border and
- *    the back-projection cut are exact per pixel, in one texture unit.
- *    The intensity (up to 4) uses the combiner's RGB scale. Attenuation
- *    uses a second unit: a 256-texel ramp of att(d) looked up at
- *    d / (d + d0) (projective, so it covers 0..infinity; d0 = the distance
- *    from position to target when the factors were set, so moving the
- *    projector uploads nothing). Modulate is one combiner stage; add without
- *    attenuation is one stage (the slide copy then holds
- *    min(1, intensity*color*slide)); add with attenuation needs the
- *    product L before the sum, which one stage cannot form, so L is drawn
- *    as a second, additive pass over the same depth (fogged towards black,
- *    so fog(color) + f*L = fog(color + L), clamped after fog rather than
- *    before where color + L saturates); with DG_BLEND_ALPHA that pass
- *    uses the material alpha only, and DG_BLEND_MULTIPLY is unsupported
- *    there. Without cube maps the fallback is a 2D copy of the slide with a
- *    one-texel black border, clamped, plus a second unit holding a
- *    two-texel step indexed by q (nearest filtering: black for q < 0, white
- *    for q >= 0); there the slide edge fades over half a slide texel either
- *    side of the frustum edge, and add mode always uses the second pass.
- *    ES 1.1 needs framebuffer objects for the copy (DG_ERR_UNSUPPORTED
- *    otherwise). Lighting is per vertex on ES 1.1 and per pixel on the
- *    shader backend (see render.h); the projector factor is per pixel on
- *    both, and the two agree to the 8-bit precision of the copies.
+ *  - Shader (ES 2.0 / 3.x): the frustum test and the border are exact per
+ *    pixel and the slide texture is sampled itself (pixel updates show at
+ *    once).
+ *  - Fixed (ES 1.1): the same light from a copy of the slide, made at
+ *    create/update and by dg_projector_refresh_slide; one or two texture
+ *    units; intensity up to 4; with cube maps the border and the q > 0 cut
+ *    are exact, without them the slide edge fades over half a slide texel.
+ *    Add mode with attenuation takes a second, additive pass (where
+ *    DG_BLEND_MULTIPLY is DG_ERR_UNSUPPORTED). Needs framebuffer objects
+ *    (DG_ERR_UNSUPPORTED otherwise). Lighting is per vertex, the projector
+ *    factor per pixel; the two backends agree to 8-bit precision.
+ *  How each backend does it: docs/guide/projector.md.
  *
  * Classic DMGL names: dgLoadProjectionTexture = dg_projector_load_slide,
  * dgMakeBorder = the border/clamp handling above (automatic),
