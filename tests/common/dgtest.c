@@ -48,6 +48,16 @@ const char *dgt_out_dir(void) {
     return d && *d ? d : "test-out";
 }
 
+const char *dgt_write_text_file(const char *name, const char *text) {
+    static char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dgt_out_dir(), name);
+    FILE *f = fopen(path, "w");
+    if (!f) return NULL;
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
 static const char *join(const char *env, const char *fallback, const char *rel) {
     static char buf[2][4096];
     static int which;

@@ -26,6 +26,9 @@ const char *dgt_profile_name(void);
 void dgt_record(int ok, const char *file, int line, const char *fmt, ...);
 /* Directory for test output (DMGL_TEST_OUT, default "test-out"). */
 const char *dgt_out_dir(void);
+/* Write text to the file name in the output directory; its path in a static
+ * buffer, NULL when the file cannot be written. */
+const char *dgt_write_text_file(const char *name, const char *text);
 /* Path of one of DMGL's assets (dg_asset_dir(), e.g. "models/suzanne.obj"),
  * in a static buffer (two alternate, so two may be used in one call). */
 const char *dgt_asset_path(const char *relative);

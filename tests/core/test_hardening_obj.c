@@ -8,18 +8,8 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *write_file(const char *name, const char *text) {
-    static char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dgt_out_dir(), name);
-    FILE *f = fopen(path, "w");
-    if (!f) return NULL;
-    fputs(text, f);
-    fclose(f);
-    return path;
-}
-
 static void refused(const char *name, const char *text, const char *needle) {
-    const char *path = write_file(name, text);
+    const char *path = dgt_write_text_file(name, text);
     DGT_CHECK(path != NULL);
     if (!path) return;
     dg_mesh_data m;
@@ -45,7 +35,7 @@ int main(int argc, char **argv) {
     refused("nan_normal.obj", text, "line 4");
 
     snprintf(text, sizeof text, "%sf -3 -2 -1\n", tri);
-    const char *path = write_file("good.obj", text);
+    const char *path = dgt_write_text_file("good.obj", text);
     dg_mesh_data m;
     DGT_CHECK_OK(dg_model_load(path, NULL, &m));
     DGT_CHECK(m.vertex_count == 3 && m.index_count == 3);

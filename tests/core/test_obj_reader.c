@@ -11,16 +11,6 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *write_file(const char *name, const char *text) {
-    static char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dgt_out_dir(), name);
-    FILE *f = fopen(path, "w");
-    if (!f) return NULL;
-    fputs(text, f);
-    fclose(f);
-    return path;
-}
-
 static void bounds(const dg_mesh_data *m, float lo[3], float hi[3]) {
     for (int k = 0; k < 3; ++k) lo[k] = 1e30f, hi[k] = -1e30f;
     for (uint32_t i = 0; i < m->vertex_count; ++i)
@@ -66,7 +56,7 @@ static void check_all(const char *label, dg_mesh_data *suzanne_out) {
         *suzanne_out = m;
     }
     /* a unit quad, faces by negative indices, texture coordinates, no normals */
-    const char *quad = write_file("quad.obj", "# a quad\nv 0.0 0.0 0.0\nv 1.5 0.0 0.0\nv 1.5 2.25 0.0\nv 0.0 2.25 0.0\n"
+    const char *quad = dgt_write_text_file("quad.obj", "# a quad\nv 0.0 0.0 0.0\nv 1.5 0.0 0.0\nv 1.5 2.25 0.0\nv 0.0 2.25 0.0\n"
                                               "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf -4/-4 -3/-3 -2/-2 -1/-1\n");
     DGT_CHECK(quad != NULL);
     if (quad && dg_model_load(quad, NULL, &m) == DG_OK) {
@@ -79,10 +69,10 @@ static void check_all(const char *label, dg_mesh_data *suzanne_out) {
         DGT_CHECK_MSG(0, "%s: quad: %s", label, dg_last_error());
     }
     /* corrupt: a face index out of range, a vertex without numbers */
-    const char *bad = write_file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    const char *bad = dgt_write_text_file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     DGT_CHECK_ERR(dg_model_load(bad, NULL, &m), DG_ERR_FORMAT);
     DGT_CHECK(strstr(dg_last_error(), "line 4") != NULL);
-    bad = write_file("bad2.obj", "v 0 zero 0\n");
+    bad = dgt_write_text_file("bad2.obj", "v 0 zero 0\n");
     DGT_CHECK_ERR(dg_model_load(bad, NULL, &m), DG_ERR_FORMAT);
 }
 
