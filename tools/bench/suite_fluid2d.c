@@ -16,6 +16,8 @@
  *    one where the engine chose bands (fluid2d_gpu.c).
  *  - Texture memory of each simulation, and its ratio to the fields'
  *    minimal storage (8 values per cell at the storage's precision).
+ *  - The light stages of the smoke view (shade, rays, bloom) as a ratio to
+ *    the plain render of the same 128x128 state, per profile (CPU time).
  * Cases are named "fluid WxH iters=N"; GPU rows carry the profile, CPU
  * simulation rows "cpu". */
 #include "bench.h"
@@ -29,6 +31,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define SUITE "fluid2d"
 
@@ -727,6 +730,77 @@ static void memory(dgb_bench *b, dg_context *es2, dg_context *es3) {
     }
 }
 
+/* ---- the light stages of the smoke view ------------------------------------------ */
+
+static double cpu_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU seconds (the process's, llvmpipe's threads included) per render of
+ * the same state into the 256x256 framebuffer, `renders` between two
+ * glFinish. */
+static double render_seconds(dg_context *ctx, dg_fluid2d *f, const dg_fluid2d_render_desc *d, int renders) {
+    dg_context_bind_default(ctx);
+    sync(ctx);
+    double t0 = cpu_seconds();
+    for (int k = 0; k < renders; ++k) {
+        dg_clear(ctx, 0.1f, 0.1f, 0.12f, 1.0f);
+        dg_fluid2d_render(f, d);
+    }
+    sync(ctx);
+    return (cpu_seconds() - t0) / renders;
+}
+
+/* Each stage of dg_fluid2d_render's smoke view (shade, rays, bloom, all
+ * three) against the plain smoke render of the same 128x128 state, per
+ * profile: the stage and the plain render alternate in each round, the
+ * best round of each counts. Rays and bloom need ES 2+. */
+static void light_stages(dgb_bench *b, dg_context *es1, dg_context *es2, dg_context *es3) {
+    const bool quick = dgb_quick(b);
+    const struct {
+        dg_context *ctx;
+        const char *be;
+        dg_fluid2d_engine engine;
+        dg_fluid2d_storage storage;
+    } sims[3] = {{es3, "es3", DG_FLUID2D_ENGINE_GPU, DG_FLUID2D_STORAGE_FLOAT32},
+                 {es2, "es2", DG_FLUID2D_ENGINE_GPU, DG_FLUID2D_STORAGE_HALF},
+                 {es1, "es1", DG_FLUID2D_ENGINE_CPU, DG_FLUID2D_STORAGE_AUTO}};
+    static const char *const names[4] = {"shade", "rays", "bloom", "shade+rays+bloom"};
+    for (int k = 0; k < 3; ++k) {
+        if (!sims[k].ctx) continue;
+        dgb_progress(b, "fluid2d light stages %s", sims[k].be);
+        dg_fluid2d *f = make(sims[k].ctx, sims[k].engine, sims[k].storage, 128, 20, DG_FLUID2D_PRESSURE_JACOBI, 1);
+        if (!f) continue;
+        time_steps(sims[k].ctx, f, 0, 40); /* a plume to light */
+        const bool fixed = dg_context_backend(sims[k].ctx) == DG_BACKEND_FIXED;
+        dg_fluid2d_render_desc plain;
+        memset(&plain, 0, sizeof plain);
+        const int renders = quick ? 10 : 40;
+        render_seconds(sims[k].ctx, f, &plain, 3); /* programs and targets made before timing */
+        for (int st = 0; st < 4; ++st) {
+            if (fixed && st > 0) continue;
+            dg_fluid2d_render_desc d = plain;
+            d.shade = st == 0 || st == 3;
+            if (st == 1 || st == 3) d.rays = 0.5f;
+            if (st == 2 || st == 3) d.bloom = 1.0f;
+            char cname[96];
+            snprintf(cname, sizeof cname, "fluid 128x128 render %s", names[st]);
+            if (!dgb_wants(b, cname)) continue;
+            render_seconds(sims[k].ctx, f, &d, 3);
+            double tp = -1, ts = -1;
+            for (int round = 0; round < (quick ? 2 : 5); ++round) {
+                tp = minf_(tp, render_seconds(sims[k].ctx, f, &plain, renders));
+                ts = minf_(ts, render_seconds(sims[k].ctx, f, &d, renders));
+            }
+            dgb_row(b, SUITE, cname, sims[k].be, "render_cpu_time", ts * 1000.0, "ms");
+            dgb_row(b, SUITE, cname, sims[k].be, "vs_plain_render", ts / tp, "x");
+        }
+        dg_fluid2d_destroy(f);
+    }
+}
+
 void dgb_suite_fluid2d(dgb_bench *b) {
     g_bench = b;
     dg_context *es1 = dgb_context(b, DG_PROFILE_ES1);
@@ -739,5 +813,6 @@ void dgb_suite_fluid2d(dgb_bench *b) {
     if (dgb_wants_family(b, "fluid ")) grids(b, es3);
     if (dgb_wants_family(b, "divergence ")) divergence_plot(b, es3);
     if (dgb_wants_family(b, "fluid 64x64 iters=20")) memory(b, es2, es3);
+    if (dgb_wants_family(b, "fluid 128x128 render")) light_stages(b, es1, es2, es3);
     if (es3) dg_context_make_current(es3);
 }
