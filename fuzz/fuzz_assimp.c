@@ -7,9 +7,20 @@
 
 #include <string.h>
 
+/* FUZZ_ASSIMP_SKIP_OBJ=1: inputs that would go to assimp's OBJ importer
+ * return at once. That importer zero-fills two 16 MiB buffers per file
+ * whatever its size (assimp 5.2.5's IOStreamBuffer cache and its copy);
+ * under ASan each is a fresh mapping, so an OBJ input costs 8-19 ms of
+ * CPU (four fifths in the kernel's page faults) against 0.34 ms for glTF
+ * or GLB. The long run covers glTF and GLB this way at full speed and OBJ
+ * in a run of its own (docs/guide/fuzzing.md). */
+static bool g_skip_obj;
+
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
     (void)argc, (void)argv;
     fuzz_quiet_log();
+    const char *skip = getenv("FUZZ_ASSIMP_SKIP_OBJ");
+    g_skip_obj = skip && skip[0] == '1';
     return 0;
 }
 
@@ -24,6 +35,7 @@ static const char *format_hint(const uint8_t *data, size_t size) {
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (size == 0) return 0;
+    if (g_skip_obj && !strcmp(format_hint(data, size), "obj")) return 0;
     dg_model_load_desc desc = {.center_and_scale = (size & 1) != 0, .keep_normals = (size & 2) != 0};
     dg_mesh_data m;
     dg_result r = dgi_model_load_memory(data, size, format_hint(data, size), &desc, &m);

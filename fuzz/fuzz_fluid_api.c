@@ -545,6 +545,12 @@ static void run_fluid3d(reader *r, int path) {
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
     (void)argc, (void)argv;
     fuzz_quiet_log(); /* refusals are expected */
+    /* llvmpipe on one thread: the grids here are a few dozen cells, and
+     * its worker threads' hand-offs cost more than they share (400
+     * executions from the seeds: 3.4-4.4 s of CPU against 4.1-6.6 s with
+     * two threads). Set before the first context; an LP_NUM_THREADS given
+     * wins. */
+    setenv("LP_NUM_THREADS", "0", 0);
     const char *open = getenv("FUZZ_FLUID_OPEN");
     g_open_classes = open && open[0] == '1';
     FUZZ_CHECK(dg_mesh_data_cube(1.0f, &g_cube) == DG_OK, "cube: %s", dg_last_error());
