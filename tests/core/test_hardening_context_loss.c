@@ -7,8 +7,9 @@
  * afterwards.
  *
  * Restore: a scene of several object kinds (a textured lit sphere, a
- * billboard batch with a texture, a 2D simulation drawn over it, a 3D
- * simulation read back) is drawn, the context lost, a new one made
+ * billboard batch with a texture, a smoke volume drawn by the context's
+ * volume renderer, a 2D simulation drawn over it, a 3D simulation read
+ * back) is drawn, the context lost, a new one made
  * current and dg_context_restore called; the scene's pixels after the
  * restore equal those before, bit for bit, and so do the simulations'
  * fields (from their snapshots). The same for a context DMGL made itself,
@@ -28,6 +29,9 @@ typedef struct scene {
     dg_billboard_batch *sprites;
     dg_fluid2d *smoke;
     dg_fluid3d *volume;
+    dg_volume *smoke_box;
+    dg_transfer_function *tf;
+    dg_volume_renderer *volume_renderer;
 } scene;
 
 static void scene_make(dg_context *ctx, scene *s) {
@@ -52,6 +56,11 @@ static void scene_make(dg_context *ctx, scene *s) {
         DGT_CHECK_OK(dg_billboard_batch_set(s->sprites, 3, &(dg_billboard_data){.positions = pos, .size = {0.6f, 0.6f}, .colors = col}));
     DGT_CHECK_OK(dg_fluid2d_create(ctx, &(dg_fluid2d_desc){.width = 24, .height = 24}, &s->smoke));
     DGT_CHECK_OK(dg_fluid3d_create(ctx, &(dg_fluid3d_desc){.width = 8, .height = 8, .depth = 8}, &s->volume));
+    DGT_CHECK_OK(dg_volume_create(&(dg_volume_desc){.nx = 12, .ny = 12, .nz = 12}, &s->smoke_box));
+    if (s->smoke_box) DGT_CHECK_OK(dg_volume_fill_smoke(s->smoke_box, 0.5f));
+    dg_transfer_function_desc tfd = dg_transfer_function_smoke(8.0f);
+    DGT_CHECK_OK(dg_transfer_function_create(&tfd, &s->tf));
+    DGT_CHECK_OK(dg_volume_renderer_create(ctx, NULL, &s->volume_renderer));
     for (int k = 0; k < 3 && s->smoke && s->volume; ++k) {
         DGT_CHECK_OK(dg_fluid2d_splat(s->smoke, &(dg_fluid2d_splat_desc){.position = {12, 6}, .radius = 3, .velocity = {2, 20}, .dye = {0.9f, 0.5f, 0.2f}}));
         DGT_CHECK_OK(dg_fluid2d_step(s->smoke, 0.05f));
@@ -61,6 +70,9 @@ static void scene_make(dg_context *ctx, scene *s) {
 }
 
 static void scene_destroy(scene *s) {
+    dg_volume_renderer_destroy(s->volume_renderer);
+    dg_transfer_function_destroy(s->tf);
+    dg_volume_destroy(s->smoke_box);
     dg_fluid3d_destroy(s->volume);
     dg_fluid2d_destroy(s->smoke);
     dg_billboard_batch_destroy(s->sprites);
@@ -81,6 +93,8 @@ static dg_image scene_draw(dg_context *ctx, scene *s) {
     dg_material mat = {.diffuse = {1, 1, 1, 1}, .texture = s->checker};
     DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->sphere, .material = &mat}));
     DGT_CHECK_OK(dg_billboard_batch_draw(s->sprites, &(dg_billboard_draw_desc){.texture = s->checker}));
+    dg_volume_view view = {.model = dg_mat4_mul(dg_mat4_translate(dg_v3(1.1f, -0.6f, 1.0f)), dg_mat4_scale(dg_v3(1.5f, 1.5f, 1.5f)))};
+    DGT_CHECK_OK(dg_volume_renderer_draw(s->volume_renderer, s->smoke_box, s->tf, &view, NULL));
     DGT_CHECK_OK(dg_fluid2d_render(s->smoke, &(dg_fluid2d_render_desc){.x = 0, .y = 0, .width = SCENE / 2, .height = SCENE / 2}));
     DGT_CHECK_OK(dg_read_pixels(ctx, 0, 0, SCENE, SCENE, &img));
     DGT_CHECK_OK(dg_context_bind_default(ctx));
@@ -123,6 +137,7 @@ static void restore_adopted(void) {
     read_fields(&s, &before);
     dg_image a = scene_draw(ctx, &s);
     DGT_CHECK(has_pixels(&a));
+    if (has_pixels(&a)) dgt_save(&a, "restore_scene");
 
     /* nothing lost: a no-op */
     DGT_CHECK(!dg_context_is_lost(ctx));
