@@ -107,12 +107,21 @@ typedef struct dg_transfer_function_desc {
     float emission;     /**< radiance scale per object unit; 0: no emission      */
     int emission_count; /**< 0 with emission > 0: black-body-like ramp            */
     dg_tf_emission_point emission_points[DG_TF_MAX_POINTS];
+    /** Blackbody emission (replaces emission_points): the normalised
+     *  temperature x is a blackbody at 6500 K * x, emitting radiance
+     *  emission * x^4 * dg_blackbody_rgb(6500 K * x): the colour of Planck's
+     *  law through the CIE 1931 matching functions (as the 2D fire's), the
+     *  brightness of Stefan-Boltzmann's T^4, sampled into DG_TF_MAX_POINTS
+     *  emission points when the function is made. */
+    bool emission_blackbody;
 } dg_transfer_function_desc;
 
 /** Grey smoke: opacity proportional to density, extinction sigma per unit. */
 DG_API dg_transfer_function_desc dg_transfer_function_smoke(float extinction);
-/** Fire: dark soot whose opacity follows density, plus black-body-like
- *  emission (red, orange, yellow, white) from temperature in [t_min, t_max]. */
+/** Fire: dark soot whose opacity follows density, plus blackbody emission
+ *  (emission_blackbody: t_max is white-hot at 6500 K, t_min is black) from
+ *  temperature in [t_min, t_max]. Meant to be drawn with a tone curve
+ *  (dg_volume_draw_desc.tone), which takes the radiance above 1 in. */
 DG_API dg_transfer_function_desc dg_transfer_function_fire(float extinction, float emission,
                                                            float t_min, float t_max);
 
@@ -165,6 +174,17 @@ typedef struct dg_volume_image {
 
 DG_API dg_result dg_volume_image_alloc(int width, int height, dg_volume_image *out);
 DG_API void dg_volume_image_free(dg_volume_image *img);
+/** How the emitted radiance (fire) becomes display values. The medium's
+ *  colour c is a display colour, as every DMGL colour is, and composites as
+ *  before; the emission part of the integral, E = integral T e ds (the
+ *  smoke in front absorbing it), is radiance and may exceed 1. */
+typedef enum dg_volume_tone {
+    DG_VOLUME_TONE_NONE = 0,  /**< E added as it is (clamped by the target)                */
+    /** exposure * E through the ACES fitted tone curve (Narkowicz 2015) and
+     *  the sRGB encoding, per channel, then added (as the 2D fire's colour). */
+    DG_VOLUME_TONE_ACES
+} dg_volume_tone;
+
 /** Composite over an opaque background (NULL: black) into an 8-bit RGBA image
  *  (rows top to bottom) for saving. */
 DG_API dg_result dg_volume_image_to_image(const dg_volume_image *img, const float background[3],
@@ -255,6 +275,20 @@ typedef struct dg_raycast_desc {
     /** Opacity at which a ray stops (default 1: never, a reference). */
     float termination;
     dg_volume_gradient_light light; /**< optional gradient lighting         */
+    /** Single scattering with self-shadowing, the ray marcher's model
+     *  (dg_volume_draw_desc.light_dir and the three after it, same defaults):
+     *  each sample's colour times ambient + light_color * exp(-tau), tau the
+     *  midpoint sum of light_steps samples of the extinction on the way from
+     *  the sample to where the light enters the box. Zero: off. */
+    dg_vec3 light_dir;
+    dg_vec3 light_color;
+    dg_vec3 ambient;
+    int light_steps;        /**< up to 64 (default 8)                       */
+    /** Fade the field to zero over this distance from each face of the
+     *  box, a fraction of the box's side (see dg_volume_draw_desc). */
+    float edge_fade;
+    dg_volume_tone tone;    /**< as dg_volume_draw_desc.tone               */
+    float exposure;         /**< default 1                                 */
 } dg_raycast_desc;
 
 /** Reference ray cast: per pixel, the exact transfer function on the
@@ -306,19 +340,41 @@ typedef struct dg_volume_renderer_desc {
     dg_shear_warp_desc shear_warp;
 } dg_volume_renderer_desc;
 
-/** Per-draw options. Self-shadowing and depth compositing belong to ray
- *  marching; the shear-warp methods draw over the scene (asking them for
- *  either is DG_ERR_UNSUPPORTED) and light by gradient instead. */
+/** Per-draw options. Depth compositing belongs to ray marching; the
+ *  shear-warp methods draw over the scene (asking them for it is
+ *  DG_ERR_UNSUPPORTED). Self-shadowing: ray marching marches towards the
+ *  light per sample; the ES 1.1 shear-warp makes the same light march per
+ *  voxel on the CPU and classifies the lit voxels into its slices; the CPU
+ *  shear-warp refuses it and lights by gradient instead. */
 typedef struct dg_volume_draw_desc {
-    /** Self-shadowing (ray march): direction the light travels (world
-     *  space). Zero: no light, the medium shows its own colour. */
+    /** Self-shadowing (single scattering): direction the light travels
+     *  (world space). Each sample's colour is multiplied by ambient +
+     *  light_color * exp(-tau), tau the midpoint sum of light_steps samples
+     *  of the extinction from the sample to where the light enters the box.
+     *  Zero: no light, the medium shows its own colour. */
     dg_vec3 light_dir;
     dg_vec3 light_color;   /**< default white                                       */
     dg_vec3 ambient;       /**< light reaching shadowed smoke (default 0.25 grey)  */
-    int light_steps;       /**< steps of the light march (default 8; needs light)  */
+    int light_steps;       /**< steps of the light march (1..64, default 8)        */
     dg_volume_depth depth;
     unsigned depth_texture; /**< GL texture name for DG_VOLUME_DEPTH_TEXTURE        */
     int depth_slabs;       /**< ES 2 fallback slabs (default 8)                    */
+    /** Tone curve of the emission (ray march; the shear-warp methods
+     *  composite emission and colour in one sum, the ES 1.1 one in the
+     *  blending unit, so no curve can follow: DG_ERR_UNSUPPORTED there).
+     *  ES 2's depth slabs take the curve per slab (brighter than the exact
+     *  curve where several slabs emit). */
+    dg_volume_tone tone;
+    float exposure;        /**< radiance scale before the curve (default 1)       */
+    /** Hide the box: the field fades to zero (smoothstep) over this distance
+     *  from each face, a fraction of the box's side (0..0.5; 0: off), so a
+     *  field that reaches a face shows no flat side. Ray march, and the CPU
+     *  ray cast for reference. */
+    float edge_fade;
+    /** Ray march: start each ray at a hashed per-pixel fraction of a step
+     *  (interleaved gradient noise) instead of half a step, which turns the
+     *  step's banding into fine noise. */
+    bool jitter;
 } dg_volume_draw_desc;
 
 typedef struct dg_volume_renderer dg_volume_renderer;

@@ -37,7 +37,10 @@ enum {
     KEY_LIGHT = 4,
     KEY_DEPTH_TEX = 8,
     KEY_SLAB = 16,
-    KEY_STEPS_SHIFT = 5 /* bucket index of MAX_STEPS */
+    KEY_FADE = 32,
+    KEY_TONE = 64,
+    KEY_JITTER = 128,
+    KEY_STEPS_SHIFT = 8 /* bucket index of MAX_STEPS */
 };
 
 typedef struct march_program {
@@ -100,11 +103,12 @@ static dg_result get_program(dg_context *ctx, dgi_ray_march *m, unsigned key, dg
         memmove(&m->programs[0], &m->programs[1], sizeof m->programs[0] * (MAX_PROGRAMS - 1));
         m->program_count--;
     }
-    char defs[256];
-    snprintf(defs, sizeof defs, "#define DG_MAX_STEPS %d\n%s%s%s%s%s", k_step_buckets[key >> KEY_STEPS_SHIFT],
+    char defs[320];
+    snprintf(defs, sizeof defs, "#define DG_MAX_STEPS %d\n%s%s%s%s%s%s%s%s", k_step_buckets[key >> KEY_STEPS_SHIFT],
              key & KEY_ATLAS ? "#define DG_ATLAS 1\n" : "", key & KEY_EMISSION ? "#define DG_EMISSION 1\n" : "",
              key & KEY_LIGHT ? "#define DG_LIGHT 1\n" : "", key & KEY_DEPTH_TEX ? "#define DG_DEPTH_TEX 1\n" : "",
-             key & KEY_SLAB ? "#define DG_SLAB 1\n" : "");
+             key & KEY_SLAB ? "#define DG_SLAB 1\n" : "", key & KEY_FADE ? "#define DG_FADE 1\n" : "",
+             key & KEY_TONE ? "#define DG_TONE 1\n" : "", key & KEY_JITTER ? "#define DG_JITTER 1\n" : "");
     march_program *p = &m->programs[m->program_count];
     dg_result r = dgi_program_build_parts(ctx, "volume ray march", DGI_GLSL(dgi_shader_vol_ray_march_vert),
                                           DGI_GLSL(dgi_shader_vol_ray_march_decl_glsl, dgi_shader_vol_ray_march_main_glsl),
@@ -513,13 +517,16 @@ static void choose_depth(dg_context *ctx, dgi_ray_march *m, const dgi_volume_fra
 
 /* The program variant: layout, emission, light, depth mode and the step
  * bucket that covers the volume's diagonal. */
-static unsigned program_key(const dg_volume_renderer *r, const dgi_ray_march *m, const dg_volume *vol, bool emit,
-                            bool light, bool depth_tex, bool slabs) {
+static unsigned program_key(const dg_volume_renderer *r, const dgi_ray_march *m, const dg_volume *vol,
+                            const dgi_volume_frame *fr, bool emit, bool light, bool depth_tex, bool slabs) {
     double diag = sqrt((double)vol->n[0] * vol->n[0] + (double)vol->n[1] * vol->n[1] + (double)vol->n[2] * vol->n[2]);
     int need = (int)ceil(diag / r->desc.step) + 2, bucket = 0;
     while (bucket < 5 && k_step_buckets[bucket] < need) ++bucket;
+    const dg_volume_draw_desc *dd = &fr->draw;
     return (m->atlas ? KEY_ATLAS : 0u) | (emit ? KEY_EMISSION : 0u) | (light ? KEY_LIGHT : 0u) |
-           (depth_tex ? KEY_DEPTH_TEX : 0u) | (slabs ? KEY_SLAB : 0u) | ((unsigned)bucket << KEY_STEPS_SHIFT);
+           (depth_tex ? KEY_DEPTH_TEX : 0u) | (slabs ? KEY_SLAB : 0u) | (dd->edge_fade > 0.0f ? KEY_FADE : 0u) |
+           (dd->tone != DG_VOLUME_TONE_NONE ? KEY_TONE : 0u) | (dd->jitter ? KEY_JITTER : 0u) |
+           ((unsigned)bucket << KEY_STEPS_SHIFT);
 }
 
 /* Uniforms and textures of the march; returns the texture units bound. */
@@ -538,6 +545,8 @@ static int bind_march(dg_volume_renderer *r, dgi_ray_march *m, dgi_program *p, c
     dgi_set_float(p, "u_term", r->desc.termination);
     dgi_set_float(p, "u_dscale", m->vol_scale / tf->desc.density_max);
     dgi_set_float(p, "u_sigma_max", m->sigma_max);
+    dgi_set_float(p, "u_fade", fr->draw.edge_fade);
+    dgi_set_float(p, "u_exposure", fr->draw.exposure);
     int unit = 0;
     GLenum vtarget = m->atlas ? GL_TEXTURE_2D : GL_TEXTURE_3D;
     glActiveTexture(GL_TEXTURE0 + (GLenum)unit);
@@ -658,7 +667,7 @@ static dg_result march_draw(dg_volume_renderer *r, const dg_volume *vol, const d
     choose_depth(ctx, m, fr, fn, &depth_tex, &slabs, &depth_name);
     const bool light = dg_vec3_length(fr->draw.light_dir) > 0.0f;
     dgi_program *p = NULL;
-    res = get_program(ctx, m, program_key(r, m, vol, emit, light, depth_tex, slabs), &p);
+    res = get_program(ctx, m, program_key(r, m, vol, fr, emit, light, depth_tex, slabs), &p);
     if (res != DG_OK) return res;
 
     dgi_program_use(p);
@@ -680,4 +689,4 @@ static dg_result march_draw(dg_volume_renderer *r, const dg_volume *vol, const d
 }
 
 const dgi_volume_renderer_ops dgi_volume_renderer_shader_ops = {
-    DG_VOLUME_RAY_MARCH, true, sizeof(dgi_ray_march), NULL, march_destroy, march_draw, NULL};
+    DG_VOLUME_RAY_MARCH, true, true, true, true, sizeof(dgi_ray_march), NULL, march_destroy, march_draw, NULL};

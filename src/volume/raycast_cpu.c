@@ -30,6 +30,8 @@ static float trilinear(const float *f, const int n[3], double x, double y, doubl
     return (float)(c0 * (1 - w[2]) + c1 * w[2]);
 }
 
+float dgi_volume_trilinear(const float *f, const int n[3], double x, double y, double z) { return trilinear(f, n, x, y, z); }
+
 /* The ray through pixel centre ndc: near and far points (voxel space) of
  * the clip-space segment; false where the inverse maps it to infinity. */
 static bool pixel_ray(const double inv[16], const double ndc[2], double pn[3], double pf[3]) {
@@ -91,7 +93,65 @@ typedef struct ray_params {
     double sp[3], hmin;
     float term;
     bool emit;
+    float fade;          /* edge fade, fraction of the box               */
+    dg_volume_tone tone;
+    float exposure;
+    bool shadow;         /* single scattering with self-shadowing        */
+    double to_light[3];  /* voxel units per object unit, towards the light */
+    float light_color[3], ambient[3];
+    int light_steps;
 } ray_params;
+
+static float fade_at(const ray_params *rp, double x, double y, double z) {
+    const int *n = rp->vol->n;
+    const double p[3] = {x / n[0], y / n[1], z / n[2]};
+    return dgi_edge_fade(rp->fade, p);
+}
+
+/* Transmittance from voxel-space point v to where the light enters the box:
+ * the ray marcher's light march (steps midpoint samples of the extinction
+ * up to the box's face). to_light: voxel units per object unit. */
+static double light_march(const dg_volume *vol, const dg_transfer_function *tf, const double l[3], int steps,
+                          float fade, const double v[3]) {
+    const int *n = vol->n;
+    double s_exit = INFINITY; /* object units */
+    for (int a = 0; a < 3; ++a) {
+        if (fabs(l[a]) < 1e-12) continue;
+        double s = ((l[a] > 0.0 ? n[a] : 0.0) - v[a]) / l[a];
+        s_exit = fmin(s_exit, s);
+    }
+    if (!(s_exit > 0.0) || !isfinite(s_exit)) return 1.0;
+    double dl = s_exit / steps, tau = 0.0;
+    for (int k = 0; k < steps; ++k) {
+        double q[3];
+        for (int a = 0; a < 3; ++a) q[a] = v[a] + l[a] * (k + 0.5) * dl;
+        float dens = trilinear(vol->density, n, q[0] - 0.5, q[1] - 0.5, q[2] - 0.5);
+        const double tq[3] = {q[0] / n[0], q[1] / n[1], q[2] / n[2]};
+        tau += dg_transfer_function_eval(tf, dens, 0.0f).extinction * dgi_edge_fade(fade, tq);
+    }
+    return exp(-tau * dl);
+}
+
+static double light_transmittance(const ray_params *rp, const double v[3]) {
+    return light_march(rp->vol, rp->tf, rp->to_light, rp->light_steps, rp->fade, v);
+}
+
+void dgi_light_transmittance_volume(const dg_volume *vol, const dg_transfer_function *tf, const double to_light[3],
+                                    int steps, float fade, float *out) {
+    const int *n = vol->n;
+    size_t i = 0;
+    for (int z = 0; z < n[2]; ++z)
+        for (int y = 0; y < n[1]; ++y)
+            for (int x = 0; x < n[0]; ++x, ++i) {
+                /* empty voxels scatter nothing: their transmittance is never read */
+                if (!(dg_transfer_function_eval(tf, vol->density[i], 0.0f).extinction > 0.0f)) {
+                    out[i] = 1.0f;
+                    continue;
+                }
+                const double v[3] = {x + 0.5, y + 0.5, z + 0.5};
+                out[i] = (float)light_march(vol, tf, to_light, steps, fade, v);
+            }
+}
 
 /* March the ray through pixel centre ndc front to back into o (RGBA,
  * premultiplied; zero where it misses the volume). */
@@ -109,32 +169,89 @@ static void march_ray(const ray_params *rp, const double inv[16], const double n
     int steps = (int)ceil(len / rp->hmin);
     if (steps < 1) steps = 1;
     double h = len / steps, dt = (t1 - t0) / steps;
-    double T = 1.0, C[3] = {0, 0, 0};
+    double T = 1.0, C[3] = {0, 0, 0}, E[3] = {0, 0, 0};
     for (int s = 0; s < steps; ++s) {
         double t = t0 + (s + 0.5) * dt;
         double x = pn[0] + t * d[0] - 0.5, y = pn[1] + t * d[1] - 0.5, z = pn[2] + t * d[2] - 0.5;
         float dens = trilinear(vol->density, n, x, y, z);
         float temp = rp->emit ? trilinear(vol->temperature, n, x, y, z) : 0.0f;
         dg_tf_sample smp = dg_transfer_function_eval(rp->tf, dens, temp);
+        if (rp->fade > 0.0f) {
+            float w = fade_at(rp, x + 0.5, y + 0.5, z + 0.5);
+            smp.extinction *= w;
+            smp.er *= w;
+            smp.eg *= w;
+            smp.eb *= w;
+        }
         if (rp->gl->on && smp.extinction > 0.0f) {
             float sh = sample_shade(vol, rp->gl, sp, x, y, z);
             smp.r *= sh;
             smp.g *= sh;
             smp.b *= sh;
         }
+        if (rp->shadow && smp.extinction > 0.0f) {
+            const double v[3] = {x + 0.5, y + 0.5, z + 0.5};
+            double tl = light_transmittance(rp, v);
+            smp.r *= (float)(rp->ambient[0] + rp->light_color[0] * tl);
+            smp.g *= (float)(rp->ambient[1] + rp->light_color[1] * tl);
+            smp.b *= (float)(rp->ambient[2] + rp->light_color[2] * tl);
+        }
         double sigma = smp.extinction;
         double a = -expm1(-sigma * h);
         double w = sigma > 0.0 ? a / sigma : h;
-        C[0] += T * (a * smp.r + w * smp.er);
-        C[1] += T * (a * smp.g + w * smp.eg);
-        C[2] += T * (a * smp.b + w * smp.eb);
+        C[0] += T * a * smp.r;
+        C[1] += T * a * smp.g;
+        C[2] += T * a * smp.b;
+        E[0] += T * w * smp.er;
+        E[1] += T * w * smp.eg;
+        E[2] += T * w * smp.eb;
         T *= 1.0 - a;
         if (1.0 - T >= rp->term) break;
     }
-    o[0] = (float)C[0];
-    o[1] = (float)C[1];
-    o[2] = (float)C[2];
+    for (int c = 0; c < 3; ++c) {
+        /* the emission's radiance to the display (the ray marcher's DG_TONE) */
+        float e = (float)E[c];
+        if (rp->tone == DG_VOLUME_TONE_ACES) e = dgi_aces_srgb(rp->exposure * e);
+        o[c] = (float)C[c] + e;
+    }
     o[3] = (float)(1.0 - T);
+}
+
+/* The self-shadowing light and edge fade of the desc, defaults as the
+ * ray marcher's draw desc. */
+static dg_result resolve_shadow(const dg_volume *vol, const dg_volume_view *view, const dg_raycast_desc *desc,
+                                const char *fn, ray_params *rp) {
+    dg_raycast_desc d;
+    memset(&d, 0, sizeof d);
+    if (desc) d = *desc;
+    if (!dgi_finite3(d.light_dir) || !dgi_finite3(d.light_color) || !dgi_finite3(d.ambient))
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light direction or colours are not finite", fn);
+    if (d.light_steps == 0) d.light_steps = 8;
+    if (d.light_steps < 1 || d.light_steps > 64)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: light_steps %d out of range 1..64", fn, d.light_steps);
+    if (!dgi_finite(d.edge_fade) || d.edge_fade < 0.0f || d.edge_fade > 0.5f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: edge_fade %g out of range [0,0.5]", fn, (double)d.edge_fade);
+    rp->fade = d.edge_fade;
+    if ((unsigned)d.tone > DG_VOLUME_TONE_ACES)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown tone %d", fn, (int)d.tone);
+    if (d.exposure == 0.0f) d.exposure = 1.0f;
+    if (!dgi_finite(d.exposure) || d.exposure < 0.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: exposure %g must be finite and > 0", fn, (double)d.exposure);
+    rp->tone = d.tone;
+    rp->exposure = d.exposure;
+    if (!(dg_vec3_length(d.light_dir) > 0.0f)) return DG_OK;
+    if (d.light_color.x == 0.0f && d.light_color.y == 0.0f && d.light_color.z == 0.0f) d.light_color = dg_v3(1, 1, 1);
+    if (d.ambient.x == 0.0f && d.ambient.y == 0.0f && d.ambient.z == 0.0f) d.ambient = dg_v3(0.25f, 0.25f, 0.25f);
+    dg_mat4 model = dgi_mat4_is_zero(&view->model) ? dg_mat4_identity() : view->model;
+    dgi_light_to_voxel(vol, &model, d.light_dir, rp->to_light);
+    const float lc[3] = {d.light_color.x, d.light_color.y, d.light_color.z}, am[3] = {d.ambient.x, d.ambient.y, d.ambient.z};
+    for (int a = 0; a < 3; ++a) {
+        rp->light_color[a] = lc[a];
+        rp->ambient[a] = am[a];
+    }
+    rp->light_steps = d.light_steps;
+    rp->shadow = true;
+    return DG_OK;
 }
 
 dg_result dg_volume_raycast_cpu(const dg_volume *vol, const dg_transfer_function *tf, const dg_volume_view *view,
@@ -169,6 +286,8 @@ dg_result dg_volume_raycast_cpu(const dg_volume *vol, const dg_transfer_function
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: degenerate view (the view matrices are singular)", fn);
     ray_params rp;
     memset(&rp, 0, sizeof rp);
+    r = resolve_shadow(vol, view, desc, fn, &rp);
+    if (r != DG_OK) return r;
     rp.vol = vol;
     rp.tf = tf;
     rp.gl = &gl;

@@ -82,4 +82,4 @@ static dg_result cpu_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_
 }
 
 const dgi_volume_renderer_ops dgi_volume_renderer_cpu_ops = {
-    DG_VOLUME_SHEAR_WARP_CPU, false, sizeof(cpu_renderer), cpu_create, cpu_destroy, cpu_draw, NULL};
+    DG_VOLUME_SHEAR_WARP_CPU, false, false, false, false, sizeof(cpu_renderer), cpu_create, cpu_destroy, cpu_draw, NULL};

@@ -42,6 +42,8 @@ typedef struct dgi_fixed_sw {
     float ruv[8];         /* unit 1 coordinates of the quad being drawn */
     uint8_t *rbytes;
     size_t rbytes_cap;
+    float *light_t;       /* self-shadowing: transmittance per voxel */
+    size_t light_cap;
     dg_render_target *inter;
     int inter_w, inter_h; /* allocated */
     int used_w, used_h;   /* last intermediate image */
@@ -66,6 +68,7 @@ static void fixed_destroy(dg_volume_renderer *r) {
     dgi_free(f->slice_used);
     dgi_free(f->rgba);
     dgi_free(f->rbytes);
+    dgi_free(f->light_t);
     if (f->rmap) glDeleteTextures(1, &f->rmap);
     dg_render_target_destroy(f->inter);
 }
@@ -153,9 +156,9 @@ static void build_table(dgi_fixed_sw *f, const dg_transfer_function *tf, double 
     }
 }
 
-/* 8 bits with an ordered-dither threshold d in [0,1) instead of 0.5: the
- * rounding errors of neighbouring voxels cancel in the bilinear filter and
- * across slices, so the average is kept, thin smoke below 1/255 per slice
+/* 8 bits with a dither threshold d in [0,1) instead of 0.5: the rounding
+ * errors of neighbouring voxels cancel in the bilinear filter and across
+ * slices, so the average is kept, thin smoke below 1/255 per slice
  * included, where plain rounding would bias it or drop it. */
 static inline uint8_t to_byte_dither(float v, float d) {
     v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
@@ -163,20 +166,51 @@ static inline uint8_t to_byte_dither(float v, float d) {
     return (uint8_t)(b < 255.0f ? b : 255.0f);
 }
 
-static const float k_bayer4[16] = {0.5f / 16,  8.5f / 16, 2.5f / 16,  10.5f / 16, 12.5f / 16, 4.5f / 16,
-                                   14.5f / 16, 6.5f / 16, 3.5f / 16,  11.5f / 16, 1.5f / 16,  9.5f / 16,
-                                   15.5f / 16, 7.5f / 16, 13.5f / 16, 5.5f / 16};
+/* The threshold of texel (i, j) of slice s: a per-texel hash h(i, j) in
+ * [0,1) advanced by the golden ratio from slice to slice, frac(h + 0.618 s).
+ * A ray that crosses the same texel of every slice meets a low-discrepancy
+ * sequence of thresholds, whose rounding errors cancel; a sheared ray,
+ * which crosses texel (i + a s, j + b s), meets hashed ones: noise, without
+ * a period. The ordered (Bayer 4x4) pattern used before was periodic in
+ * (i, j), so the error of every ray repeated 4 voxels over whatever the
+ * shear: the crosshatch in es1's magnified smoke. */
 static inline float dither_at(int i, int j, int s) {
-    /* The threshold steps by 7 (coprime with 16) from slice to slice, so a
-     * ray through the same texel of 16 slices meets all 16 thresholds and
-     * its rounding errors sum to at most 1/16 of a step. */
-    return k_bayer4[(((j & 3) * 4 + (i & 3)) + 7 * s) & 15];
+    uint32_t h = (uint32_t)i * 0x8da6b343u ^ (uint32_t)j * 0xd8163841u;
+    h ^= h >> 15;
+    h *= 0x2c1b3c6du;
+    h ^= h >> 12;
+    h *= 0x297a2d39u;
+    h ^= h >> 15;
+    float d = (float)(h >> 8) * (1.0f / 16777216.0f) + 0.618034f * (float)(s & 1023);
+    return d - floorf(d);
 }
+
+/* Edge fade of voxel (i, j) of slice s (dgi_edge_fade at its centre). */
+static float voxel_fade(const dg_volume *vol, const dgi_shear_factor *fa, float f, int i, int j, int s) {
+    int pos[3];
+    pos[fa->i] = i;
+    pos[fa->j] = j;
+    pos[fa->k] = s;
+    const double p[3] = {(pos[0] + 0.5) / vol->n[0], (pos[1] + 0.5) / vol->n[1], (pos[2] + 0.5) / vol->n[2]};
+    return dgi_edge_fade(f, p);
+}
+
+/* How the voxels are lit and faded, resolved once per draw. */
+typedef struct classify_opts {
+    bool emit;
+    const dgi_grad_light *gl;
+    float fade;            /* edge fade, 0: off                                  */
+    const float *light_t;  /* self-shadowing: transmittance per voxel, or NULL   */
+    float ambient[3], light_color[3];
+} classify_opts;
 
 /* Classify slice s into f->rgba (tex_w x tex_h, edge replicated into the
  * padding); false when the slice is empty. */
 static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_transfer_function *tf,
-                           const dgi_shear_factor *fa, int s, bool emit, const dgi_grad_light *gl) {
+                           const dgi_shear_factor *fa, int s, const classify_opts *co) {
+    const bool emit = co->emit;
+    const dgi_grad_light *gl = co->gl;
+    const float fade = co->fade;
     const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
     const size_t si = st[fa->i], sj = st[fa->j], sk = st[fa->k];
     const dg_transfer_function_desc *d = &tf->desc;
@@ -204,12 +238,29 @@ static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_trans
                 float sh = dgi_voxel_shade(vol, gl, pos[0], pos[1], pos[2]);
                 for (int c = 0; c < 3; ++c) v[c] *= sh;
             }
+            if (co->light_t && v[3] > 0.0f) {
+                /* single scattering: the light that reaches the voxel */
+                float tl = co->light_t[(size_t)s * sk + (size_t)j * sj + (size_t)i * si];
+                for (int c = 0; c < 3; ++c) v[c] *= co->ambient[c] + co->light_color[c] * tl;
+            }
+            float ew = 1.0f; /* the emission's share of the fade */
+            if (fade > 0.0f) {
+                /* extinction scaled by the fade w: opacity 1 - (1 - a)^w,
+                 * colour and emission weight (a / sigma) by its ratio to a */
+                float w = voxel_fade(vol, fa, fade, i, j, s);
+                if (w < 1.0f) {
+                    float a = v[3] < 0.999999f ? v[3] : 0.999999f;
+                    float k = a > 0.0f ? (float)(-expm1((double)w * log1p(-(double)a)) / a) : w;
+                    for (int c = 0; c < 4; ++c) v[c] *= k;
+                    ew = k;
+                }
+            }
             if (emit) {
                 float y = (tsrc[(size_t)i * si] - toff) * tsc;
                 y = y > 0.0f ? (y < top ? y : top) : 0.0f;
                 int g = (int)y;
                 float u = y - (float)g;
-                float w = f->wtab[e] + t * (f->wtab[e + 1] - f->wtab[e]);
+                float w = ew * (f->wtab[e] + t * (f->wtab[e + 1] - f->wtab[e]));
                 for (int c = 0; c < 3; ++c)
                     v[c] += w * (tf->emission[g][c] + u * (tf->emission[g + 1][c] - tf->emission[g][c]));
             }
@@ -346,9 +397,9 @@ static void end_textured(void) {
 
 /* Classify every slice and upload the ones that are not empty. */
 static void upload_slices(dgi_fixed_sw *f, const dg_volume *vol, const dg_transfer_function *tf,
-                          const dgi_shear_factor *fa, bool emit, const dgi_grad_light *gl) {
+                          const dgi_shear_factor *fa, const classify_opts *co) {
     for (int s = 0; s < fa->n_k; ++s) {
-        f->slice_used[s] = classify_slice(f, vol, tf, fa, s, emit, gl);
+        f->slice_used[s] = classify_slice(f, vol, tf, fa, s, co);
         if (!f->slice_used[s]) continue;
         glBindTexture(GL_TEXTURE_2D, f->slice_tex[s]);
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f->tex_w, f->tex_h, GL_RGBA, GL_UNSIGNED_BYTE, f->rgba);
@@ -422,6 +473,31 @@ static void warp_intermediate(dgi_fixed_sw *f, const dgi_shear_factor *fa) {
     end_textured();
 }
 
+/* Self-shadowing on the CPU side: the transmittance to the light at every
+ * voxel (the ray marcher's light march from the voxel's centre), which the
+ * classification multiplies into the slices' colour: the fixed pipeline
+ * then composites lit slices like any others. */
+static dg_result light_volume(dgi_fixed_sw *f, const dg_volume *vol, const dg_transfer_function *tf,
+                              const dgi_volume_frame *fr, const char *fn, classify_opts *co) {
+    const dg_volume_draw_desc *d = &fr->draw;
+    size_t count = (size_t)vol->n[0] * vol->n[1] * vol->n[2];
+    if (count > f->light_cap) {
+        float *t = dgi_malloc(dgi_mul_size(count, sizeof(float)));
+        if (!t) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "%s: out of memory for the light volume", fn);
+        dgi_free(f->light_t);
+        f->light_t = t;
+        f->light_cap = count;
+    }
+    double to_light[3];
+    dgi_light_to_voxel(vol, &fr->model, d->light_dir, to_light);
+    dgi_light_transmittance_volume(vol, tf, to_light, d->light_steps, d->edge_fade, f->light_t);
+    co->light_t = f->light_t;
+    const float am[3] = {d->ambient.x, d->ambient.y, d->ambient.z}, lc[3] = {d->light_color.x, d->light_color.y, d->light_color.z};
+    memcpy(co->ambient, am, sizeof am);
+    memcpy(co->light_color, lc, sizeof lc);
+    return DG_OK;
+}
+
 static dg_result fixed_draw(dg_volume_renderer *r, const dg_volume *vol, const dg_transfer_function *tf,
                             const dgi_volume_frame *fr) {
     static const char *fn = "dg_volume_renderer_draw";
@@ -454,7 +530,12 @@ static dg_result fixed_draw(dg_volume_renderer *r, const dg_volume *vol, const d
         if (res != DG_OK) return res;
     }
     build_table(f, tf, step);
-    upload_slices(f, vol, tf, &fa, emit, &gl);
+    classify_opts co = {emit, &gl, fr->draw.edge_fade, NULL, {0, 0, 0}, {0, 0, 0}};
+    if (dg_vec3_length(fr->draw.light_dir) > 0.0f) {
+        res = light_volume(f, vol, tf, fr, fn, &co);
+        if (res != DG_OK) return res;
+    }
+    upload_slices(f, vol, tf, &fa, &co);
     res = composite_slices(ctx, f, &fa);
     if (res != DG_OK) return res;
     warp_intermediate(f, &fa);
@@ -484,4 +565,4 @@ static dg_result fixed_draw_intermediate(dg_volume_renderer *r, const float rect
 }
 
 const dgi_volume_renderer_ops dgi_volume_renderer_fixed_ops = {
-    DG_VOLUME_SHEAR_WARP_FIXED, false, sizeof(dgi_fixed_sw), NULL, fixed_destroy, fixed_draw, fixed_draw_intermediate};
+    DG_VOLUME_SHEAR_WARP_FIXED, false, true, false, true, sizeof(dgi_fixed_sw), NULL, fixed_destroy, fixed_draw, fixed_draw_intermediate};

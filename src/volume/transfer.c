@@ -2,6 +2,8 @@
  * emission, as piecewise-linear curves, plus their tables. */
 #include "volume/volume_internal.h"
 
+#include "dmgl/fluid2d.h" /* dg_blackbody_rgb, the public colour function the 2D fire uses too */
+
 #include <math.h>
 #include <string.h>
 #include <stdatomic.h>
@@ -37,9 +39,21 @@ dg_transfer_function_desc dg_transfer_function_fire(float extinction, float emis
     d.temperature_min = t_min;
     d.temperature_max = t_max;
     d.emission = emission;
-    d.emission_count = 5;
-    memcpy(d.emission_points, fire_ramp, sizeof fire_ramp);
+    d.emission_blackbody = true;
     return d;
+}
+
+/* The blackbody ramp: DG_TF_MAX_POINTS points x^4 dg_blackbody_rgb(6500 K x)
+ * at x = k / (DG_TF_MAX_POINTS - 1) (x = 0: black). x^4: the radiance of a
+ * blackbody grows as T^4 (Stefan-Boltzmann), so a flame's cooler edges and
+ * the gas above it glow far less than its core. */
+static void blackbody_points(dg_transfer_function_desc *d) {
+    d->emission_count = DG_TF_MAX_POINTS;
+    for (int k = 0; k < DG_TF_MAX_POINTS; ++k) {
+        float x = (float)k / (float)(DG_TF_MAX_POINTS - 1), x4 = x * x * x * x;
+        dg_vec3 c = dg_blackbody_rgb(6500.0f * x);
+        d->emission_points[k] = (dg_tf_emission_point){x, x4 * c.x, x4 * c.y, x4 * c.z};
+    }
 }
 
 /* Fill defaults and validate; writes the resolved desc to out. */
@@ -80,6 +94,7 @@ static dg_result resolve_desc(const dg_transfer_function_desc *in, const char *f
     if (d.emission_count < 0 || d.emission_count > DG_TF_MAX_POINTS)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: emission_count %d out of range (0..%d)", fn, d.emission_count,
                         DG_TF_MAX_POINTS);
+    if (d.emission_blackbody) blackbody_points(&d);
     if (d.emission > 0.0f && d.emission_count == 0) {
         d.emission_count = 5;
         memcpy(d.emission_points, fire_ramp, sizeof fire_ramp);

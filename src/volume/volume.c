@@ -249,6 +249,15 @@ dg_result dg_volume_image_rmse(const dg_volume_image *a, const dg_volume_image *
     return DG_OK;
 }
 
+void dgi_light_to_voxel(const dg_volume *vol, const dg_mat4 *model, dg_vec3 light_dir, double out[3]) {
+    dg_mat4 inv_model;
+    if (!dg_mat4_inverse(*model, &inv_model)) inv_model = dg_mat4_identity();
+    dg_vec3 lo = dg_vec3_normalize(dg_mat4_transform_dir(inv_model, dg_vec3_scale(light_dir, -1.0f)));
+    out[0] = lo.x / vol->spacing[0];
+    out[1] = lo.y / vol->spacing[1];
+    out[2] = lo.z / vol->spacing[2];
+}
+
 /* ------------------------------------------------------------------------ */
 /* View matrices                                                              */
 

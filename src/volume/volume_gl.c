@@ -145,11 +145,30 @@ static dg_result resolve_frame(dg_volume_renderer *r, const dg_volume *vol, cons
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown depth mode %d", fn, (int)d.depth);
     if (d.depth == DG_VOLUME_DEPTH_TEXTURE && (d.depth_texture == 0 || !glIsTexture(d.depth_texture)))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: depth_texture %u is not a texture", fn, d.depth_texture);
-    if (!r->ops->scene_depth_and_light && (d.depth != DG_VOLUME_DEPTH_NONE || dg_vec3_length(d.light_dir) > 0.0f))
+    if (!r->ops->scene_depth && d.depth != DG_VOLUME_DEPTH_NONE)
         return dgi_fail(DG_ERR_UNSUPPORTED,
-                        "%s: scene depth compositing and self-shadowing need ray marching (shader backend); %s "
-                        "draws over the scene and lights by gradient (desc.shear_warp.light)",
+                        "%s: scene depth compositing needs ray marching (shader backend); %s draws over the scene",
                         fn, dg_volume_method_name(r->method));
+    if (!r->ops->self_shadow && dg_vec3_length(d.light_dir) > 0.0f)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: self-shadowing needs ray marching or the fixed shear-warp; %s lights by gradient "
+                        "(desc.shear_warp.light)",
+                        fn, dg_volume_method_name(r->method));
+    if ((unsigned)d.tone > DG_VOLUME_TONE_ACES)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: unknown tone %d", fn, (int)d.tone);
+    if (d.exposure == 0.0f) d.exposure = 1.0f;
+    if (!dgi_finite(d.exposure) || d.exposure < 0.0f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: exposure %g must be finite and > 0", fn, (double)d.exposure);
+    if (!dgi_finite(d.edge_fade) || d.edge_fade < 0.0f || d.edge_fade > 0.5f)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: edge_fade %g out of range [0,0.5]", fn, (double)d.edge_fade);
+    if (!r->ops->tone_curve && d.tone != DG_VOLUME_TONE_NONE)
+        return dgi_fail(DG_ERR_UNSUPPORTED,
+                        "%s: %s composites emission and colour in one sum, to which no tone curve can apply; "
+                        "scale the emission instead (ray marching has the curve)",
+                        fn, dg_volume_method_name(r->method));
+    if (!r->ops->edge_fade && d.edge_fade > 0.0f)
+        return dgi_fail(DG_ERR_UNSUPPORTED, "%s: %s has no edge fade (ray march and the fixed shear-warp have)", fn,
+                        dg_volume_method_name(r->method));
     fr->draw = d;
     return DG_OK;
 }

@@ -21,9 +21,10 @@ typedef struct dgi_volume_frame {
  * in its renderer's file. */
 typedef struct dgi_volume_renderer_ops {
     dg_volume_method method;
-    /* Scene depth compositing and self-shadowing (the draw desc's depth and
-     * light_dir); the others refuse them. */
-    bool scene_depth_and_light;
+    /* What of the draw desc the renderer does (the others refuse it): scene
+     * depth compositing (depth), self-shadowing (light_dir), the tone curve
+     * and the edge fade. */
+    bool scene_depth, self_shadow, tone_curve, edge_fade;
     /* Bytes of r->impl, the renderer's state: allocated zeroed before
      * create and freed after destroy by volume_gl.c. */
     size_t impl_size;

@@ -60,6 +60,44 @@ static inline float dgi_grad_shade(const dgi_grad_light *g, float gx, float gy, 
  * the faces, negative densities read as zero */
 float dgi_voxel_shade(const dg_volume *vol, const dgi_grad_light *g, int x, int y, int z);
 
+/* ACES fitted curve (Narkowicz 2015) then the sRGB encoding, of v already
+ * scaled by the exposure: the ray marcher's last step on the emission
+ * (DG_TONE in vol_ray_march_main.glsl) and the CPU ray cast's. */
+static inline float dgi_aces_srgb(float v) {
+    v = v > 0.0f ? v : 0.0f;
+    float a = (v * (2.51f * v + 0.03f)) / (v * (2.43f * v + 0.59f) + 0.14f);
+    a = a < 0.0f ? 0.0f : (a > 1.0f ? 1.0f : a);
+    return a <= 0.0031308f ? 12.92f * a : 1.055f * powf(a, 1.0f / 2.4f) - 0.055f;
+}
+
+/* Edge fade (dg_volume_draw_desc.edge_fade) at texture-space point p in
+ * [0,1]^3: the product over the axes of smoothstep(0, f, distance to the
+ * nearer face); 1 with f = 0. Scales a sample's extinction and emission. */
+static inline float dgi_edge_fade(float f, const double p[3]) {
+    if (!(f > 0.0f)) return 1.0f;
+    float w = 1.0f;
+    for (int a = 0; a < 3; ++a) {
+        double d = p[a] < 1.0 - p[a] ? p[a] : 1.0 - p[a];
+        float q = (float)(d / f);
+        q = q < 0.0f ? 0.0f : (q > 1.0f ? 1.0f : q);
+        w *= q * q * (3.0f - 2.0f * q);
+    }
+    return w;
+}
+
+/* Self-shadowing without a GPU march: per voxel centre, the transmittance
+ * to where the light enters the box, by the ray marcher's light march
+ * (steps midpoint samples; to_light in voxel units per object unit); 1
+ * for voxels with zero extinction. out: nx*ny*nz floats (raycast_cpu.c). */
+/* The field at voxel index coordinates (cell centres at integers),
+ * trilinear, clamped to the edge (raycast_cpu.c). */
+float dgi_volume_trilinear(const float *f, const int n[3], double x, double y, double z);
+/* The way towards a light travelling along light_dir (world), in voxel
+ * units per object unit of the volume placed by model (volume.c). */
+void dgi_light_to_voxel(const dg_volume *vol, const dg_mat4 *model, dg_vec3 light_dir, double out[3]);
+void dgi_light_transmittance_volume(const dg_volume *vol, const dg_transfer_function *tf, const double to_light[3],
+                                    int steps, float fade, float *out);
+
 /* Validate a volume for rendering: fields present. */
 dg_result dgi_volume_check(const dg_volume *vol, const char *fn);
 /* Scan a field for NaN/Inf (GL renderers, which do not encode on the CPU). */

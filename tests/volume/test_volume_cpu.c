@@ -162,7 +162,9 @@ static void test_against_raycast(void) {
 /* Fire: emission from temperature, shear-warp against the ray cast. */
 static void test_fire(void) {
     dg_volume *vol = vt_blobs(20, 24, 20, true, 3u);
-    dg_transfer_function_desc td = dg_transfer_function_fire(4.0f, 3.0f, 0.0f, 1.0f);
+    /* emission 12: the blackbody ramp's x^4 brightness puts the blobs'
+     * temperatures (up to 1) at a mean red of 0.05 */
+    dg_transfer_function_desc td = dg_transfer_function_fire(4.0f, 12.0f, 0.0f, 1.0f);
     dg_transfer_function *tf = NULL;
     DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
     DGT_CHECK(dg_transfer_function_has_emission(tf));

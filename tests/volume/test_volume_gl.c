@@ -406,14 +406,27 @@ static void test_bad_input(void) {
     memset(&dd, 0, sizeof dd);
     dd.light_dir = dg_v3(NAN, 0, 0);
     DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_INVALID_ARGUMENT);
+    memset(&dd, 0, sizeof dd);
+    dd.edge_fade = 0.7f;
+    DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_INVALID_ARGUMENT);
+    dd.edge_fade = 0.0f;
+    dd.exposure = NAN;
+    DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_INVALID_ARGUMENT);
+    dd.exposure = 0.0f;
+    dd.tone = (dg_volume_tone)5;
+    DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_INVALID_ARGUMENT);
     if (is_es1()) {
-        /* the fixed shear-warp has neither depth compositing nor shadows */
+        /* the fixed shear-warp has no depth compositing and no tone curve;
+         * it self-shadows (test_volume_light) */
         memset(&dd, 0, sizeof dd);
         dd.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
         DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_UNSUPPORTED);
         memset(&dd, 0, sizeof dd);
-        dd.light_dir = dg_v3(0, -1, 0);
+        dd.tone = DG_VOLUME_TONE_ACES;
         DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &view, &dd), DG_ERR_UNSUPPORTED);
+        memset(&dd, 0, sizeof dd);
+        dd.light_dir = dg_v3(0, -1, 0);
+        DGT_CHECK_OK(dg_volume_renderer_draw(r, vol, tf, &view, &dd));
         /* shear-warp needs the eye outside the volume */
         bad = vt_orbit_view(0.3f, 0.2f, 0.1f, true);
         DGT_CHECK_ERR(dg_volume_renderer_draw(r, vol, tf, &bad, NULL), DG_ERR_INVALID_ARGUMENT);

@@ -48,6 +48,25 @@ vec4 tf_density(float d) {
     return texture2D(u_tf, vec2(x * (255.0 / 256.0) + 0.5 / 256.0, 0.25));
 }
 float opacity(float tau) { return tau < 1e-3 ? tau * (1.0 - 0.5 * tau) : 1.0 - exp(-tau); }
+#ifdef DG_FADE
+uniform float u_fade;  // edge fade, fraction of the box (dgi_edge_fade)
+float fade(vec3 p) {
+    vec3 q = clamp(min(p, 1.0 - p) / u_fade, 0.0, 1.0);
+    q = q * q * (3.0 - 2.0 * q);
+    return q.x * q.y * q.z;
+}
+#else
+float fade(vec3 p) { return 1.0; }
+#endif
+#ifdef DG_TONE
+uniform float u_exposure;
+// ACES fit (Narkowicz 2015), then sRGB (dgi_aces_srgb)
+vec3 tone(vec3 v) {
+    v = max(v * u_exposure, 0.0);
+    vec3 a = clamp((v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14), 0.0, 1.0);
+    return mix(12.92 * a, 1.055 * pow(a, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, a));
+}
+#endif
 #ifdef DG_LIGHT
 uniform vec3 u_light_tex;  // towards the light, texture space per object unit
 uniform vec3 u_light_color;
@@ -62,7 +81,8 @@ vec3 shade(vec3 p) {
     float tau = 0.0;
     for (int k = 0; k < 64; ++k) {
         if (float(k) >= u_light_steps) break;
-        tau += tf_density(density(p + l * ((float(k) + 0.5) * dl))).a;
+        vec3 q = p + l * ((float(k) + 0.5) * dl);
+        tau += tf_density(density(q)).a * fade(q);
     }
     return u_ambient + u_light_color * exp(-tau * u_sigma_max * dl);
 }

@@ -24,12 +24,20 @@ void main() {
     float dt = (t1 - t0) / n;
     float h = length(d * u_extent) * dt;
     vec3 c = vec3(0.0);
+    vec3 ce = vec3(0.0);  // emission, apart for the tone curve
     float T = 1.0;
+#ifdef DG_JITTER
+    // interleaved gradient noise (Jimenez 2014): the step's banding becomes fine noise
+    float j = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+#else
+    float j = 0.5;
+#endif
     for (int i = 0; i < DG_MAX_STEPS; ++i) {
         if (float(i) >= n) break;
-        vec3 p = p0 + d * (t0 + (float(i) + 0.5) * dt);
+        vec3 p = p0 + d * (t0 + (float(i) + j) * dt);
         vec4 m = tf_density(density(p));
-        float sigma = m.a * u_sigma_max;
+        float w = fade(p);
+        float sigma = m.a * u_sigma_max * w;
         float alpha = opacity(sigma * h);
         vec3 col = m.rgb;
 #ifdef DG_LIGHT
@@ -38,12 +46,17 @@ void main() {
         vec3 add = alpha * col;
 #ifdef DG_EMISSION
         float tn01 = clamp(temperature(p) * u_tnorm.x + u_tnorm.y, 0.0, 1.0);
-        vec3 e = texture2D(u_tf, vec2(tn01 * (255.0 / 256.0) + 0.5 / 256.0, 0.75)).rgb * u_emit_max;
-        add += (sigma * h > 1e-6 ? alpha / sigma : h) * e;
+        vec3 e = texture2D(u_tf, vec2(tn01 * (255.0 / 256.0) + 0.5 / 256.0, 0.75)).rgb * (u_emit_max * w);
+        ce += T * (sigma * h > 1e-6 ? alpha / sigma : h) * e;
 #endif
         c += T * add;
         T *= 1.0 - alpha;
         if (T <= 1.0 - u_term) break;
     }
+#ifdef DG_TONE
+    c += tone(ce);  // the medium's colour is a display colour already
+#else
+    c += ce;
+#endif
     gl_FragColor = vec4(c, 1.0 - T);
 }
