@@ -15,7 +15,7 @@ if(EMSCRIPTEN)
 endif()
 
 file(GLOB DMGL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)
-add_executable(dmgl-gallery gallery/gallery.c)
+add_executable(dmgl-gallery gallery/gallery.c gallery/strips.c)
 target_link_libraries(dmgl-gallery PRIVATE dmgl_tools_common)
 target_compile_options(dmgl-gallery PRIVATE ${DMGL_WARNINGS})
 add_executable(dmgl-bench ${DMGL_BENCH_SOURCES})

@@ -3,6 +3,7 @@
  * an index.html contact sheet and prints a table of frame times. */
 #include "apng.h"
 #include "scene.h"
+#include "strips.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -38,6 +39,7 @@ typedef struct gallery_opts {
     const char *out, *assets;
     int width, height, frames_override;
     bool video;                /* encode MP4s with ffmpeg                  */
+    bool strips;               /* the comparison strips (strips.c)         */
 } gallery_opts;
 
 static void usage(FILE *f) {
@@ -53,6 +55,9 @@ static void usage(FILE *f) {
                "  --frames N    override the number of frames of animated scenes\n"
                "  --assets DIR  folder with models/ (default: DMGL's own, dg_asset_dir())\n"
                "  --no-video    no MP4s even when ffmpeg is present\n"
+               "  --strips      also the comparison strips, on ES 3 (default when no --scene is given\n"
+               "                and es3 is among the profiles)\n"
+               "  --no-strips   no comparison strips\n"
                "  --list        list the scenes and exit\n");
 }
 
@@ -405,7 +410,8 @@ static void write_cell(FILE *f, const dgs_scene *s, const result *r, const char 
 }
 
 static void write_index(const char *out, const result *res, int nres, const dg_profile *plist, int np,
-                        char renderer[][300], char version[][300], char **scenes, int nscenes, int w, int h) {
+                        char renderer[][300], char version[][300], char **scenes, int nscenes, int w, int h,
+                        bool strips) {
     char path[4096];
     snprintf(path, sizeof path, "%s/index.html", out);
     FILE *f = fopen(path, "w");
@@ -438,6 +444,9 @@ static void write_index(const char *out, const result *res, int nres, const dg_p
         fprintf(f, "</span></li>\n");
     }
     fprintf(f, "</ul>\n");
+    if (strips)
+        fprintf(f, "<p><a href=\"strips.html\">Comparison strips</a>: 2D smoke at 32&sup2;..256&sup2;, Jacobi "
+                   "20..80 and multigrid, CPU and GPU engines; 3D smoke at 32&sup3;..128&sup3;</p>\n");
     /* groups in the order their first scene was registered */
     const char *groups[64];
     int ngroups = 0;
@@ -528,6 +537,7 @@ int main(int argc, char **argv) {
     char *profiles[8], *scenes[64];
     int nprof = 0, nscenes = 0;
     bool list = false;
+    int strips_flag = -1; /* -1: with the full gallery only */
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -539,6 +549,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--assets") && i + 1 < argc) o.assets = argv[++i];
         else if (!strcmp(a, "--frames") && i + 1 < argc) o.frames_override = atoi(argv[++i]);
         else if (!strcmp(a, "--no-video")) o.video = false;
+        else if (!strcmp(a, "--strips")) strips_flag = 1;
+        else if (!strcmp(a, "--no-strips")) strips_flag = 0;
         else if (!strcmp(a, "--size") && i + 1 < argc) {
             if (sscanf(argv[++i], "%dx%d", &o.width, &o.height) != 2 || o.width <= 0 || o.height <= 0 ||
                 o.width > 8192 || o.height > 8192) {
@@ -552,6 +564,7 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
+    o.strips = strips_flag < 0 ? nscenes == 0 : strips_flag == 1;
     dgs_register_all();
     if (list) {
         for (int i = 0; i < dgs_count(); ++i) {
@@ -631,7 +644,16 @@ int main(int argc, char **argv) {
         }
         dg_context_destroy(ctx);
     }
-    write_index(o.out, res, nres, plist, np, renderer, version, scenes, nscenes, o.width, o.height);
+    /* the strips run on an ES 3 context: by default only when es3 is one of the profiles */
+    bool with_es3 = false;
+    for (int pi = 0; pi < np; ++pi) with_es3 |= plist[pi] == DG_PROFILE_ES3;
+    if (strips_flag < 0 && !with_es3) o.strips = false;
+    if (o.strips) {
+        int sr = dgg_write_strips(o.out, o.frames_override);
+        if (sr < 0) o.strips = false; /* no ES 3 here: no strips, no link */
+        else if (sr > 0) ++failures;
+    }
+    write_index(o.out, res, nres, plist, np, renderer, version, scenes, nscenes, o.width, o.height, o.strips);
     write_stats(o.out, res, nres, plist, o.width, o.height);
 
     /* frame-time table */

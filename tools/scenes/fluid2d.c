@@ -125,6 +125,11 @@ static dg_result suz_frame(dg_context *ctx, void *state, const dgs_params *p) {
     memset(&rd, 0, sizeof rd);
     rd.density_scale = 2.5f;
     rd.shade = true;
+    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        /* light from the upper left: the smoke shades and shadows itself (ES 2+) */
+        rd.light_direction = (dg_vec2){-0.45f, 1.0f};
+        rd.rays = 0.55f;
+    }
     r = dg_fluid2d_render(s->fluid, &rd);
     if (r != DG_OK) return r;
     dg_light light;
@@ -153,7 +158,7 @@ static void suz_destroy(dg_context *ctx, void *state) {
 
 static const dgs_scene k_suzanne = {
     .name = "fluid2d_suzanne",
-    .title = "Stable Fluids: Suzanne turning from right to left pushes bands of smoke (GPU engine on es2/es3, CPU engine on es1)",
+    .title = "Stable Fluids: Suzanne turning from right to left pushes bands of smoke, lit from the upper left with light shafts on es2/es3 (GPU engine on es2/es3, CPU engine on es1)",
     .group = "fluid2d",
     .profiles = DGS_ALL,
     .gallery_frames = 90,
@@ -235,6 +240,11 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     rd.density_scale = 3.0f;
     rd.fire_temperature = 1.6f;
     rd.fire_intensity = 1.1f;
+    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        rd.bloom = 1.2f; /* the glow around the white-hot core (ES 2+) */
+        rd.bloom_threshold = 0.55f;
+        rd.bloom_radius = 3.0f;
+    }
     return dg_fluid2d_render(s->fluid, &rd);
 }
 
@@ -246,7 +256,7 @@ static void fire_destroy(dg_context *ctx, void *state) {
 
 static const dgs_scene k_fire = {
     .name = "fluid2d_fire",
-    .title = "Stable Fluids fire: fuel burns above its ignition temperature into heat and smoke, blackbody emission",
+    .title = "Stable Fluids fire: fuel burns above its ignition temperature into heat and smoke, blackbody emission, bloom on es2/es3",
     .group = "fluid2d",
     .profiles = DGS_ALL,
     .gallery_frames = 90,
