@@ -1047,8 +1047,6 @@ dg_result dgi_context_reconnect(dg_context *ctx, const dgi_current_gl *app) {
     EGLDisplay dpy = app->display;
     EGLContext egl = app->context;
     EGLSurface surface = app->surface;
-    if (ctx->adopted && egl == EGL_NO_CONTEXT)
-        return dgi_fail(DG_ERR_NO_CONTEXT, "%s: no GL context is current; make the new one current first", fn);
     dg_backend backend = ctx->backend;
     dgi_render_state render = ctx->render;
     drop_context_gl(ctx);
@@ -1057,7 +1055,7 @@ dg_result dgi_context_reconnect(dg_context *ctx, const dgi_current_gl *app) {
         ctx->display = dpy;
         ctx->egl_context = egl;
         ctx->surface = surface;
-        if (!eglMakeCurrent(dpy, surface, surface, egl))
+        if (egl != EGL_NO_CONTEXT && !eglMakeCurrent(dpy, surface, surface, egl)) /* none: not EGL's, still current */
             return dgi_fail(DG_ERR_NO_CONTEXT, "%s: eglMakeCurrent of the new context failed (%s)", fn,
                             egl_error_name(eglGetError()));
         GLint vp[4] = {0, 0, 0, 0};

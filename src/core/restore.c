@@ -85,12 +85,15 @@ dg_result dg_context_restore(dg_context *ctx) {
     if (objects < ctx->object_count)
         dgi_log(DG_LOG_WARN, "%s: %d objects were made without a restore entry (out of memory then)", fn,
                 ctx->object_count - objects);
-    /* the application's new context, before anything is unbound */
+    /* the application's new context, before anything is unbound (its EGL
+     * handles are none where it was not made through EGL: a browser's) */
     dgi_current_gl app = {eglGetCurrentDisplay(), eglGetCurrentContext(), eglGetCurrentSurface(EGL_DRAW)};
-    if (ctx->adopted && (app.context == EGL_NO_CONTEXT || !glGetString(GL_VERSION)))
+    if (ctx->adopted && !glGetString(GL_VERSION))
         return dgi_fail(DG_ERR_NO_CONTEXT, "%s: no GL context is current; make the new one current first", fn);
     /* FORGET first, with nothing current: the dead context's names must not
-     * reach the new one, where the same numbers name other objects. */
+     * reach the new one, where the same numbers name other objects. (A
+     * browser's context is not EGL's to unbind; there WebGL names are never
+     * reused across contexts, so the dead ones reach nothing.) */
     dgi_release_current();
     dg_result first = DG_OK;
     char msg[512] = "";
