@@ -124,8 +124,10 @@ static void check_open_plume(void) {
                   100.0 * o.left / o.emitted);
     /* under the open top: measured 1.27 (with zero-gradient inflow of the
      * edge's smoke before: 1.31); the closed lid below pools it 600x. The
-     * remaining rise in the top 5 rows comes with the flow accelerating
-     * into the pressure-zero edge (v 11 -> 16 cells/s); bound 1.35 */
+     * remaining rise is a thin layer at the open edge: the edge row is the
+     * pressure-zero row, outside the solve, so its horizontal faces are
+     * never projected and smoke that reaches it spreads sideways (row sums
+     * 4.5 below, 12.2 in the top row; see the fluid2d guide); bound 1.35 */
     DGT_CHECK_MSG(o.top_ratio <= 1.35, "%s: dye under the open top is %.3fx the dye below it", g_name, o.top_ratio);
 
     plume_result c = run_plume(DG_FLUID2D_OPEN_LEFT | DG_FLUID2D_OPEN_RIGHT);
