@@ -47,6 +47,7 @@
 #define DMGL_FLUID3D_H
 
 #include "dmgl/context.h"
+#include "dmgl/fluid_boundary.h"
 #include "dmgl/math.h"
 #include "dmgl/mesh.h"
 
@@ -124,6 +125,9 @@ typedef enum dg_fluid3d_advection {
 #define DG_FLUID3D_OPEN_NEG_Z (1u << 4)
 #define DG_FLUID3D_OPEN_POS_Z (1u << 5)
 #define DG_FLUID3D_OPEN_ALL   0x3fu
+/** Index of a face in dg_fluid3d_params.inflow: the bit index of its
+ *  DG_FLUID3D_OPEN_* flag (-x, +x, -y, +y, -z, +z). */
+#define DG_FLUID3D_FACE_COUNT 6
 
 /** Simulation parameters; may change between steps (dg_fluid3d_set_params).
  *  Zero means the default named for each field. Rates are per second;
@@ -157,6 +161,25 @@ typedef struct dg_fluid3d_params {
     float burn_smoke;            /**< smoke density gained per unit of fuel burned, default 1        */
     /* Boundaries. */
     unsigned open_faces;         /**< DG_FLUID3D_OPEN_* mask, default 0 (closed box)                 */
+    /** Inflow faces (dmgl/fluid_boundary.h), indexed as the open bits: the
+     *  normal velocity on the face is speed into the box, and a back-trace
+     *  that leaves the box through it reads the given density and
+     *  temperature (no fuel). Default all zero (none). */
+    dg_fluid_inflow inflow[DG_FLUID3D_FACE_COUNT];
+    /** Mass-conserving correction of the smoke and fuel after advection,
+     *  default false. Semi-Lagrangian and MacCormack advection do not
+     *  conserve mass: where the flow meets a wall (a plume under a closed
+     *  ceiling) the back-traces of neighbouring cells crowd into the same
+     *  smoke, and a closed 24^3 box with a hot plume gains 70 % over what
+     *  was emitted (docs/guide/volume.md). With the correction, each step
+     *  scales the advected smoke (and fuel) by one factor so that their
+     *  totals equal the totals before the step, minus the upwind flux out
+     *  through open faces, plus the flux in through inflow faces, plus the
+     *  smoke made by burning (minus the fuel burned), dissipated as the
+     *  cells are. The factor is global, so the smoke's shape is the
+     *  scheme's. GPU engine: one more pass that sums columns of the grid and
+     *  a read-back of width x height texels per step, and one scaling pass. */
+    bool conserve_mass;
 } dg_fluid3d_params;
 
 typedef struct dg_fluid3d_desc {

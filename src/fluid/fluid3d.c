@@ -102,6 +102,75 @@ static dg_result check_params(const char *fn, const dg_fluid3d_params *p) {
     return DG_OK;
 }
 
+unsigned dgi_fluid3d_ghosts(const dg_fluid3d_params *p, float values[DG_FLUID3D_FACE_COUNT][4]) {
+    unsigned mask = 0;
+    for (int f = 0; f < DG_FLUID3D_FACE_COUNT; f++) {
+        bool inflow = dgi_fluid3d_is_inflow(p, f);
+        values[f][0] = inflow ? p->inflow[f].density : 0.0f;
+        values[f][1] = inflow ? p->inflow[f].temperature : 0.0f;
+        values[f][2] = values[f][3] = 0.0f;
+        if (inflow || (p->open_faces & (1u << f))) mask |= 1u << f;
+    }
+    return mask;
+}
+
+void dgi_fluid3d_inflow_velocity(const dg_fluid3d_params *p, int face, float v[3]) {
+    v[0] = v[1] = v[2] = 0.0f;
+    v[face / 2] = (face & 1) ? -p->inflow[face].speed : p->inflow[face].speed;
+}
+
+bool dgi_fluid3d_boundary_differs(const dg_fluid3d_params *a, const dg_fluid3d_params *b) {
+    if (a->open_faces != b->open_faces) return true;
+    for (int f = 0; f < DG_FLUID3D_FACE_COUNT; f++)
+        if (a->inflow[f].speed != b->inflow[f].speed) return true;
+    return false;
+}
+
+static float mass_factor(double expected, double actual) {
+    if (!(actual > 1e-30) || !(expected >= 0.0)) return 1.0f;
+    double k = expected / actual;
+    return (float)(k < 0.25 ? 0.25 : (k > 4.0 ? 4.0 : k));
+}
+
+void dgi_fluid3d_mass_scale(const dg_fluid3d_params *p, float dt, double density_before, double fuel_before,
+                            double flux_density, double flux_fuel, double density_after, double fuel_after,
+                            double burned, float *sd, float *sf) {
+    double kd = 1.0 / (1.0 + (double)p->density_dissipation * dt), kf = 1.0 / (1.0 + (double)p->fuel_dissipation * dt);
+    *sd = mass_factor(kd * (density_before - flux_density + (double)p->burn_smoke * burned), density_after);
+    *sf = mass_factor(kf * (fuel_before - flux_fuel - burned), fuel_after);
+}
+
+/* Inflow faces: finite values in range, not also open, and a way out for
+ * what flows in (an open face, or inflows that balance over the faces'
+ * areas). */
+static dg_result check_inflow(const char *fn, const dg_fluid3d_params *p, int nx, int ny, int nz) {
+    const double area[3] = {(double)ny * nz, (double)nx * nz, (double)nx * ny};
+    double net = 0.0, total = 0.0;
+    for (int f = 0; f < DG_FLUID3D_FACE_COUNT; f++) {
+        const dg_fluid_inflow *in = &p->inflow[f];
+        if (!dgi_finite(in->speed) || !dgi_finite(in->density) || !dgi_finite(in->temperature))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.inflow[%d] is not finite", fn, f);
+        if (fabsf(in->speed) > DG_FLUID3D_MAX_FORCE || in->density < 0.0f || in->density > DG_FLUID3D_MAX_AMOUNT ||
+            fabsf(in->temperature) > DG_FLUID3D_MAX_AMOUNT)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                            "%s: params.inflow[%d] = (speed %g, density %g, temperature %g) is outside |speed| <= %g, "
+                            "0 <= density <= %g, |temperature| <= %g",
+                            fn, f, (double)in->speed, (double)in->density, (double)in->temperature,
+                            (double)DG_FLUID3D_MAX_FORCE, (double)DG_FLUID3D_MAX_AMOUNT, (double)DG_FLUID3D_MAX_AMOUNT);
+        if (in->speed == 0.0f && (in->density != 0.0f || in->temperature != 0.0f))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.inflow[%d] carries smoke or heat but has speed 0", fn, f);
+        if (in->speed != 0.0f && (p->open_faces & (1u << f)))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: face %d is both open and an inflow", fn, f);
+        net += (double)in->speed * area[f / 2];
+        total += fabs((double)in->speed) * area[f / 2];
+    }
+    if (total > 0.0 && p->open_faces == 0 && fabs(net) > 1e-6 * total)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                        "%s: the inflows bring %g cells^3/s into a box with no open face (open one, or balance them)", fn,
+                        net);
+    return DG_OK;
+}
+
 int dg_fluid3d_field_components(dg_fluid3d_field field) {
     switch (field) {
     case DG_FLUID3D_VELOCITY:
@@ -177,6 +246,7 @@ dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_flu
     if (d.threads < 0 || d.threads > F3_MAX_THREADS)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: desc.threads = %d is outside 0..%d", fn, d.threads, F3_MAX_THREADS);
     dg_result r = check_params(fn, &d.params);
+    if (r == DG_OK) r = check_inflow(fn, &d.params, d.width, d.height, d.depth);
     if (r != DG_OK) return r;
 
     dg_fluid3d_engine engine = d.engine;
@@ -253,9 +323,11 @@ dg_result dg_fluid3d_set_params(dg_fluid3d *fluid, const dg_fluid3d_params *para
     CHECK_FLUID(fluid, fn);
     DGI_CHECK_ARG(params, fn, "params is NULL");
     dg_result r = check_params(fn, params);
+    if (r == DG_OK) r = check_inflow(fn, params, fluid->nx, fluid->ny, fluid->nz);
     if (r != DG_OK) return r;
-    /* New open faces change the walls' flags: rebuild them with the obstacles. */
-    if (params->open_faces != fluid->params.open_faces) fluid->obstacles_dirty = true;
+    /* New open or inflow faces change the walls' flags and velocities:
+     * rebuild them with the obstacles. */
+    if (dgi_fluid3d_boundary_differs(params, &fluid->params)) fluid->obstacles_dirty = true;
     fluid->params = dgi_fluid3d_resolve_params(params);
     return DG_OK;
 }

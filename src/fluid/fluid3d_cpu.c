@@ -92,6 +92,25 @@ static void level_flags(f3_level *L, unsigned open) {
             }
 }
 
+/* The ghost cells of an inflow face move with its velocity, so the
+ * boundary pass sets the face's normal velocity like a moving wall's. */
+static void inflow_ghosts(f3_cpu *c, const dg_fluid3d_params *prm) {
+    float *vel[3] = {c->su, c->sv, c->sw};
+    const int n[3] = {c->nx, c->ny, c->nz};
+    const long stride[3] = {1, c->sx, c->sxy};
+    for (int face = 0; face < DG_FLUID3D_FACE_COUNT; face++) {
+        int a = face / 2, b = (a + 1) % 3, d = (a + 2) % 3;
+        long plane = (face & 1) ? (long)(n[a] + 1) * stride[a] : 0;
+        float v[3];
+        dgi_fluid3d_inflow_velocity(prm, face, v);
+        for (int y = 0; y < n[d] + 2; y++)
+            for (int x = 0; x < n[b] + 2; x++) {
+                long q = plane + (long)x * stride[b] + (long)y * stride[d];
+                for (int m = 0; m < 3; m++) vel[m][q] = v[m];
+            }
+    }
+}
+
 static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *velocity) {
     f3_cpu *c = F3(f);
     unsigned open = f->params.open_faces;
@@ -113,6 +132,7 @@ static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *ve
                     c->p[q] = 0.0f;
                 }
             }
+    inflow_ghosts(c, &f->params);
     level_flags(&c->lv[0], open);
     for (int l = 1; l < c->levels; l++) {
         f3_level *F = &c->lv[l - 1], *C = &c->lv[l];
@@ -121,7 +141,7 @@ static void build_obstacles(dg_fluid3d *f, const uint8_t *solid, const float *ve
         level_flags(C, open);
     }
     c->solid_cells = solid_cells;
-    c->open_faces = open;
+    c->built = f->params;
     c->obstacles_built = true;
 }
 
@@ -158,14 +178,86 @@ static void enforce_boundary(f3_cpu *c, f3_pass *ps) {
     f3_run(c, dgi_f3_cpu_boundary, ps, 1, c->nz + 2);
 }
 
+/* The mass-conserving correction (dg_fluid3d_params.conserve_mass): the
+ * totals of smoke and fuel before the advection and what crosses the
+ * box's faces in the step, upwind: out with the boundary cell's value,
+ * in with the ghost's (0 at open faces, the inflow's values at inflow
+ * faces), by the face velocities the advection uses. */
+typedef struct f3_mass {
+    double density, fuel, flux_density, flux_fuel;
+} f3_mass;
+
+static void mass_before(const f3_cpu *c, const dg_fluid3d_params *prm, float dt, f3_mass *m) {
+    memset(m, 0, sizeof *m);
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                const float *s = c->s + 4 * (i + (long)j * c->sx + (long)k * c->sxy);
+                m->density += s[0];
+                m->fuel += s[2];
+            }
+    float ghost[DG_FLUID3D_FACE_COUNT][4];
+    unsigned crossing = dgi_fluid3d_ghosts(prm, ghost);
+    const float *vel[3] = {c->u, c->v, c->w};
+    const int n[3] = {c->nx, c->ny, c->nz};
+    const long stride[3] = {1, c->sx, c->sxy};
+    for (int face = 0; face < DG_FLUID3D_FACE_COUNT; face++) {
+        if (!(crossing & (1u << face))) continue;
+        int a = face / 2, b = (a + 1) % 3, d = (a + 2) % 3;
+        bool high = face & 1;
+        long cellplane = (high ? n[a] : 1) * stride[a], faceplane = (high ? n[a] + 1 : 1) * stride[a];
+        for (int y = 1; y <= n[d]; y++)
+            for (int x = 1; x <= n[b]; x++) {
+                long off = (long)x * stride[b] + (long)y * stride[d];
+                float outward = high ? vel[a][faceplane + off] : -vel[a][faceplane + off];
+                const float *s = c->s + 4 * (cellplane + off);
+                if (outward > 0.0f) {
+                    m->flux_density += (double)(outward * dt) * s[0];
+                    m->flux_fuel += (double)(outward * dt) * s[2];
+                } else {
+                    m->flux_density += (double)(outward * dt) * ghost[face][0];
+                }
+            }
+    }
+}
+
+/* After the advection (and the burning, whose burned fuel each cell left
+ * in its fourth channel): scale smoke and fuel so that their totals are
+ * the expected ones. */
+static void conserve_mass(f3_cpu *c, const dg_fluid3d_params *prm, float dt, const f3_mass *m) {
+    double density = 0.0, fuel = 0.0, burned = 0.0;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++)
+            for (int i = 1; i <= c->nx; i++) {
+                const float *s = c->s + 4 * (i + (long)j * c->sx + (long)k * c->sxy);
+                density += s[0];
+                fuel += s[2];
+                burned += s[3];
+            }
+    float sd, sf;
+    dgi_fluid3d_mass_scale(prm, dt, m->density, m->fuel, m->flux_density, m->flux_fuel, density, fuel, burned, &sd, &sf);
+    if (sd == 1.0f && sf == 1.0f) return;
+    for (int k = 1; k <= c->nz; k++)
+        for (int j = 1; j <= c->ny; j++) {
+            float *s = c->s + 4 * (1 + (long)j * c->sx + (long)k * c->sxy);
+            for (int i = 0; i < c->nx; i++) {
+                s[4 * i] *= sd;
+                s[4 * i + 2] *= sf;
+            }
+        }
+}
+
 static dg_result cpu_step(dg_fluid3d *f, float dt) {
     f3_cpu *c = F3(f);
     const dg_fluid3d_params *prm = &f->params;
-    if (!c->obstacles_built || c->open_faces != prm->open_faces) build_obstacles(f, NULL, NULL);
+    if (!c->obstacles_built || dgi_fluid3d_boundary_differs(&c->built, prm)) build_obstacles(f, NULL, NULL);
     f3_pass ps = {0};
     ps.c = c;
     ps.prm = prm;
     ps.dt = dt;
+    ps.ghosts = dgi_fluid3d_ghosts(prm, ps.ghost);
+    f3_mass before;
+    if (prm->conserve_mass) mass_before(c, prm, dt, &before);
 
     /* 1. Advection by the current (projected) velocity. */
     fill_velocity_ghosts(c);
@@ -185,6 +277,8 @@ static dg_result cpu_step(dg_fluid3d *f, float dt) {
         swap(&c->w, &c->w1);
         swap(&c->s, &c->s1);
     }
+
+    if (prm->conserve_mass) conserve_mass(c, prm, dt, &before);
 
     /* 2. Combustion and dissipation of the scalars happened in their
      * advection; the velocity's dissipation: */

@@ -228,13 +228,31 @@ static inline f3_react react_params(const dg_fluid3d_params *prm, float dt) {
     return r;
 }
 
+/* The fourth channel keeps the fuel burned in the cell this step (read by
+ * the mass-conserving correction). */
 static inline void react(const f3_react *r, const float *in, float fl, float *out) {
     float T = in[1], F = in[2];
     float burned = T > r->ign ? (F < r->burn_max ? F : r->burn_max) : 0.0f;
     out[0] = (in[0] + r->smoke * burned) * r->kd * fl;
     out[1] = (T + r->heat * burned) * r->kt * fl;
     out[2] = (F - burned) * r->kf * fl;
-    out[3] = 0.0f;
+    out[3] = burned;
+}
+
+/* A back-trace that ends beyond an open or inflow face reads that face's
+ * ghost value (ambient air, or the inflow's smoke and heat) one cell
+ * outside, linearly: (x, y, z) is the unclamped position in padded index
+ * coordinates (interior centres 1..n, ghosts at 0 and n + 1). Faces in
+ * order -x, +x, -y, +y, -z, +z, as the GPU engine's inflow_mix. */
+static inline void inflow_mix(const f3_pass *ps, float x, float y, float z, float *v) {
+    const float p[3] = {x, y, z}, n1[3] = {(float)ps->c->nx + 1.0f, (float)ps->c->ny + 1.0f, (float)ps->c->nz + 1.0f};
+    for (int face = 0; face < DG_FLUID3D_FACE_COUNT; face++) {
+        if (!(ps->ghosts & (1u << face))) continue;
+        int a = face / 2;
+        float w = dgi_clampf((face & 1) ? n1[a] - p[a] : p[a], 0.0f, 1.0f);
+        const float *g = ps->ghost[face];
+        for (int ch = 0; ch < 4; ch++) v[ch] = g[ch] + w * (v[ch] - g[ch]);
+    }
 }
 
 /* Scalars: one back-trace per cell for all three. Semi-Lagrangian writes
@@ -264,10 +282,13 @@ static void advect_scalars(f3_pass *ps, bool maccormack, int kb, int ke) {
                     for (int q = 0; q < n; q++) {
                         float v[4];
                         trilerp4(c->s + 4 * (long)tf.base[q], sx4, sxy4, tf.fx[q], tf.fy[q], tf.fz[q], v);
-                        if (maccormack)
+                        if (maccormack) {
                             memcpy(out + 4 * q, v, sizeof v);
-                        else
+                        } else {
+                            if (ps->ghosts)
+                                inflow_mix(ps, (float)(i0 + q) - dt * uu[q], (float)j - dt * vv[q], (float)k - dt * ww[q], v);
                             react(&rc, v, fl[q], out + 4 * q);
+                        }
                     }
                     continue;
                 }
@@ -281,6 +302,8 @@ static void advect_scalars(f3_pass *ps, bool maccormack, int kb, int ke) {
                     trilerp4(c->s1 + 4 * (long)tb.base[q], sx4, sxy4, tb.fx[q], tb.fy[q], tb.fz[q], back);
                     for (int ch = 0; ch < 4; ch++)
                         v[ch] = dgi_clampf(fwd[4 * q + ch] + 0.5f * (src[4 * q + ch] - back[ch]), lo[ch], hi[ch]);
+                    if (ps->ghosts)
+                        inflow_mix(ps, (float)(i0 + q) - dt * uu[q], (float)j - dt * vv[q], (float)k - dt * ww[q], v);
                     react(&rc, v, fl[q], out + 4 * q);
                 }
             }

@@ -42,7 +42,7 @@ typedef struct f3_cpu {
     float *fl, *nn, *inv_n;
     float *su, *sv, *sw;                 /* velocity of the solid in each cell */
     int solid_cells;
-    unsigned open_faces;                 /* the mask fl's ghosts were built for */
+    dg_fluid3d_params built;             /* the boundary fl's ghosts and su's ghosts were built for */
     bool obstacles_built;
     f3_level lv[F3_MAX_LEVELS];
     int levels;
@@ -57,6 +57,8 @@ typedef struct f3_pass {
     float dt;
     int color;                           /* red-black colour */
     bool correct;                        /* scalars: the MacCormack correction pass */
+    unsigned ghosts;                     /* scalars: faces whose ghosts feed back-traces (dgi_fluid3d_ghosts) */
+    float ghost[DG_FLUID3D_FACE_COUNT][4];
     f3_level *lv, *coarse;
     const float *src;                    /* generic input  */
     float *dst;                          /* generic output */

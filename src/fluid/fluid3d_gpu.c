@@ -107,8 +107,10 @@ static dg_result gpu_step(dg_fluid3d *f, float dt) {
     dgi_f3_gpu_save_state(g);
     g->draws = 0;
     dg_result r = DG_OK;
-    if (!g->flags_uploaded || g->open_faces != prm->open_faces) r = dgi_f3_gpu_set_obstacles_impl(f, NULL, NULL);
+    if (!g->flags_uploaded || dgi_fluid3d_boundary_differs(&g->built, prm)) r = dgi_f3_gpu_set_obstacles_impl(f, NULL, NULL);
+    if (r == DG_OK && prm->conserve_mass) r = dgi_f3_gpu_mass_sums(g, prm, dt, false);
     if (r == DG_OK) r = dgi_f3_gpu_pass_advect(g, prm, dt);
+    if (r == DG_OK && prm->conserve_mass) r = dgi_f3_gpu_conserve_mass(f, dt);
     if (r == DG_OK) r = dgi_f3_gpu_pass_forces(g, prm, dt);
     g3_level *L0 = &g->lv[0];
     if (r == DG_OK) r = dgi_f3_gpu_pass_divergence(g, &L0->x[1 - L0->cur], prm->cold_start);
@@ -369,6 +371,7 @@ static void gpu_destroy(dg_fluid3d *f) {
     }
     for (int p = 0; p < G3_P_COUNT; p++)
         if (g->prog_ready[p]) dgi_program_destroy(&g->prog[p]);
+    dgi_f3_gpu_mass_destroy(g);
     if (g->fbo3d) glDeleteFramebuffers(1, &g->fbo3d);
     dgi_free(g->host);
     dgi_free(g->host_half);

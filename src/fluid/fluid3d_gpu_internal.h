@@ -51,8 +51,17 @@ enum {
     G3_P_PROLONG,
     G3_P_GRAD,
     G3_P_SPLAT,
+    G3_P_MASS,      /* column sums of the mass-conserving correction (a plane pass) */
+    G3_P_SCALE,     /* the correction's scaling of smoke and fuel                  */
     G3_P_COUNT
 };
+
+/* A 2D render target of its own size (not a field layout): the column sums
+ * of the mass correction, the slices of the detail field. */
+typedef struct g3_plane {
+    g3_tex tex;
+    int w, h;
+} g3_plane;
 
 typedef struct g3 {
     dg_context *ctx;
@@ -72,7 +81,11 @@ typedef struct g3 {
     dgi_program prog[G3_P_COUNT];
     bool prog_ready[G3_P_COUNT];
     unsigned open_faces;
+    dg_fluid3d_params built; /* the boundary the flags and the solid texture's ghosts were made for */
     bool flags_uploaded;
+    g3_plane mass;           /* column sums: before (left half), after (right half) */
+    float *mass_host;
+    GLuint plane_vbo;        /* one quad over a plane target */
     int solid_cells;
     int draws;
     float *host;            /* scratch: one padded RGBA field              */
@@ -114,6 +127,18 @@ dg_result dgi_f3_gpu_pass_forces(g3 *g, const dg_fluid3d_params *prm, float dt);
 dg_result dgi_f3_gpu_pass_divergence(g3 *g, g3_tex *dst, bool cold);
 dg_result dgi_f3_gpu_solve_pressure(dg_fluid3d *f);
 dg_result dgi_f3_gpu_pass_gradient(g3 *g);
+
+/* fluid3d_gpu_mass.c: plane targets, inflow ghosts, the mass correction */
+bool dgi_f3_gpu_is_plane_pass(int p);
+dg_result dgi_f3_gpu_plane_ensure(g3 *g, g3_plane *pl, int w, int h);
+void dgi_f3_gpu_plane_delete(g3_plane *pl);
+void dgi_f3_gpu_plane_draw(g3 *g, const g3_plane *pl, int x, int y, int w, int h);
+dg_result dgi_f3_gpu_read_bound(g3 *g, int w, int h, float *out);
+void dgi_f3_gpu_ghost_uniforms(g3 *g, dgi_program *prog, const dg_fluid3d_params *prm);
+void dgi_f3_gpu_inflow_ghosts(const dg_fluid3d *f, const g3_level *L, float *padded_rgba);
+dg_result dgi_f3_gpu_mass_sums(g3 *g, const dg_fluid3d_params *prm, float dt, bool after);
+dg_result dgi_f3_gpu_conserve_mass(dg_fluid3d *f, float dt);
+void dgi_f3_gpu_mass_destroy(g3 *g);
 
 /* fluid3d_gpu.c */
 dg_result dgi_f3_gpu_read_level0(g3 *g, const g3_tex *t);

@@ -15,7 +15,7 @@ static const char *const g3_pass_names[G3_P_COUNT] = {
     "fluid3d advect velocity", "fluid3d maccormack velocity", "fluid3d advect scalars", "fluid3d maccormack scalars",
     "fluid3d vorticity",       "fluid3d force",               "fluid3d apply",          "fluid3d divergence",
     "fluid3d relax",           "fluid3d residual",            "fluid3d restrict",       "fluid3d prolong",
-    "fluid3d gradient",        "fluid3d splat"};
+    "fluid3d gradient",        "fluid3d splat",               "fluid3d mass sums",      "fluid3d mass scale"};
 
 static const char *pass_source(int p) {
     switch (p) {
@@ -32,6 +32,8 @@ static const char *pass_source(int p) {
     case G3_P_RESTRICT: return dgi_shader_f3_restrict_glsl;
     case G3_P_PROLONG: return dgi_shader_f3_prolong_glsl;
     case G3_P_GRAD: return dgi_shader_f3_gradient_glsl;
+    case G3_P_MASS: return dgi_shader_f3_mass_glsl;
+    case G3_P_SCALE: return dgi_shader_f3_scale_glsl;
     default: return dgi_shader_f3_splat_glsl;
     }
 }
@@ -47,7 +49,7 @@ dgi_program *dgi_f3_gpu_program(g3 *g, int p) {
     /* several layers per draw: the pass body becomes a function run once per
      * layer, its results written to one colour attachment each */
     char mrt_head[64] = "", mrt_tail[1024] = "";
-    if (g->layers > 1) {
+    if (g->layers > 1 && !dgi_f3_gpu_is_plane_pass(p)) {
         snprintf(mrt_head, sizeof mrt_head, "#define main f3_layer_main\n");
         size_t k = (size_t)snprintf(mrt_tail, sizeof mrt_tail, "#undef main\n");
         for (int i = 1; i < g->layers; ++i)
@@ -180,6 +182,7 @@ dg_result dgi_f3_gpu_pass_advect(g3 *g, const dg_fluid3d_params *prm, float dt) 
                     1.0f / (1.0f + prm->temperature_dissipation * dt), 1.0f / (1.0f + prm->fuel_dissipation * dt));
         glUniform4f(dgi_uniform(prog, "u_burn"), prm->burn_rate * dt, prm->ignition_temperature, prm->burn_heat,
                     prm->burn_smoke);
+        dgi_f3_gpu_ghost_uniforms(g, prog, prm);
         dgi_f3_gpu_draw(g, prog, L, &g->scal[s1], G3_CELLS);
     }
     if (!mc) {
@@ -207,6 +210,7 @@ dg_result dgi_f3_gpu_pass_advect(g3 *g, const dg_fluid3d_params *prm, float dt) 
                     1.0f / (1.0f + prm->temperature_dissipation * dt), 1.0f / (1.0f + prm->fuel_dissipation * dt));
         glUniform4f(dgi_uniform(prog, "u_burn"), prm->burn_rate * dt, prm->ignition_temperature, prm->burn_heat,
                     prm->burn_smoke);
+        dgi_f3_gpu_ghost_uniforms(g, prog, prm);
         dgi_f3_gpu_draw(g, prog, L, &g->scal[s2], G3_CELLS);
     }
     g->vel_cur = v2;

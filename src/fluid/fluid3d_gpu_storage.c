@@ -99,6 +99,33 @@ dg_result dgi_f3_gpu_upload(g3 *g, const g3_level *L, g3_tex *t, const float *pa
     return dgi_gl_check_always(g->ctx, "dg_fluid3d: texture upload");
 }
 
+/* Read w x h RGBA texels of the bound framebuffer as floats (ES 2: in the
+ * implementation's own read format of a half-float target). */
+dg_result dgi_f3_gpu_read_bound(g3 *g, int w, int h, float *out) {
+    size_t n = (size_t)w * (size_t)h;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (g->es3) {
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, out);
+        return DG_OK;
+    }
+    GLint fmt = 0, type = 0;
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &fmt);
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+    if (fmt == GL_RGBA && type == GL_FLOAT) {
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, out);
+    } else if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
+        uint16_t *hv = (uint16_t *)dgi_malloc(n * 4 * sizeof(uint16_t));
+        if (!hv) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a read-back");
+        glReadPixels(0, 0, w, h, GL_RGBA, (GLenum)type, hv);
+        for (size_t i = 0; i < n * 4; i++) out[i] = dgi_half_to_float(hv[i]);
+        dgi_free(hv);
+    } else {
+        return dgi_fail(DG_ERR_UNSUPPORTED, "dg_fluid3d: the context reads half-float targets only as format "
+                        "0x%x type 0x%x, which the GPU engine cannot read back", (unsigned)fmt, (unsigned)type);
+    }
+    return DG_OK;
+}
+
 /* Read t back into a padded RGBA field. */
 dg_result dgi_f3_gpu_download(g3 *g, const g3_level *L, const g3_tex *t, float *padded) {
     size_t n = level_texels(g, L);
@@ -115,29 +142,7 @@ dg_result dgi_f3_gpu_download(g3 *g, const g3_level *L, const g3_tex *t, float *
         }
     } else {
         glBindFramebuffer(GL_FRAMEBUFFER, t->fbo);
-        if (g->es3) {
-            glReadPixels(0, 0, L->aw, L->ah, GL_RGBA, GL_FLOAT, buf);
-        } else {
-            /* ES 2: the implementation's own read format of the half-float target. */
-            GLint fmt = 0, type = 0;
-            glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &fmt);
-            glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
-            if (fmt == GL_RGBA && type == GL_FLOAT) {
-                glReadPixels(0, 0, L->aw, L->ah, GL_RGBA, GL_FLOAT, buf);
-            } else if (fmt == GL_RGBA && (type == GL_HALF_FLOAT_OES || type == GL_HALF_FLOAT)) {
-                uint16_t *h = (uint16_t *)dgi_malloc(n * 4 * sizeof(uint16_t));
-                if (!h) {
-                    dgi_free(buf);
-                    return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid3d: out of memory for a read-back");
-                }
-                glReadPixels(0, 0, L->aw, L->ah, GL_RGBA, (GLenum)type, h);
-                for (size_t i = 0; i < n * 4; i++) buf[i] = dgi_half_to_float(h[i]);
-                dgi_free(h);
-            } else {
-                r = dgi_fail(DG_ERR_UNSUPPORTED, "dg_fluid3d: the context reads half-float targets only as format "
-                             "0x%x type 0x%x, which the GPU engine cannot read back", (unsigned)fmt, (unsigned)type);
-            }
-        }
+        r = dgi_f3_gpu_read_bound(g, L->aw, L->ah, buf);
     }
     if (r == DG_OK) r = dgi_gl_check_always(g->ctx, "dg_fluid3d: read-back");
     if (r == DG_OK) from_texture_order(L, buf, padded, g->tex3d);
@@ -346,6 +351,7 @@ dg_result dgi_f3_gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, con
                         for (int c = 0; c < 3; c++) h[4 * q + c] = velocity[3 * e + c];
                 }
             }
+    dgi_f3_gpu_inflow_ghosts(f, L0, h);
     dg_result r = dgi_f3_gpu_upload(g, L0, &g->solid, h);
     if (r == DG_OK) r = dgi_f3_gpu_upload_level_flags(g, L0, open_changed);
     if (r == DG_OK && keep) { /* g->host holds the reset texels (0, 0, n, fl): the interior gets its pressure back */
@@ -361,6 +367,7 @@ dg_result dgi_f3_gpu_set_obstacles_impl(dg_fluid3d *f, const uint8_t *solid, con
     if (r == DG_OK && g->levels_ready) r = upload_coarse_flags(g, open);
     if (r != DG_OK) return r;
     g->open_faces = open;
+    g->built = f->params;
     g->flags_uploaded = true;
     g->solid_cells = solid_cells;
     return DG_OK;

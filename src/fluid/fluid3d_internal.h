@@ -55,6 +55,32 @@ struct dg_fluid3d {
 /* Parameters with zero fields replaced by their defaults. */
 dg_fluid3d_params dgi_fluid3d_resolve_params(const dg_fluid3d_params *in);
 
+/* Boundary kinds (dmgl/fluid_boundary.h), shared by both engines. Face f
+ * is the bit index of its DG_FLUID3D_OPEN_* flag: axis f / 2, low side
+ * when f is even. */
+static inline bool dgi_fluid3d_is_inflow(const dg_fluid3d_params *p, int face) {
+    return p->inflow[face].speed != 0.0f;
+}
+/* Faces whose ghost cells feed back-traces that leave the box (open
+ * faces: ambient air, 0; inflow faces: their density and temperature),
+ * as a mask of face bits, and the ghost value of each face's scalars. */
+unsigned dgi_fluid3d_ghosts(const dg_fluid3d_params *p, float values[DG_FLUID3D_FACE_COUNT][4]);
+/* The velocity the ghost cells of an inflow face move with (speed along
+ * the inward normal; zero for other faces). */
+void dgi_fluid3d_inflow_velocity(const dg_fluid3d_params *p, int face, float v[3]);
+/* The boundary conditions changed since the engine built its walls. */
+bool dgi_fluid3d_boundary_differs(const dg_fluid3d_params *a, const dg_fluid3d_params *b);
+
+/* The mass-conserving correction's factors for smoke (sd) and fuel (sf),
+ * both engines: the expected totals after the step,
+ *     density: kd (before - flux_density + burn_smoke * burned),
+ *     fuel:    kf (before - flux_fuel - burned),
+ * over the advected totals (1 where a total is 0; within [1/4, 4], so a
+ * step can never blow a field up). */
+void dgi_fluid3d_mass_scale(const dg_fluid3d_params *p, float dt, double density_before, double fuel_before,
+                            double flux_density, double flux_fuel, double density_after, double fuel_after,
+                            double burned, float *sd, float *sf);
+
 /* Engines. */
 extern const dgi_fluid3d_ops dgi_fluid3d_cpu_ops, dgi_fluid3d_gpu_ops;
 

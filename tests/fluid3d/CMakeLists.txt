@@ -9,3 +9,8 @@ dmgl_test(test_fluid3d_oracle_gpu SOURCES test_fluid3d_oracle.c PROFILES es2 es3
 # accumulation layer under it, CPU (cpu) and GPU (es2, es3).
 dmgl_test(test_boundary_open_3d SOURCES test_boundary_open_3d.c)
 dmgl_test(test_boundary_open_3d_gpu SOURCES test_boundary_open_3d.c PROFILES es2 es3)
+# Inflow faces: the smoke inside grows at speed * area * density, an open
+# face lets in clean air, bad inflows are refused; CPU (cpu) and GPU (es2,
+# es3, also against the CPU engine).
+dmgl_test(test_boundary_inflow_3d SOURCES test_boundary_inflow_3d.c)
+dmgl_test(test_boundary_inflow_3d_gpu SOURCES test_boundary_inflow_3d.c PROFILES es2 es3)

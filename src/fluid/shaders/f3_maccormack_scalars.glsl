@@ -9,5 +9,5 @@ void main() {
     vec4 lo, hi;
     corners(u_scal, bf, lo, hi);
     vec4 v = clamp(F(u_fwd, c) + 0.5 * (F(u_scal, c) - tri(u_fwd, bb, fb)), lo, hi);
-    gl_FragColor = limit(react(v, c));
+    gl_FragColor = limit(react(v, c, c - u_dt * vel));
 }
