@@ -394,6 +394,45 @@ DG_API dg_result dg_volume_renderer_draw(dg_volume_renderer *r, const dg_volume 
  *  shear" stage) over the rectangle [x0,x1]x[y0,y1] of NDC. */
 DG_API dg_result dg_volume_renderer_draw_intermediate(dg_volume_renderer *r, float x0, float y0,
                                                       float x1, float y1);
+/* ------------------------------------------------------------------------ */
+/* The smoke's shadow on the scene                                           */
+/* ------------------------------------------------------------------------ */
+
+/** A deep opacity map (Yuksel & Keyser 2008) of a volume from a directional
+ *  light: across the light it covers the box's shadow; along it, four
+ *  layers hold the transmittance exp(-integral of sigma) from where the
+ *  light enters the box's depth range to 1/4, 2/4, 3/4 and all of it
+ *  (marched on the CPU, the exact transfer function on the trilinear field,
+ *  8 bits a layer). While set on the context (dg_set_volume_shadow) every
+ *  lit dg_draw multiplies its direct light (diffuse and specular) by the
+ *  transmittance at the surface point, interpolated between the layers, so
+ *  the floor and objects under a plume darken by the smoke above them.
+ *  Shader backend only (ES 1.1 has no per-pixel lookup: DG_ERR_UNSUPPORTED). */
+typedef struct dg_volume_shadow dg_volume_shadow;
+
+typedef struct dg_volume_shadow_desc {
+    int size;          /**< texels per side of the map (4..1024, default 64)             */
+    int steps;         /**< march steps through the box's depth, a multiple of 4 (default 64) */
+    float edge_fade;   /**< as dg_volume_draw_desc.edge_fade (match the draw's)           */
+} dg_volume_shadow_desc;
+
+DG_API dg_result dg_volume_shadow_create(dg_context *ctx, const dg_volume_shadow_desc *desc,
+                                         dg_volume_shadow **out);
+DG_API void dg_volume_shadow_destroy(dg_volume_shadow *shadow);
+/** Make the map of vol placed by model (NULL or zero: identity) for a light
+ *  travelling along light_dir (world space); call it when the volume, the
+ *  placement or the light change. */
+DG_API dg_result dg_volume_shadow_update(dg_volume_shadow *shadow, const dg_volume *vol,
+                                         const dg_transfer_function *tf, const dg_mat4 *model,
+                                         dg_vec3 light_dir);
+/** The transmittance the lit shader applies at a world point (the same
+ *  lookup on the CPU: bilinear per layer, linear between layers); 1 outside
+ *  the map. DG_ERR_STATE before the first update. */
+DG_API dg_result dg_volume_shadow_transmittance(const dg_volume_shadow *shadow, dg_vec3 world, float *out);
+/** Lit draws of ctx take this volume shadow (NULL: none); it stays set
+ *  until replaced, cleared or destroyed. */
+DG_API dg_result dg_set_volume_shadow(dg_context *ctx, dg_volume_shadow *shadow);
+
 /** Name of a method, e.g. "ray_march". */
 DG_API const char *dg_volume_method_name(dg_volume_method method);
 

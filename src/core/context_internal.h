@@ -47,6 +47,7 @@ typedef enum dgi_slot_id {
     DGI_SLOT_SHADOW_MAP,    /* the active shadow map, depth programs */
     DGI_SLOT_BUMP_FIXED,    /* ES 1.1 bump mapping: the light-vector scratch */
     DGI_SLOT_GL_COUNT,      /* GL call counts of the last frame (core/gl_count.c) */
+    DGI_SLOT_VOLUME_SHADOW, /* the active volume shadow (volume/volume_shadow.c) */
     DGI_SLOT_COUNT
 } dgi_slot_id;
 typedef void (*dgi_slot_destroy)(struct dg_context *ctx, void *data);

@@ -13,10 +13,11 @@ extern const dgi_shader_feature dgi_shader_feature_shadowmap;
 extern const dgi_shader_feature dgi_shader_feature_envmap;
 extern const dgi_shader_feature dgi_shader_feature_projector;
 extern const dgi_shader_feature dgi_shader_feature_fog;
+extern const dgi_shader_feature dgi_shader_feature_volume_shadow;
 
 const dgi_shader_feature *const dgi_shader_features[] = {
     &dgi_shader_feature_bump, &dgi_shader_feature_shadowmap, &dgi_shader_feature_envmap,
-    &dgi_shader_feature_projector, &dgi_shader_feature_fog,
+    &dgi_shader_feature_projector, &dgi_shader_feature_fog, &dgi_shader_feature_volume_shadow,
 };
 const int dgi_shader_feature_count = (int)(sizeof dgi_shader_features / sizeof dgi_shader_features[0]);
 

@@ -16,7 +16,9 @@
  *    bound, on the CPU ray cast, ray march and the ES 1.1 shear-warp;
  *  - es1's 8-bit slices: thin uniform smoke seen sheared and magnified,
  *    against the CPU ray cast: the old ordered dither made its residual a
- *    crosshatch repeating every 4 voxels. */
+ *    crosshatch repeating every 4 voxels;
+ *  - the smoke's shadow on the scene: a floor under half a box of smoke
+ *    darkens by exp(-sigma h) there and not beside it (es2, es3). */
 #include "dgtest.h"
 #include "dmgl/dmgl.h"
 #include "vtest_common.h"
@@ -506,6 +508,86 @@ static void test_fixed_dither(dg_volume_renderer *r) {
     dg_volume_destroy(vol);
 }
 
+/* The smoke's shadow on the scene: a floor under a volume whose left half
+ * holds smoke of extinction 1 per unit through the box's height 1, lit
+ * straight down. Floor colour = ambient + light * T (white material):
+ * T = exp(-1) under the smoke, 1 beside it. */
+static void test_gl_scene_shadow(void) {
+    const int n = 16;
+    dg_volume_desc vd = {n, n, n, {0, 0, 0}, false};
+    dg_volume *vol = NULL;
+    DGT_CHECK_OK(dg_volume_create(&vd, &vol));
+    if (!vol) return;
+    float *den = dg_volume_density(vol);
+    for (int i = 0; i < n * n * n; ++i) den[i] = (i % n) < n / 2 ? 0.5f : 0.0f;
+    dg_volume_touch(vol);
+    dg_transfer_function_desc td = dg_transfer_function_smoke(2.0f);
+    dg_transfer_function *tf = NULL;
+    DGT_CHECK_OK(dg_transfer_function_create(&td, &tf));
+    dg_volume_shadow *vs = NULL;
+    DGT_CHECK_OK(dg_volume_shadow_create(g_ctx, NULL, &vs));
+    const dg_vec3 down = dg_v3(0.0f, -1.0f, 0.0f);
+    DGT_CHECK_OK(dg_volume_shadow_update(vs, vol, tf, NULL, down));
+    /* the CPU lookup: the layers at depth 1/2 and below the box (8-bit) */
+    float t_mid = 0, t_floor = 0, t_above = 0, t_beside = 0;
+    DGT_CHECK_OK(dg_volume_shadow_transmittance(vs, dg_v3(-0.25f, 0.0f, 0.0f), &t_mid));
+    DGT_CHECK_OK(dg_volume_shadow_transmittance(vs, dg_v3(-0.25f, -0.6f, 0.0f), &t_floor));
+    DGT_CHECK_OK(dg_volume_shadow_transmittance(vs, dg_v3(-0.25f, 0.7f, 0.0f), &t_above));
+    DGT_CHECK_OK(dg_volume_shadow_transmittance(vs, dg_v3(0.25f, -0.6f, 0.0f), &t_beside));
+    printf("volume shadow map: T at half depth %.4f (exp(-1/2) = %.4f), below %.4f (exp(-1) = %.4f), above %.4f, "
+           "beside %.4f\n",
+           t_mid, exp(-0.5), t_floor, exp(-1.0), t_above, t_beside);
+    DGT_CHECK(fabs(t_mid - exp(-0.5)) < 0.005 && fabs(t_floor - exp(-1.0)) < 0.005);
+    DGT_CHECK(t_above == 1.0f && t_beside > 0.995f);
+
+    dg_mesh_data pd;
+    dg_mesh *floor_mesh = NULL;
+    DGT_CHECK_OK(dg_mesh_data_plane(2.0f, 1, 1.0f, &pd));
+    DGT_CHECK_OK(dg_mesh_create(g_ctx, &pd, &floor_mesh));
+    dg_mesh_data_free(&pd);
+    dg_set_camera(g_ctx, dg_mat4_look_at(dg_v3(0, 3, 0), dg_v3(0, 0, 0), dg_v3(0, 0, -1)),
+                  dg_mat4_ortho(-0.9f, 0.9f, -0.9f, 0.9f, 0.1f, 10.0f));
+    dg_light light;
+    memset(&light, 0, sizeof light);
+    light.type = DG_LIGHT_DIRECTIONAL;
+    light.direction = down;
+    light.color = dg_v3(0.8f, 0.8f, 0.8f);
+    light.ambient = dg_v3(0.1f, 0.1f, 0.1f);
+    dg_set_light(g_ctx, &light);
+    dg_material mat = dg_material_default();
+    mat.diffuse = dg_v4(1, 1, 1, 1);
+    dg_draw_desc dd;
+    memset(&dd, 0, sizeof dd);
+    dd.mesh = floor_mesh;
+    dd.material = &mat;
+    dd.model = dg_mat4_translate(dg_v3(0.0f, -0.6f, 0.0f));
+    float px[2][2][4]; /* [with shadow][left/right] */
+    for (int with = 0; with < 2 && floor_mesh; ++with) {
+        DGT_CHECK_OK(dg_set_volume_shadow(g_ctx, with ? vs : NULL));
+        dg_render_target_bind(g_rt);
+        dg_clear(g_ctx, 0, 0, 0, 1);
+        DGT_CHECK_OK(dg_draw(g_ctx, &dd));
+        const int xs[2] = {(int)((-0.25 / 1.8 + 0.5) * W), (int)((0.25 / 1.8 + 0.5) * W)};
+        for (int side = 0; side < 2; ++side)
+            DGT_CHECK_OK(dg_read_pixels_float(g_ctx, xs[side], H / 2, 1, 1, px[with][side]));
+    }
+    const double want = 0.1 + 0.8 * exp(-1.0);
+    printf("floor under the plume %.4f (want 0.1 + 0.8 exp(-1) = %.4f), beside %.4f (without the shadow %.4f / "
+           "%.4f)\n",
+           px[1][0][0], want, px[1][1][0], px[0][0][0], px[0][1][0]);
+    /* 8-bit layers: measured 0.001 off */
+    DGT_CHECK_MSG(fabs(px[1][0][0] - want) < 0.006, "floor under the plume %.4f, want %.4f", px[1][0][0], want);
+    DGT_CHECK_MSG(fabs(px[1][1][0] - px[0][1][0]) < 1e-3, "the floor beside the plume changed: %.4f -> %.4f",
+                  px[0][1][0], px[1][1][0]);
+    DGT_CHECK_MSG(fabs(px[0][0][0] - 0.9) < 0.003, "the unshadowed floor is %.4f, not 0.9", px[0][0][0]);
+    DGT_CHECK_OK(dg_set_volume_shadow(g_ctx, NULL));
+    DGT_CHECK(dg_volume_shadow_update(vs, vol, tf, NULL, dg_v3(0, 0, 0)) == DG_ERR_INVALID_ARGUMENT);
+    dg_mesh_destroy(floor_mesh);
+    dg_volume_shadow_destroy(vs);
+    dg_transfer_function_destroy(tf);
+    dg_volume_destroy(vol);
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     if (!dgt_profile_name()) {
@@ -524,7 +606,13 @@ int main(int argc, char **argv) {
         test_gl_fire_slab(r, fixed);
         test_gl_edge(r, fixed);
         test_gl_shadow(r, fixed);
-        if (fixed) test_fixed_dither(r);
+        if (fixed) {
+            test_fixed_dither(r);
+            dg_volume_shadow *vs = NULL;
+            DGT_CHECK(dg_volume_shadow_create(g_ctx, NULL, &vs) == DG_ERR_UNSUPPORTED && vs == NULL);
+        } else {
+            test_gl_scene_shadow();
+        }
     }
     dg_volume_renderer_destroy(r);
     dg_render_target_destroy(g_rt);
