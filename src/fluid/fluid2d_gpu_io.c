@@ -246,7 +246,12 @@ dg_result dgi_f2_gpu_obstacles_changed(dg_fluid2d *f) {
         return DG_OK;
     }
     if (!g->obs_static) {
+        /* the new texture's framebuffer is bound to attach it: the caller's
+         * binding comes back (a destroyed fluid would leave framebuffer 0) */
+        GLint fbo = 0;
+        glGetIntegerv(GL_FRAMEBUFFER_BINDING, &fbo);
         g->obs_static = dgi_f2_gpu_tex_new(g, g->w, g->h, g->fixed, false);
+        glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)fbo);
         if (!g->obs_static) return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_set_obstacles: no texture");
     }
     g->obs_cur = g->obs_static;

@@ -353,11 +353,7 @@ static void module_workload(void) {
         core_workload(ctx, &sphere);
         file_workload();
         if (sphere) effects_workload(ctx, sphere);
-        fluid_workload(ctx);
-        /* The GPU fluid2d engine leaves its own framebuffer bound, and GL
-         * falls back to framebuffer 0 when it is deleted: bind the context's
-         * default framebuffer again before the volume renderers draw. */
-        dg_context_bind_default(ctx);
+        fluid_workload(ctx); /* leaves the caller's framebuffer bound: the volumes draw into it */
         volume_workload(ctx);
         dg_mesh_destroy(sphere);
         dg_context_destroy(ctx);
