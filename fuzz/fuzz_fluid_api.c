@@ -260,14 +260,20 @@ static bool f2_compare(int path, bool compare) {
                                   {DG_FLUID2D_DYE, 3, "dye", fixed ? ranges.scalar : hr, half, fixed},
                                   {DG_FLUID2D_TEMPERATURE, 1, "temperature", fixed ? ranges.scalar : hr, half, fixed},
                                   {DG_FLUID2D_FUEL, 1, "fuel", fixed ? ranges.scalar : hr, half, fixed}};
-    static float a[3 * F2_CELLS], b[3 * F2_CELLS];
+    enum { FIELDS = sizeof checks / sizeof checks[0] };
+    static float a[FIELDS][3 * F2_CELLS], b[FIELDS][3 * F2_CELLS];
     bool inside = true;
-    for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
+    /* every field's range first: a pressure past its fixed8 range changed
+     * the velocity the same step made (fixed8_pressure_saturates) */
+    for (size_t k = 0; k < FIELDS; ++k) {
         size_t n = (size_t)checks[k].components * F2_CELLS;
-        FUZZ_CHECK(dg_fluid2d_read(g_f2[path].cpu, checks[k].field, a, n) == DG_OK, "read: %s", dg_last_error());
-        FUZZ_CHECK(dg_fluid2d_read(g_f2[path].gpu, checks[k].field, b, n) == DG_OK, "read: %s", dg_last_error());
-        inside &= compare_fields(g_f2[path].name, &checks[k], a, b, n, k_f2_paths[path].tol, compare && inside);
+        FUZZ_CHECK(dg_fluid2d_read(g_f2[path].cpu, checks[k].field, a[k], n) == DG_OK, "read: %s", dg_last_error());
+        FUZZ_CHECK(dg_fluid2d_read(g_f2[path].gpu, checks[k].field, b[k], n) == DG_OK, "read: %s", dg_last_error());
+        inside &= compare_fields(g_f2[path].name, &checks[k], a[k], b[k], n, k_f2_paths[path].tol, false);
     }
+    for (size_t k = 0; k < FIELDS && compare && inside; ++k)
+        compare_fields(g_f2[path].name, &checks[k], a[k], b[k], (size_t)checks[k].components * F2_CELLS,
+                       k_f2_paths[path].tol, true);
     return inside;
 }
 
@@ -437,14 +443,18 @@ static bool f3_compare(int path, bool compare) {
                                   {DG_FLUID3D_DENSITY, 1, "density", hr, true, false},
                                   {DG_FLUID3D_TEMPERATURE, 1, "temperature", hr, true, false},
                                   {DG_FLUID3D_FUEL, 1, "fuel", hr, true, false}};
-    static float a[3 * F3_CELLS], b[3 * F3_CELLS];
+    enum { FIELDS = sizeof checks / sizeof checks[0] };
+    static float a[FIELDS][3 * F3_CELLS], b[FIELDS][3 * F3_CELLS];
     bool inside = true;
-    for (size_t k = 0; k < sizeof checks / sizeof checks[0]; ++k) {
+    for (size_t k = 0; k < FIELDS; ++k) { /* every field's range first, as in fluid2d */
         size_t n = (size_t)checks[k].components * F3_CELLS;
-        FUZZ_CHECK(dg_fluid3d_read(g_f3[path].cpu, checks[k].field, a, n) == DG_OK, "read: %s", dg_last_error());
-        FUZZ_CHECK(dg_fluid3d_read(g_f3[path].gpu, checks[k].field, b, n) == DG_OK, "read: %s", dg_last_error());
-        inside &= compare_fields(g_f3[path].name, &checks[k], a, b, n, k_f3_paths[path].tol, compare && inside);
+        FUZZ_CHECK(dg_fluid3d_read(g_f3[path].cpu, checks[k].field, a[k], n) == DG_OK, "read: %s", dg_last_error());
+        FUZZ_CHECK(dg_fluid3d_read(g_f3[path].gpu, checks[k].field, b[k], n) == DG_OK, "read: %s", dg_last_error());
+        inside &= compare_fields(g_f3[path].name, &checks[k], a[k], b[k], n, k_f3_paths[path].tol, false);
     }
+    for (size_t k = 0; k < FIELDS && compare && inside; ++k)
+        compare_fields(g_f3[path].name, &checks[k], a[k], b[k], (size_t)checks[k].components * F3_CELLS,
+                       k_f3_paths[path].tol, true);
     return inside;
 }
 

@@ -111,6 +111,26 @@ static dg_result from_scene(const struct aiScene *scene, const char *path, dg_mo
     return r;
 }
 
+/* A binary glTF's header and chunks must fit in its bytes. assimp 5.2.5
+ * allocates a chunk's declared length before comparing it with the file:
+ * a 2 KB GLB whose JSON chunk claimed 2.4 GB made it allocate 2.4 GB
+ * (fuzz_assimp; fuzz/regressions/assimp/glb_json_chunk_2g4). `head` holds
+ * the file's first bytes (20: header and JSON chunk header), `bin` the 8
+ * bytes after the JSON chunk (the BIN chunk's header) or NULL where the
+ * file ends there; `size` is the file's length. DG_OK for what is not GLB. */
+static uint32_t le32(const uint8_t *p) { return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24; }
+static dg_result check_glb(const uint8_t *head, size_t head_len, const uint8_t *bin, size_t size, const char *path) {
+    if (head_len < 4 || memcmp(head, "glTF", 4) != 0) return DG_OK;
+    if (head_len < 20) return dgi_fail(DG_ERR_FORMAT, "dg_model_load: \"%s\": GLB of %zu bytes, shorter than its header", path, size);
+    uint64_t total = le32(head + 8), json = le32(head + 12), bin_len = bin ? le32(bin) : 0;
+    if (total > size || 20 + json > size || (bin && 28 + json + bin_len > size))
+        return dgi_fail(DG_ERR_FORMAT,
+                        "dg_model_load: \"%s\": GLB header claims %llu bytes, a %llu-byte JSON chunk and a %llu-byte "
+                        "BIN chunk; the file has %zu",
+                        path, (unsigned long long)total, (unsigned long long)json, (unsigned long long)bin_len, size);
+    return DG_OK;
+}
+
 dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mesh_data *out) {
     DGI_CHECK_ARG(out, "dg_model_load", "out is NULL");
     memset(out, 0, sizeof *out);
@@ -120,7 +140,15 @@ dg_result dg_model_load(const char *path, const dg_model_load_desc *desc, dg_mes
     if (desc) d = *desc;
     FILE *f = fopen(path, "rb");
     if (!f) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot open \"%s\"", path);
+    uint8_t head[20], bin[8];
+    size_t head_len = fread(head, 1, sizeof head, f);
+    long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+    bool has_bin = head_len == sizeof head && size >= 28 && (uint64_t)le32(head + 12) + 28 <= (uint64_t)size &&
+                   fseek(f, 20 + (long)le32(head + 12), SEEK_SET) == 0 && fread(bin, 1, sizeof bin, f) == sizeof bin;
     fclose(f);
+    if (size < 0) return dgi_fail(DG_ERR_IO, "dg_model_load: cannot read \"%s\"", path);
+    dg_result r = check_glb(head, head_len, has_bin ? bin : NULL, (size_t)size, path);
+    if (r != DG_OK) return r;
     return from_scene(aiImportFile(path, k_import_flags), path, d, out);
 }
 
@@ -132,5 +160,10 @@ dg_result dgi_model_load_memory(const void *data, size_t size, const char *hint,
     dg_model_load_desc d;
     memset(&d, 0, sizeof d);
     if (desc) d = *desc;
+    const uint8_t *bytes = data;
+    uint64_t json = size >= 20 ? le32(bytes + 12) : 0;
+    const uint8_t *bin = size >= 28 && json + 28 <= size ? bytes + 20 + json : NULL;
+    dg_result r = check_glb(bytes, size < 20 ? size : 20, bin, size, "memory");
+    if (r != DG_OK) return r;
     return from_scene(aiImportFileFromMemory(data, (unsigned)size, k_import_flags, hint ? hint : ""), "memory", d, out);
 }

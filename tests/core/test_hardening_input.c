@@ -303,9 +303,43 @@ static void test_reentrant_log(void) {
     dg_set_log_callback(NULL, NULL, DG_LOG_WARN);
 }
 
+/* GLB chunk lengths beyond the file: a 2 KB GLB whose JSON chunk claimed
+ * 2.4 GB made assimp allocate 2.4 GB (fuzz_assimp); refused first now,
+ * as is a BIN chunk longer than the file. Only where DMGL reads glTF (a
+ * build with assimp: the GLB among the assets loads). */
+static void write_file(const char *path, const uint8_t *d, size_t n) {
+    FILE *f = fopen(path, "wb");
+    if (f) fwrite(d, 1, n, f), fclose(f);
+}
+static void test_glb_chunks(void) {
+    dg_mesh_data m;
+    if (dg_model_load(dgt_asset_path("models/suzanne.glb"), NULL, &m) != DG_OK) {
+        printf("no glTF reader in this build: GLB checks skipped (%s)\n", dg_last_error());
+        return;
+    }
+    dg_mesh_data_free(&m);
+    static const uint8_t huge_json[28] = {'g', 'l', 'T', 'F', 2, 0, 0, 0, 28, 0, 0, 0, 0xa4, 0x02, 0x00, 0x8e,
+                                          'J', 'S', 'O', 'N', '{', '}', ' ', ' ', 0, 0, 0, 0};
+    static const uint8_t huge_bin[36] = {'g', 'l', 'T', 'F', 2, 0, 0, 0, 36, 0, 0, 0, 4, 0, 0, 0, 'J', 'S', 'O', 'N',
+                                         '{', '}', ' ', ' ', 0, 0, 0, 0x40, 'B', 'I', 'N', 0, 1, 2, 3, 4};
+    const struct { const char *name; const uint8_t *d; size_t n; } cases[] = {{"glb_json_2g4", huge_json, sizeof huge_json},
+                                                                           {"glb_bin_1g", huge_bin, sizeof huge_bin}};
+    for (int i = 0; i < 2; ++i) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/hardening_%s.glb", dgt_out_dir(), cases[i].name);
+        write_file(path, cases[i].d, cases[i].n);
+        dg_result r = dg_model_load(path, NULL, &m);
+        DGT_CHECK_MSG(r == DG_ERR_FORMAT, "%s: %s, want DG_ERR_FORMAT (%s)", cases[i].name, dg_result_string(r), dg_last_error());
+        DGT_CHECK(m.vertices == NULL);
+        if (r != DG_OK) DGT_CHECK_MSG(msg_has("GLB header claims"), "%s: message names the chunk", cases[i].name);
+        dg_mesh_data_free(&m);
+    }
+}
+
 int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     test_reentrant_log();
+    test_glb_chunks();
     test_images();
     test_checker();
     dg_context *ctx = dgt_context(32, 32);
