@@ -270,6 +270,36 @@ typedef struct dg_fluid3d_texture_info {
     int texture_width, texture_height, texture_depth;
 } dg_fluid3d_texture_info;
 
+/** Render-time detail finer than the grid (Kim et al. 2008, "Wavelet
+ *  Turbulence for Fluid Simulation", in its render-time form): a scalar
+ *  field at factor x the resolution on each axis, made from the simulated
+ *  one by displacing its trilinear upsampling with band-limited,
+ *  divergence-free noise scaled by the local unresolved energy:
+ *      fine(x) = S(x - a(x) n(x)),
+ *  S the trilinear sample of the field, n a curl noise of unit RMS whose
+ *  lattice is one cell (so its energy lies between the grid's Nyquist
+ *  wavenumber and the fine grid's), tiled every 8 cells, and
+ *      a = min(1 cell, strength * |u - mean of u over the cell and its six neighbours|),
+ *  the speed of the velocity's finest resolved band (Kim's estimate of the
+ *  energy cascading below the grid), trilinear between cell centres. Where
+ *  the flow is smooth there is no detail; a still field is only upsampled.
+ *  Zero means the default named for each field. */
+typedef struct dg_fluid3d_detail_desc {
+    int factor;                  /**< fine cells per cell per axis, 2 (default) to 4          */
+    float strength;              /**< seconds, default 0.25; at most 100                      */
+    float phase;                 /**< the noise's phase (e.g. the simulated time); the pattern
+                                      changes smoothly with it, one new pattern per unit      */
+} dg_fluid3d_detail_desc;
+
+/** The detail field of DENSITY, TEMPERATURE or FUEL into out (count floats
+ *  available, at least factor^3 * width * height * depth), x fastest over
+ *  (factor * width) x (factor * height) x (factor * depth); desc may be NULL
+ *  for the defaults. A dg_volume of those dimensions takes it as the
+ *  fields of dg_fluid3d_read do. The GPU engine renders it slice by slice
+ *  (four slices per draw) and reads it back. */
+DG_API dg_result dg_fluid3d_read_detail(dg_fluid3d *fluid, dg_fluid3d_field field, const dg_fluid3d_detail_desc *desc,
+                                        float *out, size_t count);
+
 /** The default desc values (what a zeroed desc means). */
 DG_API dg_fluid3d_desc dg_fluid3d_desc_default(void);
 

@@ -524,7 +524,7 @@ static void cpu_info(const dg_fluid3d *f, dg_fluid3d_info *out) {
 
 const dgi_fluid3d_ops dgi_fluid3d_cpu_ops = {
     cpu_destroy, cpu_set_obstacles, cpu_step, cpu_splat, cpu_read, cpu_write, cpu_clear, cpu_divergence, cpu_texture_info,
-    cpu_info,
+    cpu_info, dgi_f3_cpu_read_detail,
 };
 
 static float *alloc_field(size_t n) { return (float *)dgi_calloc(n, sizeof(float)); }

@@ -87,6 +87,10 @@ void dgi_f3_cpu_center_force(void *arg, int kb, int ke);
 void dgi_f3_cpu_apply_force(void *arg, int kb, int ke);
 void dgi_f3_cpu_boundary(void *arg, int kb, int ke);
 
+/* fluid3d_detail.c */
+dg_result dgi_f3_cpu_read_detail(dg_fluid3d *f, dg_fluid3d_field field, const dg_fluid3d_detail_desc *d,
+                                 const float *tile, float *out);
+
 /* fluid3d_cpu_project.c */
 void dgi_f3_cpu_divergence(void *arg, int kb, int ke);
 void dgi_f3_cpu_subtract_gradient(void *arg, int kb, int ke);

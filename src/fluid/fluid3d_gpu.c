@@ -372,6 +372,7 @@ static void gpu_destroy(dg_fluid3d *f) {
     for (int p = 0; p < G3_P_COUNT; p++)
         if (g->prog_ready[p]) dgi_program_destroy(&g->prog[p]);
     dgi_f3_gpu_mass_destroy(g);
+    dgi_f3_gpu_detail_destroy(g);
     if (g->fbo3d) glDeleteFramebuffers(1, &g->fbo3d);
     dgi_free(g->host);
     dgi_free(g->host_half);
@@ -381,7 +382,7 @@ static void gpu_destroy(dg_fluid3d *f) {
 
 const dgi_fluid3d_ops dgi_fluid3d_gpu_ops = {
     gpu_destroy, gpu_set_obstacles, gpu_step, gpu_splat, gpu_read, gpu_write, gpu_clear, gpu_divergence, gpu_texture_info,
-    gpu_info,
+    gpu_info, dgi_f3_gpu_read_detail,
 };
 
 static void level_dims(g3 *g, g3_level *L, int nx, int ny, int nz) {

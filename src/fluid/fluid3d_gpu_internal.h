@@ -53,6 +53,8 @@ enum {
     G3_P_SPLAT,
     G3_P_MASS,      /* column sums of the mass-conserving correction (a plane pass) */
     G3_P_SCALE,     /* the correction's scaling of smoke and fuel                  */
+    G3_P_DETAIL_AMP, /* render-time detail: the cells' amplitude                   */
+    G3_P_DETAIL,     /* render-time detail: four fine slices (a plane pass)        */
     G3_P_COUNT
 };
 
@@ -86,6 +88,9 @@ typedef struct g3 {
     g3_plane mass;           /* column sums: before (left half), after (right half) */
     float *mass_host;
     GLuint plane_vbo;        /* one quad over a plane target */
+    g3_tex detail_amp;       /* render-time detail: amplitude per cell (made at the first use) */
+    g3_plane detail;         /* four fine slices */
+    GLuint detail_tile;      /* the noise tile, 2D */
     int solid_cells;
     int draws;
     float *host;            /* scratch: one padded RGBA field              */
@@ -139,6 +144,9 @@ void dgi_f3_gpu_inflow_ghosts(const dg_fluid3d *f, const g3_level *L, float *pad
 dg_result dgi_f3_gpu_mass_sums(g3 *g, const dg_fluid3d_params *prm, float dt, bool after);
 dg_result dgi_f3_gpu_conserve_mass(dg_fluid3d *f, float dt);
 void dgi_f3_gpu_mass_destroy(g3 *g);
+
+/* fluid3d_gpu_detail.c */
+void dgi_f3_gpu_detail_destroy(g3 *g);
 
 /* fluid3d_gpu.c */
 dg_result dgi_f3_gpu_read_level0(g3 *g, const g3_tex *t);

@@ -9,7 +9,7 @@
 
 #include <string.h>
 
-bool dgi_f3_gpu_is_plane_pass(int p) { return p == G3_P_MASS; }
+bool dgi_f3_gpu_is_plane_pass(int p) { return p == G3_P_MASS || p == G3_P_DETAIL; }
 
 dg_result dgi_f3_gpu_plane_ensure(g3 *g, g3_plane *pl, int w, int h) {
     if (pl->tex.name && pl->w == w && pl->h == h) return DG_OK;

@@ -15,7 +15,8 @@ static const char *const g3_pass_names[G3_P_COUNT] = {
     "fluid3d advect velocity", "fluid3d maccormack velocity", "fluid3d advect scalars", "fluid3d maccormack scalars",
     "fluid3d vorticity",       "fluid3d force",               "fluid3d apply",          "fluid3d divergence",
     "fluid3d relax",           "fluid3d residual",            "fluid3d restrict",       "fluid3d prolong",
-    "fluid3d gradient",        "fluid3d splat",               "fluid3d mass sums",      "fluid3d mass scale"};
+    "fluid3d gradient",        "fluid3d splat",               "fluid3d mass sums",      "fluid3d mass scale",
+    "fluid3d detail amplitude", "fluid3d detail"};
 
 static const char *pass_source(int p) {
     switch (p) {
@@ -34,6 +35,8 @@ static const char *pass_source(int p) {
     case G3_P_GRAD: return dgi_shader_f3_gradient_glsl;
     case G3_P_MASS: return dgi_shader_f3_mass_glsl;
     case G3_P_SCALE: return dgi_shader_f3_scale_glsl;
+    case G3_P_DETAIL_AMP: return dgi_shader_f3_detail_amp_glsl;
+    case G3_P_DETAIL: return dgi_shader_f3_detail_glsl;
     default: return dgi_shader_f3_splat_glsl;
     }
 }

@@ -3,6 +3,8 @@
 #define DMGL_FLUID3D_INTERNAL_H
 
 #include "core/internal.h"
+
+#include <math.h>
 #include "dmgl/fluid3d.h"
 
 /* What an engine does (the library's ops-table pattern, see
@@ -21,7 +23,32 @@ typedef struct dgi_fluid3d_ops {
     dg_result (*divergence)(dg_fluid3d *f, dg_fluid3d_divergence *out);
     dg_result (*texture_info)(const dg_fluid3d *f, dg_fluid3d_field field, dg_fluid3d_texture_info *out);
     void (*info)(const dg_fluid3d *f, dg_fluid3d_info *out); /* engine part of the info */
+    /* The detail field (dg_fluid3d_read_detail; desc resolved) with the noise
+     * tile of dgi_fluid3d_detail_tile. */
+    dg_result (*read_detail)(dg_fluid3d *f, dg_fluid3d_field field, const dg_fluid3d_detail_desc *d, const float *tile,
+                             float *out);
 } dgi_fluid3d_ops;
+
+/* The detail noise: a periodic tile of DGI_F3_DETAIL_TILE_CELLS cells
+ * (factor * that fine cells) per axis, 3 floats per fine cell (x fastest):
+ * the curl of a vector potential on a lattice of one cell, smoothly
+ * interpolated, in cells per unit, with unit RMS. */
+#define DGI_F3_DETAIL_TILE_CELLS 8
+void dgi_fluid3d_detail_tile(int factor, float phase, float *tile);
+/* The cells' detail amplitude a (dg_fluid3d_detail_desc) from the centred
+ * velocity at the cell and its six neighbours (edges clamped). */
+static inline float dgi_fluid3d_detail_amp(const float c[3], float nb[6][3], float strength) {
+    float m[3] = {c[0], c[1], c[2]};
+    for (int k = 0; k < 6; k++)
+        for (int a = 0; a < 3; a++) m[a] += nb[k][a];
+    float e = 0.0f;
+    for (int a = 0; a < 3; a++) {
+        float d = c[a] - m[a] * (1.0f / 7.0f);
+        e += d * d;
+    }
+    float amp = strength * sqrtf(e);
+    return amp < 1.0f ? amp : 1.0f;
+}
 
 struct dg_fluid3d {
     dg_context *ctx;
@@ -91,6 +118,8 @@ void dgi_f3_coarse_flags(const float *fine, long fsx, long fsxy, const int fine_
                          const int coarse_n[3]);
 dg_result dgi_fluid3d_cpu_create(dg_fluid3d *f);
 dg_result dgi_fluid3d_gpu_create(dg_fluid3d *f);
+dg_result dgi_f3_gpu_read_detail(dg_fluid3d *f, dg_fluid3d_field field, const dg_fluid3d_detail_desc *d,
+                                 const float *tile, float *out);
 /* GPU engine, 3D textures: layers written per draw for simulations created
  * from now on (0: as many as the context has colour attachments, up to 8;
  * the bench compares 1). */

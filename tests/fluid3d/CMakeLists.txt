@@ -14,3 +14,8 @@ dmgl_test(test_boundary_open_3d_gpu SOURCES test_boundary_open_3d.c PROFILES es2
 # es3, also against the CPU engine).
 dmgl_test(test_boundary_inflow_3d SOURCES test_boundary_inflow_3d.c)
 dmgl_test(test_boundary_inflow_3d_gpu SOURCES test_boundary_inflow_3d.c PROFILES es2 es3)
+# Render-time detail: a still field is only upsampled, the detail's block
+# means match the simulated field, its energy above the grid's Nyquist
+# rises; CPU (cpu) and GPU (es2, es3, also against the CPU engine).
+dmgl_test(test_fluid3d_detail SOURCES test_fluid3d_detail.c)
+dmgl_test(test_fluid3d_detail_gpu SOURCES test_fluid3d_detail.c PROFILES es2 es3)
