@@ -19,3 +19,8 @@ dmgl_test(test_boundary_inflow_3d_gpu SOURCES test_boundary_inflow_3d.c PROFILES
 # rises; CPU (cpu) and GPU (es2, es3, also against the CPU engine).
 dmgl_test(test_fluid3d_detail SOURCES test_fluid3d_detail.c)
 dmgl_test(test_fluid3d_detail_gpu SOURCES test_fluid3d_detail.c PROFILES es2 es3)
+# A moving mesh pushes the smoke: the flow behind it points along its
+# motion, its wake draws the smoke after it (a still mesh does not); CPU
+# (cpu) and GPU (es2, es3, also against the CPU engine).
+dmgl_test(test_fluid3d_wake SOURCES test_fluid3d_wake.c)
+dmgl_test(test_fluid3d_wake_gpu SOURCES test_fluid3d_wake.c PROFILES es2 es3)
