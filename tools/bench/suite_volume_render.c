@@ -192,6 +192,99 @@ static double bench_gl(dgb_bench *b, dg_profile prof, const src_frames *src, dg_
     return med;
 }
 
+/* ---- the 3D look's stages: each one's cost as a ratio to the plain render ----
+ * One context per profile, 64^3 procedural fire (density and temperature,
+ * changing every frame), 256x256, parallel views turning; per frame the
+ * stages in turn (so each ratio is measured in the same run, under the same
+ * load): plain smoke; self-shadowing (6 light steps: the ray marcher's
+ * light march, the ES 1.1 shear-warp's per-voxel march on the CPU); fire
+ * (blackbody emission, and the ACES curve where the pipeline has it); edge
+ * fade and jittered rays; the scene shadow's deep opacity map update (64x64,
+ * 64 steps, CPU; shader profiles, which sample it). Medians; rows
+ * <stage>_time (ms) and <stage>_ratio (to plain). */
+enum { ST_PLAIN, ST_SHADOW, ST_FIRE, ST_FADE, ST_MAP, ST_COUNT };
+static const char *const k_stage_name[ST_COUNT] = {"plain", "self_shadow", "fire_tone", "edge_fade_jitter",
+                                                   "scene_shadow_map"};
+
+static dg_result stage_draw(dg_context *ctx, dg_volume_renderer *r, dg_volume *vol, const dg_transfer_function *smoke,
+                            const dg_transfer_function *fire, dg_volume_shadow *map, int stage, int f) {
+    bool fixed = dg_volume_renderer_method(r) == DG_VOLUME_SHEAR_WARP_FIXED;
+    dg_volume_view view = frame_view(f, false);
+    dg_volume_draw_desc d;
+    memset(&d, 0, sizeof d);
+    if (stage == ST_MAP) return dg_volume_shadow_update(map, vol, smoke, NULL, dg_v3(-0.4f, -1.0f, -0.3f));
+    if (stage == ST_SHADOW) {
+        d.light_dir = dg_v3(-0.4f, -1.0f, -0.3f);
+        d.light_steps = 6;
+    }
+    if (stage == ST_FIRE && !fixed) {
+        d.tone = DG_VOLUME_TONE_ACES;
+        d.exposure = 2.0f;
+    }
+    if (stage == ST_FADE) {
+        d.edge_fade = 0.12f;
+        d.jitter = true;
+    }
+    (void)ctx;
+    return dg_volume_renderer_draw(r, vol, stage == ST_FIRE ? fire : smoke, &view, &d);
+}
+
+static void bench_stages(dgb_bench *b, dg_profile prof) {
+    const int n = 64, w = 256;
+    dg_context *ctx = dgb_context_sized(b, prof, w, w);
+    if (!ctx) return;
+    dg_volume_desc vd = {n, n, n, {0, 0, 0}, true};
+    dg_volume *vol = NULL;
+    dg_volume_renderer *r = NULL;
+    dg_transfer_function *smoke = NULL, *fire = NULL;
+    dg_volume_shadow *map = NULL;
+    dg_transfer_function_desc sd = dg_transfer_function_smoke(8.0f), fd = dg_transfer_function_fire(5.0f, 20.0f, 0.0f, 0.8f);
+    bool shader = dg_context_backend(ctx) == DG_BACKEND_SHADER;
+    dg_result res = dg_volume_create(&vd, &vol);
+    if (res == DG_OK) res = dg_transfer_function_create(&sd, &smoke);
+    if (res == DG_OK) res = dg_transfer_function_create(&fd, &fire);
+    if (res == DG_OK) res = dg_volume_renderer_create(ctx, NULL, &r);
+    if (res == DG_OK && shader) res = dg_volume_shadow_create(ctx, NULL, &map);
+    dg_context_bind_default(ctx);
+    enum { MAXF = 64 };
+    double t[ST_COUNT][MAXF];
+    int timed = 0, total = dgb_warmup(b) + (dgb_frames(b) < MAXF ? dgb_frames(b) : MAXF);
+    for (int f = 0; f < total && res == DG_OK; ++f) {
+        res = dg_volume_fill_smoke(vol, 0.1f * (float)f);
+        for (int k = 0; k < ST_COUNT && res == DG_OK; ++k) {
+            int stage = (k + f) % ST_COUNT; /* a different stage first each frame */
+            if (stage == ST_MAP && !shader) continue;
+            dg_clear(ctx, 0.1f, 0.1f, 0.12f, 1.0f);
+            dg_context_finish_frame(ctx);
+            double t0 = dg_time_seconds();
+            res = stage_draw(ctx, r, vol, smoke, fire, map, stage, f);
+            dg_context_finish_frame(ctx);
+            if (f >= dgb_warmup(b)) t[stage][timed] = (dg_time_seconds() - t0) * 1e3;
+        }
+        if (f >= dgb_warmup(b)) ++timed;
+    }
+    if (res != DG_OK) fprintf(stderr, "  %s look stages: %s\n", dg_profile_name(prof), dg_last_error());
+    if (res == DG_OK && timed > 0) {
+        char cname[96];
+        snprintf(cname, sizeof cname, "look stages %d^3 %dx%d %s", n, w, w, dg_volume_method_name(dg_volume_renderer_method(r)));
+        double plain = dgb_median(t[ST_PLAIN], timed);
+        for (int k = 0; k < ST_COUNT; ++k) {
+            if (k == ST_MAP && !shader) continue;
+            double m = k == ST_PLAIN ? plain : dgb_median(t[k], timed);
+            char metric[64];
+            snprintf(metric, sizeof metric, "%s_time", k_stage_name[k]);
+            dgb_row(b, "volume", cname, dg_profile_name(prof), metric, m, "ms");
+            snprintf(metric, sizeof metric, "%s_ratio", k_stage_name[k]);
+            dgb_row(b, "volume", cname, dg_profile_name(prof), metric, m / plain, "x plain");
+        }
+    }
+    dg_volume_shadow_destroy(map);
+    dg_volume_renderer_destroy(r);
+    dg_transfer_function_destroy(smoke);
+    dg_transfer_function_destroy(fire);
+    dg_volume_destroy(vol);
+}
+
 #if defined(DGB_HAVE_VOLPACK)
 /* ---- VolPack (Lacroute's shear-warp library) as a peer ------------------------------
  * The same volume (quantised to bytes: VolPack classifies 8-bit scalars
@@ -449,6 +542,15 @@ void dgb_suite_volume_render(dgb_bench *b) {
         }
         free_frames(&src);
         dg_volume_destroy(vol);
+    }
+    if (dgb_wants_family(b, "look stages 64^3 256x256")) {
+        dgb_case_attrs(b, 1, "float32", "64^3");
+        for (int p = 0; p < 3; ++p) {
+            dg_profile prof = (dg_profile)(DG_PROFILE_ES1 + p);
+            if (!dgb_wants_profile(b, prof)) continue;
+            dgb_progress(b, "volume look stages 64^3 256x256 %s", dg_profile_name(prof));
+            bench_stages(b, prof);
+        }
     }
     for (int o = 0; o < NOUT; ++o) {
         /* series with holes (a renderer that failed) are cut at the hole */
