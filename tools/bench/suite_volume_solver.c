@@ -12,7 +12,10 @@
  * multigrid (2 V-cycles) variants, and the divergence a projection of a
  * random field reaches against its solve time, Jacobi against multigrid,
  * at 64^3. Plots: steps/s against grid size per engine, divergence against
- * solve time. */
+ * solve time. Render-time detail: at 32^3 and 64^3, a frame (step, hand-over,
+ * ray march into 256x256 on ES 3) with the 2x detail field against the
+ * plain frame, CPU engine and GPU engine (es3 atlas), as a ratio of process
+ * CPU time (llvmpipe's threads included), the two alternating. */
 #include "bench.h"
 #include "fluid/fluid3d_internal.h"
 
@@ -322,6 +325,94 @@ static void residual_per_ms(dgb_bench *b) {
     dgb_plot_png(path, &pd, series, 2);
 }
 
+/* ---- render-time detail ------------------------------------------------------ */
+
+static double proc_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Process CPU seconds per frame: step, hand-over (the detail field at
+ * factor when factor > 1) and a ray march of it. */
+static double detail_frames(dg_context *ctx, dg_fluid3d *f, int n, int factor, dg_volume_renderer *r, dg_volume *vol,
+                            const dg_transfer_function *tf, int frames, int *step) {
+    const int m = factor > 1 ? factor * n : n;
+    const size_t count = (size_t)m * m * m;
+    dg_volume_view v;
+    memset(&v, 0, sizeof v);
+    v.model = dg_mat4_identity();
+    v.view = dg_mat4_look_at(dg_v3(1.6f, 1.2f, 2.0f), dg_v3(0, 0, 0), dg_v3(0, 1, 0));
+    v.projection = dg_mat4_ortho(-0.9f, 0.9f, -0.9f, 0.9f, 0.1f, 20.0f);
+    dg_fluid3d_detail_desc dd;
+    memset(&dd, 0, sizeof dd);
+    dd.factor = factor;
+    dg_context_bind_default(ctx);
+    dg_context_finish_frame(ctx);
+    double t0 = proc_seconds();
+    for (int k = 0; k < frames; ++k, ++*step) {
+        source(f, n, *step);
+        dg_fluid3d_step(f, 1.0f / 30.0f);
+        dd.phase = 0.05f * (float)*step;
+        if (factor > 1)
+            dg_fluid3d_read_detail(f, DG_FLUID3D_DENSITY, &dd, dg_volume_density(vol), count);
+        else
+            dg_fluid3d_read(f, DG_FLUID3D_DENSITY, dg_volume_density(vol), count);
+        dg_volume_touch(vol);
+        dg_clear(ctx, 0.1f, 0.1f, 0.12f, 1.0f);
+        dg_volume_renderer_draw(r, vol, tf, &v, NULL);
+        dg_context_finish_frame(ctx);
+    }
+    return (proc_seconds() - t0) / frames;
+}
+
+static void detail_cost(dgb_bench *b) {
+    dg_context *ctx = dgb_context_sized(b, DG_PROFILE_ES3, 256, 256);
+    if (!ctx) return;
+    const bool quick = dgb_quick(b);
+    for (int s = 0; s < 2; ++s) {
+        const int n = k_sizes[s];
+        for (int gpu = 0; gpu < 2; ++gpu) {
+            const engine_case *e = gpu ? &k_engines[4] : &k_engines[0];
+            char cname[96];
+            snprintf(cname, sizeof cname, "fluid3d %d^3 detail x2%s", n, e->variant);
+            if (!dgb_wants(b, cname)) continue;
+            dgb_progress(b, "%s (%s)", cname, e->label);
+            dg_fluid3d_params p = smoke_params();
+            dg_fluid3d *f = create(gpu ? ctx : NULL, n, e, &p);
+            if (!f) continue;
+            dg_volume_desc vp = {n, n, n, {0, 0, 0}, false}, vf = {2 * n, 2 * n, 2 * n, {0, 0, 0}, false};
+            dg_volume *plain = NULL, *fine = NULL;
+            dg_transfer_function *tf = NULL;
+            dg_volume_renderer *r = NULL;
+            dg_transfer_function_desc td = dg_transfer_function_smoke(4.0f);
+            if (dg_volume_create(&vp, &plain) == DG_OK && dg_volume_create(&vf, &fine) == DG_OK &&
+                dg_transfer_function_create(&td, &tf) == DG_OK && dg_volume_renderer_create(ctx, NULL, &r) == DG_OK) {
+                int step = 0;
+                for (int k = 0; k < 20; ++k) source(f, n, step++), dg_fluid3d_step(f, 1.0f / 30.0f); /* a plume */
+                detail_frames(ctx, f, n, 1, r, plain, tf, 1, &step); /* programs, uploads */
+                detail_frames(ctx, f, n, 2, r, fine, tf, 1, &step);
+                double tp = 1e30, td2 = 1e30;
+                const int frames = quick ? 2 : (n <= 32 ? 6 : 3);
+                for (int round = 0; round < (quick ? 1 : 3); ++round) {
+                    double a = detail_frames(ctx, f, n, 1, r, plain, tf, frames, &step);
+                    double c = detail_frames(ctx, f, n, 2, r, fine, tf, frames, &step);
+                    tp = a < tp ? a : tp;
+                    td2 = c < td2 ? c : td2;
+                }
+                dgb_row(b, SUITE, cname, gpu ? "es3" : "cpu", "frame_cpu_time", td2 * 1000.0, "ms");
+                dgb_row(b, SUITE, cname, gpu ? "es3" : "cpu", "plain_frame_cpu_time", tp * 1000.0, "ms");
+                dgb_row(b, SUITE, cname, gpu ? "es3" : "cpu", "vs_plain_frame", td2 / tp, "x");
+            }
+            dg_volume_renderer_destroy(r);
+            dg_transfer_function_destroy(tf);
+            dg_volume_destroy(plain);
+            dg_volume_destroy(fine);
+            dg_fluid3d_destroy(f);
+        }
+    }
+}
+
 void dgb_suite_volume_solver(dgb_bench *b) {
     g_bench = b;
     double steps[NENGINES][NSIZES];
@@ -356,4 +447,5 @@ void dgb_suite_volume_solver(dgb_bench *b) {
     }
     variants(b);
     if (dgb_wants_family(b, "fluid3d 64^3 projection")) residual_per_ms(b);
+    if (dgb_wants_family(b, "fluid3d 32^3 detail") || dgb_wants_family(b, "fluid3d 64^3 detail")) detail_cost(b);
 }
