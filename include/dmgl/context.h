@@ -52,16 +52,30 @@ typedef struct dg_context_desc {
     bool debug_gl;        /**< check glGetError after each operation (always in Debug builds) */
     /** Anti-aliasing samples per pixel of the default framebuffer: 0 = the
      *  default, 4 where the context can; 1 = off; 2..16 (clamped to what the
-     *  driver offers; dg_caps.samples says what was granted). Headless ES 3
+     *  driver offers; dg_caps.samples and dg_caps.antialias say what was
+     *  granted and how, and the log says it at creation). Headless ES 3
      *  contexts, and the ES 2.0 profile on a 3.x driver, draw into
      *  multisampled renderbuffers resolved by a blit when read
      *  (dg_read_pixels, dg_save_framebuffer_png); windows get a multisampled
      *  window config; headless ES 1.1 a multisampled pbuffer config where
      *  one really anti-aliases (checked at creation: Mesa's surfaceless
-     *  pbuffers do not). Otherwise the context is made without anti-aliasing
-     *  and says so in the log (dg_caps.samples 1). */
+     *  pbuffers do not). Where none of these can be had (headless ES 1.1 on
+     *  Mesa, an ES 2.0 driver without glBlitFramebuffer) the default
+     *  framebuffer is supersampled: drawn at k times the size in each
+     *  dimension, k = 2 for 2..15 samples (4 granted) and 4 for 16, and
+     *  box-filtered to the real size when read. That is invisible to DMGL's
+     *  API (sizes, viewports, read-back and effects are in the context's
+     *  pixels); GL calls of the application's own on the default
+     *  framebuffer see the k-times larger framebuffer. */
     int samples;
 } dg_context_desc;
+
+/** How the default framebuffer is anti-aliased (dg_caps.antialias). */
+typedef enum dg_antialias {
+    DG_ANTIALIAS_NONE = 0,     /**< not anti-aliased (samples 1, or none offered) */
+    DG_ANTIALIAS_MULTISAMPLE,  /**< multisampled: renderbuffers resolved by a blit, or a multisampled config */
+    DG_ANTIALIAS_SUPERSAMPLE   /**< drawn at k x k the size (samples = k*k) and box-filtered when read */
+} dg_antialias;
 
 /** What the context can do. Filled once at creation; ES 2.0 profile
  *  contexts report every ES 3 feature as absent. */
@@ -105,6 +119,7 @@ typedef struct dg_caps {
     int depth_bits;
     int samples;                     /**< samples per pixel of the default framebuffer (1: no AA) */
     int max_samples;                 /**< most samples a render target may have (1: none)   */
+    dg_antialias antialias;          /**< how the default framebuffer gets its samples      */
     bool software_rasterizer;        /**< the renderer rasterises on the CPU (Mesa
                                           llvmpipe or softpipe, SwiftShader)         */
 } dg_caps;
@@ -161,6 +176,10 @@ DG_API const char *dg_context_platform_name(const dg_context *ctx);
 /** Size of the default framebuffer. */
 DG_API void dg_context_size(const dg_context *ctx, int *width, int *height);
 
+/** The viewport of the bound framebuffer (x, y, width, height) in the
+ *  caller's pixels: for the default framebuffer the context's, even when it
+ *  is supersampled (dg_context_desc.samples), as dg_read_pixels takes them. */
+DG_API void dg_context_viewport(const dg_context *ctx, int viewport[4]);
 /** Bind the default framebuffer (or window) and set its viewport. */
 DG_API dg_result dg_context_bind_default(dg_context *ctx);
 /** Present the window's back buffer (no-op headless). */

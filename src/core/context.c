@@ -407,31 +407,49 @@ static dg_result create_default_fbo_multisampled(dg_context *ctx) {
     if (status != GL_FRAMEBUFFER_COMPLETE)
         return dgi_fail(DG_ERR_UNSUPPORTED, "resolve framebuffer incomplete (status 0x%04x)", status);
     ctx->caps.samples = granted > 1 ? granted : samples;
+    ctx->caps.antialias = ctx->caps.samples > 1 ? DG_ANTIALIAS_MULTISAMPLE : DG_ANTIALIAS_NONE;
     ctx->caps.stencil_bits = 8;
     ctx->caps.depth_bits = 24;
     return dgi_gl_check_always(ctx, "create multisampled default framebuffer");
+}
+
+/* How a headless default framebuffer is anti-aliased: decided here only.
+ * ES 2+ on a 3.x driver multisamples renderbuffers resolved by
+ * glBlitFramebuffer; so does the ES 2.0 profile, whose default FBO stands
+ * in for the multisampled window or pbuffer an ES 2 device would have,
+ * while nothing of ES 3 is offered to its draws. ES 1.1 (whose multisampled
+ * pbuffer, where one really anti-aliases, never comes here) and a true ES
+ * 2.0 driver supersample (core/supersample.c). EXT_multisampled_render_to_
+ * texture would suit such an ES 2 driver better, but llvmpipe does not
+ * offer it, so there is no path for it that could be tested.
+ * dgi_antialias_force_supersample makes ES 2+ supersample (tests). */
+static dg_antialias pick_antialias(const dg_context *ctx) {
+    if (ctx->samples_wanted <= 1) return DG_ANTIALIAS_NONE;
+    bool blit = ctx->backend == DG_BACKEND_SHADER && ctx->caps.driver_major >= 3;
+    if (blit && !dgi_antialias_force_supersample) return DG_ANTIALIAS_MULTISAMPLE;
+    return DG_ANTIALIAS_SUPERSAMPLE;
 }
 
 static dg_result create_default_fbo(dg_context *ctx) {
     dgi_fbo_api *f = &ctx->fbo;
     if (!ctx->caps.fbo)
         return dgi_fail(DG_ERR_UNSUPPORTED, "headless context without framebuffer objects (GL_OES_framebuffer_object missing)");
+    ctx->caps.samples = 1;
+    ctx->caps.antialias = DG_ANTIALIAS_NONE;
+    dg_antialias method = pick_antialias(ctx);
+    if (method == DG_ANTIALIAS_SUPERSAMPLE) {
+        int factor = dgi_supersample_factor(ctx, ctx->samples_wanted);
+        if (factor > 1) return dgi_supersample_create(ctx, factor);
+        dgi_log(DG_LOG_INFO, "headless %s context: %dx%d is too large to supersample; no anti-aliasing",
+                dg_profile_name(ctx->profile), ctx->width, ctx->height);
+    }
     GLuint rb[2];
     f->gen_framebuffers(1, &ctx->default_fbo);
     f->gen_renderbuffers(2, rb);
     ctx->default_color_rb = rb[0];
     ctx->default_depth_rb = rb[1];
     f->bind_framebuffer(GL_FRAMEBUFFER, ctx->default_fbo);
-    ctx->caps.samples = 1;
-    /* The ES 2.0 profile on a 3.x driver multisamples its default FBO with
-     * the driver's ES 3 renderbuffers as well: the default framebuffer
-     * stands in for the multisampled window or pbuffer an ES 2 device would
-     * have, and nothing of ES 3 is offered to the profile's draws. */
-    if (ctx->samples_wanted > 1 && ctx->backend == DG_BACKEND_SHADER && ctx->caps.driver_major >= 3)
-        return create_default_fbo_multisampled(ctx);
-    if (ctx->samples_wanted > 1)
-        dgi_log(DG_LOG_INFO, "headless %s context: no multisampled framebuffer here; no anti-aliasing",
-                dg_profile_name(ctx->profile));
+    if (method == DG_ANTIALIAS_MULTISAMPLE) return create_default_fbo_multisampled(ctx);
     f->bind_renderbuffer(GL_RENDERBUFFER, rb[0]);
     f->renderbuffer_storage(GL_RENDERBUFFER, ctx->backend == DG_BACKEND_FIXED ? GL_RGBA8_OES : GL_RGBA8, ctx->width, ctx->height);
     f->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
@@ -456,6 +474,18 @@ static dg_result create_default_fbo(dg_context *ctx) {
     return dgi_gl_check_always(ctx, "create default framebuffer");
 }
 
+/* Once at creation: how the default framebuffer is anti-aliased. */
+static void log_antialias(const dg_context *ctx) {
+    const dg_caps *c = &ctx->caps;
+    if (c->antialias == DG_ANTIALIAS_SUPERSAMPLE)
+        dgi_log(DG_LOG_INFO, "anti-aliasing: supersampled, %d samples (drawn at %dx%d, box-filtered to %dx%d when read)",
+                c->samples, ctx->width * ctx->ss_factor, ctx->height * ctx->ss_factor, ctx->width, ctx->height);
+    else if (c->antialias == DG_ANTIALIAS_MULTISAMPLE)
+        dgi_log(DG_LOG_INFO, "anti-aliasing: multisampled, %d samples", c->samples);
+    else if (ctx->samples_wanted > 1)
+        dgi_log(DG_LOG_INFO, "anti-aliasing: none (%d samples asked for, none offered here)", ctx->samples_wanted);
+}
+
 static dg_result finish_setup(dg_context *ctx) {
     dg_result r = read_caps(ctx);
     if (r != DG_OK) return r;
@@ -471,6 +501,7 @@ static dg_result finish_setup(dg_context *ctx) {
         bits = 0;
         glGetIntegerv(GL_SAMPLES, &bits);
         ctx->caps.samples = bits > 1 ? bits : 1;
+        ctx->caps.antialias = bits > 1 ? DG_ANTIALIAS_MULTISAMPLE : DG_ANTIALIAS_NONE;
         while (glGetError() != GL_NO_ERROR) {
         }
     }
@@ -482,6 +513,7 @@ static dg_result finish_setup(dg_context *ctx) {
     ctx->last_finish = dg_time_seconds();
     dgi_log(DG_LOG_INFO, "context: %s on %s via %s (%s backend)", ctx->caps.version, ctx->caps.renderer,
             ctx->platform_name, dg_backend_name(ctx->backend));
+    log_antialias(ctx);
     return DG_OK;
 }
 
@@ -565,6 +597,7 @@ static void context_free(dg_context *ctx) {
         for (int i = 0; i < DGI_SLOT_COUNT; ++i)
             if (ctx->slots[i].data && ctx->slots[i].destroy) ctx->slots[i].destroy(ctx, ctx->slots[i].data);
         dgi_shader_backend_destroy(ctx);
+        dgi_supersample_destroy(ctx); /* the supersampled default framebuffer, if any */
         dgi_fixed_backend_destroy(ctx);
         if (ctx->default_fbo && ctx->fbo.delete_framebuffers) {
             GLuint rb[2] = {ctx->default_color_rb, ctx->default_depth_rb};
@@ -816,6 +849,12 @@ dg_backend dg_context_backend(const dg_context *ctx) { return ctx ? ctx->backend
 dg_profile dg_context_profile(const dg_context *ctx) { return ctx ? ctx->profile : DG_PROFILE_DEFAULT; }
 const char *dg_context_platform_name(const dg_context *ctx) { return ctx ? ctx->platform_name : ""; }
 
+void dg_context_viewport(const dg_context *ctx, int viewport[4]) {
+    if (!viewport) return;
+    int scale = ctx ? dgi_fb_scale(ctx) : 1;
+    for (int i = 0; i < 4; ++i) viewport[i] = ctx ? ctx->viewport[i] / scale : 0;
+}
+
 void dg_context_size(const dg_context *ctx, int *w, int *h) {
     if (w) *w = ctx ? ctx->width : 0;
     if (h) *h = ctx ? ctx->height : 0;
@@ -834,6 +873,10 @@ void dgi_resolve_bound(dg_context *ctx) {
 }
 
 bool dgi_read_begin(dg_context *ctx) {
+    if (!ctx->bound_fbo && ctx->ss_factor > 1) { /* supersampled: box-filtered by drawing (no blit) */
+        dgi_supersample_resolve(ctx);
+        return true;
+    }
     GLuint src = ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo;
     GLuint dst = ctx->bound_fbo ? ctx->bound_resolve_fbo : ctx->default_resolve_fbo;
     if (!src || !dst) return false;
@@ -851,7 +894,7 @@ bool dgi_read_begin(dg_context *ctx) {
 }
 
 void dgi_read_end(dg_context *ctx) {
-    glBindFramebuffer(GL_FRAMEBUFFER, ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo);
+    ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, ctx->bound_fbo ? ctx->bound_fbo : ctx->default_fbo);
 }
 
 void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
@@ -861,6 +904,8 @@ void dgi_bind_framebuffer(dg_context *ctx, GLuint fbo, int width, int height) {
     if (ctx->fbo.bind_framebuffer) ctx->fbo.bind_framebuffer(GL_FRAMEBUFFER, target);
     ctx->bound_fbo = fbo;
     if (!fbo) ctx->bound_format = DG_FORMAT_RGBA8;
+    width *= dgi_fb_scale(ctx); /* the default framebuffer's size in its own pixels */
+    height *= dgi_fb_scale(ctx);
     ctx->viewport[0] = 0;
     ctx->viewport[1] = 0;
     ctx->viewport[2] = width;
@@ -1032,6 +1077,7 @@ static void drop_context_gl(dg_context *ctx) {
     }
     dgi_shader_backend_destroy(ctx);
     dgi_fixed_backend_destroy(ctx);
+    dgi_supersample_forget(ctx);
     ctx->default_fbo = ctx->default_color_rb = ctx->default_depth_rb = 0;
     ctx->default_resolve_fbo = ctx->default_resolve_rb = 0;
     ctx->bound_fbo = ctx->bound_resolve_fbo = 0;

@@ -78,6 +78,13 @@ struct dg_context {
      * this single-sample one before it is read. */
     int samples_wanted;
     GLuint default_resolve_fbo, default_resolve_rb;
+    /* Supersampled anti-aliasing (core/supersample.c), where the default
+     * framebuffer cannot multisample: default_fbo is ss_factor times the
+     * context's size in each dimension and is box-filtered into
+     * default_resolve_fbo before it is read; ss holds their GL objects.
+     * ss_factor is 1 (or 0) otherwise. */
+    int ss_factor;
+    struct dgi_supersample *ss;
     GLuint bound_fbo;
     /* The bound multisampled render target's resolve framebuffer and size
      * (0 when the bound target is single-sampled): blitted into when
@@ -216,6 +223,25 @@ void dgi_resolve_bound(dg_context *ctx);
  * caller then calls dgi_read_end to rebind the drawn framebuffer). */
 bool dgi_read_begin(dg_context *ctx);
 void dgi_read_end(dg_context *ctx);
+/* Framebuffer pixels per pixel of the caller's in each dimension: the
+ * supersampling factor while the supersampled default framebuffer is bound,
+ * else 1. The GL viewport, ctx->viewport and the scissor are in framebuffer
+ * pixels; rectangles the caller gives (read-back, fluid rectangles) and
+ * pixel sizes are in the caller's and scaled by this. */
+static inline int dgi_fb_scale(const dg_context *ctx) { return ctx->bound_fbo == 0 && ctx->ss_factor > 1 ? ctx->ss_factor : 1; }
+/* Supersampling (core/supersample.c): the factor for `samples` on ctx (2
+ * for 2..15, 4 for 16, less where the size would pass the renderbuffer
+ * limit; 1: none fits), making and freeing the framebuffers, and the box
+ * filter into default_resolve_fbo, left bound for reading. */
+int dgi_supersample_factor(const dg_context *ctx, int samples);
+dg_result dgi_supersample_create(dg_context *ctx, int factor);
+void dgi_supersample_destroy(dg_context *ctx);
+/* After a loss: drop the dead context's supersampling objects, no GL sent. */
+void dgi_supersample_forget(dg_context *ctx);
+void dgi_supersample_resolve(dg_context *ctx);
+/* Tests set this to make ES 2+ headless contexts supersample instead of
+ * multisampling, as a true ES 2.0 driver without glBlitFramebuffer would. */
+extern bool dgi_antialias_force_supersample;
 /* Is the extension in the context's extension string? */
 bool dgi_has_extension(const char *extensions, const char *name);
 static inline bool dgi_is_fixed(const dg_context *ctx) { return ctx->backend == DG_BACKEND_FIXED; }

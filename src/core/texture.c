@@ -679,7 +679,7 @@ void dg_render_target_size(const dg_render_target *rt, int *w, int *h) {
 /* ---- read-back --------------------------------------------------------- */
 
 static dg_result check_rect(dg_context *ctx, const char *fn, int x, int y, int w, int h) {
-    int vw = ctx->viewport[2], vh = ctx->viewport[3];
+    int vw = ctx->viewport[2] / dgi_fb_scale(ctx), vh = ctx->viewport[3] / dgi_fb_scale(ctx); /* the caller's pixels */
     if (!dgi_rect_in_bounds(x, y, w, h, vw, vh))
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: rectangle %d,%d %dx%d outside the %dx%d framebuffer", fn, x, y, w, h, vw, vh);
     return DG_OK;
@@ -764,7 +764,8 @@ dg_result dg_save_framebuffer_png(dg_context *ctx, const char *path) {
     DGI_CHECK_CTX(ctx, "dg_save_framebuffer_png");
     DGI_CHECK_ARG(path, "dg_save_framebuffer_png", "path is NULL");
     dg_image img;
-    dg_result r = dg_read_pixels(ctx, 0, 0, ctx->viewport[2], ctx->viewport[3], &img);
+    int scale = dgi_fb_scale(ctx); /* a supersampled default framebuffer is saved at its real size */
+    dg_result r = dg_read_pixels(ctx, 0, 0, ctx->viewport[2] / scale, ctx->viewport[3] / scale, &img);
     if (r != DG_OK) return r;
     r = dg_image_save_png(&img, path);
     dg_image_free(&img);

@@ -656,11 +656,12 @@ dg_result dg_fluid2d_render(dg_fluid2d *f, const dg_fluid2d_render_desc *desc_in
     int vp[4];
     if (d.width == 0 || d.height == 0) {
         glGetIntegerv(GL_VIEWPORT, vp);
-    } else {
-        vp[0] = d.x;
-        vp[1] = d.y;
-        vp[2] = d.width;
-        vp[3] = d.height;
+    } else { /* the caller's pixels; a supersampled default framebuffer has scale x as many */
+        int scale = dgi_fb_scale(f->ctx);
+        vp[0] = d.x * scale;
+        vp[1] = d.y * scale;
+        vp[2] = d.width * scale;
+        vp[3] = d.height * scale;
     }
     return f->ops->render(f, &d, vp);
 }

@@ -104,9 +104,8 @@ dg_context *dgt_context_samples(int w, int h, int samples) {
 dg_image dgt_read(dg_context *ctx) {
     dg_image img;
     memset(&img, 0, sizeof img);
-    GLint vp[4] = {0, 0, 0, 0};
-    dg_context_make_current(ctx);
-    glGetIntegerv(GL_VIEWPORT, vp); /* the bound target's size */
+    int vp[4] = {0, 0, 0, 0};
+    dg_context_viewport(ctx, vp); /* the bound target's size, in the caller's pixels */
     dg_result r = dg_read_pixels(ctx, 0, 0, vp[2], vp[3], &img);
     DGT_CHECK_MSG(r == DG_OK, "read pixels: %s", dg_last_error());
     return img;

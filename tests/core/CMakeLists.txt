@@ -13,6 +13,9 @@ endif()
 if(TARGET dmgl_tools_common)
   dmgl_test(test_reference SOURCES test_reference.c PROFILES ${DMGL_ALL_PROFILES})
   target_link_libraries(test_reference PRIVATE dmgl_tools_common)
+  # Effects with anti-aliasing on against off, away from edges.
+  dmgl_test(test_antialias_scenes SOURCES test_antialias_scenes.c PROFILES ${DMGL_ALL_PROFILES})
+  target_link_libraries(test_antialias_scenes PRIVATE dmgl_tools_common)
 endif()
 
 # DMGL's own OBJ reader (builds without assimp), compiled into the test, in

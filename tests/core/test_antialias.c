@@ -5,8 +5,12 @@
  * edge's half-plane, then the shoelace formula). With anti-aliasing edge
  * pixels carry partial coverage close to that area; pixels fully inside are
  * exactly 255 and pixels fully outside exactly 0. Without it every pixel is
- * 0 or 255. */
+ * 0 or 255. Each way of anti-aliasing is checked where the profile has it:
+ * multisampled renderbuffers (es2, es3), supersampling (es1 by default; es2
+ * and es3 forced, standing in for an ES 2.0 driver without a blit), 4 and
+ * 16 samples. */
 #include "dgtest.h"
+#include "core/context_internal.h" /* dgi_antialias_force_supersample */
 
 #include <math.h>
 #include <stdio.h>
@@ -149,14 +153,73 @@ static void report(const char *what, const stats *s) {
 #define AA_MAX_ERR 0.30
 #define AA_MEAN_ERR 0.10
 #define OFF_MEAN_ERR_MIN 0.15
+/* Supersampling: 2x2 samples on a regular grid, so coverage is in quarters
+ * as well (measured max 0.243, mean 0.077: within the bounds above); at 4x4
+ * in sixteenths (measured max 0.131, mean 0.031). The same on es1, es2 and
+ * es3 (llvmpipe). */
+#define SS16_MAX_ERR 0.15
+#define SS16_MEAN_ERR 0.04
 
-static void check_aa(const stats *s) {
+static void check_aa_within(const stats *s, double max_err, double mean_err) {
     DGT_CHECK(s->edge > 100);
     DGT_CHECK_MSG(s->inside_bad == 0, "%d fully covered pixels are not 255", s->inside_bad);
     DGT_CHECK_MSG(s->outside_bad == 0, "%d uncovered pixels are not 0", s->outside_bad);
     DGT_CHECK_MSG(s->partial * 2 > s->edge, "only %d of %d edge pixels have partial coverage", s->partial, s->edge);
-    DGT_CHECK_MSG(s->max_err <= AA_MAX_ERR, "max coverage error %.3f > %.2f", s->max_err, AA_MAX_ERR);
-    DGT_CHECK_MSG(s->mean_err <= AA_MEAN_ERR, "mean coverage error %.3f > %.2f", s->mean_err, AA_MEAN_ERR);
+    DGT_CHECK_MSG(s->max_err <= max_err, "max coverage error %.3f > %.2f", s->max_err, max_err);
+    DGT_CHECK_MSG(s->mean_err <= mean_err, "mean coverage error %.3f > %.2f", s->mean_err, mean_err);
+}
+
+static void check_aa(const stats *s) { check_aa_within(s, AA_MAX_ERR, AA_MEAN_ERR); }
+
+/* A supersampled default framebuffer of `samples` (4 or 16): the caller
+ * sees the real size everywhere (size, viewport-bound read-back, saved PNG)
+ * and the resolved pixels carry the exact coverage. */
+static void check_supersampled(int samples) {
+    dg_context *ctx = dgt_context_samples(W, H, samples);
+    if (!ctx) return;
+    const dg_caps *c = dg_context_caps(ctx);
+    DGT_CHECK_MSG(c->antialias == DG_ANTIALIAS_SUPERSAMPLE && c->samples == samples,
+                  "supersampling asked for %d samples, got method %d with %d", samples, (int)c->antialias, c->samples);
+    int w = 0, h = 0;
+    dg_context_size(ctx, &w, &h);
+    DGT_CHECK(w == W && h == H);
+    dg_mesh *mesh = make_mesh(ctx);
+    draw(ctx, mesh);
+    dg_image img = dgt_read(ctx);
+    stats s = measure(&img);
+    char what[64];
+    snprintf(what, sizeof what, "supersampled, samples %d", samples);
+    report(what, &s);
+    if (samples == 16) check_aa_within(&s, SS16_MAX_ERR, SS16_MEAN_ERR);
+    else check_aa(&s);
+    /* a sub-rectangle reads the same resolved pixels; past the real size is refused */
+    dg_image part;
+    DGT_CHECK_OK(dg_read_pixels(ctx, 10, 20, 30, 9, &part));
+    bool same = part.width == 30 && part.height == 9;
+    for (int y = 0; same && y < 9; ++y)
+        same = !memcmp(part.pixels + (size_t)y * 30 * 4, img.pixels + ((size_t)(H - 20 - 9 + y) * W + 10) * 4, 30 * 4);
+    DGT_CHECK_MSG(same, "a sub-rectangle read differs from the whole read");
+    dg_image_free(&part);
+    DGT_CHECK_ERR(dg_read_pixels(ctx, 0, 0, W + 1, H, &part), DG_ERR_INVALID_ARGUMENT);
+    float px[4] = {0};
+    DGT_CHECK_OK(dg_read_pixels_float(ctx, 33, 35, 1, 1, px)); /* the square's centre */
+    DGT_CHECK(px[0] == 1.0f && px[3] == 1.0f);
+    dg_image_free(&img);
+    /* after a context loss the restored context supersamples again */
+    dg_context_notify_lost(ctx);
+    DGT_CHECK_OK(dg_context_restore(ctx));
+    c = dg_context_caps(ctx);
+    DGT_CHECK(c->antialias == DG_ANTIALIAS_SUPERSAMPLE && c->samples == samples);
+    dg_context_bind_default(ctx);
+    draw(ctx, mesh);
+    img = dgt_read(ctx);
+    stats again = measure(&img);
+    DGT_CHECK_MSG(again.edge == s.edge && fabs(again.mean_err - s.mean_err) < 1e-9,
+                  "restored: mean coverage error %.3f, before the loss %.3f", again.mean_err, s.mean_err);
+    dg_image_free(&img);
+    dg_mesh_destroy(mesh);
+    DGT_CHECK_OK(dg_context_check_gl(ctx, "supersampled"));
+    dg_context_destroy(ctx);
 }
 
 int main(int argc, char **argv) {
@@ -198,18 +261,18 @@ int main(int argc, char **argv) {
     const dg_caps *c = dg_context_caps(ctx);
     printf("%s: default framebuffer samples %d (via %s), render-target max samples %d\n",
            dg_profile_name(dg_context_profile(ctx)), c->samples, dg_context_platform_name(ctx), c->max_samples);
-    /* ES 2/3 multisample their default FBO; headless ES 1.1 only through a
-     * pbuffer config that works, which this Mesa lacks (samples 1 then) */
+    /* ES 2/3 multisample their default FBO; headless ES 1.1 through a
+     * pbuffer config that works, which this Mesa lacks: it supersamples */
     bool es1 = dg_context_profile(ctx) == DG_PROFILE_ES1;
-    if (!es1) DGT_CHECK_MSG(c->samples == 4, "default samples %d, expected 4", c->samples);
+    DGT_CHECK_MSG(c->samples == 4, "default samples %d, expected 4", c->samples);
+    DGT_CHECK(c->antialias == (es1 ? DG_ANTIALIAS_SUPERSAMPLE : DG_ANTIALIAS_MULTISAMPLE));
     mesh = make_mesh(ctx);
     draw(ctx, mesh);
     img = dgt_read(ctx);
     s = measure(&img);
-    report(c->samples > 1 ? "default framebuffer, samples 4" : "default framebuffer, no AA granted", &s);
+    report(es1 ? "default framebuffer, samples 4 (supersampled)" : "default framebuffer, samples 4", &s);
     dgt_save(&img, "antialias");
-    if (c->samples > 1) check_aa(&s);
-    else DGT_CHECK(es1 && s.binary_bad == 0);
+    check_aa(&s);
     dg_image_free(&img);
     /* dg_save_framebuffer_png reads the same resolved image */
     char path[4096];
@@ -224,7 +287,12 @@ int main(int argc, char **argv) {
     dg_image_free(&img);
 
     /* a multisampled render target: ES 3 only; elsewhere it is made single-sampled */
-    DGT_CHECK_OK(dg_render_target_create(ctx, &(dg_render_target_desc){.width = W, .height = H, .samples = 4}, &rt));
+    /* Supersampled, the texture drawn over the default framebuffer below is
+     * magnified 2x in its own pixels: linear filtering would blur it (1/8,
+     * 3/4, 1/8 across each texel edge), nearest keeps every texel whole. */
+    dg_filter filter = c->antialias == DG_ANTIALIAS_SUPERSAMPLE ? DG_FILTER_NEAREST : DG_FILTER_LINEAR;
+    DGT_CHECK_OK(dg_render_target_create(
+        ctx, &(dg_render_target_desc){.width = W, .height = H, .samples = 4, .filter = filter}, &rt));
     if (rt) {
         DGT_CHECK(dg_render_target_samples(rt) == (c->es3 ? 4 : 1));
         DGT_CHECK_OK(dg_render_target_bind(rt));
@@ -251,5 +319,11 @@ int main(int argc, char **argv) {
     DGT_CHECK_OK(dg_context_check_gl(ctx, "end"));
     dg_mesh_destroy(mesh);
     dg_context_destroy(ctx);
+
+    /* supersampling: ES 1.1's own way (4 samples above), forced on ES 2/3 */
+    if (!es1) dgi_antialias_force_supersample = true;
+    if (!es1) check_supersampled(4);
+    check_supersampled(16);
+    dgi_antialias_force_supersample = false;
     return dgt_end();
 }

@@ -60,12 +60,14 @@ static dg_result camera_init(const dg_context *ctx, const dg_billboard_style *st
     int vw = ctx->viewport[2] > 0 ? ctx->viewport[2] : 1, vh = ctx->viewport[3] > 0 ? ctx->viewport[3] : 1;
     c->px_to_ndc[0] = 2.0f / (float)vw;
     c->px_to_ndc[1] = 2.0f / (float)vh;
+    c->size_px_to_ndc[0] = c->px_to_ndc[0] * (float)dgi_fb_scale(ctx);
+    c->size_px_to_ndc[1] = c->px_to_ndc[1] * (float)dgi_fb_scale(ctx);
     if (style->size_in_pixels) {
         float p00 = c->proj.m[0], p11 = c->proj.m[5];
         if (!(fabsf(p00) > 0) || !(fabsf(p11) > 0))
             return dgi_fail(DG_ERR_STATE, "%s: pixel sizes need a projection with non-zero scale", fn);
-        c->kx = c->px_to_ndc[0] / p00;
-        c->ky = c->px_to_ndc[1] / p11;
+        c->kx = c->size_px_to_ndc[0] / p00;
+        c->ky = c->size_px_to_ndc[1] / p11;
     }
     return DG_OK;
 }

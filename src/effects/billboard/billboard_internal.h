@@ -45,6 +45,10 @@ typedef struct bb_camera {
     float w_row[4];         /* row 3 of proj * view: clip w of a world point                */
     float kx, ky;           /* pixels to eye units at w = 1: 2 / (P00 * W), 2 / (P11 * H)  */
     float px_to_ndc[2];     /* 2 / W, 2 / H                                                 */
+    /* NDC per pixel of the caller's (size_in_pixels): px_to_ndc times the
+     * supersampling factor while the supersampled default framebuffer is
+     * bound (dgi_fb_scale), where W and H count its own larger pixels. */
+    float size_px_to_ndc[2];
 } bb_camera;
 
 struct dg_billboard_batch;

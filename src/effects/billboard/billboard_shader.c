@@ -127,6 +127,9 @@ static void expand_recs(const bb_rec *recs, int first, int count, bb_vert_expand
  * is redone only when the camera or the data changed. */
 static int points_fit(dg_billboard_batch *b, const bb_camera *cam) {
     if (b->style.mode != DG_BILLBOARD_SCREEN || b->max_point_size < 2.0f) return 0;
+    /* Pixel sizes are the caller's pixels, gl_PointSize the framebuffer's:
+     * a supersampled default framebuffer draws such batches as quads. */
+    if (b->style.size_in_pixels && cam->size_px_to_ndc[0] != cam->px_to_ndc[0]) return 0;
     const float *P = cam->proj.m;
     if (P[1] != 0 || P[2] != 0 || P[4] != 0 || P[6] != 0 || P[3] != 0 || P[7] != 0) return 0;
     float ex = P[0] / cam->px_to_ndc[0], ey = P[5] / cam->px_to_ndc[1]; /* pixels per eye unit at w = 1 */
@@ -332,7 +335,7 @@ static dg_result shader_draw(dg_billboard_batch *b, const dg_billboard_draw_desc
     dgi_set_mat4(prog, "u_view", &cam->view);
     dgi_set_mat4(prog, "u_proj", &cam->proj);
     set_vec2(prog, "u_pivot", b->style.pivot.x, b->style.pivot.y);
-    set_vec2(prog, "u_px_to_ndc", cam->px_to_ndc[0], cam->px_to_ndc[1]);
+    set_vec2(prog, "u_px_to_ndc", cam->size_px_to_ndc[0], cam->size_px_to_ndc[1]); /* read for pixel sizes only */
     const int *vp = ctx->viewport;
     int margin = points ? (int)ceilf(b->max_point_size * 0.5f) + 1 : 0;
     if (points) {
