@@ -54,5 +54,11 @@ rows=$(($(wc -l < "$out/again.csv") - 1))
 check "--compare matches every row of the filtered run" 'grep -q "^$rows of $rows rows matched" "$out/again.md"'
 check "--compare writes the ratios" '[ "$(head -1 "$out/again/compare.csv")" = "suite,case,backend,metric,old,new,ratio" ] && [ "$(($(wc -l < "$out/again/compare.csv") - 1))" = "$rows" ]'
 check "--compare with a missing file fails" '! "$bench" --quick --suite volume --case "no such case" --out "$out/none" --csv "$out/none.csv" --compare "$out/missing.csv" > /dev/null 2>&1'
+# the anti-aliasing suite: samples 4 against samples 1, CPU and wall time
+"$bench" --quick --suite antialias --case lit_suzanne --out "$out/aa" --csv "$out/aa.csv" > "$out/aa.md" 2> "$out/aa.log" ||
+  { echo "dmgl-bench antialias failed:"; tail -20 "$out/aa.log"; exit 1; }
+check "antialias rows: multisampled and forced supersampled es2" \
+  'grep -q "^antialias,\"lit_suzanne multisampled\",es2,cpu_ratio," "$out/aa.csv" && grep -q "^antialias,\"lit_suzanne supersampled\",es2,wall_ratio," "$out/aa.csv"'
+check "antialias table" 'grep -q "Anti-aliasing cost" "$out/aa.md"'
 echo "bench: $((total - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -15,6 +15,7 @@ void dgb_suite_effects(dgb_bench *b);
 void dgb_suite_fluid2d(dgb_bench *b);
 void dgb_suite_volume_render(dgb_bench *b);
 void dgb_suite_volume_solver(dgb_bench *b);
+void dgb_suite_antialias(dgb_bench *b);
 
 static const struct {
     const char *name;
@@ -24,6 +25,7 @@ static const struct {
     {"fluid2d", dgb_suite_fluid2d},
     {"volume", dgb_suite_volume_render},
     {"volume", dgb_suite_volume_solver},
+    {"antialias", dgb_suite_antialias},
 };
 #define NSUITES ((int)(sizeof k_suites / sizeof k_suites[0]))
 
@@ -393,7 +395,7 @@ void dgb_time_scene_pair(dgb_bench *b, dg_context *ctx, const dgs_scene *a, cons
 static void usage(FILE *f) {
     fprintf(f, "usage: dmgl-bench [--suite NAME]... [--case TEXT] [--profile P]... [--size WxH] [--csv FILE]\n"
                "                  [--out DIR] [--quick] [--frames N] [--compare OLD.csv] [--platform P]\n"
-               "Suites: effects, fluid2d, volume (default: all). Prints markdown tables, writes\n"
+               "Suites: effects, fluid2d, volume, antialias (default: all). Prints markdown tables, writes\n"
                "CSV rows suite,case,backend,metric,value,unit,threads,storage,grid (default\n"
                "out/bench/results.csv)\n"
                "and plot PNGs into DIR (default out/bench). Frame times are medians of N frames\n"
