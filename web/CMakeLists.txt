@@ -6,7 +6,7 @@ target_compile_options(dmgl-web PRIVATE -Wall -Wextra -Werror -Wno-unused-parame
 set_target_properties(dmgl-web PROPERTIES OUTPUT_NAME dmgl SUFFIX .html)
 target_link_options(dmgl-web PRIVATE
   -sMIN_WEBGL_VERSION=1 -sMAX_WEBGL_VERSION=2 -sALLOW_MEMORY_GROWTH=1
-  -sEXPORTED_FUNCTIONS=_main,_dgw_select_scene,_dgw_set_push_mode,_dgw_set_fire,_dgw_pointer,_dgw_zoom
+  -sEXPORTED_FUNCTIONS=_main,_dgw_select_scene,_dgw_set_push_mode,_dgw_set_fire,_dgw_pointer,_dgw_zoom,_dgw_context_lost,_dgw_context_restored
   -sEXPORTED_RUNTIME_METHODS=ccall -sMINIFY_HTML=0
   --shell-file ${CMAKE_CURRENT_SOURCE_DIR}/shell.html)
 # Suzanne rides along in the page's virtual file system at /assets, where

@@ -24,6 +24,12 @@ typedef struct dgw_app {
     bool pointer_down;
     double px, py;           /* last pointer position in pixels */
     double last_time, frame_ms;
+    bool loop_running;       /* emscripten_set_main_loop runs frame() */
+    bool lost;               /* webglcontextlost came, webglcontextrestored not yet */
+    dg_result restore_result; /* of the last dg_context_restore */
+    /* test hooks (web_tests.c): called after the page handled each event */
+    void (*on_lost)(void);
+    void (*on_restored)(dg_result result);
 } dgw_app;
 
 extern dgw_app dgw;
@@ -33,6 +39,11 @@ extern dgw_app dgw;
  * on, the browser picks the count), made current and adopted by DMGL. */
 dg_result dgw_create_context(const char *selector, const dg_context_desc *desc, EMSCRIPTEN_WEBGL_CONTEXT_HANDLE *gl,
                              dg_context **out);
+
+/* After webglcontextrestored, where dg_context_restore failed: the scene's
+ * objects and the DMGL context destroyed and made again on a new context
+ * of the canvas. */
+dg_result dgw_recreate_context(void);
 
 bool dgw_start_scene(const dgs_scene *s);
 void dgw_stop_scene(void);

@@ -141,6 +141,7 @@ EMSCRIPTEN_KEEPALIVE void dgw_zoom(double factor) {
 }
 
 static void frame(void) {
+    if (dgw.lost) return; /* paused until webglcontextrestored */
     dg_context_bind_default(dgw.ctx);
     if (dgw.scene_ok) {
         if (dgw.scene->frame(dgw.ctx, dgw.state, &dgw.params) != DG_OK) {
@@ -164,6 +165,71 @@ static void frame(void) {
                  dg_profile_name(dg_context_profile(dgw.ctx)), dgw.frame_ms);
         dgw_set_text("fps", msg);
     }
+}
+
+/* ---- context loss: shell.html's webglcontextlost / webglcontextrestored ---- */
+
+/* The page's handler preventDefault()s the event (else the browser never
+ * restores the context) and calls this: DMGL is told (its calls return
+ * DG_ERR_CONTEXT_LOST from here on and send no GL), drawing stops, the
+ * page says why. */
+EMSCRIPTEN_KEEPALIVE void dgw_context_lost(void) {
+    if (dgw.lost) return;
+    dgw.lost = true;
+    dg_context_notify_lost(dgw.ctx);
+    if (dgw.loop_running) emscripten_pause_main_loop();
+    dgw_set_text("status", "WebGL context lost (the browser took the GPU back): the scene is paused until the browser "
+                           "restores the context.");
+    if (dgw.on_lost) dgw.on_lost();
+}
+
+/* The restored context starts empty, its old extension objects dead:
+ * Emscripten enables the extensions again (float render targets, and on
+ * WebGL 1 instancing and vertex arrays, which its GL layer calls through). */
+EM_JS(void, dgw_enable_extensions_again, (void), {
+    var c = GL.currentContext;
+    if (!c) return;
+    c.initExtensionsDone = false;
+    GL.initExtensions(c);
+});
+
+/* When dg_context_restore cannot bring the context back: the scene's
+ * objects and the DMGL context are destroyed (they send no GL once lost)
+ * and made again on a fresh Emscripten context of the same canvas. */
+dg_result dgw_recreate_context(void) {
+    const dgs_scene *scene = dgw.scene;
+    dgw_stop_scene();
+    dgw.scene = NULL;
+    dg_context_destroy(dgw.ctx);
+    dgw.ctx = NULL;
+    emscripten_webgl_destroy_context(dgw.gl);
+    dgw.gl = 0;
+    dg_result r = dgw_create_context("#canvas", &dgw.desc, &dgw.gl, &dgw.ctx);
+    if (r != DG_OK) return r;
+    if (scene) dgw_start_scene(scene); /* the scene it showed, from its start */
+    return DG_OK;
+}
+
+/* dg_context_restore remakes every DMGL object in place on the restored
+ * context, so the scene goes on with its own pointers (its simulation's
+ * fields from their last snapshot, here zero). DG_ERR_STATE means restored
+ * with some object's contents lost: the scene goes on. */
+EMSCRIPTEN_KEEPALIVE void dgw_context_restored(void) {
+    emscripten_webgl_make_context_current(dgw.gl);
+    dgw_enable_extensions_again();
+    dg_result r = dg_context_restore(dgw.ctx);
+    dgw.restore_result = r;
+    char msg[320] = "";
+    if (r != DG_OK && r != DG_ERR_STATE) {
+        snprintf(msg, sizeof msg, "the WebGL context came back but dg_context_restore failed (%s); the scene starts again",
+                 dg_last_error());
+        r = dgw_recreate_context();
+        if (r != DG_OK) snprintf(msg, sizeof msg, "the WebGL context came back but DMGL could not start on it: %s", dg_last_error());
+    }
+    dgw.lost = r != DG_OK && r != DG_ERR_STATE;
+    dgw_set_text("status", msg);
+    if (!dgw.lost && dgw.loop_running) emscripten_resume_main_loop();
+    if (dgw.on_restored) dgw.on_restored(r);
 }
 
 /* The scene named showcase (else the first showcase*): the page's first entry. */
@@ -261,6 +327,7 @@ int main(void) {
             dgw_add_scene_card(s->name, s->title ? s->title : s->name, s->group ? s->group : "");
     }
     dgw_show_menu(1);
+    dgw.loop_running = true;
     emscripten_set_main_loop(frame, 0, 0);
     return 0;
 }

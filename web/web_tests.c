@@ -1,13 +1,15 @@
 /* The web page's test modes, for the headless browser test (test_web):
  * ?test=1 runs every scene (each must draw something; the lit scene's
  * pixels are checked), checks anti-aliasing against an analytic edge and
- * touch input; ?test=2 checks the showcase's pixels and the page layout at
+ * touch input, then loses the context (WEBGL_lose_context) while the
+ * showcase runs and checks it after the restore; ?test=2 checks the showcase's pixels and the page layout at
  * the window's size. Each reports PASS/FAIL lines into the page's #result
  * and sets the title to DMGL TESTS PASS or FAIL. */
 #include "web_app.h"
 
 #include <emscripten.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +50,8 @@ EM_JS(void, dgw_synthesize_touches, (void), {
  * luminance 25..230 of 255) and lit everywhere that matters (at least 7 of
  * the 3x3 regions average 15/255 or more, and the centre region shows
  * detail: its luminance varies by a standard deviation of 8/255 or more). */
+static int check_showcase_frames(bool ok, char *report, size_t size, size_t *n, int *failures);
+
 static int check_showcase(char *report, size_t size, size_t *n, int *failures) {
     const dgs_scene *s = dgw_showcase_scene();
     if (!s) {
@@ -55,7 +59,13 @@ static int check_showcase(char *report, size_t size, size_t *n, int *failures) {
         ++*failures;
         return 0;
     }
-    bool ok = dgw_start_scene(s);
+    return check_showcase_frames(dgw_start_scene(s), report, size, n, failures);
+}
+
+/* The running scene (the showcase) for 20 more frames, then its pixels. */
+static int check_showcase_frames(bool ok, char *report, size_t size, size_t *n, int *failures) {
+    const dgs_scene *s = dgw.scene;
+    ok = ok && s;
     for (int f = 0; f < 20 && ok; ++f) {
         dg_context_bind_default(dgw.ctx);
         ok = s->frame(dgw.ctx, dgw.state, &dgw.params) == DG_OK;
@@ -311,15 +321,119 @@ void dgw_run_layout_tests(void) {
     dgw_title(failures == 0 && passed > 0 ? "DMGL TESTS PASS" : "DMGL TESTS FAIL");
 }
 
+EM_JS(void, dgw_get_text, (const char *id, char *buf, int size), {
+    var e = document.getElementById(UTF8ToString(id));
+    stringToUTF8(e ? e.textContent : "", buf, size);
+});
+
+/* ---- context loss (issue 13): WEBGL_lose_context, then the restore --------------- */
+
+/* What ?test=1 found so far; the loss test, which waits for the browser's
+ * events, adds its lines and ends the report. */
+static char g_report[16384];
+static size_t g_n;
+static int g_passed, g_failures;
+
+static void finish_report(void) {
+    g_n += (size_t)snprintf(g_report + g_n, sizeof g_report - g_n, "webgl%d: %d passed, %d failed\n", dgw.webgl, g_passed,
+                            g_failures);
+    dgw_text("result", g_report);
+    dgw_title(g_failures == 0 && g_passed > 0 ? "DMGL TESTS PASS" : "DMGL TESTS FAIL");
+}
+
+static void result_line(bool ok, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    g_n += (size_t)snprintf(g_report + g_n, sizeof g_report - g_n, "%s ", ok ? "PASS" : "FAIL");
+    g_n += (size_t)vsnprintf(g_report + g_n, sizeof g_report - g_n, fmt, ap);
+    va_end(ap);
+    g_n += (size_t)snprintf(g_report + g_n, sizeof g_report - g_n, "\n");
+    g_passed += ok;
+    g_failures += !ok;
+}
+
+/* The extension loses the canvas's context as a GPU reset would; the
+ * browser then sends webglcontextlost (to shell.html's handler). */
+EM_JS(int, dgw_lose_context, (void), {
+    var ext = GLctx ? GLctx.getExtension('WEBGL_lose_context') : null;
+    if (!ext) return 0;
+    window.dgwLoseContext = ext;
+    ext.loseContext();
+    return 1;
+});
+/* restoreContext() after the lost event's handler has returned (the
+ * browser restores only a context whose loss was preventDefault()ed). */
+EM_JS(void, dgw_restore_context_soon, (void), { setTimeout(function() { window.dgwLoseContext.restoreContext(); }, 0); });
+
+static void on_restored(dg_result r);
+
+/* After the page's webglcontextlost handler: the page says so, DMGL calls
+ * on the context and on the showcase's objects return DG_ERR_CONTEXT_LOST. */
+static void on_lost(void) {
+    char status[256];
+    dgw_get_text("status", status, sizeof status);
+    result_line(strstr(status, "context lost") != NULL, "context lost: the page says \"%.60s...\"", status);
+    dg_result bind = dg_context_bind_default(dgw.ctx);
+    dg_result frame = dgw.scene && dgw.scene_ok ? dgw.scene->frame(dgw.ctx, dgw.state, &dgw.params) : DG_OK;
+    char frame_error[160];
+    snprintf(frame_error, sizeof frame_error, "%s", frame != DG_OK ? dg_last_error() : "");
+    dg_image img;
+    memset(&img, 0xff, sizeof img); /* the call must clear it */
+    dg_result read = dg_read_pixels(dgw.ctx, 0, 0, 8, 8, &img);
+    result_line(bind == DG_ERR_CONTEXT_LOST && frame == DG_ERR_CONTEXT_LOST && read == DG_ERR_CONTEXT_LOST && !img.pixels,
+                "context lost: dg_context_bind_default %s, the showcase's frame %s (%s), dg_read_pixels %s (no image: %s)",
+                dg_result_string(bind), dg_result_string(frame), frame_error, dg_result_string(read),
+                img.pixels ? "no" : "yes");
+    if (read == DG_OK) dg_image_free(&img);
+    dgw.on_lost = NULL;
+    dgw.on_restored = on_restored;
+    dgw_restore_context_soon();
+}
+
+/* After webglcontextrestored: dg_context_restore brought every object back
+ * in place (nothing lost: DG_OK, not DG_ERR_STATE, and not the page's
+ * fallback of making everything again), the same showcase goes on and its
+ * pixels pass the checks they passed before the loss. */
+static void on_restored(dg_result r) {
+    dgw.on_restored = NULL;
+    char status[256];
+    dgw_get_text("status", status, sizeof status);
+    bool in_place = dgw.restore_result == DG_OK && r == DG_OK && !dg_context_is_lost(dgw.ctx);
+    result_line(in_place, "context restored in place by dg_context_restore (%s%s%.120s)", dg_result_string(dgw.restore_result),
+                *status ? ": " : "", status);
+    if (r == DG_OK) {
+        int failures = 0;
+        g_passed += check_showcase_frames(true, g_report, sizeof g_report, &g_n, &failures);
+        g_failures += failures;
+    }
+    finish_report();
+}
+
+/* The showcase running (its objects on the context), then the loss. */
+static void start_loss_test(void) {
+    const dgs_scene *s = dgw_showcase_scene();
+    bool ok = s && dgw_start_scene(s);
+    for (int f = 0; f < 2 && ok; ++f) ok = dg_context_bind_default(dgw.ctx) == DG_OK && s->frame(dgw.ctx, dgw.state, &dgw.params) == DG_OK;
+    dgw.on_lost = on_lost;
+    if (!ok || !dgw_lose_context()) {
+        dgw.on_lost = NULL;
+        result_line(false, "context loss: %s", ok ? "no WEBGL_lose_context extension" : dg_last_error());
+        finish_report();
+    }
+}
+
+/* &skipscenes=1: the checks after the scene loop only (a quicker run). */
+EM_JS(int, query_skip_scenes, (void), { return new URLSearchParams(location.search).has('skipscenes'); });
 void dgw_run_tests(void) {
-    char report[16384];
+    char *report = g_report;
     size_t n = 0;
     int failures = 0, passed = 0;
     dgw_menu(0); /* the canvas on the page: the touches below land on it */
     const dg_caps *caps = dg_context_caps(dgw.ctx);
-    n += (size_t)snprintf(report + n, sizeof report - n, "WebGL %d: %s / %s / profile %s\n", dgw.webgl, caps->version,
+    n += (size_t)snprintf(report + n, sizeof g_report - n, "WebGL %d: %s / %s / profile %s\n", dgw.webgl, caps->version,
                           caps->renderer, dg_profile_name(dg_context_profile(dgw.ctx)));
-    for (int i = 0; i < dgs_count() && n < sizeof report - 512; ++i) {
+    bool skip_scenes = query_skip_scenes();
+    for (int i = 0; !skip_scenes && i < dgs_count() && n < sizeof g_report - 512; ++i) {
         const dgs_scene *s = dgs_get(i);
         unsigned bit = dgs_profile_bit(dg_context_profile(dgw.ctx));
         if (!(s->profiles & bit)) continue;
@@ -348,7 +462,7 @@ void dgw_run_tests(void) {
                     bool bg_ok = abs(bg[0] - 31) <= 1 && abs(bg[1] - 33) <= 1 && abs(bg[2] - 41) <= 1;
                     const uint8_t *c = dg_image_at(&img, img.width / 2, img.height / 2);
                     bool lit_ok = c[0] > c[2] + 30 && c[0] > 80; /* warm-coloured, lit model in the centre */
-                    n += (size_t)snprintf(report + n, sizeof report - n, "lit_suzanne pixels: background %d,%d,%d %s; centre %d,%d,%d %s\n",
+                    n += (size_t)snprintf(report + n, sizeof g_report - n, "lit_suzanne pixels: background %d,%d,%d %s; centre %d,%d,%d %s\n",
                                           bg[0], bg[1], bg[2], bg_ok ? "ok" : "WRONG", c[0], c[1], c[2], lit_ok ? "ok" : "WRONG");
                     if (!bg_ok || !lit_ok) {
                         ok = false;
@@ -358,12 +472,12 @@ void dgw_run_tests(void) {
                 dg_image_free(&img);
             }
         }
-        n += (size_t)snprintf(report + n, sizeof report - n, "%s %s%s%s\n", ok ? "PASS" : "FAIL", s->name, ok ? "" : ": ", err);
+        n += (size_t)snprintf(report + n, sizeof g_report - n, "%s %s%s%s\n", ok ? "PASS" : "FAIL", s->name, ok ? "" : ": ", err);
         if (ok) passed++;
         else failures++;
         dgw_stop_scene();
     }
-    passed += check_antialias(report, sizeof report, &n, &failures);
+    passed += check_antialias(report, sizeof g_report, &n, &failures);
     /* touch input: a one-finger drag orbits (yaw grows by 60 px * 0.01),
      * a two-finger spread zooms in (zoom factor = old / new distance) */
     dgw.controls.yaw = 0;
@@ -371,12 +485,13 @@ void dgw_run_tests(void) {
     dgw_synthesize_touches();
     bool orbit_ok = fabsf(dgw.controls.yaw - 0.6f) < 0.05f;
     bool pinch_ok = dgw.controls.zoom > 0.0f && fabsf(dgw.controls.zoom - 40.0f / 120.0f) < 0.05f;
-    n += (size_t)snprintf(report + n, sizeof report - n, "%s touch orbit (yaw %.3f, expected 0.600)\n%s touch pinch (zoom %.3f, expected 0.333)\n",
+    n += (size_t)snprintf(report + n, sizeof g_report - n, "%s touch orbit (yaw %.3f, expected 0.600)\n%s touch pinch (zoom %.3f, expected 0.333)\n",
                           orbit_ok ? "PASS" : "FAIL", dgw.controls.yaw, pinch_ok ? "PASS" : "FAIL", dgw.controls.zoom);
     passed += orbit_ok + pinch_ok;
     failures += !orbit_ok + !pinch_ok;
-    n += (size_t)snprintf(report + n, sizeof report - n, "webgl%d: %d passed, %d failed\n", dgw.webgl, passed, failures);
-    dgw_text("result", report);
-    dgw_title(failures == 0 && passed > 0 ? "DMGL TESTS PASS" : "DMGL TESTS FAIL");
+    g_n = n;
+    g_passed = passed;
+    g_failures = failures;
+    start_loss_test(); /* finishes the report once the context is back */
 }
 

@@ -151,10 +151,14 @@ static dg_result egl_create(dg_context *ctx, EGLDisplay dpy, bool pbuffer, int e
                         egl_error_name(eglGetError()));
     ctx->surface = EGL_NO_SURFACE;
     if (pbuffer) {
+#if defined(__EMSCRIPTEN__) /* its EGL has no pbuffers; the web adopts the page's WebGL context */
+        return dgi_fail(DG_ERR_UNSUPPORTED, "no EGL pbuffers on the web: adopt the page's WebGL context");
+#else
         EGLint sattribs[] = {EGL_WIDTH, ctx->width, EGL_HEIGHT, ctx->height, EGL_NONE};
         ctx->surface = eglCreatePbufferSurface(dpy, config, sattribs);
         if (ctx->surface == EGL_NO_SURFACE)
             return dgi_fail(DG_ERR_NO_CONTEXT, "eglCreatePbufferSurface failed (%s)", egl_error_name(eglGetError()));
+#endif
     }
     if (!eglMakeCurrent(dpy, ctx->surface, ctx->surface, ctx->egl_context))
         return dgi_fail(DG_ERR_NO_CONTEXT, "eglMakeCurrent failed (%s)", egl_error_name(eglGetError()));

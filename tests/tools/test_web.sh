@@ -3,7 +3,9 @@
 # Chromium (SwiftShader WebGL) run every scene on WebGL 1 (the ES 2.0 path)
 # and WebGL 2 (ES 3); the page checks pixels, anti-aliasing (an analytic
 # edge's coverage with antialias on, hard edges with samples 1) and touch
-# input, and reports into its DOM (web/web_tests.c). Then
+# input, then loses the WebGL context (WEBGL_lose_context) while the
+# showcase runs and checks DMGL's errors, the restore and the pixels again,
+# and reports into its DOM (web/web_tests.c). Then
 # the showcase and the layout (?test=2) at phone (390x844), tablet (900 px)
 # and desktop (1280x800) window sizes: nothing overflows sideways and the
 # canvas fills the width.
@@ -39,8 +41,9 @@ run_page() {
     status=1
   fi
 }
-# every scene (SwiftShader on 2 busy cores: WebGL 2 took over 120 s)
-for gl in 1 2; do run_page "webgl$gl" "dmgl.html?test=1&webgl=$gl" $gl 300; done
+# every scene, then the checks that follow them (SwiftShader on 2 busy
+# cores: WebGL 2 took over 120 s, up to 250 s under load)
+for gl in 1 2; do run_page "webgl$gl" "dmgl.html?test=1&webgl=$gl" $gl 450; done
 # the showcase and the layout at a phone's, a tablet's and a desktop's width:
 # an iframe of that size (web_frame.html) around the page
 cp "$(dirname "$0")/web_frame.html" "$page_dir/"
