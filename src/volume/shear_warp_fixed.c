@@ -185,14 +185,10 @@ static inline float dither_at(int i, int j, int s) {
     return d - floorf(d);
 }
 
-/* Edge fade of voxel (i, j) of slice s (dgi_edge_fade at its centre). */
-static float voxel_fade(const dg_volume *vol, const dgi_shear_factor *fa, float f, int i, int j, int s) {
-    int pos[3];
-    pos[fa->i] = i;
-    pos[fa->j] = j;
-    pos[fa->k] = s;
-    const double p[3] = {(pos[0] + 0.5) / vol->n[0], (pos[1] + 0.5) / vol->n[1], (pos[2] + 0.5) / vol->n[2]};
-    return dgi_edge_fade(f, p);
+/* Edge fade along one axis at the centres of its n voxels (the factors of
+ * dgi_edge_fade, so a voxel's fade is a product of three table entries). */
+static void fade_axis(float f, int n, float *out) {
+    for (int v = 0; v < n; ++v) out[v] = dgi_edge_fade_1d(f, (v + 0.5) / n);
 }
 
 /* How the voxels are lit and faded, resolved once per draw. */
@@ -211,6 +207,12 @@ static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_trans
     const bool emit = co->emit;
     const dgi_grad_light *gl = co->gl;
     const float fade = co->fade;
+    float fade_i[DG_VOLUME_MAX_DIM], fade_j[DG_VOLUME_MAX_DIM], fade_k = 1.0f;
+    if (fade > 0.0f) {
+        fade_axis(fade, fa->n_i, fade_i);
+        fade_axis(fade, fa->n_j, fade_j);
+        fade_k = dgi_edge_fade_1d(fade, (s + 0.5) / fa->n_k);
+    }
     const size_t st[3] = {1, (size_t)vol->n[0], (size_t)vol->n[0] * (size_t)vol->n[1]};
     const size_t si = st[fa->i], sj = st[fa->j], sk = st[fa->k];
     const dg_transfer_function_desc *d = &tf->desc;
@@ -247,7 +249,7 @@ static bool classify_slice(dgi_fixed_sw *f, const dg_volume *vol, const dg_trans
             if (fade > 0.0f) {
                 /* extinction scaled by the fade w: opacity 1 - (1 - a)^w,
                  * colour and emission weight (a / sigma) by its ratio to a */
-                float w = voxel_fade(vol, fa, fade, i, j, s);
+                float w = fade_k * fade_j[j] * fade_i[i];
                 if (w < 1.0f) {
                     float a = v[3] < 0.999999f ? v[3] : 0.999999f;
                     float k = a > 0.0f ? (float)(-expm1((double)w * log1p(-(double)a)) / a) : w;

@@ -73,16 +73,15 @@ static inline float dgi_aces_srgb(float v) {
 /* Edge fade (dg_volume_draw_desc.edge_fade) at texture-space point p in
  * [0,1]^3: the product over the axes of smoothstep(0, f, distance to the
  * nearer face); 1 with f = 0. Scales a sample's extinction and emission. */
+static inline float dgi_edge_fade_1d(float f, double p) {
+    double d = p < 1.0 - p ? p : 1.0 - p;
+    float q = (float)(d / f);
+    q = q < 0.0f ? 0.0f : (q > 1.0f ? 1.0f : q);
+    return q * q * (3.0f - 2.0f * q);
+}
 static inline float dgi_edge_fade(float f, const double p[3]) {
     if (!(f > 0.0f)) return 1.0f;
-    float w = 1.0f;
-    for (int a = 0; a < 3; ++a) {
-        double d = p[a] < 1.0 - p[a] ? p[a] : 1.0 - p[a];
-        float q = (float)(d / f);
-        q = q < 0.0f ? 0.0f : (q > 1.0f ? 1.0f : q);
-        w *= q * q * (3.0f - 2.0f * q);
-    }
-    return w;
+    return dgi_edge_fade_1d(f, p[0]) * dgi_edge_fade_1d(f, p[1]) * dgi_edge_fade_1d(f, p[2]);
 }
 
 /* Self-shadowing without a GPU march: per voxel centre, the transmittance
