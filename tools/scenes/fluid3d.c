@@ -10,7 +10,10 @@
  *                         its previous and current transforms, and the smoke
  *                         is composited against the depth of the lit head.
  * The fields reach the renderers as floats: dg_fluid3d_read into the
- * dg_volume's arrays (see dmgl/fluid3d.h). */
+ * dg_volume's arrays (see dmgl/fluid3d.h). With the case argument
+ * "detail" (default off: the simulated grid as it is) fluid3d_smoke_gpu
+ * and fluid3d_suzanne hand over the 2x render-time detail field instead
+ * (dg_fluid3d_read_detail) in a volume of twice the grid per axis. */
 #include "scene.h"
 
 #include <math.h>
@@ -28,6 +31,7 @@ typedef struct f3s_state {
     int steps;
     float scale;          /* world size of the longest grid side */
     dg_mat4 prev_world;   /* Suzanne's world transform one step ago */
+    int detail;           /* render-time detail factor (case argument "detail"), 0: off */
 } f3s_state;
 
 #define F3S_DT (1.0f / 24.0f)
@@ -40,7 +44,8 @@ static dg_result common_setup(dg_context *ctx, f3s_state *s, const dg_fluid3d_de
     dg_fluid3d_desc d = *fd;
     /* The GPU engine needs the context; on ES 1.1 AUTO gives the CPU engine. */
     dg_result r = dg_fluid3d_create(d.engine == DG_FLUID3D_ENGINE_CPU ? NULL : ctx, &d, &s->fluid);
-    dg_volume_desc vd = {s->n[0], s->n[1], s->n[2], {0, 0, 0}, temperature};
+    int k = s->detail > 1 ? s->detail : 1;
+    dg_volume_desc vd = {k * s->n[0], k * s->n[1], k * s->n[2], {0, 0, 0}, temperature};
     if (r == DG_OK) r = dg_volume_create(&vd, &s->vol);
     if (r == DG_OK) r = dg_transfer_function_create(td, &s->tf);
     if (r == DG_OK) r = dg_volume_renderer_create(ctx, NULL, &s->renderer);
@@ -50,6 +55,18 @@ static dg_result common_setup(dg_context *ctx, f3s_state *s, const dg_fluid3d_de
 /* Fields to the volume renderer's host volume. */
 static dg_result hand_over(f3s_state *s) {
     size_t n = (size_t)s->n[0] * s->n[1] * s->n[2];
+    if (s->detail > 1) {
+        dg_fluid3d_detail_desc dd;
+        memset(&dd, 0, sizeof dd);
+        dd.factor = s->detail;
+        dd.phase = 0.5f * (float)s->steps * F3S_DT; /* a new noise pattern every 2 s */
+        n *= (size_t)(s->detail * s->detail * s->detail);
+        dg_result r = dg_fluid3d_read_detail(s->fluid, DG_FLUID3D_DENSITY, &dd, dg_volume_density(s->vol), n);
+        if (r == DG_OK && dg_volume_has_temperature(s->vol))
+            r = dg_fluid3d_read_detail(s->fluid, DG_FLUID3D_TEMPERATURE, &dd, dg_volume_temperature(s->vol), n);
+        if (r == DG_OK) r = dg_volume_touch(s->vol);
+        return r;
+    }
     dg_result r = dg_fluid3d_read(s->fluid, DG_FLUID3D_DENSITY, dg_volume_density(s->vol), n);
     if (r == DG_OK && dg_volume_has_temperature(s->vol))
         r = dg_fluid3d_read(s->fluid, DG_FLUID3D_TEMPERATURE, dg_volume_temperature(s->vol), n);
@@ -90,7 +107,6 @@ static void f3s_destroy(dg_context *ctx, void *state) {
 /* ---- smoke on the GPU engine ---------------------------------------------- */
 
 static dg_result smoke_init(dg_context *ctx, void *state, const dgs_params *p) {
-    (void)p;
     f3s_state *s = state;
     dg_fluid3d_desc fd = dg_fluid3d_desc_default();
     fd.width = 32;
@@ -105,6 +121,7 @@ static dg_result smoke_init(dg_context *ctx, void *state, const dgs_params *p) {
     fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.5f;
     dg_transfer_function_desc td = dg_transfer_function_smoke(6.0f);
+    s->detail = p->arg && strstr(p->arg, "detail") ? 2 : 0;
     return common_setup(ctx, s, &fd, false, &td);
 }
 
@@ -240,9 +257,10 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
 /* ---- smoke around a moving Suzanne ----------------------------------------- */
 
 /* Suzanne's world transform at time t: sweeping from right to left and back
- * through the smoke, turning as she goes. */
+ * through the smoke, turning as she goes; fast enough (up to 19 cells/s,
+ * against the 5 cells/s the curtain is launched with) that her wake shows. */
 static dg_mat4 suzanne_world(float t) {
-    float x = 0.38f * cosf(1.1f * t), yaw = -0.8f * sinf(1.1f * t);
+    float x = 0.4f * cosf(1.6f * t), yaw = -0.8f * sinf(1.6f * t);
     return dg_mat4_mul(dg_mat4_translate(dg_v3(x, -0.2f, 0.0f)),
                        dg_mat4_mul(dg_mat4_rotate(dg_v3(0, 1, 0), yaw), dg_mat4_scale(dg_v3(0.3f, 0.3f, 0.3f))));
 }
@@ -269,6 +287,7 @@ static dg_result suzanne_init(dg_context *ctx, void *state, const dgs_params *p)
     fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.6f;
     dg_transfer_function_desc td = dg_transfer_function_smoke(4.0f);
+    s->detail = p->arg && strstr(p->arg, "detail") ? 2 : 0;
     dg_result r = common_setup(ctx, s, &fd, false, &td);
     if (r == DG_OK) r = dgs_load_suzanne(ctx, p, &s->mesh);
     /* Start 1.5 s earlier, so the curtain of smoke stands at the first frame. */
@@ -290,7 +309,7 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
             memset(&sp, 0, sizeof sp);
             sp.position = dg_v3(9.0f + 10.0f * (float)i + 2.0f * sinf(1.7f * t + (float)i), 3.0f, 16.0f);
             sp.radius = 2.5f;
-            sp.velocity = dg_v3(0.0f, 8.0f, 0.0f);
+            sp.velocity = dg_v3(0.0f, 5.0f, 0.0f);
             sp.density = 0.3f;
             sp.temperature = 0.4f;
             r = dg_fluid3d_splat(s->fluid, &sp);
