@@ -9,7 +9,8 @@
  * same field: the trilinear interpolation of the voxel values, clamped to the
  * edge inside the box and zero outside it.
  *
- * Rendering model (emission-absorption, no scattering): along a ray
+ * Rendering model (emission-absorption; single scattering from a light is
+ * optional, dg_volume_draw_desc.light_dir): along a ray
  *   C = integral T(s) (sigma(s) c(s) + e(s)) ds,   T(s) = exp(-integral sigma),
  *   A = 1 - T(end)
  * where the transfer function gives the extinction sigma and colour c from the

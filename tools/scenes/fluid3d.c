@@ -31,6 +31,8 @@ typedef struct f3s_state {
     int steps;
     float scale;          /* world size of the longest grid side */
     dg_mat4 prev_world;   /* Suzanne's world transform one step ago */
+    dg_volume_shadow *smoke_shadow; /* the smoke's shadow on the scene (shader backend) */
+    dg_mesh *floor;
     int detail;           /* render-time detail factor (case argument "detail"), 0: off */
 } f3s_state;
 
@@ -86,6 +88,8 @@ static dg_volume_view volume_view(const f3s_state *s) {
 static dg_volume_draw_desc smoke_light(dg_context *ctx) {
     dg_volume_draw_desc d;
     memset(&d, 0, sizeof d);
+    d.edge_fade = 0.12f; /* no flat top or straight sides where the smoke meets the box */
+    d.jitter = true;     /* no banding from the march's step */
     if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
         d.light_dir = dg_v3(-0.5f, -1.0f, -0.35f);
         d.ambient = dg_v3(0.3f, 0.32f, 0.38f);
@@ -95,13 +99,15 @@ static dg_volume_draw_desc smoke_light(dg_context *ctx) {
 }
 
 static void f3s_destroy(dg_context *ctx, void *state) {
-    (void)ctx;
     f3s_state *s = state;
     dg_volume_renderer_destroy(s->renderer);
     dg_transfer_function_destroy(s->tf);
     dg_volume_destroy(s->vol);
     dg_fluid3d_destroy(s->fluid);
     dg_mesh_destroy(s->mesh);
+    dg_set_volume_shadow(ctx, NULL);
+    dg_volume_shadow_destroy(s->smoke_shadow);
+    dg_mesh_destroy(s->floor);
 }
 
 /* ---- smoke on the GPU engine ---------------------------------------------- */
@@ -171,7 +177,9 @@ static dg_result fire_init(dg_context *ctx, void *state, const dgs_params *p) {
     fd.params.burn_smoke = 0.5f;
     fd.params.open_faces = DG_FLUID3D_OPEN_ALL & ~DG_FLUID3D_OPEN_NEG_Y; /* smoke leaves by the top and sides */
     s->scale = 1.6f;
-    dg_transfer_function_desc td = dg_transfer_function_fire(6.0f, 5.0f, 0.15f, 2.2f);
+    /* blackbody: the burners' hottest gas (about 2.4) at x = 0.5 (3250 K,
+     * yellow), the cooling plume through orange and red to dark soot */
+    dg_transfer_function_desc td = dg_transfer_function_fire(6.0f, 40.0f, 0.0f, 4.8f);
     dg_result r = common_setup(ctx, s, &fd, true, &td);
     if (r != DG_OK) return r;
     /* A ball of radius 5 cells, 12 cells above the burner. */
@@ -250,7 +258,14 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     dg_volume_view v = volume_view(s);
     dg_volume_draw_desc d;
     memset(&d, 0, sizeof d); /* fire lights itself */
-    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) d.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
+    d.edge_fade = 0.12f;
+    d.jitter = true;
+    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        d.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
+        /* blackbody radiance to the display (ES 1.1 shows it linear, clamped) */
+        d.tone = DG_VOLUME_TONE_ACES;
+        d.exposure = 2.0f;
+    }
     return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, &d);
 }
 
@@ -290,6 +305,16 @@ static dg_result suzanne_init(dg_context *ctx, void *state, const dgs_params *p)
     s->detail = p->arg && strstr(p->arg, "detail") ? 2 : 0;
     dg_result r = common_setup(ctx, s, &fd, false, &td);
     if (r == DG_OK) r = dgs_load_suzanne(ctx, p, &s->mesh);
+    if (r == DG_OK && dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        /* a floor under the curtain, darkened by the smoke's shadow */
+        dg_mesh_data pd;
+        r = dg_volume_shadow_create(ctx, NULL, &s->smoke_shadow);
+        if (r == DG_OK) r = dg_mesh_data_plane(3.0f, 1, 1.0f, &pd);
+        if (r == DG_OK) {
+            r = dg_mesh_create(ctx, &pd, &s->floor);
+            dg_mesh_data_free(&pd);
+        }
+    }
     /* Start 1.5 s earlier, so the curtain of smoke stands at the first frame. */
     s->steps = -36;
     s->prev_world = suzanne_world((float)(s->steps - 1) * F3S_DT);
@@ -330,6 +355,22 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
     light.color = dg_v3(1.0f, 1.0f, 1.0f);
     light.ambient = dg_v3(0.18f, 0.18f, 0.22f);
     dg_set_light(ctx, &light);
+    dg_volume_view v = volume_view(s);
+    if (s->smoke_shadow) {
+        /* the smoke's deep opacity map from the light: the floor and
+         * Suzanne darken under the curtain */
+        r = dg_volume_shadow_update(s->smoke_shadow, s->vol, s->tf, &v.model, light.direction);
+        if (r == DG_OK) r = dg_set_volume_shadow(ctx, s->smoke_shadow);
+        dg_material fm = dg_material_default();
+        fm.diffuse = dg_v4(0.55f, 0.55f, 0.6f, 1.0f);
+        dg_draw_desc fd;
+        memset(&fd, 0, sizeof fd);
+        fd.mesh = s->floor;
+        fd.material = &fm;
+        fd.model = dg_mat4_translate(dg_v3(0.0f, -0.5f * s->scale * (float)s->n[1] / (float)s->n[0], 0.0f));
+        if (r == DG_OK) r = dg_draw(ctx, &fd);
+        if (r != DG_OK) return r;
+    }
     dg_material m = dg_material_default();
     m.diffuse = dg_v4(0.85f, 0.55f, 0.3f, 1.0f);
     m.specular = dg_v3(0.35f, 0.35f, 0.35f);
@@ -339,8 +380,8 @@ static dg_result suzanne_frame(dg_context *ctx, void *state, const dgs_params *p
     dd.material = &m;
     dd.model = s->prev_world;
     r = dg_draw(ctx, &dd);
+    if (r == DG_OK) r = dg_set_volume_shadow(ctx, NULL); /* only the floor and Suzanne take it */
     if (r != DG_OK) return r;
-    dg_volume_view v = volume_view(s);
     dg_volume_draw_desc d = smoke_light(ctx);
     if (dg_context_backend(ctx) == DG_BACKEND_SHADER) d.depth = DG_VOLUME_DEPTH_FRAMEBUFFER;
     return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, &d);
@@ -381,7 +422,8 @@ static const dgs_scene k_fire = {
 static const dgs_scene k_suzanne = {
     .name = "fluid3d_suzanne",
     .title = "Smoke pushed by a moving Suzanne: the mesh voxelised every step with the velocity of its previous and "
-             "current transforms (48x40x32 CPU engine); smoke composited against the head's depth on es2/es3",
+             "current transforms (48x40x32 CPU engine); smoke composited against the head's depth, and its shadow "
+             "(deep opacity map) on the floor and the head, on es2/es3",
     .group = "volume",
     .profiles = DGS_ALL,
     .gallery_frames = 48,

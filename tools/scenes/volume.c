@@ -122,7 +122,9 @@ typedef struct smoke_state {
 static dg_result smoke_setup(dg_context *ctx, smoke_state *s, int n, bool fire) {
     dg_volume_desc vd = {n, n, n, {0, 0, 0}, fire};
     dg_result r = dg_volume_create(&vd, &s->vol);
-    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(5.0f, 7.0f, 0.1f, 0.9f)
+    /* blackbody: the base (temperature 0.8 and over) white-hot, the tongues
+     * (0.3..0.5) orange at 2400..4000 K */
+    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(5.0f, 20.0f, 0.0f, 0.8f)
                                         : dg_transfer_function_smoke(10.0f);
     if (r == DG_OK) r = dg_transfer_function_create(&td, &s->tf);
     if (r == DG_OK) r = dg_volume_renderer_create(ctx, NULL, &s->renderer);
@@ -139,13 +141,35 @@ static dg_result fire_init(dg_context *ctx, void *state, const dgs_params *p) {
     return smoke_setup(ctx, state, 64, true);
 }
 
-static dg_volume_draw_desc lit_draw(dg_context *ctx) {
+/* What every volume scene asks for: the box's faces faded (no flat top or
+ * straight sides), rays started at a jittered fraction of a step (no
+ * banding). */
+static dg_volume_draw_desc look_draw(void) {
     dg_volume_draw_desc d;
     memset(&d, 0, sizeof d);
+    d.edge_fade = 0.12f;
+    d.jitter = true;
+    return d;
+}
+
+static dg_volume_draw_desc lit_draw(dg_context *ctx) {
+    dg_volume_draw_desc d = look_draw();
     if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
         d.light_dir = dg_v3(-0.4f, -1.0f, -0.3f);
         d.ambient = dg_v3(0.35f, 0.36f, 0.42f);
         d.light_steps = 6;
+    }
+    return d;
+}
+
+/* Fire: blackbody emission taken to the display by exposure and the ACES
+ * curve where the pipeline has one (ES 1.1 composites in the blending unit
+ * and shows the linear radiance, clamped). */
+static dg_volume_draw_desc fire_draw(dg_context *ctx, float exposure) {
+    dg_volume_draw_desc d = look_draw();
+    if (dg_context_backend(ctx) == DG_BACKEND_SHADER) {
+        d.tone = DG_VOLUME_TONE_ACES;
+        d.exposure = exposure;
     }
     return d;
 }
@@ -170,7 +194,8 @@ static dg_result fire_frame(dg_context *ctx, void *state, const dgs_params *p) {
     dgs_orbit_camera(ctx, p, 0.4f + 0.3f * p->time, 0.15f, 1.6f); /* the whole flame, base included, large */
     dg_volume_view v;
     memset(&v, 0, sizeof v);
-    return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, NULL);
+    dg_volume_draw_desc d = fire_draw(ctx, 3.0f);
+    return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, &d);
 }
 
 static void smoke_destroy(dg_context *ctx, void *state) {
@@ -256,7 +281,8 @@ static dg_result sim_setup(dg_context *ctx, sim_state *s, bool fire) {
     dg_result r = dg_fluid3d_create(NULL, &fd, &s->fluid);
     dg_volume_desc vd = {s->n[0], s->n[1], s->n[2], {0, 0, 0}, fire};
     if (r == DG_OK) r = dg_volume_create(&vd, &s->vol);
-    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(4.0f, 4.0f, 0.2f, 5.0f)
+    /* blackbody: the burner's hottest gas (about 3) at x = 0.5 (3250 K) */
+    dg_transfer_function_desc td = fire ? dg_transfer_function_fire(4.0f, 40.0f, 0.0f, 6.4f)
                                         : dg_transfer_function_smoke(3.0f);
     if (r == DG_OK) r = dg_transfer_function_create(&td, &s->tf);
     if (r == DG_OK) r = dg_volume_renderer_create(ctx, NULL, &s->renderer);
@@ -310,9 +336,7 @@ static dg_result sim_frame(dg_context *ctx, void *state, const dgs_params *p) {
     dgs_orbit_camera(ctx, p, 0.5f + 0.25f * p->time, 0.15f, 1.6f);
     dg_volume_view v;
     memset(&v, 0, sizeof v);
-    dg_volume_draw_desc d;
-    memset(&d, 0, sizeof d); /* fire lights itself */
-    if (!s->fire) d = lit_draw(ctx);
+    dg_volume_draw_desc d = s->fire ? fire_draw(ctx, 2.0f) : lit_draw(ctx); /* fire lights itself */
     return dg_volume_renderer_draw(s->renderer, s->vol, s->tf, &v, &d);
 }
 
