@@ -19,6 +19,7 @@ EM_JS(int, dgw_query_int, (const char *key, int fallback), {
     var v = new URLSearchParams(window.location.search).get(UTF8ToString(key));
     return v === null ? fallback : parseInt(v, 10);
 });
+EM_JS(int, dgw_query_has, (const char *key), { return new URLSearchParams(window.location.search).has(UTF8ToString(key)); });
 EM_JS(void, dgw_set_text, (const char *id, const char *text), {
     var e = document.getElementById(UTF8ToString(id));
     if (e) e.textContent = UTF8ToString(text);
@@ -37,12 +38,13 @@ EM_JS(void, dgw_add_scene_card, (const char *name, const char *title, const char
     sub.textContent = UTF8ToString(group) + ': ' + t;
     b.appendChild(head);
     b.appendChild(sub);
-    b.onclick = function() {
-        showMenu(false);
-        document.getElementById('title').textContent = t;
-        Module.ccall('dgw_select_scene', null, ['string'], [n]);
-    };
+    b.onclick = function() { setting('scene', n); };
     menu.appendChild(b);
+    var o = document.createElement('option');
+    o.value = n;
+    o.textContent = n;
+    document.getElementById('p-scene').appendChild(o);
+    sceneTitles[n] = t;
 });
 EM_JS(void, dgw_show_menu, (int on), { showMenu(on != 0); });
 /* A link to the page on the other WebGL version. */
@@ -50,7 +52,9 @@ EM_JS(void, dgw_add_backend_switch, (int other), {
     var p = document.getElementById('backend');
     if (!p) return;
     var a = document.createElement('a');
-    a.href = '?webgl=' + other;
+    var q = new URLSearchParams(location.search);
+    q.set('webgl', other);
+    a.href = '?' + q.toString(); /* the other settings kept */
     a.textContent = 'Switch to WebGL ' + other;
     p.appendChild(a);
 });
@@ -141,7 +145,7 @@ EMSCRIPTEN_KEEPALIVE void dgw_zoom(double factor) {
 }
 
 static void frame(void) {
-    if (dgw.lost) return; /* paused until webglcontextrestored */
+    if (dgw.lost || dgw.paused) return; /* lost: until webglcontextrestored */
     dg_context_bind_default(dgw.ctx);
     if (dgw.scene_ok) {
         if (dgw.scene->frame(dgw.ctx, dgw.state, &dgw.params) != DG_OK) {
@@ -273,6 +277,10 @@ int main(void) {
     dgw.webgl = dgw_query_int("webgl", 2) == 1 ? 1 : 2;
     int test = dgw_query_int("test", 0);
     dgw_canvas_size(&dgw.width, &dgw.height); /* the page's width, in device pixels */
+    double bench_seconds = 0;
+    bool bench = dgw_query_has("bench");
+    if (bench) dgw.width = dgw.height = 256; /* the bench renders at 256x256, as dmgl-bench */
+    else if (!test) dgw_size_from_url(&dgw.width, &dgw.height);
     if (test == 1) { /* every scene: at the size the test always used (SwiftShader's time) */
         dgw.width = 640;
         dgw.height = 480;
@@ -310,6 +318,14 @@ int main(void) {
         dgw_set_text("backend", text);
         dgw_add_backend_switch(dgw.webgl == 2 ? 1 : 2);
     }
+    dgw_settings_from_url();
+    dgw_bench_cases cases;
+    bool post = false;
+    if (bench && dgw_bench_from_url(&bench_seconds, &cases, &post)) {
+        dgw_show_menu(0);
+        dgw_run_bench(bench_seconds, &cases, post);
+        return 0;
+    }
     if (test == 2) {
         dgw_run_layout_tests();
         return 0;
@@ -326,7 +342,7 @@ int main(void) {
         if (s != first && (s->profiles & dgs_profile_bit(dg_context_profile(dgw.ctx))))
             dgw_add_scene_card(s->name, s->title ? s->title : s->name, s->group ? s->group : "");
     }
-    dgw_show_menu(1);
+    dgw_show_menu(dgw.scene == NULL); /* ?scene= opened one already */
     dgw.loop_running = true;
     emscripten_set_main_loop(frame, 0, 0);
     return 0;

@@ -1,10 +1,11 @@
 /* The web page's test modes, for the headless browser test (test_web):
  * ?test=1 runs every scene (each must draw something; the lit scene's
- * pixels are checked), checks anti-aliasing against an analytic edge and
- * touch input, then loses the context (WEBGL_lose_context) while the
- * showcase runs and checks it after the restore; ?test=2 checks the showcase's pixels and the page layout at
- * the window's size. Each reports PASS/FAIL lines into the page's #result
- * and sets the title to DMGL TESTS PASS or FAIL. */
+ * pixels are checked), checks anti-aliasing against an analytic edge, the
+ * settings (URL and panel), the bench mode's rows and touch input, then
+ * loses the context (WEBGL_lose_context) while the showcase runs and
+ * checks it after the restore; ?test=2 checks the showcase's pixels and
+ * the page layout at the window's size. Each reports PASS/FAIL lines into
+ * the page's #result and sets the title to DMGL TESTS PASS or FAIL. */
 #include "web_app.h"
 
 #include <emscripten.h>
@@ -326,6 +327,101 @@ EM_JS(void, dgw_get_text, (const char *id, char *buf, int size), {
     stringToUTF8(e ? e.textContent : "", buf, size);
 });
 
+/* ---- settings and the bench mode (issue 16) -------------------------------------- */
+
+/* shell.html's setting(): what a panel change does (URL, page, panel). */
+EM_JS(void, dgw_js_setting, (const char *name, const char *value), { setting(UTF8ToString(name), UTF8ToString(value)); });
+EM_JS(void, dgw_panel_value, (const char *name, char *buf, int size), {
+    var e = document.getElementById('p-' + UTF8ToString(name));
+    stringToUTF8(e ? String(e.value) : "", buf, size);
+});
+EM_JS(void, dgw_url_query, (char *buf, int size), { stringToUTF8(location.search, buf, size); });
+
+/* A fluid scene through the panel's path: each setting reaches the
+ * controls, the panel and the URL, the scene still renders with them; bad
+ * values are refused with a message and change nothing. */
+static int check_settings(char *report, size_t size, size_t *n, int *failures) {
+    const dgs_scene *s = dgs_find("fluid2d_fire");
+    bool ok = s && dgw_start_scene(s);
+    static const char *const set[][2] = {{"grid", "32"}, {"iters", "7"}, {"solver", "multigrid"}, {"vorticity", "0"},
+                                         {"storage", "rgba16f"}, {"effects", "0"}};
+    for (size_t k = 0; k < sizeof set / sizeof set[0]; ++k) dgw_js_setting(set[k][0], set[k][1]);
+    const dgs_controls *c = &dgw.controls;
+    bool half = dgw_storage_available(DG_FLUID2D_STORAGE_HALF);
+    bool controls_ok = c->grid_size == 32 && c->pressure_iterations == 7 && c->solver == 1 && c->vorticity < 0 &&
+                       (!half || c->storage == DG_FLUID2D_STORAGE_HALF) && DGS_IS_BASELINE(&dgw.params);
+    char grid[16], url[512];
+    dgw_panel_value("grid", grid, sizeof grid);
+    dgw_url_query(url, sizeof url);
+    bool shown = !strcmp(grid, "32") && strstr(url, "grid=32") && strstr(url, "solver=multigrid") && strstr(url, "iters=7");
+    for (int f = 0; f < 3 && ok; ++f) ok = dg_context_bind_default(dgw.ctx) == DG_OK && s->frame(dgw.ctx, dgw.state, &dgw.params) == DG_OK;
+    /* refused: out of range, unknown; the controls keep their values */
+    bool refused = !dgw_apply_setting("grid", "5") && !dgw_apply_setting("iters", "-3") &&
+                   !dgw_apply_setting("storage", "rgba64") && !dgw_apply_setting("colour", "red") && c->grid_size == 32 &&
+                   c->pressure_iterations == 7;
+    char status[256];
+    dgw_get_text("status", status, sizeof status);
+    refused = refused && strstr(status, "refused") != NULL;
+    for (int f = 0; f < 2 && ok; ++f) ok = dg_context_bind_default(dgw.ctx) == DG_OK && s->frame(dgw.ctx, dgw.state, &dgw.params) == DG_OK;
+    *n += (size_t)snprintf(report + *n, size - *n,
+                           "%s settings: grid 32, iters 7, multigrid, vorticity off, rgba16f, effects off reach the "
+                           "controls (%s), the panel and URL (%s \"%.80s\"), fluid2d_fire renders with them (%s)\n"
+                           "%s settings refused with a message (\"%.50s...\"), nothing changed\n",
+                           controls_ok && shown && ok ? "PASS" : "FAIL", controls_ok ? "yes" : "no", shown ? "yes" : "no",
+                           url, ok ? "yes" : dg_last_error(), refused ? "PASS" : "FAIL", status);
+    *failures += !(controls_ok && shown && ok) + !refused;
+    dgw_stop_scene();
+    dgw_text("status", "");
+    memset(&dgw.controls, 0, sizeof dgw.controls);
+    dgw.controls.storage = (int)dgw_default_storage();
+    dgw.params.arg = NULL;
+    return (controls_ok && shown && ok) + refused;
+}
+
+/* ?bench's loop on one small case, one round of each kind: the rows in
+ * dmgl-bench's CSV format (its header; case, backend, storage and grid
+ * columns; the four metrics with their units). The test runs under
+ * headless Chromium's virtual time, whose clock stands still while the
+ * page computes, so the times are not checked here: scripts/bench-web.sh
+ * measures them. */
+static int check_bench(char *report, size_t size, size_t *n, int *failures) {
+    dgw_bench_cases cases;
+    memset(&cases, 0, sizeof cases);
+    cases.count = 1;
+    cases.grid[0] = 16;
+    cases.iterations[0] = 5;
+    cases.storage_count = 1;
+    cases.storage[0] = dgw_default_storage();
+    int done = dgw_bench_run_cases(0.2, 1, &cases);
+    const char *csv = dgw_bench_csv();
+    bool header = !strncmp(csv, "suite,case,backend,metric,value,unit,threads,storage,grid\n", 58);
+    char prefix[96], tail[64];
+    snprintf(prefix, sizeof prefix, "fluid2d,\"fluid 16x16 iters=5\",webgl%d,", dgw.webgl);
+    snprintf(tail, sizeof tail, ",1,%s,16x16\n", dg_fluid2d_storage_name(cases.storage[0]));
+    static const char *const metrics[4][2] = {
+        {"steps_per_s", "steps/s"}, {"ms_per_step", "ms"}, {"fps_render", "frames/s"}, {"passes_per_step", "passes"}};
+    int good = 0;
+    double passes = 0;
+    for (int k = 0; k < 4; ++k) {
+        char want[160];
+        snprintf(want, sizeof want, "%s%s,", prefix, metrics[k][0]);
+        const char *row = strstr(csv, want), *end = row ? strchr(row, '\n') : NULL;
+        if (!row || !end) continue;
+        char *after;
+        double v = strtod(row + strlen(want), &after);
+        char unit[80];
+        snprintf(unit, sizeof unit, ",%s%s", metrics[k][1], tail);
+        good += after && !strncmp(after, unit, strlen(unit)) && v >= 0;
+        if (k == 3) passes = v;
+    }
+    bool ok = done == 1 && header && good == 4 && passes >= 5; /* at least one pass per Jacobi sweep */
+    *n += (size_t)snprintf(report + *n, size - *n,
+                           "%s bench mode: %d case, CSV header %s, %d of 4 rows as dmgl-bench's (%.0f passes per step)\n",
+                           ok ? "PASS" : "FAIL", done, header ? "as dmgl-bench's" : "WRONG", good, passes);
+    *failures += !ok;
+    return ok;
+}
+
 /* ---- context loss (issue 13): WEBGL_lose_context, then the restore --------------- */
 
 /* What ?test=1 found so far; the loss test, which waits for the browser's
@@ -478,6 +574,8 @@ void dgw_run_tests(void) {
         dgw_stop_scene();
     }
     passed += check_antialias(report, sizeof g_report, &n, &failures);
+    passed += check_settings(report, sizeof g_report, &n, &failures);
+    passed += check_bench(report, sizeof g_report, &n, &failures);
     /* touch input: a one-finger drag orbits (yaw grows by 60 px * 0.01),
      * a two-finger spread zooms in (zoom factor = old / new distance) */
     dgw.controls.yaw = 0;

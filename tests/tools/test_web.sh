@@ -2,8 +2,8 @@
 # Build the web page with Emscripten, serve it on 127.0.0.1 and let headless
 # Chromium (SwiftShader WebGL) run every scene on WebGL 1 (the ES 2.0 path)
 # and WebGL 2 (ES 3); the page checks pixels, anti-aliasing (an analytic
-# edge's coverage with antialias on, hard edges with samples 1) and touch
-# input, then loses the WebGL context (WEBGL_lose_context) while the
+# edge's coverage with antialias on, hard edges with samples 1), the
+# settings (URL and panel), the bench mode's rows and touch input, then loses the WebGL context (WEBGL_lose_context) while the
 # showcase runs and checks DMGL's errors, the restore and the pixels again,
 # and reports into its DOM (web/web_tests.c). Then
 # the showcase and the layout (?test=2) at phone (390x844), tablet (900 px)

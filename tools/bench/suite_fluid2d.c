@@ -21,6 +21,7 @@
  * Cases are named "fluid WxH iters=N"; GPU rows carry the profile, CPU
  * simulation rows "cpu". */
 #include "bench.h"
+#include "fluid_bench.h"
 
 #include "core/texture_internal.h"
 #include "fluid/fluid2d_gpu.h"
@@ -37,32 +38,13 @@
 
 /* ---- helpers ------------------------------------------------------------------ */
 
-static void stir(dg_fluid2d *f, int step) {
-    int w, h;
-    dg_fluid2d_size(f, &w, &h);
-    dg_fluid2d_splat_desc s;
-    memset(&s, 0, sizeof s);
-    s.position = (dg_vec2){(0.5f + 0.2f * sinf(0.3f * (float)step)) * (float)w, 0.2f * (float)h};
-    s.radius = 0.05f * (float)w;
-    s.velocity = (dg_vec2){0.1f * (float)w, 0.3f * (float)h};
-    s.dye = dg_v3(0.8f, 0.6f, 0.4f);
-    s.temperature = 0.5f;
-    dg_fluid2d_splat(f, &s);
-}
+static void stir(dg_fluid2d *f, int step) { dgs_bench_stir(f, step); }
 
 static dgb_bench *g_bench; /* for make() to set the rows' attributes */
 
 static dg_fluid2d *make(dg_context *ctx, dg_fluid2d_engine engine, dg_fluid2d_storage storage, int n, int iters,
                         dg_fluid2d_pressure solver, int threads) {
-    dg_fluid2d_desc d = dg_fluid2d_desc_default();
-    d.width = d.height = n;
-    d.engine = engine;
-    d.storage = storage;
-    d.threads = threads;
-    d.params.iterations = iters;
-    d.params.pressure = solver;
-    d.params.buoyancy_temperature = 0.3f * (float)n;
-    d.params.vorticity = 0.2f;
+    dg_fluid2d_desc d = dgs_bench_fluid_desc(n, iters, solver, engine, storage, threads);
     dg_fluid2d *f = NULL;
     if (dg_fluid2d_create(ctx, &d, &f) != DG_OK) {
         fprintf(stderr, "  fluid2d: %s\n", dg_last_error());

@@ -35,6 +35,8 @@ typedef struct dgs_controls {
     int pressure_iterations; /* fluids                                           */
     int grid_size;           /* fluids: cells along the longer side               */
     int solver;              /* fluids: 0 Jacobi, 1 multigrid                    */
+    int storage;             /* 2D fluids: a dg_fluid2d_storage (0 AUTO)          */
+    float vorticity;         /* fluids: confinement (cells), 0 scene default, < 0 off */
     int fog_mode;            /* 0 scene default, 1 linear, 2 exp, 3 exp2          */
     float projector_fov;     /* degrees, 0 = scene default                        */
     int generation;          /* increases when any discrete setting changes       */

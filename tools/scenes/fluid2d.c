@@ -14,10 +14,13 @@ static int grid_of(const dgs_params *p, int fallback) {
     return fallback;
 }
 
-static void apply_controls(dg_fluid2d_params *fp, const dgs_params *p) {
-    if (!p->controls) return;
-    if (p->controls->pressure_iterations > 0) fp->iterations = p->controls->pressure_iterations;
-    fp->pressure = p->controls->solver == 1 ? DG_FLUID2D_PRESSURE_MULTIGRID : DG_FLUID2D_PRESSURE_JACOBI;
+static void apply_controls(dg_fluid2d_desc *d, const dgs_params *p) {
+    const dgs_controls *c = p->controls;
+    if (!c) return;
+    if (c->pressure_iterations > 0) d->params.iterations = c->pressure_iterations;
+    d->params.pressure = c->solver == 1 ? DG_FLUID2D_PRESSURE_MULTIGRID : DG_FLUID2D_PRESSURE_JACOBI;
+    if (c->vorticity != 0) d->params.vorticity = c->vorticity > 0 ? c->vorticity : 0;
+    d->storage = (dg_fluid2d_storage)c->storage;
 }
 
 /* Viewer: drag to push smoke, hold the fire key to add heat and fuel. */
@@ -62,7 +65,7 @@ static dg_result suz_make_fluid(dg_context *ctx, suz_state *s, const dgs_params 
     d.params.vorticity = 0.2f;
     d.params.velocity_dissipation = 0.3f;
     d.params.dye_dissipation = 0.02f;
-    apply_controls(&d.params, p);
+    apply_controls(&d, p);
     dg_result r = dg_fluid2d_create(ctx, &d, &s->fluid);
     if (r != DG_OK) return r;
     /* Five horizontal bands of coloured smoke across the whole width. */
@@ -197,7 +200,7 @@ static dg_result fire_make(dg_context *ctx, fire_state *s, const dgs_params *p) 
     d.params.burn_smoke = 0.6f;
     d.params.smoke_color = dg_v3(0.32f, 0.3f, 0.28f);
     d.params.open_edges = DG_FLUID2D_OPEN_ALL & ~DG_FLUID2D_OPEN_BOTTOM; /* hot gas leaves by the top and sides */
-    apply_controls(&d.params, p);
+    apply_controls(&d, p);
     s->generation = p->controls ? p->controls->generation : 0;
     return dg_fluid2d_create(ctx, &d, &s->fluid);
 }
