@@ -134,6 +134,22 @@ DG_API dg_result dg_context_create_from_current(dg_profile profile, dg_context *
 DG_API void dg_context_destroy(dg_context *ctx);
 /** Make the context current on this thread. */
 DG_API dg_result dg_context_make_current(dg_context *ctx);
+/** GL state cache. DMGL remembers the GL state it sets on its context
+ *  (bindings, enables, blend/depth/stencil state, viewport, uniforms, the
+ *  ES 1.1 fixed-function state) and sends only what changes, so it assumes
+ *  that nobody else changes that state between its calls. An application
+ *  that calls GL itself on a DMGL context (an adopted one, or its own
+ *  drawing between DMGL calls) calls this after its own GL calls and before
+ *  the next DMGL call: everything is then taken as unknown, the next setters
+ *  are sent and the few queries DMGL needs ask GL once. Switching contexts
+ *  with dg_context_make_current needs no reset (the state is per context).
+ *  DMGL also sends some state only when a draw needs it (program, enables,
+ *  vertex arrays and buffers, depth mask, blend function), so between DMGL
+ *  calls GL holds what DMGL's last draw used, not necessarily its defaults;
+ *  the reset sends what is pending first. Two DMGL contexts on one GL
+ *  context (an adopted one beside its owner) reset each other's cache by
+ *  themselves. NULL or a destroyed context is ignored. */
+DG_API void dg_context_reset_gl_state_cache(dg_context *ctx);
 
 /** Context loss and restore (docs/guide/errors.md, "Context loss").
  *  Tell DMGL its GL context is gone, when the platform says so before DMGL

@@ -175,6 +175,11 @@ static void egl_destroy(dg_context *ctx) {
     ctx->display = EGL_NO_DISPLAY;
 }
 
+/* ctx's GL state cache is the one in use on this thread (core/gl_cache.h). */
+static void use_gl_cache(dg_context *ctx) {
+    dgi_gl_cache_use(&ctx->glc, ctx->window ? ctx->window : (void *)ctx->egl_context);
+}
+
 /* ---- FBO entry points: core on ES 2/3, OES on ES 1.1 ------------------ */
 
 static void load_fbo_api(dg_context *ctx) {
@@ -206,6 +211,23 @@ static void load_fbo_api(dg_context *ctx) {
     f->bind_renderbuffer = (void (*)(GLenum, GLuint))eglGetProcAddress("glBindRenderbufferOES");
     f->renderbuffer_storage = (void (*)(GLenum, GLenum, GLsizei, GLsizei))eglGetProcAddress("glRenderbufferStorageOES");
     f->generate_mipmap = (void (*)(GLenum))eglGetProcAddress("glGenerateMipmapOES");
+    /* the binds and deletes go through the state cache (core/gl_cache.h) */
+    if (f->bind_framebuffer) {
+        dgi_gl_cache_real_bind_framebuffer_oes = (void (*)(unsigned, unsigned))f->bind_framebuffer;
+        f->bind_framebuffer = dgi_gl_cache_glBindFramebufferOES;
+    }
+    if (f->bind_renderbuffer) {
+        dgi_gl_cache_real_bind_renderbuffer_oes = (void (*)(unsigned, unsigned))f->bind_renderbuffer;
+        f->bind_renderbuffer = dgi_gl_cache_glBindRenderbufferOES;
+    }
+    if (f->delete_framebuffers) {
+        dgi_gl_cache_real_delete_framebuffers_oes = (void (*)(int, const unsigned *))f->delete_framebuffers;
+        f->delete_framebuffers = dgi_gl_cache_glDeleteFramebuffersOES;
+    }
+    if (f->delete_renderbuffers) {
+        dgi_gl_cache_real_delete_renderbuffers_oes = (void (*)(int, const unsigned *))f->delete_renderbuffers;
+        f->delete_renderbuffers = dgi_gl_cache_glDeleteRenderbuffersOES;
+    }
 }
 
 /* Try a framebuffer with separate depth24 and stencil8 renderbuffers: some
@@ -491,6 +513,11 @@ static void log_antialias(const dg_context *ctx) {
 }
 
 static dg_result finish_setup(dg_context *ctx) {
+    /* a new GL context: nothing it holds is known yet */
+    dgi_gl_cache_reset(&ctx->glc);
+    use_gl_cache(ctx);
+    const char *cache_env = getenv("DMGL_GL_CACHE"); /* "0": send every call (comparisons) */
+    if (cache_env && strcmp(cache_env, "0") == 0) dgi_gl_cache_off = true;
     dg_result r = read_caps(ctx);
     if (r != DG_OK) return r;
     if (ctx->surface == EGL_NO_SURFACE && !ctx->window && !ctx->adopted) {
@@ -619,6 +646,7 @@ static void context_free(dg_context *ctx) {
     }
     if (ctx->window) dgi_window_destroy(ctx);
     else if (!ctx->adopted) egl_destroy(ctx);
+    dgi_gl_cache_release(&ctx->glc);
     /* Objects still alive keep the struct (gone) until they are destroyed. */
     ctx->gone = true;
     context_release(ctx);
@@ -749,6 +777,8 @@ dg_result dg_context_create_from_current(dg_profile profile, dg_context **out) {
     *out = NULL;
     if ((unsigned)profile > DG_PROFILE_ES3)
         return dgi_fail(DG_ERR_INVALID_ARGUMENT, "dg_context_create_from_current: unknown profile");
+    /* the application may have switched contexts: no cache speaks for this one yet */
+    dgi_gl_cache_current = NULL;
     if (!glGetString(GL_VERSION))
         return dgi_fail(DG_ERR_NO_CONTEXT, "dg_context_create_from_current: no OpenGL ES context is current");
     dg_context *ctx = dgi_calloc(1, sizeof *ctx);
@@ -827,17 +857,24 @@ void dgi_ensure_current(dg_context *ctx) {
         return;
     }
     if (!ctx || ctx->window) {
-        if (ctx && ctx->window) dgi_window_make_current(ctx);
+        if (ctx && ctx->window && dgi_window_make_current(ctx) == DG_OK) use_gl_cache(ctx);
         return;
     }
     if (ctx->egl_context != EGL_NO_CONTEXT && eglGetCurrentContext() != ctx->egl_context &&
-        !eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context))
+        !eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context)) {
         note_make_current_failure(ctx, eglGetError());
+        return;
+    }
+    use_gl_cache(ctx); /* GL calls from here on are ctx's */
 }
 
 dg_result dg_context_make_current(dg_context *ctx) {
     DGI_CHECK_CTX(ctx, "dg_context_make_current");
-    if (ctx->window) return dgi_window_make_current(ctx);
+    if (ctx->window) {
+        dg_result r = dgi_window_make_current(ctx);
+        if (r == DG_OK) use_gl_cache(ctx);
+        return r;
+    }
     if (ctx->egl_context == EGL_NO_CONTEXT) return DG_OK;
     if (!eglMakeCurrent(ctx->display, ctx->surface, ctx->surface, ctx->egl_context)) {
         EGLint e = eglGetError();
@@ -845,7 +882,14 @@ dg_result dg_context_make_current(dg_context *ctx) {
         return dgi_fail(ctx->lost ? DG_ERR_CONTEXT_LOST : DG_ERR_NO_CONTEXT, "dg_context_make_current: eglMakeCurrent failed (%s)",
                         egl_error_name(e));
     }
+    use_gl_cache(ctx);
     return DG_OK;
+}
+
+void dg_context_reset_gl_state_cache(dg_context *ctx) {
+    if (!ctx || ctx->gone) return;
+    if (!ctx->lost) dgi_ensure_current(ctx); /* the pending state goes to ctx's GL context */
+    dgi_gl_cache_reset(&ctx->glc);
 }
 
 const dg_caps *dg_context_caps(const dg_context *ctx) { return ctx ? &ctx->caps : NULL; }

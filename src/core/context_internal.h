@@ -3,6 +3,7 @@
 #define DMGL_CONTEXT_INTERNAL_H
 
 #include "core/gl.h"
+#include "core/gl_cache.h"
 #include "core/internal.h"
 #include "core/quirks.h"
 #include "dmgl/context.h"
@@ -121,6 +122,8 @@ struct dg_context {
      * core/restore.c): entries are removed by dgi_context_detach. */
     struct dgi_restorable *restorables;
     int restorable_count, restorable_cap;
+    /* What DMGL last set on this GL context (core/gl_cache.h). */
+    dgi_gl_cache glc;
 };
 
 /* ---- Restore after a context loss (core/restore.c) ----

@@ -30,4 +30,11 @@
  * (core/gl_count.h): every GL call the library makes is counted. */
 #include "core/gl_count_gen.h"
 
+/* Every GL state setter, uniform setter, query of cached state and delete
+ * that changes a binding goes through the context's state cache
+ * (core/gl_cache.h) before it reaches the counting layer and GL. */
+#if !defined(DGI_GL_CACHE_NO_REMAP) && !defined(DGI_GLC_NO_REMAP)
+#include "core/gl_cache_remap.h"
+#endif
+
 #endif

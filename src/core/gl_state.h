@@ -2,7 +2,9 @@
  * fluid steps, volume passes), so that the application's state survives:
  * the bound framebuffer, the viewport, optionally the program, and the
  * enables of blending, depth test, culling, scissor (and optionally stencil),
- * which the save turns off. Works on ES 2 and 3. */
+ * which the save turns off. Works on ES 2 and 3. The save's queries are
+ * answered by the context's state cache (core/gl_cache.h): once the state is
+ * known no glGet reaches GL, and save and cache agree by construction. */
 #ifndef DMGL_GL_STATE_H
 #define DMGL_GL_STATE_H
 

@@ -49,3 +49,4 @@ dmgl_test(test_allocator SOURCES test_allocator.c PROFILES ${DMGL_ALL_PROFILES})
 # allow-list: every allocation goes through the dg_set_allocator hook.
 add_test(NAME test_alloc_calls COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc_calls.sh ${PROJECT_SOURCE_DIR}/src)
 set_tests_properties(test_alloc_calls PROPERTIES LABELS "cpu" TIMEOUT 120)
+dmgl_test(test_gl_cache SOURCES test_gl_cache.c PROFILES ${DMGL_ALL_PROFILES})

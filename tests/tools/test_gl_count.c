@@ -1,8 +1,9 @@
 /* GL call counting (DMGL_GL_COUNT): exact counts of known call sequences,
  * redundant state calls told from needed ones, calls through function
  * pointers counted, and bad arguments refused. The dg_draw counts are the
- * sequence each backend issues today, listed per call below; a change to
- * the draw path changes them on purpose, and this test says by how much. */
+ * sequence each backend issues today through the state cache, listed per
+ * call below; a change to the draw path changes them on purpose, and this
+ * test says by how much. */
 #include "core/gl_count.h"
 #include "dgtest.h"
 
@@ -64,13 +65,14 @@ int main(int argc, char **argv) {
     DGT_CHECK_MSG(s.frames == 1 && s.calls == 1 && s.by_kind[DG_GL_CALL_OTHER] == 1 && s.redundant == 0,
                   "empty frame: %d calls (expected 1: glFinish)", s.calls);
 
-    /* dg_clear: glClearColor, glClearDepthf, glClearStencil, glDepthMask,
-     * glColorMask, glStencilMask (6 state) + glClear (draw), and where the
+    /* dg_clear sets the clear colour, depth and stencil values and the
+     * depth, colour and stencil masks, then glClear (draw), and where the
      * context has GL_EXT/KHR_robustness one glGetGraphicsResetStatus (query)
-     * per clear. A first clear in black outside the counted frame (it also
-     * looks the extension up, glGetString, once) leaves all but the colour
-     * set: the first counted clear has 5 redundant state calls, the second,
-     * the same again, 6. */
+     * per clear. The state cache (core/gl_cache.h) sends only what changed:
+     * after a first clear in black outside the counted frame (it also looks
+     * the extension up, glGetString, once), the first counted clear sends
+     * the new colour and glClear, the second, the same again, glClear only;
+     * nothing reaches GL redundantly. */
     dg_clear(ctx, 0.0f, 0.0f, 0.0f, 1.0f);
     dg_context_finish_frame(ctx);
     dg_clear(ctx, 0.1f, 0.2f, 0.3f, 1.0f);
@@ -80,23 +82,22 @@ int main(int argc, char **argv) {
     int resets = (int)(fn_calls(ctx, "glGetGraphicsResetStatusEXT", NULL) + fn_calls(ctx, "glGetGraphicsResetStatusKHR", NULL));
     printf("robustness reset checks per dg_clear: %d\n", resets / 2);
     DGT_CHECK_MSG(resets == 0 || resets == 2, "%d reset-status queries for two clears (0 or 2)", resets);
-    DGT_CHECK_MSG(s.calls == 15 + resets, "two dg_clear + glFinish: %d calls (expected 15 + %d)", s.calls, resets);
-    DGT_CHECK_MSG(s.by_kind[DG_GL_CALL_STATE] == 12 && s.by_kind[DG_GL_CALL_DRAW] == 2 &&
+    DGT_CHECK_MSG(s.calls == 4 + resets, "two dg_clear + glFinish: %d calls (expected 4 + %d)", s.calls, resets);
+    DGT_CHECK_MSG(s.by_kind[DG_GL_CALL_STATE] == 1 && s.by_kind[DG_GL_CALL_DRAW] == 2 &&
                       s.by_kind[DG_GL_CALL_QUERY] == resets,
-                  "state %d draw %d query %d (12, 2, %d)", s.by_kind[DG_GL_CALL_STATE], s.by_kind[DG_GL_CALL_DRAW],
+                  "state %d draw %d query %d (1, 2, %d)", s.by_kind[DG_GL_CALL_STATE], s.by_kind[DG_GL_CALL_DRAW],
                   s.by_kind[DG_GL_CALL_QUERY], resets);
     unsigned red = 0;
-    DGT_CHECK(fn_calls(ctx, "glClearColor", &red) == 2);
-    DGT_CHECK_MSG(s.redundant == 11 && s.redundant_by_kind[DG_GL_CALL_STATE] == 11 && red == 1,
-                  "redundant %d (expected 11: 5 + 6)", s.redundant);
-    /* a different colour is not redundant: the second clear's glClearColor counts as needed */
+    DGT_CHECK(fn_calls(ctx, "glClearColor", &red) == 1);
+    DGT_CHECK_MSG(s.redundant == 0 && red == 0, "redundant %d (expected 0)", s.redundant);
+    /* the same colour sends nothing, a different one its glClearColor */
     dg_clear(ctx, 0.1f, 0.2f, 0.3f, 1.0f);
     dg_clear(ctx, 0.9f, 0.2f, 0.3f, 1.0f);
     dg_context_finish_frame(ctx);
     s = frame_stats(ctx);
     fn_calls(ctx, "glClearColor", &red);
-    DGT_CHECK_MSG(s.calls == 15 + resets && s.redundant == 11 && red == 1,
-                  "clear, new colour: %d calls %d redundant (15 + %d, 11: only the colour changed once)", s.calls,
+    DGT_CHECK_MSG(s.calls == 4 + resets && s.redundant == 0 && fn_calls(ctx, "glClearColor", NULL) == 1,
+                  "clear, new colour: %d calls %d redundant (4 + %d, 0: only the colour changed once)", s.calls,
                   s.redundant, resets);
 
     /* one dg_draw of a quad (default material, no light, no effects) */
@@ -116,33 +117,30 @@ int main(int argc, char **argv) {
     dg_context_finish_frame(ctx);
     dgi_glc_trace(NULL);
     s = frame_stats(ctx);
-    /* Expected per profile: the second draw's calls plus glFinish, as the
-     * backends issue them today (r: redundant, v: reverted, set back).
-     * ES 2 / ES 3 (35 = 15 state, 12 vertex, 5 uniform, 1 draw, 1 query, 1 other):
-     *   glUseProgram(v), glUniformMatrix4fv x3 (r), glUniform4f (r), glUniform3f (r),
-     *   glEnable (r), glDepthMask (r), glDisable x2 (r), glBindBuffer x2 (v),
-     *   glEnableVertexAttribArray x4 (v), glVertexAttribPointer x4 (r), glDrawElements,
-     *   glDisableVertexAttribArray x4 (v), glBindBuffer x2 (v), glActiveTexture (r),
-     *   glDepthMask (r), glDisable x2 (r), glEnable (r), glUseProgram(0) (v), glGetError,
-     *   glFinish: 18 redundant, 14 reverted.
-     * ES 1.1 (49 = 33 state, 13 vertex, 1 draw, 1 query, 1 other):
-     *   glBindBuffer x2 (v), glEnableClientState/glVertexPointer, /glNormalPointer,
-     *   glClientActiveTexture, glEnableClientState/glTexCoordPointer, glMatrixMode,
-     *   glLoadMatrixf, glDisable, glColor4f, glMatrixMode, glLoadMatrixf, glEnable,
-     *   glActiveTexture, glDisable, glActiveTexture, glEnable, glDepthMask, glDisable x2,
-     *   glDrawElements, then the restore: glActiveTexture, glClientActiveTexture,
-     *   glDisable x3, glDisableClientState, glMatrixMode, glLoadIdentity, glMatrixMode,
-     *   glTexEnvi, glActiveTexture, glClientActiveTexture, glBindTexture, glDisable x3,
-     *   glDepthMask, glEnable, glDisableClientState x3, glBindBuffer x2, glGetError,
-     *   glFinish: 32 redundant, 12 reverted.
-     * A state cache makes the redundant ones go; the reverted ones go too when
-     * the backend stops restoring state after each draw. */
+    /* Expected per profile: the second draw's calls plus glFinish (r:
+     * redundant, v: reverted, set back). The state cache sends nothing the
+     * first draw set already, and the deferred state (program, enables,
+     * attribute arrays, array and element buffers, depth mask, blend
+     * function, client arrays) goes out only at a draw, so the restore
+     * after the draw and the set before the next one cancel out. Before the
+     * cache: 35 calls on ES 2/3 (18
+     * redundant, 14 reverted), 49 on ES 1.1 (32, 12).
+     * ES 2 / ES 3 (3 = 1 draw, 1 query, 1 other):
+     *   glDrawElements, glGetError (the context's GL checks), glFinish.
+     * ES 1.1 (14 = 8 state, 3 vertex, 1 draw, 1 query, 1 other):
+     *   glEnableClientState (v, the texture-coordinate array, per client unit),
+     *   glMatrixMode, glLoadMatrixf (r), glColor4f (r), glMatrixMode (v),
+     *   glLoadMatrixf (r), glDisableClientState, glDrawElements,
+     *   glDisableClientState (v), glMatrixMode, glLoadIdentity (r), glMatrixMode (v),
+     *   glGetError, glFinish: 4 redundant (matrix loads, which the cache does
+     *   not keep, and the colour, which it forgets at a draw with the colour
+     *   array's state unknown), 4 reverted. */
     static const struct {
         int calls, state, vertex, uniform, draw, query, redundant, reverted;
     } k_draw[3] = {
-        /* es1 */ {49, 33, 13, 0, 1, 1, 32, 12},
-        /* es2 */ {35, 15, 12, 5, 1, 1, 18, 14},
-        /* es3 */ {35, 15, 12, 5, 1, 1, 18, 14},
+        /* es1 */ {14, 8, 3, 0, 1, 1, 4, 4},
+        /* es2 */ {3, 0, 0, 0, 1, 1, 0, 0},
+        /* es3 */ {3, 0, 0, 0, 1, 1, 0, 0},
     };
     int pi = prof == DG_PROFILE_ES1 ? 0 : prof == DG_PROFILE_ES2 ? 1 : 2;
     printf("dg_draw frame on %s: %d calls: state %d vertex %d uniform %d draw %d query %d upload %d other %d; "
