@@ -1,6 +1,10 @@
 /* The GL state cache (core/gl_cache.h): one function per cached GL name,
  * which compares with what the context's cache holds, sends the call only
- * when it changes something, and records the new value. */
+ * when it changes something, and records the new value.
+ * Over the ~700-line guideline (about 1,500 lines): it is one short wrapper
+ * for each of the 110 GL names core/gl_cache_remap.h lists, and the
+ * deferred state, its flush and the wrappers that flush share static
+ * helpers that splitting would have to export. */
 #define DGI_GL_CACHE_NO_REMAP 1
 #include "core/gl_cache.h"
 #include "core/gl.h"
