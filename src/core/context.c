@@ -289,7 +289,10 @@ static void copy_gl_string(char *dst, size_t n, GLenum name) {
     snprintf(dst, n, "%s", s ? s : "");
 }
 
-/* Fill ctx->caps from the current GL context, capped by the profile. */
+/* Fill ctx->caps from the current GL context, capped by the profile.
+ * ~110 lines: one pass down the caps record in its declared order (profile,
+ * backend, features, limits, render-format probes); the later steps read the
+ * earlier ones' results, so each part stays beside the field it fills. */
 
 static dg_result read_caps(dg_context *ctx) {
     dg_caps *c = &ctx->caps;
@@ -689,6 +692,9 @@ void dgi_context_detach(dg_context *ctx, const void *object) {
         }
 }
 
+/* ~80 lines: the desc checks, then one EGL or window path per kind of
+ * context, each falling back to the next with the reason logged; one error
+ * path (context_free) frees whatever was made. */
 dg_result dg_context_create(const dg_context_desc *desc_in, dg_context **out) {
     DGI_CHECK_ARG(out, "dg_context_create", "out is NULL");
     *out = NULL;

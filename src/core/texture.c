@@ -122,6 +122,8 @@ static GLint gl_wrap(dg_wrap w) {
     }
 }
 
+/* ~80 lines: the desc's refusals, each naming the field at fault, then the
+ * upload; they read best as one list in the order of dg_texture_desc. */
 dg_result dg_texture_create(dg_context *ctx, const dg_texture_desc *desc, dg_texture **out) {
     DGI_CHECK_ARG(out, "dg_texture_create", "out is NULL");
     *out = NULL;
@@ -538,6 +540,9 @@ dg_result dgi_render_target_build_gl(dg_render_target *rt) {
     return r;
 }
 
+/* ~80 lines: the desc's refusals against the context's caps, each naming
+ * the field at fault, then the attachments (make_multisampled and the
+ * completeness check). */
 dg_result dg_render_target_create(dg_context *ctx, const dg_render_target_desc *desc, dg_render_target **out) {
     DGI_CHECK_ARG(out, "dg_render_target_create", "out is NULL");
     *out = NULL;

@@ -194,6 +194,7 @@ dg_fluid2d_desc dg_fluid2d_desc_default(void) {
     return d;
 }
 
+/* ~85 lines: the desc's refusals with their documented ranges, then the engine's ops table and init. */
 dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_fluid2d **out) {
     static const char *fn = "dg_fluid2d_create";
     if (!out) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: out is NULL", fn);

@@ -216,6 +216,7 @@ static void free_fluid(dg_fluid3d *f) {
     dgi_free(f);
 }
 
+/* ~85 lines: the desc's refusals with their documented ranges, then the engine's ops table and init. */
 dg_result dg_fluid3d_create(dg_context *ctx, const dg_fluid3d_desc *desc, dg_fluid3d **out) {
     static const char *fn = "dg_fluid3d_create";
     DGI_CHECK_ARG(out, fn, "out is NULL");
