@@ -194,7 +194,12 @@ static dg_result mg_pass(gpu_f2 *g, dg_fluid2d *f, int pass, int l, unsigned var
     int tl = pass == PASS_MG_RESTRICT ? l + 1 : l; /* target level */
     dgi_f2_gpu_common_uniforms(g, f, p, g->lw[l], g->lh[l], l == 0 && pass != PASS_MG_RESTRICT, NULL, false);
     set1(p, "u_level0", l == 0 ? 1.0f : 0.0f);
-    if (l > 0) dgi_f2_gpu_tex_unit(p, "u_lev", 4, g->lev[l][0]);
+    /* u_lev is an active sampler on every level (level 0 reads VP instead,
+     * through a uniform branch), so its unit needs a texture that is not
+     * this pass's target: unit 4 would otherwise keep a level texture of an
+     * earlier pass, which a swap may have made this target (a feedback
+     * loop, a draw WebGL refuses). On level 0 it gets VP's source. */
+    dgi_f2_gpu_tex_unit(p, "u_lev", 4, l > 0 ? g->lev[l][0] : g->vp.h[0]);
     if (pass == PASS_MG_PROLONG) {
         dgi_f2_gpu_tex_unit(p, "u_coarse", 5, g->lev[l + 1][0]);
         set2(p, "u_csize", (float)g->lw[l + 1], (float)g->lh[l + 1]);
