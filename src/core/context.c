@@ -2,6 +2,7 @@
  * adoption of the application's context), capabilities and backend choice. */
 #include "core/context_internal.h"
 #include "core/gl_count.h"
+#include "core/gl_feedback.h"
 #include "core/window.h"
 
 #include <math.h>
@@ -523,6 +524,7 @@ static dg_result finish_setup(dg_context *ctx) {
     if (cache_env && strcmp(cache_env, "0") == 0) dgi_gl_cache_off = true;
     dg_result r = read_caps(ctx);
     if (r != DG_OK) return r;
+    if (dgi_is_shader(ctx)) dgi_gl_feedback_setup(&ctx->glc, dgi_es3(ctx)); /* DMGL_CHECK_FEEDBACK */
     if (ctx->surface == EGL_NO_SURFACE && !ctx->window && !ctx->adopted) {
         r = create_default_fbo(ctx);
         if (r != DG_OK) return r;

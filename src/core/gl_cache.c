@@ -8,6 +8,7 @@
 #define DGI_GL_CACHE_NO_REMAP 1
 #include "core/gl_cache.h"
 #include "core/gl.h"
+#include "core/gl_feedback.h"
 #include "core/internal.h"
 
 #include <string.h>
@@ -61,7 +62,9 @@ void dgi_gl_cache_reset(dgi_gl_cache *c) {
     if (c == dgi_gl_cache_current && !dgi_gl_cache_off) flush(c);
     dgi_glcache_uniform *uniforms = c->uniforms;
     int cap = c->uniform_cap;
+    struct dgi_gl_feedback *feedback = c->feedback;
     memset(c, 0, sizeof *c);
+    c->feedback = feedback;
     c->uniforms = uniforms;
     c->uniform_cap = cap;
     if (uniforms) memset(uniforms, 0, (size_t)cap * sizeof *uniforms);
@@ -89,6 +92,7 @@ void dgi_gl_cache_release(dgi_gl_cache *c) {
     dgi_free(c->uniforms);
     c->uniforms = NULL;
     c->uniform_cap = c->uniform_used = 0;
+    dgi_gl_feedback_release(c);
 }
 
 /* The cache last in use and its GL context, kept through context switches
@@ -633,7 +637,9 @@ static void flush(dgi_gl_cache *c) {
 
 static void before_draw(void) {
     dgi_gl_cache *c = cur();
-    if (c) flush(c);
+    if (!c) return;
+    flush(c);
+    if (c->feedback) dgi_gl_feedback_check(c);
 }
 
 /* A clear needs the scissor test, rasteriser discard, dithering and the
@@ -1099,11 +1105,13 @@ static void forget_program_uniforms(GLuint program) {
 
 void dgi_cache_glDeleteProgram(GLuint program) {
     if (program) forget_program_uniforms(program);
+    dgi_gl_feedback_forget(cur(), program);
     glDeleteProgram(program);
 }
 
 void dgi_cache_glLinkProgram(GLuint program) {
     forget_program_uniforms(program);
+    dgi_gl_feedback_forget(cur(), program);
     glLinkProgram(program);
 }
 

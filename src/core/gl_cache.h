@@ -110,6 +110,9 @@ typedef struct dgi_gl_cache {
     /* uniforms: open addressing on (program, location), power-of-two size */
     dgi_glcache_uniform *uniforms;
     int uniform_cap, uniform_used;
+    /* the feedback-loop check (core/gl_feedback.h), NULL when off; kept
+     * through a reset like the uniform table */
+    struct dgi_gl_feedback *feedback;
 } dgi_gl_cache;
 
 /* The cache the wrappers use on this thread (NULL: straight to GL). */

@@ -1,4 +1,5 @@
 #include "shader/shader_backend.h"
+#include "core/gl_feedback.h"
 
 #include <stdint.h>
 #include <stdio.h>
@@ -177,6 +178,7 @@ dg_result dgi_program_build_parts(dg_context *ctx, const char *name, const char 
         return dgi_fail(DG_ERR_GL, "%s: program does not link: %s", name, log);
     }
     out->program = p;
+    dgi_gl_feedback_name(&ctx->glc, p, name);
     return dgi_gl_check_always(ctx, name);
 }
 

@@ -10,6 +10,13 @@ if(TARGET dmgl_tools_common)
   target_link_libraries(test_showcase PRIVATE dmgl_tools_common)
 endif()
 
+# No draw samples a texture attached to its own framebuffer (WebGL refuses
+# such draws): scenes run with DMGL_CHECK_FEEDBACK=1, any loop fails.
+if(TARGET dmgl_tools_common)
+  dmgl_test(test_feedback_loops SOURCES test_feedback_loops.c PROFILES es2 es3)
+  target_link_libraries(test_feedback_loops PRIVATE dmgl_tools_common)
+endif()
+
 # The gallery's contact sheet and stills: index.html well formed with every
 # link and image present, stills lit and framed, with/without pairs differ.
 find_program(DMGL_PYTHON3 python3)
