@@ -13,7 +13,9 @@
  * current and dg_context_restore called; the scene's pixels after the
  * restore equal those before, bit for bit, and so do the simulations'
  * fields (from their snapshots). The same for a context DMGL made itself,
- * lost through dg_context_notify_lost. */
+ * lost through dg_context_notify_lost. A second scene, lost both ways,
+ * holds the effects: projector, shadow map (shader backend), static,
+ * dynamic and lat-long environment maps, bump map. */
 #include "dgtest.h"
 #include "dmgl/dmgl.h"
 
@@ -120,6 +122,161 @@ static void check_fields(const fields *a, const fields *b, const char *what) {
 
 static bool has_pixels(const dg_image *img) { return img->pixels && img->width == SCENE && img->height == SCENE; }
 
+/* The effects' scene: a floor lit by a projector and, on the shader
+ * backend, shadowed through a shadow map; a sphere mirroring a static cube
+ * map, one mirroring a dynamic cube map (drawn again by every
+ * dg_envmap_update), one mirroring a lat-long map (its top and bottom rows
+ * differ, so its clamp in t shows at the poles) and a bump-mapped cube with
+ * a generated normal map. */
+typedef struct fx_scene {
+    dg_render_target *rt;
+    dg_mesh *floor, *ball, *box;
+    dg_texture *slide;
+    dg_projector *projector;
+    dg_envmap *sky, *mirror, *latlong;
+    dg_bumpmap *bump;
+    dg_shadow_map *shadow; /* NULL on ES 1.1 (refused there) */
+} fx_scene;
+
+static void fx_mirror_scene(dg_context *ctx, const dg_mat4 *view, const dg_mat4 *proj, void *user) {
+    (void)view;
+    (void)proj;
+    fx_scene *s = user;
+    dg_material mat = {.diffuse = {1, 1, 1, 1}, .texture = s->slide};
+    dg_draw(ctx, &(dg_draw_desc){.mesh = s->floor, .model = dg_mat4_translate(dg_v3(0, -1, 0)), .material = &mat});
+}
+
+static void fx_make(dg_context *ctx, fx_scene *s) {
+    memset(s, 0, sizeof *s);
+    DGT_CHECK_OK(dg_render_target_create(ctx, &(dg_render_target_desc){.width = SCENE, .height = SCENE}, &s->rt));
+    dg_mesh_data md;
+    DGT_CHECK_OK(dg_mesh_data_plane(6, 8, 2, &md));
+    DGT_CHECK_OK(dg_mesh_create(ctx, &md, &s->floor));
+    dg_mesh_data_free(&md);
+    DGT_CHECK_OK(dg_mesh_data_sphere(0.6f, 16, 12, &md));
+    DGT_CHECK_OK(dg_mesh_create(ctx, &md, &s->ball));
+    dg_mesh_data_free(&md);
+    DGT_CHECK_OK(dg_mesh_data_cube(0.9f, &md));
+    DGT_CHECK_OK(dg_mesh_create(ctx, &md, &s->box));
+    dg_mesh_data_free(&md);
+    dg_image img;
+    DGT_CHECK_OK(dg_image_checker(16, 16, 4, (const uint8_t[4]){250, 240, 90, 255}, (const uint8_t[4]){40, 200, 220, 255}, &img));
+    DGT_CHECK_OK(dg_texture_from_image(ctx, &img, &(dg_texture_desc){.filter = DG_FILTER_NEAREST}, &s->slide));
+    if (s->slide)
+        DGT_CHECK_OK(dg_projector_create(ctx, &(dg_projector_desc){.position = {0.5f, 4, 2}, .target = {0, -1, 0},
+                                                                   .fovy_deg = 50, .aspect = 1, .slide = s->slide},
+                                         &s->projector));
+    DGT_CHECK_OK(dg_bumpmap_create(ctx, &(dg_bumpmap_desc){.height_map = &img, .gen = {.strength = 4}}, &s->bump));
+    dg_image_free(&img);
+    dg_image faces[6];
+    static const uint8_t tint[6][4] = {{220, 60, 60, 255},  {60, 220, 60, 255}, {60, 60, 220, 255},
+                                       {220, 220, 60, 255}, {60, 220, 220, 255}, {220, 60, 220, 255}};
+    for (int f = 0; f < 6; ++f) DGT_CHECK_OK(dg_image_checker(8, 8, 2, tint[f], (const uint8_t[4]){20, 20, 20, 255}, &faces[f]));
+    DGT_CHECK_OK(dg_envmap_create(ctx, &(dg_envmap_desc){.kind = DG_ENVMAP_CUBE, .faces = faces, .strength = 0.8f}, &s->sky));
+    for (int f = 0; f < 6; ++f) dg_image_free(&faces[f]);
+    DGT_CHECK_OK(dg_image_checker(32, 16, 2, (const uint8_t[4]){240, 120, 30, 255}, (const uint8_t[4]){30, 90, 240, 255}, &img));
+    DGT_CHECK_OK(dg_envmap_create(ctx, &(dg_envmap_desc){.kind = DG_ENVMAP_LATLONG, .image = &img}, &s->latlong));
+    dg_image_free(&img);
+    DGT_CHECK_OK(dg_envmap_create(ctx,
+                                  &(dg_envmap_desc){.kind = DG_ENVMAP_CUBE, .dynamic = true, .size = 16,
+                                                    .draw_scene = fx_mirror_scene, .user = s,
+                                                    .clear_color = {0.9f, 0.3f, 0.1f, 1}, .strength = 0.9f},
+                                  &s->mirror));
+    dg_result r = dg_shadow_map_create(ctx, &(dg_shadow_map_desc){.size = 64}, &s->shadow);
+    if (dgt_profile() == DG_PROFILE_ES1) DGT_CHECK_MSG(r == DG_ERR_UNSUPPORTED, "ES 1.1 shadow map: %s", dg_result_string(r));
+    else DGT_CHECK_OK(r);
+}
+
+static void fx_destroy(fx_scene *s) {
+    dg_shadow_map_destroy(s->shadow);
+    dg_bumpmap_destroy(s->bump);
+    dg_envmap_destroy(s->latlong);
+    dg_envmap_destroy(s->mirror);
+    dg_envmap_destroy(s->sky);
+    dg_projector_destroy(s->projector);
+    dg_texture_destroy(s->slide);
+    dg_mesh_destroy(s->box);
+    dg_mesh_destroy(s->ball);
+    dg_mesh_destroy(s->floor);
+    dg_render_target_destroy(s->rt);
+}
+
+static dg_image fx_draw(dg_context *ctx, fx_scene *s) {
+    dg_image img;
+    memset(&img, 0, sizeof img);
+    if (!s->rt) return img;
+    dg_light light = {.direction = {-0.3f, -1, -0.4f}, .color = {1, 1, 1}, .ambient = {0.25f, 0.25f, 0.25f}};
+    DGT_CHECK_OK(dg_set_light(ctx, &light));
+    DGT_CHECK_OK(dg_envmap_update(s->mirror, dg_v3(1.3f, 0, 0)));
+    dg_mat4 ball_l = dg_mat4_translate(dg_v3(-1.3f, 0, 0)), ball_r = dg_mat4_translate(dg_v3(1.3f, 0, 0));
+    dg_mat4 floor_m = dg_mat4_translate(dg_v3(0, -1, 0)), box_m = dg_mat4_translate(dg_v3(0, 0.2f, 0.6f));
+    if (s->shadow) {
+        dg_shadow_caster casters[3] = {{.mesh = s->ball, .model = ball_l}, {.mesh = s->box, .model = box_m},
+                                       {.mesh = s->floor, .model = floor_m}};
+        DGT_CHECK_OK(dg_shadow_map_render(s->shadow, &(dg_shadow_view){.center = {0, -0.3f, 0}, .radius = 3}, casters, 3));
+        DGT_CHECK_OK(dg_set_shadow_map(ctx, s->shadow));
+    }
+    if (dg_render_target_bind(s->rt) != DG_OK) return img;
+    dg_clear(ctx, 0.1f, 0.15f, 0.2f, 1);
+    DGT_CHECK_OK(dg_set_camera_look_at(ctx, dg_v3(0, 2, 5), dg_v3(0, -0.3f, 0), dg_v3(0, 1, 0), 50, 1, 0.5f, 20));
+    dg_material mat = {.diffuse = {0.9f, 0.9f, 0.9f, 1}};
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->floor, .model = floor_m, .material = &mat, .projector = s->projector}));
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->ball, .model = ball_l, .material = &mat, .envmap = s->sky}));
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->ball, .model = ball_r, .material = &mat, .envmap = s->mirror}));
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->ball, .model = dg_mat4_translate(dg_v3(0, 1.2f, -0.8f)),
+                                              .material = &mat, .envmap = s->latlong}));
+    DGT_CHECK_OK(dg_draw(ctx, &(dg_draw_desc){.mesh = s->box, .model = box_m, .material = &mat, .bump = s->bump}));
+    DGT_CHECK_OK(dg_read_pixels(ctx, 0, 0, SCENE, SCENE, &img));
+    DGT_CHECK_OK(dg_context_bind_default(ctx));
+    if (s->shadow) DGT_CHECK_OK(dg_set_shadow_map(ctx, NULL));
+    return img;
+}
+
+/* The effects lost and restored twice: a context DMGL made, through
+ * dg_context_notify_lost, and an adopted one destroyed behind DMGL's back. */
+static void restore_effects(bool adopted) {
+    dg_context *app = dgt_context(SCENE, SCENE), *ctx = app, *app2 = NULL;
+    if (!app) return;
+    if (adopted) {
+        DGT_CHECK_OK(dg_context_make_current(app));
+        ctx = NULL;
+        DGT_CHECK_OK(dg_context_create_from_current(dgt_profile(), &ctx));
+        if (!ctx) {
+            dg_context_destroy(app);
+            return;
+        }
+    }
+    fx_scene s;
+    fx_make(ctx, &s);
+    dg_image a = fx_draw(ctx, &s);
+    DGT_CHECK(has_pixels(&a));
+    if (has_pixels(&a)) dgt_save(&a, adopted ? "restore_effects_adopted" : "restore_effects");
+    if (adopted) {
+        dg_context_destroy(app);
+        app = NULL;
+        DGT_CHECK_ERR(dg_draw(ctx, &(dg_draw_desc){.mesh = s.floor, .projector = s.projector}), DG_ERR_CONTEXT_LOST);
+        app2 = dgt_context(SCENE, SCENE);
+        if (app2) DGT_CHECK_OK(dg_context_make_current(app2));
+    } else {
+        dg_context_notify_lost(ctx);
+    }
+    DGT_CHECK(dg_context_is_lost(ctx));
+    DGT_CHECK_OK(dg_context_restore(ctx));
+    DGT_CHECK(!dg_context_is_lost(ctx));
+    dg_image b = fx_draw(ctx, &s);
+    DGT_CHECK(has_pixels(&b));
+    if (has_pixels(&a) && has_pixels(&b)) {
+        dgt_save(&b, adopted ? "restore_effects_adopted_after" : "restore_effects_after");
+        dgt_check_similar(&a, &b, adopted ? "restore_effects_adopted" : "restore_effects", 0, 0.0);
+    }
+    dg_image_free(&a);
+    dg_image_free(&b);
+    fx_destroy(&s);
+    if (adopted) dg_context_destroy(ctx);
+    dg_context_destroy(app2);
+    dg_context_destroy(app);
+}
+
 /* An adopted context: the application destroys it, makes a new one
  * current and calls dg_context_restore. */
 static void restore_adopted(void) {
@@ -210,6 +367,8 @@ int main(int argc, char **argv) {
     dgt_begin(argc, argv);
     restore_adopted();
     restore_own();
+    restore_effects(false);
+    restore_effects(true);
     dg_context *app = dgt_context(16, 16);
     if (!app) return dgt_end();
     DGT_CHECK_OK(dg_context_make_current(app));

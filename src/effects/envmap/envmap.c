@@ -363,10 +363,8 @@ static dg_result create_2d(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *
         dg_result r = dg_texture_from_image(ctx, use, &td, &env->tex);
         dg_image_free(&pot);
         if (r != DG_OK) return r;
-        glBindTexture(GL_TEXTURE_2D, env->tex->name);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE); /* rho clamps at the poles */
-        glBindTexture(GL_TEXTURE_2D, 0);
-        return dgi_gl_check_always(ctx, "dg_envmap_create");
+        env->clamp_t = true; /* rho clamps at the poles (set by owned_tex_params) */
+        return DG_OK;
     }
     env->sample = SAMPLE_SPHERE;
     td.wrap = DG_WRAP_CLAMP;
@@ -374,13 +372,25 @@ static dg_result create_2d(dg_context *ctx, const dg_envmap_desc *d, dg_envmap *
     return dg_texture_from_image(ctx, img, &td, &env->tex);
 }
 
+/* The owned texture's parameters that its dg_texture_desc cannot say. */
+static dg_result owned_tex_params(dg_envmap *env) {
+    if (!env->nearest_mip && !env->clamp_t) return DG_OK;
+    glBindTexture(env->tex->target, env->tex->name);
+    if (env->nearest_mip) glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+    if (env->clamp_t) glTexParameteri(env->tex->target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(env->tex->target, 0);
+    return dgi_gl_check_always(env->ctx, "dg_envmap (texture parameters)");
+}
+
 /* dg_context_restore: an envmap holds GL only through its texture and
  * render target, which come back by themselves (a dynamic one is drawn
- * again by its next dg_envmap_update). */
+ * again by its next dg_envmap_update), rebuilt from their descs: the
+ * owned texture's other parameters (the mip filter, a lat-long map's
+ * clamp in t) are set again here, after the textures' stage. */
 static dg_result envmap_restore(void *object, dgi_restore_stage stage) {
-    (void)object;
-    (void)stage;
-    return DG_OK;
+    dg_envmap *env = object;
+    if (stage != DGI_RESTORE_OBJECTS || !env->owns_tex || !env->tex) return DG_OK;
+    return owned_tex_params(env);
 }
 
 dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envmap **out) {
@@ -413,10 +423,11 @@ dg_result dg_envmap_create(dg_context *ctx, const dg_envmap_desc *desc, dg_envma
         dg_envmap_destroy(env);
         return r;
     }
-    if (env->owns_tex && env->tex->mipmaps && !desc->trilinear) {
-        glBindTexture(env->tex->target, env->tex->name);
-        glTexParameteri(env->tex->target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-        glBindTexture(env->tex->target, 0);
+    env->nearest_mip = env->owns_tex && env->tex->mipmaps && !desc->trilinear;
+    if (env->owns_tex) r = owned_tex_params(env);
+    if (r != DG_OK) {
+        dg_envmap_destroy(env);
+        return r;
     }
     dgi_context_attach(ctx, env); /* detached by its destroy (lifetimes: context_internal.h) */
     dgi_context_on_restore(ctx, env, envmap_restore);

@@ -43,6 +43,10 @@ struct dg_envmap {
     envmap_sample sample;
     dg_texture *tex;
     bool owns_tex;
+    /* GL parameters set on the owned texture beyond its dg_texture_desc
+     * (set again after a context restore, which rebuilds it from the desc) */
+    bool nearest_mip; /* GL_LINEAR_MIPMAP_NEAREST (not desc.trilinear)   */
+    bool clamp_t;     /* lat-long: GL_CLAMP_TO_EDGE in t (the poles)     */
     bool dynamic;
     dg_render_target *rt;
     dg_envmap_scene_fn draw_scene;

@@ -91,12 +91,16 @@ static void assign(dg_projector *p, const dg_projector *r) {
 static dg_result sync(dg_projector *p, bool force_copy) { return p->ops->sync(p, force_copy); }
 
 /* dg_context_restore: the slide, the ramp and the q step are textures of
- * their own (back from their kept pixels); the ES 1.1 slide copy is drawn,
- * so it is made again at the next draw. */
+ * their own (back from their kept pixels, at the textures' stage); the
+ * ES 1.1 slide copy is drawn, so it is drawn again here, into a copy made
+ * anew: its black border (or the cube's five other faces) is never drawn,
+ * and a drawn texture comes back with undefined texels. */
 static dg_result projector_restore(void *object, dgi_restore_stage stage) {
     dg_projector *p = object;
     if (stage == DGI_RESTORE_FORGET) p->copy_valid = false;
-    return DG_OK;
+    if (stage != DGI_RESTORE_OBJECTS || !dgi_is_fixed(p->ctx)) return DG_OK;
+    p->copy_width = p->copy_height = 0; /* a new copy texture, cleared to black */
+    return sync(p, true);
 }
 
 dg_result dg_projector_create(dg_context *ctx, const dg_projector_desc *desc, dg_projector **out) {
