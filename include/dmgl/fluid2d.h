@@ -50,6 +50,7 @@
 #define DMGL_FLUID2D_H
 
 #include "dmgl/context.h"
+#include "dmgl/fluid_boundary.h"
 #include "dmgl/math.h"
 #include "dmgl/mesh.h"
 
@@ -111,13 +112,17 @@ typedef enum dg_fluid2d_advection {
     DG_FLUID2D_ADVECT_MACCORMACK           /**< forward + backward, error-corrected, clamped   */
 } dg_fluid2d_advection;
 
-/** Open edges of the box (bit mask); every other edge is a closed wall. An
- *  open edge holds pressure zero outside, so fluid may leave and enter. */
+/** Open edges of the box (bit mask); every other edge is a closed wall (or
+ *  an inflow, params.inflow). An open edge holds pressure zero outside, so
+ *  fluid may leave and enter. */
 #define DG_FLUID2D_OPEN_LEFT   (1u << 0)
 #define DG_FLUID2D_OPEN_RIGHT  (1u << 1)
 #define DG_FLUID2D_OPEN_BOTTOM (1u << 2)
 #define DG_FLUID2D_OPEN_TOP    (1u << 3)
 #define DG_FLUID2D_OPEN_ALL    0xfu
+/** Index of an edge in dg_fluid2d_params.inflow: the bit index of its
+ *  DG_FLUID2D_OPEN_* flag (left, right, bottom, top). */
+#define DG_FLUID2D_EDGE_COUNT 4
 
 /** Simulation parameters; may change between steps (dg_fluid2d_set_params).
  *  Zero means the default named for each field. Rates are per second;
@@ -156,6 +161,16 @@ typedef struct dg_fluid2d_params {
     dg_vec3 smoke_color;         /**< colour of the smoke fire releases, default (0.25, 0.25, 0.25)  */
     /* Boundaries. */
     unsigned open_edges;         /**< DG_FLUID2D_OPEN_* mask, default 0 (closed box)                 */
+    /** Inflow edges (dmgl/fluid_boundary.h), indexed as the open bits: the
+     *  normal velocity on the edge is speed into the box (the edge is a
+     *  wall that moves the fluid, so the pressure solve treats it as a
+     *  wall), and a back-trace that leaves the box through it reads dye of
+     *  the given density in each of R, G and B and the given temperature
+     *  one cell outside (no fuel). Refused: an edge both open and an
+     *  inflow, density or temperature with speed 0, and inflows into a box
+     *  with no open edge that do not balance over the edges' lengths.
+     *  Default all zero (none). */
+    dg_fluid_inflow inflow[DG_FLUID2D_EDGE_COUNT];
 } dg_fluid2d_params;
 
 /** Fixed-point storage (DG_FLUID2D_STORAGE_FIXED8): each value is stored in

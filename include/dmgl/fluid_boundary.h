@@ -1,6 +1,7 @@
 /* DMGL fluids: the boundary kinds of a simulation box, one definition for
- * the fluids (fluid3d's params.inflow and open_faces use it; fluid2d's
- * edges are walls or open, params.open_edges).
+ * the fluids (fluid3d's params.inflow and open_faces, fluid2d's
+ * params.inflow and open_edges; in 2D a face is an edge and its area the
+ * edge's length, and the inflow's density is dye in each of R, G, B).
  *
  * Each face of the box is one of three kinds:
  *   - a closed wall (the default): no flow through it (free slip);

@@ -1,8 +1,8 @@
 /* The GL state cache (core/gl_cache.h): one function per cached GL name,
  * which compares with what the context's cache holds, sends the call only
  * when it changes something, and records the new value.
- * Over the ~700-line guideline (about 1,500 lines): it is one short wrapper
- * for each of the 110 GL names core/gl_cache_remap.h lists, and the
+ * Over the ~700-line guideline (about 1,600 lines): it is one short wrapper
+ * for each of the 113 GL names core/gl_cache_remap.h lists, and the
  * deferred state, its flush and the wrappers that flush share static
  * helpers that splitting would have to export. */
 #define DGI_GL_CACHE_NO_REMAP 1
@@ -906,11 +906,116 @@ static void learn_integer(dgi_gl_cache *c, GLenum pname, const GLint *v) {
     }
 }
 
+/* ---- stencil bits per framebuffer name ---------------------------------- */
+
+static dgi_glcache_fbo_stencil *fbo_stencil_of(dgi_gl_cache *c, uint32_t fbo) {
+    for (int i = 0; i < DGI_GLC_FBO_STENCIL; ++i)
+        if (c->fbo_stencil[i].known && c->fbo_stencil[i].fbo == fbo) return &c->fbo_stencil[i];
+    return NULL;
+}
+
 void dgi_cache_glGetIntegerv(GLenum pname, GLint *data) {
     dgi_gl_cache *c = cur();
+    if (c && pname == GL_STENCIL_BITS && c->draw_fbo != DGI_GLC_UNKNOWN) {
+        const dgi_glcache_fbo_stencil *e = fbo_stencil_of(c, c->draw_fbo);
+        if (e) {
+            *data = e->bits;
+            return;
+        }
+        glGetIntegerv(pname, data);
+        dgi_glcache_fbo_stencil *n = &c->fbo_stencil[c->fbo_stencil_next];
+        c->fbo_stencil_next = (c->fbo_stencil_next + 1) % DGI_GLC_FBO_STENCIL;
+        n->known = true;
+        n->fbo = c->draw_fbo;
+        n->bits = *data;
+        return;
+    }
     if (c && cached_integer(c, pname, data)) return;
     glGetIntegerv(pname, data);
     if (c) learn_integer(c, pname, data);
+}
+
+/* ---- texture parameters per texture name -------------------------------- */
+
+static int texparam_index(GLenum pname) {
+    switch (pname) {
+    case GL_TEXTURE_MIN_FILTER: return 0;
+    case GL_TEXTURE_MAG_FILTER: return 1;
+    case GL_TEXTURE_WRAP_S: return 2;
+    case GL_TEXTURE_WRAP_T: return 3;
+    default: return -1;
+    }
+}
+
+/* The name bound to target on the active unit, DGI_GLC_UNKNOWN when the
+ * cache does not know it. */
+static uint32_t bound_texture(const dgi_gl_cache *c, GLenum target) {
+    int u = unit_of(c), t = target_index(target);
+    return u < 0 || t < 0 ? DGI_GLC_UNKNOWN : c->texture[u][t];
+}
+
+/* The slot of texture `name` (not 0), added when `add`; NULL when absent. */
+static dgi_glcache_texparam *texparam_slot(dgi_gl_cache *c, uint32_t name, bool add) {
+    unsigned h = (name * 2654435761u) & (DGI_GLC_TEXPARAMS - 1);
+    for (unsigned i = 0; i < DGI_GLC_TEXPARAMS; ++i) {
+        dgi_glcache_texparam *e = &c->texparams[(h + i) & (DGI_GLC_TEXPARAMS - 1)];
+        if (e->name == name) return e;
+        if (e->name == 0) {
+            if (!add) return NULL;
+            e->name = name;
+            e->known = 0;
+            return e;
+        }
+    }
+    if (!add) return NULL;
+    memset(c->texparams, 0, sizeof c->texparams); /* full: start again */
+    c->texparams[h].name = name;
+    return &c->texparams[h];
+}
+
+static void record_texparam(GLenum target, GLenum pname, GLint value) {
+    dgi_gl_cache *c = cur();
+    int k = texparam_index(pname);
+    if (!c || k < 0) return;
+    uint32_t name = bound_texture(c, target);
+    if (name == DGI_GLC_UNKNOWN) {
+        memset(c->texparams, 0, sizeof c->texparams); /* some texture changed: none known */
+        return;
+    }
+    if (name == 0) return;
+    dgi_glcache_texparam *e = texparam_slot(c, name, true);
+    e->v[k] = value;
+    e->known |= (uint8_t)(1u << k);
+}
+
+void dgi_cache_glTexParameteri(GLenum target, GLenum pname, GLint param) {
+    record_texparam(target, pname, param);
+    glTexParameteri(target, pname, param);
+}
+
+void dgi_cache_glTexParameterf(GLenum target, GLenum pname, GLfloat param) {
+    record_texparam(target, pname, (GLint)param); /* the cached parameters are enums */
+    glTexParameterf(target, pname, param);
+}
+
+void dgi_cache_glGetTexParameteriv(GLenum target, GLenum pname, GLint *params) {
+    dgi_gl_cache *c = cur();
+    int k = texparam_index(pname);
+    uint32_t name = c && k >= 0 ? bound_texture(c, target) : DGI_GLC_UNKNOWN;
+    bool cacheable = name != DGI_GLC_UNKNOWN && name != 0;
+    if (cacheable) {
+        const dgi_glcache_texparam *e = texparam_slot(c, name, false);
+        if (e && (e->known & (1u << k))) {
+            *params = e->v[k];
+            return;
+        }
+    }
+    glGetTexParameteriv(target, pname, params);
+    if (cacheable) {
+        dgi_glcache_texparam *e = texparam_slot(c, name, true);
+        e->v[k] = *params;
+        e->known |= (uint8_t)(1u << k);
+    }
 }
 
 static bool copy_floats(const dgi_glcache_vec4 *e, int n, GLfloat *out) {
@@ -962,6 +1067,8 @@ void dgi_cache_glDeleteTextures(GLsizei n, const GLuint *textures) {
         for (int u = 0; u < DGI_GLC_UNITS; ++u)
             for (int t = 0; t < DGI_GLC_TARGETS; ++t)
                 if (c->texture[u][t] == textures[i]) c->texture[u][t] = 0;
+        dgi_glcache_texparam *e = texparam_slot(c, textures[i], false);
+        if (e) e->known = 0; /* a new texture of that name starts at GL's defaults */
     }
     glDeleteTextures(n, textures);
 }
@@ -994,6 +1101,8 @@ static void forget_framebuffers(GLsizei n, const GLuint *fbos) {
         if (!fbos[i]) continue;
         if (c->draw_fbo == fbos[i]) c->draw_fbo = 0;
         if (c->read_fbo == fbos[i]) c->read_fbo = 0;
+        for (int k = 0; k < DGI_GLC_FBO_STENCIL; ++k)
+            if (c->fbo_stencil[k].fbo == fbos[i]) c->fbo_stencil[k].known = false;
     }
 }
 

@@ -15,6 +15,9 @@
  * contexts, custom drawing between DMGL calls) is in dmgl/context.h: reset
  * the cache after touching GL state, before the next DMGL call.
  *
+ * Texture parameters (the filters and wraps) are kept per texture name, a
+ * framebuffer's GL_STENCIL_BITS per framebuffer name.
+ *
  * Vertex-array state (the element buffer, attribute arrays) is the bound
  * vertex array object's: a VAO bind makes it unknown again. Uniforms are
  * kept per program and location, by value (up to 64 bytes a location:
@@ -36,6 +39,8 @@
 #define DGI_GLC_TEXENV 24     /* ES 1.1 texture environment entries per unit */
 #define DGI_GLC_LIGHTS 8
 #define DGI_GLC_CLIENT_POINTERS (3 + DGI_GLC_UNITS) /* ES 1.1 vertex, normal, colour, texcoord per unit */
+#define DGI_GLC_TEXPARAMS 128  /* textures whose parameters are cached (power of two) */
+#define DGI_GLC_FBO_STENCIL 8  /* framebuffers whose stencil bits are cached */
 #define DGI_GLC_UNKNOWN 0xFFFFFFFFu
 enum {
     DGI_GLC_DIRTY_PROGRAM = 1u << 0,
@@ -65,6 +70,21 @@ typedef struct dgi_glcache_attrib {
     int32_t size, type, normalized, stride;
     const void *pointer;
 } dgi_glcache_attrib;
+/* The filters and wraps DMGL set on (or read from) one texture name: bit k
+ * of `known` for v[k], k = min filter, mag filter, wrap s, wrap t. */
+typedef struct dgi_glcache_texparam {
+    uint32_t name; /* 0: free slot */
+    uint8_t known;
+    int32_t v[4];
+} dgi_glcache_texparam;
+/* GL_STENCIL_BITS of one framebuffer name (DMGL attaches a framebuffer's
+ * stencil once, when it makes it, so the answer holds until the name is
+ * deleted or the cache reset). */
+typedef struct dgi_glcache_fbo_stencil {
+    bool known;
+    uint32_t fbo;
+    int32_t bits;
+} dgi_glcache_fbo_stencil;
 typedef struct dgi_glcache_uniform {
     uint32_t program; /* 0: free slot */
     int32_t location;
@@ -107,6 +127,12 @@ typedef struct dgi_gl_cache {
     dgi_glcache_texenv texenv[DGI_GLC_UNITS][DGI_GLC_TEXENV];
     dgi_glcache_attrib attrib[DGI_GLC_ATTRIBS];
     dgi_glcache_attrib client_pointer[DGI_GLC_CLIENT_POINTERS];
+    /* texture parameters per texture name (open addressing on the name; a
+     * deleted name keeps its slot with nothing known; a full table is
+     * emptied), and stencil bits per framebuffer name (round robin) */
+    dgi_glcache_texparam texparams[DGI_GLC_TEXPARAMS];
+    dgi_glcache_fbo_stencil fbo_stencil[DGI_GLC_FBO_STENCIL];
+    int fbo_stencil_next;
     /* uniforms: open addressing on (program, location), power-of-two size */
     dgi_glcache_uniform *uniforms;
     int uniform_cap, uniform_used;

@@ -121,6 +121,15 @@ void dgi_cache_glLineWidth(GLfloat width);
 void dgi_cache_glPixelStorei(GLenum pname, GLint param);
 #undef glPixelStorei
 #define glPixelStorei dgi_cache_glPixelStorei
+void dgi_cache_glTexParameteri(GLenum target, GLenum pname, GLint param);
+#undef glTexParameteri
+#define glTexParameteri dgi_cache_glTexParameteri
+void dgi_cache_glTexParameterf(GLenum target, GLenum pname, GLfloat param);
+#undef glTexParameterf
+#define glTexParameterf dgi_cache_glTexParameterf
+void dgi_cache_glGetTexParameteriv(GLenum target, GLenum pname, GLint *params);
+#undef glGetTexParameteriv
+#define glGetTexParameteriv dgi_cache_glGetTexParameteriv
 void dgi_cache_glGetIntegerv(GLenum pname, GLint *data);
 #undef glGetIntegerv
 #define glGetIntegerv dgi_cache_glGetIntegerv

@@ -118,6 +118,49 @@ int dgi_f2_mg_levels(int w, int h) {
 
 static bool rate_ok(float x) { return dgi_finite(x) && x >= 0.0f && x <= F2_MAX_RATE; }
 
+unsigned dgi_f2_ghosts(const dg_fluid2d_params *p, float values[DG_FLUID2D_EDGE_COUNT][4]) {
+    unsigned mask = 0;
+    for (int e = 0; e < DG_FLUID2D_EDGE_COUNT; ++e) {
+        bool inflow = p->inflow[e].speed != 0.0f;
+        float d = inflow ? p->inflow[e].density : 0.0f;
+        values[e][0] = values[e][1] = values[e][2] = d;
+        values[e][3] = inflow ? p->inflow[e].temperature : 0.0f;
+        if (inflow || (p->open_edges & (1u << e))) mask |= 1u << e;
+    }
+    return mask;
+}
+
+/* Inflow edges: finite values in range, not also open, and a way out for
+ * what flows in (an open edge, or inflows that balance over the edges'
+ * lengths). Messages as fluid3d's check_inflow. */
+dg_result dgi_f2_check_inflow(const char *fn, const dg_fluid2d_params *p, int w, int h) {
+    const double length[2] = {(double)h, (double)w};
+    double net = 0.0, total = 0.0;
+    for (int e = 0; e < DG_FLUID2D_EDGE_COUNT; ++e) {
+        const dg_fluid_inflow *in = &p->inflow[e];
+        if (!dgi_finite(in->speed) || !dgi_finite(in->density) || !dgi_finite(in->temperature))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.inflow[%d] is not finite", fn, e);
+        if (fabsf(in->speed) > DG_FLUID2D_MAX_FORCE || in->density < 0.0f || in->density > DG_FLUID2D_MAX_AMOUNT ||
+            fabsf(in->temperature) > DG_FLUID2D_MAX_AMOUNT)
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                            "%s: params.inflow[%d] = (speed %g, density %g, temperature %g) is outside |speed| <= %g, "
+                            "0 <= density <= %g, |temperature| <= %g",
+                            fn, e, (double)in->speed, (double)in->density, (double)in->temperature,
+                            (double)DG_FLUID2D_MAX_FORCE, (double)DG_FLUID2D_MAX_AMOUNT, (double)DG_FLUID2D_MAX_AMOUNT);
+        if (in->speed == 0.0f && (in->density != 0.0f || in->temperature != 0.0f))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params.inflow[%d] carries smoke or heat but has speed 0", fn, e);
+        if (in->speed != 0.0f && (p->open_edges & (1u << e)))
+            return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: edge %d is both open and an inflow", fn, e);
+        net += (double)in->speed * length[e / 2];
+        total += fabs((double)in->speed) * length[e / 2];
+    }
+    if (total > 0.0 && p->open_edges == 0 && fabs(net) > 1e-6 * total)
+        return dgi_fail(DG_ERR_INVALID_ARGUMENT,
+                        "%s: the inflows bring %g cells^2/s into a box with no open edge (open one, or balance them)", fn,
+                        net);
+    return DG_OK;
+}
+
 dg_result dgi_f2_resolve_params(const dg_fluid2d_params *in, dg_fluid2d_params *out, const char *fn) {
     dg_fluid2d_params p;
     if (in) p = *in;
@@ -222,6 +265,7 @@ dg_result dg_fluid2d_create(dg_context *ctx, const dg_fluid2d_desc *desc_in, dg_
     }
     dg_fluid2d_params params;
     dg_result r = dgi_f2_resolve_params(&d.params, &params, fn);
+    if (r == DG_OK) r = dgi_f2_check_inflow(fn, &params, d.width, d.height);
     if (r != DG_OK) return r;
     d.params = params;
 
@@ -317,6 +361,7 @@ dg_result dg_fluid2d_set_params(dg_fluid2d *f, const dg_fluid2d_params *params) 
     if (!params) return dgi_fail(DG_ERR_INVALID_ARGUMENT, "%s: params is NULL", fn);
     dg_fluid2d_params p;
     dg_result r = dgi_f2_resolve_params(params, &p, fn);
+    if (r == DG_OK) r = dgi_f2_check_inflow(fn, &p, f->w, f->h);
     if (r != DG_OK) return r;
     if (f->engine_kind == DG_FLUID2D_ENGINE_GPU && f->desc.storage == DG_FLUID2D_STORAGE_FIXED8 &&
         p.pressure == DG_FLUID2D_PRESSURE_MULTIGRID)
@@ -495,15 +540,17 @@ static dg_result derived_field(dg_fluid2d *f, dg_fluid2d_field field, float *out
         dgi_free(solid);
         return r;
     }
+    const float in_left = dgi_f2_inflow_face(&f->params, 0), in_bottom = dgi_f2_inflow_face(&f->params, 2);
 #define U(i, j) faces[2 * ((size_t)(j) * (size_t)w + (size_t)(i))]
 #define V(i, j) faces[2 * ((size_t)(j) * (size_t)w + (size_t)(i)) + 1]
     for (int j = 0; j < h; ++j) {
         for (int i = 0; i < w; ++i) {
             size_t c = (size_t)j * (size_t)w + (size_t)i;
             /* The left face of column 0 and bottom face of row 0 are walls
-             * (zero) when closed; open, the flow continues. */
-            float ul = i > 0 ? U(i - 1, j) : ((open & DG_FLUID2D_OPEN_LEFT) ? U(0, j) : 0.0f);
-            float vb = j > 0 ? V(i, j - 1) : ((open & DG_FLUID2D_OPEN_BOTTOM) ? V(i, 0) : 0.0f);
+             * (zero, or an inflow's speed) when closed; open, the flow
+             * continues. */
+            float ul = i > 0 ? U(i - 1, j) : ((open & DG_FLUID2D_OPEN_LEFT) ? U(0, j) : in_left);
+            float vb = j > 0 ? V(i, j - 1) : ((open & DG_FLUID2D_OPEN_BOTTOM) ? V(i, 0) : in_bottom);
             if (field == DG_FLUID2D_VELOCITY) {
                 out[2 * c] = 0.5f * (U(i, j) + ul);
                 out[2 * c + 1] = 0.5f * (V(i, j) + vb);
@@ -576,9 +623,9 @@ dg_result dg_fluid2d_write(dg_fluid2d *f, dg_fluid2d_field field, const float *d
             size_t c = (size_t)j * (size_t)w + (size_t)i;
             float u, v;
             if (i + 1 < w) u = 0.5f * (data[2 * c] + data[2 * (c + 1)]);
-            else u = (open & DG_FLUID2D_OPEN_RIGHT) ? data[2 * c] : 0.0f;
+            else u = (open & DG_FLUID2D_OPEN_RIGHT) ? data[2 * c] : dgi_f2_inflow_face(&f->params, 1);
             if (j + 1 < h) v = 0.5f * (data[2 * c + 1] + data[2 * (c + (size_t)w) + 1]);
-            else v = (open & DG_FLUID2D_OPEN_TOP) ? data[2 * c + 1] : 0.0f;
+            else v = (open & DG_FLUID2D_OPEN_TOP) ? data[2 * c + 1] : dgi_f2_inflow_face(&f->params, 3);
             faces[2 * c] = u;
             faces[2 * c + 1] = v;
         }

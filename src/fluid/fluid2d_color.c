@@ -48,8 +48,9 @@ void dgi_f2_colorize(const dgi_f2_color_in *in, const dg_fluid2d_render_desc *d,
                 break;
             }
             case DG_FLUID2D_VIEW_VELOCITY: {
-                float ul = i > 0 ? in->u[k - 1] : ((in->open_edges & DG_FLUID2D_OPEN_LEFT) ? in->u[k] : 0.0f);
-                float vb = j > 0 ? in->v[k - (size_t)w] : ((in->open_edges & DG_FLUID2D_OPEN_BOTTOM) ? in->v[k] : 0.0f);
+                float ul = i > 0 ? in->u[k - 1] : ((in->open_edges & DG_FLUID2D_OPEN_LEFT) ? in->u[k] : in->in_left);
+                float vb = j > 0 ? in->v[k - (size_t)w]
+                                 : ((in->open_edges & DG_FLUID2D_OPEN_BOTTOM) ? in->v[k] : in->in_bottom);
                 float vx = 0.5f * (in->u[k] + ul), vy = 0.5f * (in->v[k] + vb);
                 r = 0.5f + 0.5f * vx / d->velocity_scale;
                 g = 0.5f + 0.5f * vy / d->velocity_scale;

@@ -15,6 +15,7 @@ typedef struct dgi_f2_color_in {
     const float *sc[4];       /* dye r, g, b, temperature   */
     const uint8_t *solid;     /* may be NULL                */
     unsigned open_edges;
+    float in_left, in_bottom; /* closed left / bottom face velocity (an inflow's speed, else 0) */
     bool fire;                /* emission from temperature  */
 } dgi_f2_color_in;
 

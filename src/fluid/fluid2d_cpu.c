@@ -48,6 +48,7 @@ static void cpu_free(cpu_f2 *c) {
     for (int k = 0; k < 5; ++k) dgi_free(c->jm[k]);
     for (int k = 0; k < 16; ++k) dgi_free(c->rowbuf[k]);
     dgi_free(c->zero_row);
+    dgi_free(c->inflow_row);
     dgi_free(c->solid);
     dgi_free(c->kind);
     dgi_free(c->msolid);
@@ -176,6 +177,13 @@ static dg_result cpu_step(dg_fluid2d *f, float dt) {
     s.vort = p->vorticity > 0.0f;
     s.wl = !(p->open_edges & DG_FLUID2D_OPEN_LEFT);
     s.wb = !(p->open_edges & DG_FLUID2D_OPEN_BOTTOM);
+    s.gl = dgi_f2_inflow_face(p, 0);
+    s.gr = dgi_f2_inflow_face(p, 1);
+    s.gb = dgi_f2_inflow_face(p, 2);
+    s.gt = dgi_f2_inflow_face(p, 3);
+    s.inflow = dgi_f2_any_inflow(p);
+    s.ghosts = dgi_f2_ghosts(p, s.ghost);
+    for (int i = 0; i < c->w; ++i) c->inflow_row[i] = s.gb;
     dg_result r;
     if (s.maccormack && (r = ensure_mc(c)) != DG_OK) return r;
     if (s.vort && (r = ensure_vort(c)) != DG_OK) return r;
@@ -291,6 +299,7 @@ static dg_result cpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *ou
     cpu_f2 *c = CPU(f);
     const int w = c->w, h = c->h;
     const unsigned open = f->params.open_edges;
+    const float in_left = dgi_f2_inflow_face(&f->params, 0), in_bottom = dgi_f2_inflow_face(&f->params, 2);
     double sum = 0.0;
     float mx = 0.0f;
     long cells = 0;
@@ -298,8 +307,8 @@ static dg_result cpu_measure_divergence(dg_fluid2d *f, dg_fluid2d_divergence *ou
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
             if (c->kind[k] != DGI_F2_FLUID) continue;
-            float ul = i > 0 ? c->u[k - 1] : ((open & DG_FLUID2D_OPEN_LEFT) ? c->u[k] : 0.0f);
-            float vb = j > 0 ? c->v[k - (size_t)w] : ((open & DG_FLUID2D_OPEN_BOTTOM) ? c->v[k] : 0.0f);
+            float ul = i > 0 ? c->u[k - 1] : ((open & DG_FLUID2D_OPEN_LEFT) ? c->u[k] : in_left);
+            float vb = j > 0 ? c->v[k - (size_t)w] : ((open & DG_FLUID2D_OPEN_BOTTOM) ? c->v[k] : in_bottom);
             float d = (c->u[k] - ul) + (c->v[k] - vb);
             sum += (double)d * (double)d;
             mx = maxf(mx, fabsf(d));
@@ -347,6 +356,8 @@ static dg_result cpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
     for (int k = 0; k < 4; ++k) in.sc[k] = c->sc[k];
     in.solid = c->solid;
     in.open_edges = f->params.open_edges;
+    in.in_left = dgi_f2_inflow_face(&f->params, 0);
+    in.in_bottom = dgi_f2_inflow_face(&f->params, 2);
     in.fire = f->params.burn_rate > 0.0f;
     dgi_f2_colorize(&in, d, c->rgba);
     dg_result r = dg_texture_update(c->tex, 0, c->rgba);
@@ -396,6 +407,7 @@ dg_result dgi_fluid2d_cpu_init(dg_fluid2d *f) {
     ok &= (c->solid = balloc(c, c->n)) != NULL;
     ok &= (c->kind = balloc(c, c->n)) != NULL;
     ok &= (c->zero_row = falloc(c, (size_t)c->w)) != NULL;
+    ok &= (c->inflow_row = falloc(c, (size_t)c->w)) != NULL;
     if (!ok) {
         cpu_free(c);
         return dgi_fail(DG_ERR_OUT_OF_MEMORY, "dg_fluid2d_create: out of memory for a %d x %d grid", f->w, f->h);

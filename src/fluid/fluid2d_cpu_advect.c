@@ -18,7 +18,7 @@
  * follow are independent of each other. The weights stay in fx/fy/idx for
  * further arrays sampled at the same points (sample_row_again). */
 static void sample_row(const float *a, int w, int h, const float *x, const float *y, int n, float *out, float *fx,
-                       float *fy, int32_t *idx, int wall, float *fac) {
+                       float *fy, int32_t *idx, int wall, float *fac, float g) {
     const float xmax = (float)(w - 1), ymax = (float)(h - 1), imax = (float)(w - 2), jmax = (float)(h - 2);
     if (wall == WALL_X)
         for (int k = 0; k < n; ++k) fac[k] = dgi_clampf(1.0f + x[k], 0.0f, 1.0f);
@@ -37,7 +37,9 @@ static void sample_row(const float *a, int w, int h, const float *x, const float
         float a1 = p[w] + fx[k] * (p[w + 1] - p[w]);
         out[k] = a0 + fy[k] * (a1 - a0);
     }
-    if (wall != WALL_NONE)
+    if (wall != WALL_NONE && g != 0.0f) /* an inflow edge's moving wall */
+        for (int k = 0; k < n; ++k) out[k] = g + fac[k] * (out[k] - g);
+    else if (wall != WALL_NONE)
         for (int k = 0; k < n; ++k) out[k] *= fac[k];
 }
 
@@ -120,11 +122,11 @@ void dgi_f2_cpu_predict_vel_task(void *arg, int index, int count) {
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
             const float fi = (float)i, fj = (float)j;
-            float vv = v_at_uface(c->v, w, i, j, s->wb);
-            c->uh[k] = bil_face(c->u, w, h, fi - dt * c->u[k], fj - dt * vv, wu);
-            float uu = u_at_vface(c->u, w, h, i, j, s->wl);
-            c->vh[k] = bil_face(c->v, w, h, fi - dt * uu, fj - dt * c->v[k], wv);
-            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
+            float vv = v_at_uface(c->v, w, i, j, s->wb, s->gb);
+            c->uh[k] = bil_face_g(c->u, w, h, fi - dt * c->u[k], fj - dt * vv, wu, s->gl);
+            float uu = u_at_vface(c->u, w, h, i, j, s->wl, s->gl);
+            c->vh[k] = bil_face_g(c->v, w, h, fi - dt * uu, fj - dt * c->v[k], wv, s->gb);
+            float uc = u_at_centre(c->u, w, i, j, s->wl, s->gl), vc = v_at_centre(c->v, w, i, j, s->wb, s->gb);
             c->fh[k] = bil(c->fuel, w, h, fi - dt * uc, fj - dt * vc);
         }
 }
@@ -133,17 +135,17 @@ void dgi_f2_cpu_predict_vel_task(void *arg, int index, int count) {
  * clamped MacCormack value with the prediction `hat` sampled at the
  * forward point (fx, fy). */
 static inline float advect_value(const float *a, const float *hat, bool mc, int w, int h, float x, float y, float fx,
-                                 float fy, float here, int wall) {
-    if (!mc) return bil_face(a, w, h, x, y, wall);
+                                 float fy, float here, int wall, float g) {
+    if (!mc) return bil_face_g(a, w, h, x, y, wall, g);
     bw b = bil_weights(w, h, x, y);
     float fac = wall_factor(wall, x, y);
-    float sl = bil_at(a, &b) * fac;
-    float back = bil_face(hat, w, h, fx, fy, wall);
+    float sl = g == 0.0f ? bil_at(a, &b) * fac : g + fac * (bil_at(a, &b) - g);
+    float back = bil_face_g(hat, w, h, fx, fy, wall, g);
     float mn, mx;
     minmax4(a, &b, &mn, &mx);
-    if (fac < 1.0f) { /* the wall's zero is one of the interpolated values */
-        mn = minf(mn, 0.0f);
-        mx = maxf(mx, 0.0f);
+    if (fac < 1.0f) { /* the wall's face (0, or an inflow's g) is one of the interpolated values */
+        mn = minf(mn, g);
+        mx = maxf(mx, g);
     }
     return dgi_clampf(sl + 0.5f * (here - back), mn, mx);
 }
@@ -175,14 +177,14 @@ static void velocity_task_cells(void *arg, int index, int count) {
             /* u on the right face of (i, j), at (i+1, j+0.5). */
             float un;
             if (i == w - 1 && !right_open) {
-                un = 0.0f;
+                un = s->gr;
             } else if (c->any_solid && solid_face(c, k, k + 1, i + 1 < w, c->ox, &sv)) {
                 un = sv;
             } else {
                 const float fi = (float)i, fj = (float)j; /* index space of the u samples */
-                float vv = v_at_uface(v, w, i, j, s->wb);
+                float vv = v_at_uface(v, w, i, j, s->wb, s->gb);
                 un = advect_value(u, c->uh, mc, w, h, fi - dt * u[k], fj - dt * vv, fi + dt * u[k], fj + dt * vv, u[k],
-                                  s->wl ? WALL_X : WALL_NONE);
+                                  s->wl ? WALL_X : WALL_NONE, s->gl);
                 float force = gx;
                 if (vort) {
                     size_t q = (size_t)j * (size_t)(w + 1) + (size_t)i;
@@ -193,14 +195,14 @@ static void velocity_task_cells(void *arg, int index, int count) {
             /* v on the top face of (i, j), at (i+0.5, j+1). */
             float vn;
             if (j == h - 1 && !top_open) {
-                vn = 0.0f;
+                vn = s->gt;
             } else if (c->any_solid && solid_face(c, k, k + (size_t)w, j + 1 < h, c->oy, &sv)) {
                 vn = sv;
             } else {
                 const float fi = (float)i, fj = (float)j;
-                float uu = u_at_vface(u, w, h, i, j, s->wl);
+                float uu = u_at_vface(u, w, h, i, j, s->wl, s->gl);
                 vn = advect_value(v, c->vh, mc, w, h, fi - dt * uu, fj - dt * v[k], fi + dt * uu, fj + dt * v[k], v[k],
-                                  s->wb ? WALL_Y : WALL_NONE);
+                                  s->wb ? WALL_Y : WALL_NONE, s->gb);
                 float force = gy;
                 if (beta != 0.0f || alpha != 0.0f) {
                     /* Temperature and smoke at the face: mean of the two cells. */
@@ -222,9 +224,9 @@ static void velocity_task_cells(void *arg, int index, int count) {
             float fn = 0.0f;
             if (!(c->any_solid && c->solid[k])) {
                 const float fi = (float)i, fj = (float)j;
-                float uc = u_at_centre(u, w, i, j, s->wl), vc = v_at_centre(v, w, i, j, s->wb);
+                float uc = u_at_centre(u, w, i, j, s->wl, s->gl), vc = v_at_centre(v, w, i, j, s->wb, s->gb);
                 float fa = advect_value(fu, c->fh, mc, w, h, fi - dt * uc, fj - dt * vc, fi + dt * uc, fj + dt * vc,
-                                        fu[k], WALL_NONE);
+                                        fu[k], WALL_NONE, 0.0f);
                 fn = maxf(fa, 0.0f) * kf;
             }
             c->fuel2[k] = fn;
@@ -266,7 +268,7 @@ static void velocity_task_rows(void *arg, int index, int count) {
         const size_t o = (size_t)j * (size_t)w;
         const float *ur = u + o, *vr = v + o;
         /* Rows below and above, clamped; below row 0 a closed wall's zero faces. */
-        const float *vb = j > 0 ? vr - w : (s->wb ? c->zero_row : vr);
+        const float *vb = j > 0 ? vr - w : (s->wb ? (s->gb != 0.0f ? c->inflow_row : c->zero_row) : vr);
         const float *ut = j + 1 < h ? ur + w : ur;
         const float fj = (float)j;
         float *un = c->u2 + o, *vn = c->v2 + o, *fn = c->fuel2 + o;
@@ -283,23 +285,24 @@ static void velocity_task_rows(void *arg, int index, int count) {
             bx[i] = (float)i - dt * ur[i];
             by[i] = fj - dt * vv;
         }
-        sample_row(u, w, h, bx, by, w, out, fx, fy, idx, s->wl ? WALL_X : WALL_NONE, fac);
+        sample_row(u, w, h, bx, by, w, out, fx, fy, idx, s->wl ? WALL_X : WALL_NONE, fac, s->gl);
         if (vort) {
             const float *f0 = c->fcx + (size_t)j * (size_t)(w + 1);
             for (int i = 0; i < w; ++i) un[i] = out[i] * kv + dt * (gx + 0.5f * (f0[i] + f0[i + 1]));
         } else {
             for (int i = 0; i < w; ++i) un[i] = out[i] * kv + dt * gx;
         }
-        if (!right_open) un[w - 1] = 0.0f;
+        if (!right_open) un[w - 1] = s->gr;
         /* v faces: from (i+0.5, j+1); index space x - 0.5, y - 1. */
-        bx[0] = 0.0f - dt * (0.25f * (u_left * (ur[0] + ut[0]) + (ur[0] + ut[0])));
+        if (s->gl != 0.0f) bx[0] = 0.0f - dt * (0.25f * ((s->gl + s->gl) + (ur[0] + ut[0])));
+        else bx[0] = 0.0f - dt * (0.25f * (u_left * (ur[0] + ut[0]) + (ur[0] + ut[0])));
         by[0] = fj - dt * vr[0];
         for (int i = 1; i < w; ++i) {
             float uu = 0.25f * ((ur[i - 1] + ut[i - 1]) + (ur[i] + ut[i]));
             bx[i] = (float)i - dt * uu;
             by[i] = fj - dt * vr[i];
         }
-        sample_row(v, w, h, bx, by, w, out, fx, fy, idx, s->wb ? WALL_Y : WALL_NONE, fac);
+        sample_row(v, w, h, bx, by, w, out, fx, fy, idx, s->wb ? WALL_Y : WALL_NONE, fac, s->gb);
         {
             const float *tt = j + 1 < h ? T + o + w : T + o, *tr = T + o;
             const float *r0 = c->sc[0] + o, *g0 = c->sc[1] + o, *b0 = c->sc[2] + o;
@@ -315,15 +318,16 @@ static void velocity_task_rows(void *arg, int index, int count) {
             }
         }
         if (j == h - 1 && !top_open)
-            for (int i = 0; i < w; ++i) vn[i] = 0.0f;
+            for (int i = 0; i < w; ++i) vn[i] = s->gt;
         /* fuel at centres: index space x - 0.5, y - 0.5. */
-        bx[0] = 0.0f - dt * (0.5f * (u_left * ur[0] + ur[0]));
+        if (s->gl != 0.0f) bx[0] = 0.0f - dt * (0.5f * (s->gl + ur[0]));
+        else bx[0] = 0.0f - dt * (0.5f * (u_left * ur[0] + ur[0]));
         by[0] = fj - dt * (0.5f * (vb[0] + vr[0]));
         for (int i = 1; i < w; ++i) {
             bx[i] = (float)i - dt * (0.5f * (ur[i - 1] + ur[i]));
             by[i] = fj - dt * (0.5f * (vb[i] + vr[i]));
         }
-        sample_row(fu, w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, fac);
+        sample_row(fu, w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, fac, 0.0f);
         for (int i = 0; i < w; ++i) fn[i] = maxf(out[i], 0.0f) * kf;
         /* Solids: faces take their velocity, cells hold no fuel. */
         if (c->any_solid) {
@@ -413,6 +417,20 @@ static inline float inflow_fade(unsigned open, int w, int h, float x, float y) {
     return a;
 }
 
+/* With inflow edges: a back-trace beyond an open or inflow edge reads
+ * that edge's ghost (0, or the inflow's dye and temperature) one cell
+ * outside, bilinearly, as fluid3d's inflow_mix; edges in the order left,
+ * right, bottom, top, as the GPU engine's. */
+static inline void ghost_mix(const step_ctx *s, int w, int h, float x, float y, float v[4]) {
+    const float a[4] = {1.0f + x, (float)w - x, 1.0f + y, (float)h - y};
+    for (int e = 0; e < DG_FLUID2D_EDGE_COUNT; ++e) {
+        if (!(s->ghosts & (1u << e))) continue;
+        float t = dgi_clampf(a[e], 0.0f, 1.0f);
+        const float *g = s->ghost[e];
+        for (int ch = 0; ch < 4; ++ch) v[ch] = g[ch] + t * (v[ch] - g[ch]);
+    }
+}
+
 static void scalar_task_cells(void *arg, int index, int count) {
     step_ctx *s = arg;
     cpu_f2 *c = s->c;
@@ -430,9 +448,9 @@ static void scalar_task_cells(void *arg, int index, int count) {
                 continue;
             }
             const float fi = (float)i, fj = (float)j;
-            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
+            float uc = u_at_centre(c->u, w, i, j, s->wl, s->gl), vc = v_at_centre(c->v, w, i, j, s->wb, s->gb);
             bw b = bil_weights(w, h, fi - dt * uc, fj - dt * vc);
-            const float fade = open ? inflow_fade(open, w, h, fi - dt * uc, fj - dt * vc) : 1.0f;
+            const float fade = open && !s->inflow ? inflow_fade(open, w, h, fi - dt * uc, fj - dt * vc) : 1.0f;
             for (int ch = 0; ch < 4; ++ch) {
                 float val = bil_at(c->sc[ch], &b);
                 if (mc) {
@@ -442,6 +460,11 @@ static void scalar_task_cells(void *arg, int index, int count) {
                     val = dgi_clampf(val + 0.5f * (c->sc[ch][k] - back), mn, mx);
                 }
                 c->sc2[ch][k] = val * (ch < 3 ? kd : kt) * fade;
+            }
+            if (s->inflow) {
+                float vv[4] = {c->sc2[0][k], c->sc2[1][k], c->sc2[2][k], c->sc2[3][k]};
+                ghost_mix(s, w, h, fi - dt * uc, fj - dt * vc, vv);
+                for (int ch = 0; ch < 4; ++ch) c->sc2[ch][k] = vv[ch];
             }
         }
 }
@@ -459,15 +482,16 @@ static void scalar_task_rows(void *arg, int index, int count) {
     rows_of(h, index, count, &j0, &j1);
     for (int j = j0; j < j1; ++j) {
         const size_t o = (size_t)j * (size_t)w;
-        const float *ur = c->u + o, *vr = c->v + o, *vb = j > 0 ? vr - w : (s->wb ? c->zero_row : vr);
+        const float *ur = c->u + o, *vr = c->v + o,
+                    *vb = j > 0 ? vr - w : (s->wb ? (s->gb != 0.0f ? c->inflow_row : c->zero_row) : vr);
         const float fj = (float)j;
-        bx[0] = 0.0f - dt * (0.5f * ((s->wl ? 0.0f : ur[0]) + ur[0]));
+        bx[0] = 0.0f - dt * (0.5f * ((s->wl ? s->gl : ur[0]) + ur[0]));
         by[0] = fj - dt * (0.5f * (vb[0] + vr[0]));
         for (int i = 1; i < w; ++i) {
             bx[i] = (float)i - dt * (0.5f * (ur[i - 1] + ur[i]));
             by[i] = fj - dt * (0.5f * (vb[i] + vr[i]));
         }
-        sample_row(c->sc[0], w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, NULL);
+        sample_row(c->sc[0], w, h, bx, by, w, out, fx, fy, idx, WALL_NONE, NULL, 0.0f);
         float *d0 = c->sc2[0] + o;
         for (int i = 0; i < w; ++i) d0[i] = out[i] * kd;
         for (int ch = 1; ch < 4; ++ch) {
@@ -476,7 +500,14 @@ static void scalar_task_rows(void *arg, int index, int count) {
             const float k = ch < 3 ? kd : kt;
             for (int i = 0; i < w; ++i) d[i] *= k;
         }
-        if (open) {
+        if (s->inflow) {
+            for (int i = 0; i < w; ++i) {
+                size_t k = o + (size_t)i;
+                float vv[4] = {c->sc2[0][k], c->sc2[1][k], c->sc2[2][k], c->sc2[3][k]};
+                ghost_mix(s, w, h, bx[i], by[i], vv);
+                for (int ch = 0; ch < 4; ++ch) c->sc2[ch][k] = vv[ch];
+            }
+        } else if (open) {
             for (int i = 0; i < w; ++i) out[i] = inflow_fade(open, w, h, bx[i], by[i]);
             for (int ch = 0; ch < 4; ++ch)
                 for (int i = 0; i < w; ++i) c->sc2[ch][o + (size_t)i] *= out[i];
@@ -507,9 +538,14 @@ void dgi_f2_cpu_predict_scalar_task(void *arg, int index, int count) {
         for (int i = 0; i < w; ++i) {
             size_t k = (size_t)j * (size_t)w + (size_t)i;
             const float fi = (float)i, fj = (float)j;
-            float uc = u_at_centre(c->u, w, i, j, s->wl), vc = v_at_centre(c->v, w, i, j, s->wb);
+            float uc = u_at_centre(c->u, w, i, j, s->wl, s->gl), vc = v_at_centre(c->v, w, i, j, s->wb, s->gb);
             bw b = bil_weights(w, h, fi - dt * uc, fj - dt * vc);
             for (int ch = 0; ch < 4; ++ch) c->sh[ch][k] = bil_at(c->sc[ch], &b);
+            if (s->inflow) { /* the prediction reads the ghosts as the final value does */
+                float vv[4] = {c->sh[0][k], c->sh[1][k], c->sh[2][k], c->sh[3][k]};
+                ghost_mix(s, w, h, fi - dt * uc, fj - dt * vc, vv);
+                for (int ch = 0; ch < 4; ++ch) c->sh[ch][k] = vv[ch];
+            }
         }
 }
 

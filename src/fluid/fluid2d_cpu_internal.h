@@ -58,6 +58,7 @@ typedef struct cpu_f2 {
     int threads;
     float *rowbuf[16];             /* per thread: ROW_FLOATS * w scratch for the row loops */
     float *zero_row;               /* w zeros: the faces of a closed bottom wall */
+    float *inflow_row;             /* w faces of an inflow bottom edge (its speed) */
     size_t host_bytes;
 } cpu_f2;
 
@@ -102,6 +103,12 @@ static inline float bil(const float *a, int w, int h, float x, float y) {
 static inline float bil_face(const float *a, int w, int h, float x, float y, int wall) {
     return bil(a, w, h, x, y) * wall_factor(wall, x, y);
 }
+/* As bil_face, with the wall face moving at g (an inflow edge's speed):
+ * samples between it and sample 0 are interpolated towards g. */
+static inline float bil_face_g(const float *a, int w, int h, float x, float y, int wall, float g) {
+    if (g == 0.0f) return bil_face(a, w, h, x, y, wall);
+    return g + wall_factor(wall, x, y) * (bil(a, w, h, x, y) - g);
+}
 
 /* Bilinear weights and corner indices, shared by several arrays. */
 typedef struct bw {
@@ -138,27 +145,28 @@ static inline void minmax4(const float *a, const bw *b, float *mn, float *mx) {
 }
 
 /* The staggered velocity where it is not stored: means of the nearest
- * faces. The faces of a closed left or bottom wall (not stored) are zero;
- * beyond the other edges and open edges indices are clamped to the grid.
- * wl / wb: the left / bottom edge is a closed wall. */
-static inline float v_at_uface(const float *v, int w, int i, int j, bool wb) {
+ * faces. The faces of a closed left or bottom wall (not stored) are zero,
+ * or g on an inflow edge (g is 0.0f otherwise); beyond the other edges and
+ * open edges indices are clamped to the grid. wl / wb: the left / bottom
+ * edge is a closed wall. */
+static inline float v_at_uface(const float *v, int w, int i, int j, bool wb, float g) {
     const float *r1 = v + (size_t)j * (size_t)w;
     int i1 = i + 1 < w ? i + 1 : i;
-    float below = j > 0 ? r1[i - w] + r1[i1 - w] : (wb ? 0.0f : r1[i] + r1[i1]);
+    float below = j > 0 ? r1[i - w] + r1[i1 - w] : (wb ? g + g : r1[i] + r1[i1]);
     return 0.25f * (below + (r1[i] + r1[i1]));
 }
-static inline float u_at_vface(const float *u, int w, int h, int i, int j, bool wl) {
+static inline float u_at_vface(const float *u, int w, int h, int i, int j, bool wl, float g) {
     const float *r0 = u + (size_t)j * (size_t)w, *r1 = j + 1 < h ? r0 + w : r0;
-    float left = i > 0 ? r0[i - 1] + r1[i - 1] : (wl ? 0.0f : r0[0] + r1[0]);
+    float left = i > 0 ? r0[i - 1] + r1[i - 1] : (wl ? g + g : r0[0] + r1[0]);
     return 0.25f * (left + (r0[i] + r1[i]));
 }
-static inline float u_at_centre(const float *u, int w, int i, int j, bool wl) {
+static inline float u_at_centre(const float *u, int w, int i, int j, bool wl, float g) {
     const float *r = u + (size_t)j * (size_t)w;
-    return 0.5f * ((i > 0 ? r[i - 1] : (wl ? 0.0f : r[0])) + r[i]);
+    return 0.5f * ((i > 0 ? r[i - 1] : (wl ? g : r[0])) + r[i]);
 }
-static inline float v_at_centre(const float *v, int w, int i, int j, bool wb) {
+static inline float v_at_centre(const float *v, int w, int i, int j, bool wb, float g) {
     const float *r = v + (size_t)j * (size_t)w;
-    return 0.5f * ((j > 0 ? r[i - w] : (wb ? 0.0f : r[i])) + r[i]);
+    return 0.5f * ((j > 0 ? r[i - w] : (wb ? g : r[i])) + r[i]);
 }
 
 /* Allocation that counts the engine's host bytes. */
@@ -181,7 +189,11 @@ typedef struct step_ctx {
     float kv, kd, kt, kf;
     bool maccormack;
     bool vort;
-    bool wl, wb;     /* closed left / bottom wall (their faces are zero) */
+    bool wl, wb;     /* closed left / bottom wall (their faces are zero, or an inflow's speed) */
+    float gl, gr, gb, gt; /* face velocity of the left, right, bottom, top edge when closed (dgi_f2_inflow_face) */
+    bool inflow;     /* some edge is an inflow */
+    unsigned ghosts; /* scalars: edges whose ghosts feed back-traces (dgi_f2_ghosts) */
+    float ghost[DG_FLUID2D_EDGE_COUNT][4];
     int iterations;
 } step_ctx;
 

@@ -30,6 +30,10 @@ void dgi_f2_cpu_divergence_task(void *arg, int index, int count) {
         } else {
             for (int i = 1; i < w; ++i) dr[i] = (ur[i] - ur[i - 1]) + vr[i];
         }
+        /* Inflow edges: the closed left / bottom faces move at their speed. */
+        if (s->gl != 0.0f) dr[0] -= s->gl;
+        if (!vb && s->gb != 0.0f)
+            for (int i = 0; i < w; ++i) dr[i] -= s->gb;
         if (!c->simple) {
             const uint8_t *kr = c->kind + (size_t)j * (size_t)w;
             for (int i = 0; i < w; ++i)

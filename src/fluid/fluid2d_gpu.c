@@ -379,6 +379,7 @@ static dg_result gpu_step(dg_fluid2d *f, float dt) {
     g->obs_cur = g->dyn_pending ? g->obs_dyn[g->dyn_index] : g->obs_static;
     unsigned var = 0;
     if (g->obs_cur) var |= V_OBST;
+    if (dgi_f2_any_inflow(p)) var |= V_INFLOW;
     bool mc = p->advection == DG_FLUID2D_ADVECT_MACCORMACK;
     /* the advection passes compile the splat loop for the count, rounded up */
     unsigned sbits = 0;

@@ -39,6 +39,7 @@ extern const char *const dgi_f2_gpu_pass_define[PASS_COUNT];
 #define V_HAT_S (1u << 4) /* fixed: the hat texture holds S ranges */
 #define V_SPLAT_SHIFT 5   /* 3 bits: splat loop bound 0, 1, 2, 4, 8, 16 */
 #define V_FUSED_SHIFT 8   /* 3 bits: Jacobi sweeps per pass, minus 1 */
+#define V_INFLOW (1u << 11) /* inflow edges (DG_INFLOW) */
 
 #define MAX_TEX 48
 #define MAX_PROGS 96

@@ -558,7 +558,8 @@ dg_result dgi_f2_gpu_render(dg_fluid2d *f, const dg_fluid2d_render_desc *d, cons
         g->color_nearest = d->nearest;
     }
     dgi_f2_gpu_begin_gl(g);
-    dgi_program *p = dgi_f2_gpu_get_prog(g, PASS_COLOR, g->obs_cur ? V_OBST : 0u);
+    const unsigned var = (g->obs_cur ? V_OBST : 0u) | (dgi_f2_any_inflow(&f->params) ? V_INFLOW : 0u);
+    dgi_program *p = dgi_f2_gpu_get_prog(g, PASS_COLOR, var);
     dg_result r = p ? DG_OK : dg_last_error_code();
     if (p) {
         dgi_f2_gpu_common_uniforms(g, f, p, g->w, g->h, false, NULL, false);

@@ -90,13 +90,14 @@ char *dgi_f2_jacobi_source(int fused) {
         for (int x = -(F - 1); x <= F - 1; ++x) {
             if (iabs_(x) + iabs_(y) > F - 1) continue;
             /* the left / bottom face of the grid's first column / row is a
-             * closed wall: cell c + x is past it when c.x > 0.5 - x */
+             * closed wall (IN_L / IN_B: 0.0, or an inflow's speed): cell
+             * c + x is past it when c.x > 0.5 - x */
             char bx[16], by[16];
             half_minus(x, bx);
             half_minus(y, by);
             put(&g,
-                "  float d%d_%d = (T%d_%d.x - (c.x > %s ? T%d_%d.x : 0.0)) + "
-                "(T%d_%d.y - (c.y > %s ? T%d_%d.y : 0.0));\n",
+                "  float d%d_%d = (T%d_%d.x - (c.x > %s ? T%d_%d.x : IN_L)) + "
+                "(T%d_%d.y - (c.y > %s ? T%d_%d.y : IN_B));\n",
                 OX(x), OX(y), OX(x), OX(y), bx, OX(x - 1), OX(y), OX(x), OX(y), by, OX(x), OX(y - 1));
         }
     for (int s = 1; s <= F; ++s) {

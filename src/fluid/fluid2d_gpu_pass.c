@@ -109,13 +109,14 @@ dgi_program *dgi_f2_gpu_get_prog(gpu_f2 *g, int pass, unsigned variant) {
     unsigned sb = (variant >> V_SPLAT_SHIFT) & 7u;
     int nsplat = sb ? 1 << (sb - 1) : 0;
     snprintf(defines, sizeof defines,
-             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s%s",
+             "#define %s 1\n#define DG_MAX_SPLATS %d\n#define DG_NSPLAT %d\n%s%s%s%s%s%s%s#define DG_OUT_HALF %d\n%s%s%s",
              dgi_f2_gpu_pass_define[pass], DG_FLUID2D_MAX_SPLATS, nsplat, g->bands > 1 ? "#define DG_BANDS 1\n" : "",
              dgi_f2_gpu_linear_pass(pass) ? "#define DG_LINEAR_PASS 1\n" : "", g->fixed ? "#define DG_FIXED 1\n" : "",
              g->hwlin ? "#define DG_HWLIN 1\n" : "", (variant & V_OBST) ? "#define DG_OBST 1\n" : "",
              (variant & V_MC) ? "#define DG_MC 1\n" : "", (variant & V_VORT) ? "#define DG_VORT 1\n" : "",
              (variant & V_HALF1) ? 1 : 0, (variant & V_HAT_S) ? "#define DG_HAT_S 1\n" : "",
-             !g->fixed && g->type != GL_FLOAT ? "#define DG_HALF 1\n" : "");
+             !g->fixed && g->type != GL_FLOAT ? "#define DG_HALF 1\n" : "",
+             (variant & V_INFLOW) ? "#define DG_INFLOW 1\n" : "");
     char name[64];
     snprintf(name, sizeof name, "fluid2d %s", dgi_f2_gpu_pass_define[pass] + 8);
     prog *p = &g->progs[g->nprog];
@@ -218,6 +219,23 @@ void dgi_f2_gpu_common_uniforms(gpu_f2 *g, const dg_fluid2d *f, dgi_program *p, 
                          (open & DG_FLUID2D_OPEN_BOTTOM) ? 1.0f : 0.0f, (open & DG_FLUID2D_OPEN_TOP) ? 1.0f : 0.0f};
     set4(p, "u_edges", edges);
     set4(p, "u_open", op);
+    if (dgi_f2_any_inflow(&f->params)) {
+        const dg_fluid2d_params *prm = &f->params;
+        float ghost[DG_FLUID2D_EDGE_COUNT][4];
+        unsigned gm = dgi_f2_ghosts(prm, ghost);
+        const float face[4] = {dgi_f2_inflow_face(prm, 0), dgi_f2_inflow_face(prm, 2), dgi_f2_inflow_face(prm, 1),
+                               dgi_f2_inflow_face(prm, 3)};
+        float mask[4], dye[4], temp[4];
+        for (int e = 0; e < DG_FLUID2D_EDGE_COUNT; ++e) {
+            mask[e] = (gm & (1u << e)) ? 1.0f : 0.0f;
+            dye[e] = ghost[e][0];
+            temp[e] = ghost[e][3];
+        }
+        set4(p, "u_in_face", face);
+        set4(p, "u_in_mask", mask);
+        set4(p, "u_in_dye", dye);
+        set4(p, "u_in_temp", temp);
+    }
     dgi_f2_gpu_sampler_unit(p, "u_vp0", 0);
     dgi_f2_gpu_sampler_unit(p, "u_s0", 2);
     dgi_f2_gpu_sampler_unit(p, "u_h0", 4);

@@ -22,6 +22,31 @@ enum {
     DGI_F2_DIRICHLET = 2 /* cell on an open edge: q = 0, outside air */
 };
 
+/* Inflow edges (dg_fluid2d_params.inflow): edge e is the bit index of its
+ * DG_FLUID2D_OPEN_* flag (left, right, bottom, top). The velocity of the
+ * edge's face along its axis (u on the left and right edges, v on the
+ * bottom and top), speed along the inward normal, and exactly 0.0f (not
+ * -0.0f) where the edge has no inflow, so that a box without inflows
+ * computes what it did before. */
+static inline float dgi_f2_inflow_face(const dg_fluid2d_params *p, int edge) {
+    float s = p->inflow[edge].speed;
+    if (s == 0.0f) return 0.0f;
+    return (edge & 1) ? -s : s;
+}
+static inline bool dgi_f2_any_inflow(const dg_fluid2d_params *p) {
+    for (int e = 0; e < DG_FLUID2D_EDGE_COUNT; ++e)
+        if (p->inflow[e].speed != 0.0f) return true;
+    return false;
+}
+/* Edges whose ghost cells feed back-traces that leave the box (open edges:
+ * ambient air, 0; inflow edges: their density as dye in R, G, B and their
+ * temperature), as a mask of edge bits, and each edge's ghost value of
+ * the four scalars (R, G, B, temperature). */
+unsigned dgi_f2_ghosts(const dg_fluid2d_params *p, float values[DG_FLUID2D_EDGE_COUNT][4]);
+/* Refuses inflows out of range, on open edges, with smoke or heat at speed
+ * 0, or not balanced in a box with no open edge (w x h cells). */
+dg_result dgi_f2_check_inflow(const char *fn, const dg_fluid2d_params *p, int w, int h);
+
 /* What an engine does (the library's ops-table pattern, see
  * docs/architecture.md): picked once at creation, dgi_fluid2d_cpu_ops or
  * dgi_fluid2d_gpu_ops; the public functions validate arguments and then

@@ -11,6 +11,13 @@
 
 #include <string.h>
 
+/* DMGL's own calls of these names go through the cache (core/gl_cache_remap.h) */
+void dgi_cache_glBindTexture(GLenum target, GLuint texture);
+void dgi_cache_glTexParameteri(GLenum target, GLenum pname, GLint param);
+void dgi_cache_glGetTexParameteriv(GLenum target, GLenum pname, GLint *params);
+void dgi_cache_glGetIntegerv(GLenum pname, GLint *data);
+void dgi_cache_glDeleteTextures(GLsizei n, const GLuint *textures);
+
 #define W 32
 #define H 32
 
@@ -111,6 +118,44 @@ int main(int argc, char **argv) {
     DGT_CHECK_MSG(differing_pixels(&first, &fixed_up) == 0, "after the reset %d pixels differ",
                   differing_pixels(&first, &fixed_up));
     DGT_CHECK_OK(dg_context_check_gl(ctx, "after the reset"));
+
+    /* texture parameters are answered from the cache, per texture name: a
+     * filter changed behind DMGL's back is not seen until the reset, and a
+     * deleted name starts again at GL's defaults */
+    GLuint tname = dg_texture_gl_name(s.tex);
+    GLint got = 0, wrap_made = 0;
+    dgi_cache_glBindTexture(GL_TEXTURE_2D, tname);
+    glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, &wrap_made);
+    dgi_cache_glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, &got);
+    DGT_CHECK_MSG(got == GL_NEAREST, "min filter %#x (dg_texture_create set GL_NEAREST)", (unsigned)got);
+    dgi_cache_glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT); /* behind DMGL's back */
+    dgi_cache_glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, &got);
+    DGT_CHECK_MSG(got == GL_MIRRORED_REPEAT, "wrap s %#x: not the value DMGL set (no cache?)", (unsigned)got);
+    dg_context_reset_gl_state_cache(ctx);
+    dgi_cache_glBindTexture(GL_TEXTURE_2D, tname);
+    dgi_cache_glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, &got);
+    DGT_CHECK_MSG(got == GL_REPEAT, "wrap s %#x after the reset (GL has GL_REPEAT)", (unsigned)got);
+    dgi_cache_glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_made); /* as dg_texture_create made it */
+    GLuint scratch = 0;
+    glGenTextures(1, &scratch);
+    dgi_cache_glBindTexture(GL_TEXTURE_2D, scratch);
+    dgi_cache_glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    dgi_cache_glDeleteTextures(1, &scratch);
+    GLuint again_name = 0;
+    glGenTextures(1, &again_name);
+    dgi_cache_glBindTexture(GL_TEXTURE_2D, again_name);
+    dgi_cache_glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, &got);
+    DGT_CHECK_MSG(got == GL_LINEAR, "a new texture's mag filter %#x (GL's default is GL_LINEAR)", (unsigned)got);
+    dgi_cache_glDeleteTextures(1, &again_name);
+    dgi_cache_glBindTexture(GL_TEXTURE_2D, 0);
+    /* the stencil bits of the bound framebuffer: asked once, then kept */
+    GLint bits_gl = -1, bits = -2;
+    glGetIntegerv(GL_STENCIL_BITS, &bits_gl);
+    dgi_cache_glGetIntegerv(GL_STENCIL_BITS, &bits);
+    dgi_cache_glGetIntegerv(GL_STENCIL_BITS, &bits);
+    DGT_CHECK_MSG(bits == bits_gl, "stencil bits %d from the cache, %d from GL", bits, bits_gl);
+    DGT_CHECK_OK(dg_context_check_gl(ctx, "texture parameters"));
 
     /* NULL is ignored */
     dg_context_reset_gl_state_cache(NULL);

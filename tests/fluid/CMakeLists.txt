@@ -18,6 +18,10 @@ dmgl_test(test_fuzz_findings SOURCES test_fuzz_findings.c PROFILES es2 es3)
 # accumulation layer under an open top, CPU (cpu) and GPU (es2, es3).
 dmgl_test(test_boundary_open_2d SOURCES test_boundary_open_2d.c)
 dmgl_test(test_boundary_open_2d_gpu SOURCES test_boundary_open_2d.c PROFILES es2 es3)
+# Inflow edges: an inflow fills the box at U * L * rho, air drawn in through
+# an open edge is clean, the GPU engine agrees with the CPU engine, refusals.
+dmgl_test(test_boundary_inflow_2d SOURCES test_boundary_inflow_2d.c)
+dmgl_test(test_boundary_inflow_2d_gpu SOURCES test_boundary_inflow_2d.c PROFILES es2 es3)
 # The blackbody colour against the CIE 1931 Planckian locus (cpu).
 dmgl_test(test_look_blackbody SOURCES test_look_blackbody.c)
 # The 2D flame without a two-step pulse on its axis (issue 15 onion rings).

@@ -8,7 +8,11 @@
  *
  * A scene's count is the largest of three steady frames (frames 3 to 5) at
  * 320x240, including the glFinish of dg_context_finish_frame, as dmgl-bench
- * counts them. DMGL_GL_BUDGET_WRITE=FILE appends the measured lines to FILE. */
+ * counts them. DMGL_GL_BUDGET_WRITE=FILE appends the measured lines to FILE.
+ *
+ * No scene's steady frame may query GL (issue #16: no glGet* on a per-frame
+ * path): every glGet* and glIs* call in frames 3 to 5 fails the test, but
+ * for the exceptions in query_allowed. */
 #include "core/gl_count.h"
 #include "dgtest.h"
 #include "scene.h"
@@ -21,6 +25,31 @@
 static int margin_of(int budget) {
     int m = (budget * 2 + 99) / 100;
     return m < 1 ? 1 : m;
+}
+
+/* The queries a steady frame may make, each with its reason. */
+static bool query_allowed(const char *name) {
+    /* the test's contexts check GL errors after DMGL's calls (dgtest.h), and
+     * DMGL drains the error flag around calls that may fail */
+    if (!strcmp(name, "glGetError")) return true;
+    /* dg_clear's context-loss check, once per clear where the context has
+     * GL_EXT/KHR_robustness: a loss can only be seen by asking */
+    if (!strncmp(name, "glGetGraphicsResetStatus", 24)) return true;
+    return false;
+}
+
+/* Fails for every query of the last counted frame that query_allowed does not
+ * list. */
+static void check_queries(dg_context *ctx, const char *scene, const char *profile, int frame) {
+    for (int i = 0; i < dgi_glc_function_count(); ++i) {
+        const char *name = dgi_glc_function_name(i);
+        if (strncmp(name, "glGet", 5) && strncmp(name, "glIs", 4)) continue;
+        uint32_t c = 0, r = 0;
+        dgi_glc_last_frame_function(ctx, i, &c, &r, NULL);
+        if (c == 0 || query_allowed(name)) continue;
+        DGT_CHECK_MSG(c == 0, "%s %s frame %d: %u %s per frame (no glGet*/glIs* on a per-frame path)", scene,
+                      profile, frame, c, name);
+    }
 }
 
 static int find_budget(const char *path, const char *scene, const char *profile) {
@@ -76,6 +105,7 @@ int main(int argc, char **argv) {
             dg_context_finish_frame(ctx);
             dg_gl_stats st;
             if (frame >= 3 && dg_context_gl_stats(ctx, &st) == DG_OK && st.calls > most) most = st.calls;
+            if (frame >= 3) check_queries(ctx, s->name, pname, frame);
         }
         dg_gl_count_enable(false);
         DGT_CHECK_MSG(r == DG_OK, "%s frame: %s", s->name, dg_last_error());

@@ -12,6 +12,10 @@
 //   DG_OBST     obstacles present (the obstacle texture is read)
 //   DG_MC       MacCormack advection
 //   DG_VORT     vorticity confinement
+//   DG_INFLOW   inflow edges (params.inflow): the closed edges' faces move
+//               at u_in_face, back-traces beyond an open or inflow edge
+//               read its ghost (u_in_mask, u_in_dye, u_in_temp); without
+//               it the IN_* faces are the literal 0.0 of a closed wall
 //   DG_BANDS    the field textures hold the grid in bands side by side
 //               (fluid2d_gpu.c says why): field_tc() maps a cell to its
 //               texel, frag_cell() a fragment of a field target to its cell
@@ -27,6 +31,25 @@ uniform vec2 u_size;  // grid (or level) size
 uniform vec2 u_inv;  // 1 / u_size
 uniform vec4 u_edges;  // left closed, bottom closed, right open, top open (1 = yes)
 uniform vec4 u_open;  // open left, right, bottom, top
+#ifdef DG_INFLOW
+uniform vec4 u_in_face;  // face velocity of the closed left, bottom, right, top edge (an inflow's, else 0)
+uniform vec4 u_in_mask;  // ghosts feed back-traces: left, right, bottom, top (open or inflow)
+uniform vec4 u_in_dye;  // ghost dye (each of R, G, B): left, right, bottom, top
+uniform vec4 u_in_temp;  // ghost temperature: left, right, bottom, top
+#define IN_L u_in_face.x
+#define IN_B u_in_face.y
+#define IN_R u_in_face.z
+#define IN_T u_in_face.w
+#define IN2_L (u_in_face.x + u_in_face.x)
+#define IN2_B (u_in_face.y + u_in_face.y)
+#else
+#define IN_L 0.0
+#define IN_B 0.0
+#define IN_R 0.0
+#define IN_T 0.0
+#define IN2_L 0.0
+#define IN2_B 0.0
+#endif
 float sat(float x) { return clamp(x, 0.0, 1.0); }
 // Texel (i, j), clamped to the grid: a texel-centre sample through a
 // NEAREST filter, clamped by CLAMP_TO_EDGE (on llvmpipe a third
@@ -147,7 +170,8 @@ float kind_at(vec2 c) {
       (u_open.z > 0.5 && c.y < 0.5) || (u_open.w > 0.5 && c.y > u_size.y - 1.5)) return 2.0;
   return 0.0;
 }
-// Staggered velocity where it is not stored (closed left/bottom wall faces are zero).
+// Staggered velocity where it is not stored (closed left/bottom wall faces
+// are zero, or an inflow's speed).
 float Uf(vec2 c) { return VPt(c).x; }
 float Vf(vec2 c) { return VPt(c).y; }
 // From texel values (named by offset: m1 = -1), so that a pass that
@@ -155,16 +179,16 @@ float Vf(vec2 c) { return VPt(c).y; }
 // compiler cannot merge fetches at c + a + b and c + (a + b).
 float v_uface(vec2 c, vec4 p00, vec4 p10, vec4 p0m1, vec4 p1m1) {
   float top = p00.y + p10.y;
-  float below = c.y > 0.5 ? p0m1.y + p1m1.y : (u_edges.y > 0.5 ? 0.0 : top);
+  float below = c.y > 0.5 ? p0m1.y + p1m1.y : (u_edges.y > 0.5 ? IN2_B : top);
   return 0.25 * (below + top);
 }
 float u_vface(vec2 c, vec4 p00, vec4 p01, vec4 pm10, vec4 pm11) {
   float right = p00.x + p01.x;
-  float left = c.x > 0.5 ? pm10.x + pm11.x : (u_edges.x > 0.5 ? 0.0 : right);
+  float left = c.x > 0.5 ? pm10.x + pm11.x : (u_edges.x > 0.5 ? IN2_L : right);
   return 0.25 * (left + right);
 }
-float u_centre(vec2 c, vec4 p00, vec4 pm10) { return 0.5 * ((c.x > 0.5 ? pm10.x : (u_edges.x > 0.5 ? 0.0 : p00.x)) + p00.x); }
-float v_centre(vec2 c, vec4 p00, vec4 p0m1) { return 0.5 * ((c.y > 0.5 ? p0m1.y : (u_edges.y > 0.5 ? 0.0 : p00.y)) + p00.y); }
+float u_centre(vec2 c, vec4 p00, vec4 pm10) { return 0.5 * ((c.x > 0.5 ? pm10.x : (u_edges.x > 0.5 ? IN_L : p00.x)) + p00.x); }
+float v_centre(vec2 c, vec4 p00, vec4 p0m1) { return 0.5 * ((c.y > 0.5 ? p0m1.y : (u_edges.y > 0.5 ? IN_B : p00.y)) + p00.y); }
 float v_at_uface(vec2 c) {
   return v_uface(c, VPt(c), VPt(c + vec2(1.0, 0.0)), VPt(c + vec2(0.0, -1.0)), VPt(c + vec2(1.0, -1.0))); }
 float u_at_vface(vec2 c) {
@@ -173,6 +197,21 @@ float u_at_centre(vec2 c) { return u_centre(c, VPt(c), VPt(c + vec2(-1.0, 0.0)))
 float v_at_centre(vec2 c) { return v_centre(c, VPt(c), VPt(c + vec2(0.0, -1.0))); }
 float wall_x(float x) { return u_edges.x > 0.5 ? clamp(1.0 + x, 0.0, 1.0) : 1.0; }
 float wall_y(float y) { return u_edges.y > 0.5 ? clamp(1.0 + y, 0.0, 1.0) : 1.0; }
+#ifdef DG_INFLOW
+// a sample s between a closed edge's face moving at g and sample 0 (fac < 1)
+float toward(float s, float fac, float g) { return g + fac * (s - g); }
+// back-traces beyond an open or inflow edge read its ghost one cell
+// outside, bilinearly (the CPU engine's ghost_mix)
+vec4 ghost_mix(vec4 s, vec2 bk) {
+  vec2 lo = clamp(1.0 + bk, 0.0, 1.0), hi = clamp(u_size - bk, 0.0, 1.0);
+  vec4 g;
+  g = vec4(vec3(u_in_dye.x), u_in_temp.x); if (u_in_mask.x > 0.5) s = g + lo.x * (s - g);
+  g = vec4(vec3(u_in_dye.y), u_in_temp.y); if (u_in_mask.y > 0.5) s = g + hi.x * (s - g);
+  g = vec4(vec3(u_in_dye.z), u_in_temp.z); if (u_in_mask.z > 0.5) s = g + lo.y * (s - g);
+  g = vec4(vec3(u_in_dye.w), u_in_temp.w); if (u_in_mask.w > 0.5) s = g + hi.y * (s - g);
+  return s;
+}
+#endif
 uniform int u_nsplat;
 uniform vec4 u_sp_pos[DG_MAX_SPLATS];  // x, y, 1/r^2, fuel
 uniform vec4 u_sp_val[DG_MAX_SPLATS];  // velocity | dye + temperature
@@ -210,14 +249,26 @@ float adv_vp(vec2 bk, vec2 fw, float here, int ch, float fac, float facf) {
   vec4 sl4 = mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
   vec4 mn = min(min(a, b), min(c, d)), mx = max(max(a, b), max(c, d));
   vec4 hat = Hb(fw);
+#ifdef DG_INFLOW
+  float g = ch == 0 ? IN_L : ch == 1 ? IN_B : 0.0;
+  float sl = toward(ch == 0 ? sl4.x : ch == 1 ? sl4.y : sl4.w, fac, g);
+  float back = toward(ch == 0 ? hat.x : ch == 1 ? hat.y : hat.w, facf, g);
+  float lo = ch == 0 ? mn.x : ch == 1 ? mn.y : mn.w, hi = ch == 0 ? mx.x : ch == 1 ? mx.y : mx.w;
+  if (fac < 1.0) { lo = min(lo, g); hi = max(hi, g); }
+#else
   float sl = (ch == 0 ? sl4.x : ch == 1 ? sl4.y : sl4.w) * fac;
   float back = (ch == 0 ? hat.x : ch == 1 ? hat.y : hat.w) * facf;
   float lo = ch == 0 ? mn.x : ch == 1 ? mn.y : mn.w, hi = ch == 0 ? mx.x : ch == 1 ? mx.y : mx.w;
   if (fac < 1.0) { lo = min(lo, 0.0); hi = max(hi, 0.0); }
+#endif
   return clamp(sl + 0.5 * (here - back), lo, hi);
 #else
   vec4 s = VPb(bk);
+#ifdef DG_INFLOW
+  return toward(ch == 0 ? s.x : ch == 1 ? s.y : s.w, fac, ch == 0 ? IN_L : ch == 1 ? IN_B : 0.0);
+#else
   return (ch == 0 ? s.x : ch == 1 ? s.y : s.w) * fac;
+#endif
 #endif
 }
 float face_solid(vec2 c, vec2 n, bool n_valid, int comp, out float vel) {
@@ -247,7 +298,11 @@ void main() {
   vec2 bu = vec2(c.x - dt * C.x, c.y - dt * vv);
   vec2 bv = vec2(c.x - dt * uu, c.y - dt * C.y);
   vec2 bf = vec2(c.x - dt * uc, c.y - dt * vc);
+#ifdef DG_INFLOW
+  store(vec4(toward(VPb(bu).x, wall_x(bu.x), IN_L), toward(VPb(bv).y, wall_y(bv.y), IN_B), 0.0, VPb(bf).w));
+#else
   store(vec4(VPb(bu).x * wall_x(bu.x), VPb(bv).y * wall_y(bv.y), 0.0, VPb(bf).w));
+#endif
 #else
 #ifdef DG_VORT
   vec4 pm1m1 = VPt(c + vec2(-1.0, -1.0)), p2m1 = VPt(c + vec2(2.0, -1.0)), p20 = VPt(c + vec2(2.0, 0.0));
@@ -289,9 +344,9 @@ void main() {
 // walls and solids
   float sv;
   bool right = c.x > u_size.x - 1.5, top = c.y > u_size.y - 1.5;
-  if (right && u_edges.z < 0.5) un = 0.0;
+  if (right && u_edges.z < 0.5) un = IN_R;
   else if (face_solid(c, c + vec2(1.0, 0.0), !right, 0, sv) > 0.5) un = sv;
-  if (top && u_edges.w < 0.5) vn = 0.0;
+  if (top && u_edges.w < 0.5) vn = IN_T;
   else if (face_solid(c, c + vec2(0.0, 1.0), !top, 1, sv) > 0.5) vn = sv;
   if (solid_at(c) > 0.5) fn = 0.0;
   float q = (u_cold > 0.5 || kind_at(c) > 0.5) ? 0.0 : C.z;
@@ -322,7 +377,11 @@ void main() {
   float uc = u_at_centre(c), vc = v_at_centre(c);
   vec2 bk = vec2(c.x - dt * uc, c.y - dt * vc);
 #ifdef DG_PASS_PREDICT_S
+#ifdef DG_INFLOW
+  store(ghost_mix(Sb(bk), bk));
+#else
   store(Sb(bk));
+#endif
 #else
   if (solid_at(c) > 0.5) { store(vec4(0.0)); return; }
 #ifdef DG_MC
@@ -336,9 +395,15 @@ void main() {
 #endif
   // inflow through an open edge brings ambient air: a ghost of 0 one cell
   // outside (as the CPU engine's inflow_fade)
+#ifdef DG_INFLOW
+  // with inflow edges: dissipated, then each ghost mixed in (the CPU order)
+  s *= vec4(u_kd, u_kd, u_kd, u_kt);
+  s = ghost_mix(s, bk);
+#else
   vec2 lo = clamp(1.0 + bk, 0.0, 1.0), hi = clamp(u_size - bk, 0.0, 1.0);
   s *= mix(1.0, lo.x, u_open.x) * mix(1.0, hi.x, u_open.y) * mix(1.0, lo.y, u_open.z) * mix(1.0, hi.y, u_open.w);
   s *= vec4(u_kd, u_kd, u_kd, u_kt);
+#endif
   vec2 pc = c + 0.5;
   SPLAT_LOOP(k) {
     s += u_sp_val[k] * gauss(k, pc);
@@ -446,7 +511,7 @@ vec3 cell(vec2 c) {
   if (!inside(c)) return vec3(0.0, 0.0, 1.0);
   if (u_level0 > 0.5) {
     vec4 C = VPt(c);
-    float div = (C.x - (c.x > 0.5 ? Uf(c + vec2(-1.0, 0.0)) : 0.0)) + (C.y - (c.y > 0.5 ? Vf(c + vec2(0.0, -1.0)) : 0.0));
+    float div = (C.x - (c.x > 0.5 ? Uf(c + vec2(-1.0, 0.0)) : IN_L)) + (C.y - (c.y > 0.5 ? Vf(c + vec2(0.0, -1.0)) : IN_B));
     return vec3(C.z, div, kind_at(c));
   }
   return Lt(c).xyz;
