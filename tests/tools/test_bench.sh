@@ -14,6 +14,9 @@ rm -rf "$out"; mkdir -p "$out"
 "$bench" --quick --suite fluid2d --suite volume --out "$out" --csv "$out/results.csv" >> "$out/stdout.md" \
   2>> "$out/stderr.log" || { echo "dmgl-bench failed:"; tail -20 "$out/stderr.log"; exit 1; }
 fail=0 total=0
+# Checks read their whole input: under pipefail, a `grep -q` that stops at
+# the first match kills its writer with SIGPIPE and fails the pipeline (an
+# intermittent FAIL on a large CSV).
 check() {
   total=$((total+1))
   if eval "$2"; then echo "  ok   $1"; else echo "  FAIL $1"; fail=$((fail+1)); fi
@@ -25,7 +28,7 @@ check "CSV header" '[ "$(head -1 "$csv")" = "suite,case,backend,metric,value,uni
 for s in effects fluid2d volume; do
   check "rows of suite $s" 'grep -q "^$s," "$csv"'
 done
-check "every value finite" '! tail -n +2 "$csv" | awk -F, "{print \$(NF-1)}" | grep -qiE "nan|inf"'
+check "every value finite" '! tail -n +2 "$csv" | awk -F, "{print \$(NF-1)}" | grep -iE "nan|inf" >/dev/null'
 check "classic fluid2d table" 'grep -q "the classic table" "$out/stdout.md"'
 check "per-pass table" 'grep -q "each alone, against the bare pass" "$out/stdout.md"'
 check "bands speedup row (llvmpipe)" 'grep -q "bands_speedup" "$csv" || ! grep -q llvmpipe "$out/stdout.md"'
@@ -34,8 +37,8 @@ for p in effects_fps_320x240 effects_fps_1280x720 fluid2d_steps_vs_grid fluid2d_
   check "plot $p.png" '[ -s "$out/$p.png" ]'
 done
 check "every fluid2d and volume row states threads, storage and grid" \
-  '! grep -E "^(fluid2d|volume)," "$csv" | awk -F, "{n=NF; if (\$(n-2) < 1 || \$(n-1) == \"\" || \$n == \"\") print}" | grep -q .'
-check "effects rows state the frame size as grid" 'grep "^effects," "$csv" | grep -q ",1,rgba8,320x240$"'
+  '! grep -E "^(fluid2d|volume)," "$csv" | awk -F, "{n=NF; if (\$(n-2) < 1 || \$(n-1) == \"\" || \$n == \"\") print}" | grep . >/dev/null'
+check "effects rows state the frame size as grid" 'grep "^effects," "$csv" | grep ",1,rgba8,320x240$" >/dev/null'
 if grep -q "^effects,.*,gl_calls," "$csv"; then
   for k in "" _state _vertex _uniform _draw _query _upload _other; do
     check "effects gl_calls$k rows" 'grep -q "^effects,\"fog_suzanne[a-z_]* [0-9x]*\",es[123],gl_calls$k," "$csv"'
